@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.20)
+project(qpole VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Optimise for the building machine. Results stay deterministic for a given
+# binary; the CartPole physics is kept bit-exact by -ffp-contract=off below.
+option(QPOLE_NATIVE "Compile with -march=native" ON)
+option(QPOLE_BUILD_TESTS "Build the test suite" ON)
+option(QPOLE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+if(QPOLE_NATIVE)
+  add_compile_options(-march=native)
+endif()
+# Never fuse multiply-adds anywhere: the physics must match Gymnasium bit for
+# bit, and unfused arithmetic keeps every other result independent of how the
+# compiler schedules code.
+add_compile_options(-ffp-contract=off)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+find_package(Threads REQUIRED)
+
+if(QPOLE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# qpole_test(NAME SOURCES... LIBS libs...): one GoogleTest binary, its tests
+# registered with CTest one by one.
+function(qpole_test name)
+  if(NOT QPOLE_BUILD_TESTS)
+    return()
+  endif()
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    QPOLE_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+    QPOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+include_directories(${PROJECT_SOURCE_DIR}/src)
+
+# Every qpole library adds itself here; benchmarks and the CLI link this.
+add_library(qpole_all INTERFACE)
+
+add_subdirectory(src/core)
+add_subdirectory(src/config)
+add_subdirectory(src/env)
+add_subdirectory(src/tabular)
+add_subdirectory(src/nn)
+add_subdirectory(src/replay)
+add_subdirectory(src/agents)
+add_subdirectory(src/experiment)
+add_subdirectory(src/report)
+add_subdirectory(src/cli)
+if(QPOLE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,9 @@
+# Each NAME_bench.cc is one Google Benchmark program. Benchmarks are not tests:
+# run them by hand (see README, "Performance").
+find_package(benchmark REQUIRED)
+file(GLOB QPOLE_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
+foreach(src ${QPOLE_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE qpole_all benchmark::benchmark)
+endforeach()
