@@ -1,0 +1,163 @@
+#include "config/schema.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace qpole {
+namespace {
+
+struct Example {
+  double alpha = 0.1;
+  int64_t episodes = 100;
+  bool flag = false;
+  std::string mode = "euler";
+  std::vector<int64_t> bins = {20, 50};
+  std::vector<double> lows = {-1.0, -2.0};
+};
+
+void Describe(Example& e, Schema& s) {
+  s.AddDouble("algo.alpha", &e.alpha, Range::LeftOpen(0, 1), "learning rate");
+  s.AddInt("algo.episodes", &e.episodes, Range::AtLeast(1), "episodes");
+  s.AddBool("algo.flag", &e.flag, "a flag");
+  s.AddString("env.mode", &e.mode, {"euler", "semi-implicit euler"}, "integrator");
+  s.AddIntList("algo.bins", &e.bins, Range::AtLeast(1), 1, 4, "bins");
+  s.AddDoubleList("algo.lows", &e.lows, Range::Any(), 2, 2, "lows");
+}
+
+std::string ErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Schema, AppliesTomlAndRoundTrips) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  s.ApplyToml("[algo]\nalpha = 0.5\nepisodes = 7\nbins = [3]\n[env]\nmode = \"semi-implicit euler\"\n", "x.toml");
+  EXPECT_EQ(e.alpha, 0.5);
+  EXPECT_EQ(e.episodes, 7);
+  EXPECT_EQ(e.bins, std::vector<int64_t>{3});
+  EXPECT_EQ(e.mode, "semi-implicit euler");
+
+  Example f;
+  Schema t;
+  Describe(f, t);
+  t.ApplyToml(s.ToToml(), "resolved");
+  EXPECT_EQ(t.ToToml(), s.ToToml());
+  EXPECT_EQ(f.alpha, 0.5);
+  EXPECT_EQ(f.lows, e.lows);
+}
+
+TEST(Schema, DoublesRoundTripExactly) {
+  Example e;
+  e.alpha = 0.1 + 0.2;  // not 0.3
+  Schema s;
+  Describe(e, s);
+  Example f;
+  Schema t;
+  Describe(f, t);
+  t.ApplyToml(s.ToToml(), "resolved");
+  EXPECT_EQ(f.alpha, e.alpha);
+  EXPECT_EQ(FormatDouble(1.0), "1.0");
+  EXPECT_EQ(FormatDouble(-300), "-300.0");
+}
+
+TEST(Schema, IntegerAcceptedForNumber) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  s.SetAssignment("algo.alpha=1");
+  EXPECT_EQ(e.alpha, 1.0);
+}
+
+TEST(Schema, UnknownKeySuggestsNearest) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  std::string msg = ErrorOf([&] { s.SetAssignment("algo.alpah=0.2"); });
+
+  EXPECT_NE(msg.find("unknown config key 'algo.alpah'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'algo.alpha'"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.ApplyToml("[algo]\nepisode = 3\n", "f.toml"); });
+  EXPECT_NE(msg.find("'algo.episodes'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("f.toml"), std::string::npos) << msg;
+}
+
+TEST(Schema, OutOfRangeNamesKeyValueAndRange) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  std::string msg = ErrorOf([&] { s.SetAssignment("algo.alpha=-0.5"); });
+  EXPECT_NE(msg.find("'algo.alpha' = -0.5"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("in (0, 1]"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.SetAssignment("algo.episodes=0"); });
+  EXPECT_NE(msg.find(">= 1"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.SetAssignment("algo.bins=[20, 0]"); });
+  EXPECT_NE(msg.find("algo.bins[1]"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.SetAssignment("algo.lows=[1.0]"); });
+  EXPECT_NE(msg.find("exactly 2"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.SetAssignment("algo.alpha=nan"); });
+  EXPECT_NE(msg.find("out of range"), std::string::npos) << msg;
+  EXPECT_EQ(e.alpha, 0.1);  // unchanged by every failed assignment
+}
+
+TEST(Schema, WrongTypeNamesKey) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  std::string msg = ErrorOf([&] { s.SetAssignment("algo.episodes=2.5"); });
+  EXPECT_NE(msg.find("'algo.episodes' must be an integer"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.SetAssignment("algo.alpha=abc"); });
+  EXPECT_NE(msg.find("'algo.alpha' must be a number"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.ApplyToml("[algo]\nflag = 1\n", "f.toml"); });
+  EXPECT_NE(msg.find("'algo.flag' must be a boolean"), std::string::npos) << msg;
+}
+
+TEST(Schema, EnumStringsChecked) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  s.SetAssignment("env.mode=euler");  // bare word accepted for strings
+  std::string msg = ErrorOf([&] { s.SetAssignment("env.mode=rk4"); });
+  EXPECT_NE(msg.find("must be one of \"euler\", \"semi-implicit euler\""),
+            std::string::npos) << msg;
+}
+
+TEST(Schema, InvalidTomlReportsLine) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  std::string msg = ErrorOf([&] { s.ApplyToml("[algo]\nalpha = = 2\n", "bad.toml"); });
+  EXPECT_NE(msg.find("bad.toml:2:"), std::string::npos) << msg;
+  msg = ErrorOf([&] { s.ApplyTomlFile("/nonexistent/q.toml"); });
+  EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;
+}
+
+TEST(Schema, ChecksRunOnValidate) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  s.AddCheck([&] {
+    if (e.lows[0] >= e.lows[1]) throw Error("algo.lows must increase");
+  });
+  EXPECT_THROW(s.Validate(), Error);
+  s.SetAssignment("algo.lows=[0, 1]");
+  EXPECT_NO_THROW(s.Validate());
+}
+
+TEST(Schema, HelpListsEveryKeyWithDefault) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  std::string help = s.HelpText();
+  for (const auto& k : s.Keys()) EXPECT_NE(help.find(k), std::string::npos);
+  EXPECT_NE(help.find("default 0.1, in (0, 1]"), std::string::npos) << help;
+}
+
+}  // namespace
+}  // namespace qpole
