@@ -64,8 +64,10 @@ class CartPole {
   // env.reset(seed=seed): reseeds the generator with
   // Pcg64(SeedSequence(seed)) and draws the state.
   Observation Reset(uint64_t seed);
-  // env.reset(): continues the current generator (as Gymnasium does; before
-  // any seeded reset the generator is Pcg64(SeedSequence(0))... see .cc).
+  // env.reset(): continues the current generator, as Gymnasium's np_random
+  // does. Before any seeded reset the generator is Pcg64(SeedSequence(0))
+  // (Gymnasium would seed it from OS entropy), so a fresh env's Reset()
+  // equals Reset(0).
   Observation Reset();
 
   // env.step(action), action in {0, 1}. REQUIRES: Reset() was called.
