@@ -1,1 +1,3 @@
-# agents
+add_library(qpole_trainer evaluate.cc)
+target_link_libraries(qpole_trainer PUBLIC qpole_env)
+target_link_libraries(qpole_all INTERFACE qpole_trainer)

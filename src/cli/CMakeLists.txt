@@ -1,1 +1,2 @@
-# cli
+add_executable(qpole main.cc)
+target_link_libraries(qpole PRIVATE qpole_run qpole_env CLI11::CLI11 nlohmann_json::nlohmann_json)

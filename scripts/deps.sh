@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# Installs the Debian packages qpole needs that are missing; skips those
+# present. Run as root (no sudo needed); idempotent.
+set -euo pipefail
+
+PACKAGES=(
+  cmake g++ make pkg-config
+  libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  gnuplot-nox
+)
+# Extra packages can be requested, e.g. QPOLE_EXTRA_PACKAGES="chromium".
+if [[ -n "${QPOLE_EXTRA_PACKAGES:-}" ]]; then
+  read -r -a extra <<<"${QPOLE_EXTRA_PACKAGES}"
+  PACKAGES+=("${extra[@]}")
+fi
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  if [[ "$(dpkg-query -W -f='${Status}' "$p" 2>/dev/null)" != "install ok installed" ]]; then
+    missing+=("$p")
+  fi
+done
+if [[ ${#missing[@]} -eq 0 ]]; then
+  echo "deps: all ${#PACKAGES[@]} packages present"
+  exit 0
+fi
+if [[ "$(id -u)" -ne 0 ]]; then
+  echo "deps: missing packages: ${missing[*]}" >&2
+  echo "deps: run this script as root to install them (apt-get install ${missing[*]})" >&2
+  exit 1
+fi
+echo "deps: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends "${missing[@]}"

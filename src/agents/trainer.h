@@ -1,0 +1,68 @@
+// What every learning algorithm offers the run loop (experiment/run.h):
+// episodes one at a time, a greedy policy, and a checkpoint. Algorithms see
+// only CartPole's interface; the run loop sees only this one.
+#ifndef QPOLE_AGENTS_TRAINER_H_
+#define QPOLE_AGENTS_TRAINER_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "env/cartpole.h"
+
+namespace qpole {
+
+// One training episode as written to episodes.csv.
+struct EpisodeStats {
+  int64_t episode = 0;      // 0-based index
+  double ret = 0.0;         // sum of the environment's rewards (no shaping)
+  int64_t length = 0;       // steps taken
+  double epsilon = 0.0;     // exploration rate used during the episode
+  bool terminated = false;
+  bool truncated = false;
+  int64_t total_steps = 0;  // environment steps since the run began
+  std::vector<double> extra;  // values for Trainer::ExtraColumns()
+};
+
+class Trainer {
+ public:
+  virtual ~Trainer() = default;
+
+  // Names of the algorithm-specific columns of episodes.csv.
+  virtual std::vector<std::string> ExtraColumns() const = 0;
+  // True once the training budget is spent.
+  virtual bool Finished() const = 0;
+  // Fraction of the budget spent, in [0, 1] (for progress and ETA).
+  virtual double Progress() const = 0;
+  // Runs one training episode. REQUIRES: !Finished().
+  virtual EpisodeStats RunEpisode() = 0;
+  virtual int64_t episodes_done() const = 0;
+  virtual int64_t total_steps() const = 0;
+  // The greedy action of the current policy.
+  virtual int GreedyAction(const Observation& obs) = 0;
+  // Writes everything needed to evaluate the policy and to resume training.
+  virtual void SaveCheckpoint(const std::filesystem::path& path) const = 0;
+  // A human-readable description printed when training starts (e.g. the
+  // network summary); may be empty.
+  virtual std::string Describe() const { return ""; }
+};
+
+struct EvalResult {
+  int64_t episodes = 0;
+  double mean = 0, std = 0, min = 0, max = 0;  // of episode returns
+  std::vector<double> returns;
+};
+
+// Runs `episodes` greedy episodes on a CartPole with `config`: the first
+// reset is reset(seed=seed), later ones continue its generator (Gymnasium's
+// idiom). std is the population standard deviation (numpy's np.std), as
+// Stable-Baselines3's evaluate_policy reports it.
+EvalResult EvaluatePolicy(const std::function<int(const Observation&)>& policy,
+                          const CartPoleConfig& config, int64_t episodes,
+                          uint64_t seed);
+
+}  // namespace qpole
+
+#endif  // QPOLE_AGENTS_TRAINER_H_

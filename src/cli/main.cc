@@ -1,0 +1,177 @@
+// qpole: the command line. Each subcommand parses its options with CLI11 and
+// calls the library; qpole::Error is caught here, printed, and turned into
+// exit status 2.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/error.h"
+#include "env/golden.h"
+#include "experiment/run.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr int kUserError = 2;
+
+std::atomic<bool> interrupted{false};
+void OnSignal(int) { interrupted = true; }
+bool KeepGoing() { return !interrupted; }
+
+std::string KeyHelp() {
+  BoundRunConfig bound;
+  return "\nConfig keys (set in CONFIG or with --set key=value):\n" +
+         bound.schema().HelpText();
+}
+
+struct TrainArgs {
+  std::string config;
+  std::vector<std::string> sets;
+  int64_t seed = -1;
+  std::string out;
+  std::string resume;
+  bool quiet = false;
+};
+
+int Train(const TrainArgs& a) {
+  BoundRunConfig bound;
+  RunOptions opt;
+  if (!a.resume.empty()) {
+    if (!a.config.empty() || !a.sets.empty() || a.seed >= 0) {
+      throw Error("--resume takes the run directory's own config.toml; do not "
+                  "give CONFIG, --set or --seed with it");
+    }
+    opt.out_dir = a.resume;
+    opt.resume = true;
+    LoadRunConfig(opt.out_dir, bound);
+  } else {
+    if (a.config.empty()) throw Error("train needs a CONFIG file (or --resume RUN_DIR)");
+    std::vector<std::string> sets = a.sets;
+    if (a.seed >= 0) sets.push_back("run.seed=" + std::to_string(a.seed));
+    bound.Load(a.config, sets);
+    opt.out_dir = a.out.empty()
+        ? fs::path("runs") / (fs::path(a.config).stem().string() + "-seed" +
+                              std::to_string(bound.config().seed))
+        : fs::path(a.out);
+  }
+  opt.progress = !a.quiet;
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  opt.keep_going = KeepGoing;
+  RunResult r = TrainRun(bound, opt);
+  if (!r.finished) {
+    std::fprintf(stderr, "interrupted after %lld episodes; resume with: qpole train --resume %s\n",
+                 static_cast<long long>(r.episodes), r.dir.c_str());
+    return 130;
+  }
+  std::printf("run directory: %s\n", r.dir.c_str());
+  std::printf("  summary:  %s\n", (r.dir / "summary.json").c_str());
+  if (bound.config().output.figures) {
+    std::printf("  figure:   %s\n", (r.dir / "learning_curve.png").c_str());
+  }
+  return 0;
+}
+
+struct EvalArgs {
+  std::string run_dir;
+  int64_t episodes = -1;
+  int64_t seed = -1;
+  bool json = false;
+};
+
+int Eval(const EvalArgs& a) {
+  BoundRunConfig bound;
+  LoadRunConfig(a.run_dir, bound);
+  const RunConfig& c = bound.config();
+  auto policy = LoadPolicy(c, fs::path(a.run_dir) / "checkpoint.bin");
+  CartPoleConfig env = c.env;
+  env.max_episode_steps = c.eval.max_episode_steps;
+  int64_t episodes = a.episodes >= 0 ? a.episodes : std::max<int64_t>(c.eval.episodes, 1);
+  if (episodes < 1) throw Error("--episodes = " + std::to_string(episodes) + ": must be >= 1");
+  int64_t seed = a.seed >= 0 ? a.seed : c.eval.seed;
+  EvalResult r = EvaluatePolicy(policy, env, episodes, static_cast<uint64_t>(seed));
+  if (a.json) {
+    nlohmann::ordered_json j = {{"run", a.run_dir}, {"episodes", r.episodes},
+                                {"seed", seed},     {"mean", r.mean},
+                                {"std", r.std},     {"min", r.min},
+                                {"max", r.max}};
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("greedy evaluation of %s: %lld episodes (seed %lld, limit %lld steps)\n",
+                a.run_dir.c_str(), static_cast<long long>(r.episodes),
+                static_cast<long long>(seed),
+                static_cast<long long>(env.max_episode_steps));
+    std::printf("  mean %.2f  std %.2f  min %.0f  max %.0f\n", r.mean, r.std, r.min, r.max);
+  }
+  return 0;
+}
+
+int VerifyEnv(const std::string& file) {
+  GoldenReport r = VerifyGoldenFile(file);
+  std::printf("%s\n", FormatReport(r).c_str());
+  return r.ok() ? 0 : 1;
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"qpole: fast, reproducible value-based RL on CartPole "
+               "(tabular Q-learning, DQN, Double DQN)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "qpole 0.1.0");
+
+  TrainArgs ta;
+  CLI::App* train = app.add_subcommand("train", "train an agent and write a run directory");
+  train->add_option("config", ta.config, "config file (TOML), e.g. configs/seed/tabular.toml");
+  train->add_option("--set", ta.sets, "override a config key: --set tabular.alpha=0.5 (repeatable)");
+  train->add_option("--seed", ta.seed, "the run's seed (same as --set run.seed=N)")
+      ->check(CLI::NonNegativeNumber);
+  train->add_option("--out", ta.out, "run directory to create (default runs/<config>-seed<N>)");
+  train->add_option("--resume", ta.resume, "continue the unfinished run in this directory");
+  train->add_flag("--quiet,-q", ta.quiet, "no progress display");
+  train->footer(KeyHelp());
+
+  EvalArgs ea;
+  CLI::App* eval = app.add_subcommand("eval", "evaluate a run's greedy policy on CartPole-v1");
+  eval->add_option("run_dir", ea.run_dir, "a run directory written by qpole train")->required();
+  eval->add_option("--episodes", ea.episodes, "episodes (default: the run's eval.episodes)");
+  eval->add_option("--seed", ea.seed, "seed of the first reset (default: the run's eval.seed)")
+      ->check(CLI::NonNegativeNumber);
+  eval->add_flag("--json", ea.json, "print one JSON object");
+
+  std::string golden;
+  CLI::App* verify = app.add_subcommand(
+      "verify-env", "replay Gymnasium-recorded CartPole trajectories and compare bit for bit");
+  verify->add_option("file", golden, "golden file, e.g. tests/data/cartpole_golden_public.json")
+      ->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    int code = app.exit(e);
+    return code == 0 ? 0 : kUserError;
+  }
+  try {
+    if (*train) return Train(ta);
+    if (*eval) return Eval(ea);
+    if (*verify) return VerifyEnv(golden);
+  } catch (const NumericalError& e) {
+    std::fprintf(stderr, "\nqpole: numerical fault: %s\n", e.what());
+    return 3;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "\nqpole: error: %s\n", e.what());
+    return kUserError;
+  }
+  return 0;
+}
+
+}  // namespace
+}  // namespace qpole
+
+int main(int argc, char** argv) { return qpole::Main(argc, argv); }

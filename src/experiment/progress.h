@@ -1,0 +1,39 @@
+// A progress display on stderr: one line redrawn in place on a terminal,
+// plain periodic lines otherwise (logs, CI). Display only: wall-clock time
+// never reaches learning logic or any output file.
+#ifndef QPOLE_EXPERIMENT_PROGRESS_H_
+#define QPOLE_EXPERIMENT_PROGRESS_H_
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+namespace qpole {
+
+class Progress {
+ public:
+  // `enabled` false prints nothing. On a non-terminal, a line is printed at
+  // most every `plain_interval_s` seconds.
+  explicit Progress(bool enabled, double plain_interval_s = 5.0);
+  // Shows `text` with the fraction done and an ETA. Cheap to call often:
+  // redraws at most 10 times a second.
+  void Update(double fraction, const std::string& text);
+  // Prints the final state and a newline.
+  void Finish(const std::string& text);
+  double ElapsedSeconds() const;
+
+ private:
+  std::string Line(double fraction, const std::string& text) const;
+  bool enabled_;
+  bool tty_;
+  double plain_interval_s_;
+  std::chrono::steady_clock::time_point start_, last_;
+  bool drawn_ = false;
+};
+
+// "1.2 s", "3 min 05 s".
+std::string FormatDuration(double seconds);
+
+}  // namespace qpole
+
+#endif  // QPOLE_EXPERIMENT_PROGRESS_H_

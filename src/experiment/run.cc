@@ -1,0 +1,265 @@
+#include "experiment/run.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "experiment/progress.h"
+#include "experiment/stats.h"
+#include "report/figure.h"
+#include "tabular/q_learning.h"
+
+namespace qpole {
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr char kCheckpoint[] = "checkpoint.bin";
+constexpr char kEpisodes[] = "episodes.csv";
+constexpr char kSummary[] = "summary.json";
+
+std::string CsvHeader(const Trainer& t) {
+  std::string h = "episode,return,length,epsilon,terminated,truncated,total_steps";
+  for (const auto& c : t.ExtraColumns()) h += "," + c;
+  return h + "\n";
+}
+
+std::string CsvRow(const EpisodeStats& s) {
+  std::string r = std::to_string(s.episode) + "," + FormatNumber(s.ret) + "," +
+                  std::to_string(s.length) + "," + FormatNumber(s.epsilon) + "," +
+                  (s.terminated ? "1" : "0") + "," + (s.truncated ? "1" : "0") +
+                  "," + std::to_string(s.total_steps);
+  for (double v : s.extra) r += "," + FormatNumber(v);
+  return r + "\n";
+}
+
+// Reads the return and total_steps columns back from episodes.csv rows.
+void ParseRow(const std::string& row, double& ret, int64_t& total_steps) {
+  std::vector<std::string> f;
+  std::stringstream ss(row);
+  std::string cell;
+  while (std::getline(ss, cell, ',')) f.push_back(cell);
+  if (f.size() < 7) throw Error("episodes.csv: malformed row '" + row + "'");
+  ret = std::stod(f[1]);
+  total_steps = std::stoll(f[6]);
+}
+
+nlohmann::json Crossing(const std::vector<double>& returns,
+                        const std::vector<int64_t>& steps, double threshold,
+                        size_t window) {
+  ThresholdCrossing c = FirstCrossing(returns, threshold, window);
+  nlohmann::json j;
+  j["reached"] = c.reached;
+  j["episode"] = c.reached ? nlohmann::json(c.episode) : nlohmann::json(nullptr);
+  j["env_steps"] =
+      c.reached ? nlohmann::json(steps[c.episode]) : nlohmann::json(nullptr);
+  return j;
+}
+
+bool IsEmptyDir(const fs::path& p) {
+  std::error_code ec;
+  return !fs::exists(p, ec) || (fs::is_directory(p, ec) && fs::is_empty(p, ec));
+}
+
+}  // namespace
+
+std::unique_ptr<Trainer> MakeTrainer(const RunConfig& c) {
+  if (c.algo == "tabular") {
+    return std::make_unique<TabularTrainer>(c.tabular, c.env,
+                                            static_cast<uint64_t>(c.seed));
+  }
+  throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
+}
+
+std::unique_ptr<Trainer> ResumeTrainer(const RunConfig& c, const fs::path& ckpt) {
+  if (c.algo == "tabular") {
+    return TabularTrainer::Resume(c.tabular, c.env, static_cast<uint64_t>(c.seed), ckpt);
+  }
+  throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
+}
+
+std::function<int(const Observation&)> LoadPolicy(const RunConfig& c,
+                                                  const fs::path& ckpt) {
+  if (c.algo == "tabular") {
+    auto table = std::make_shared<QTable>(LoadTabularPolicy(ckpt));
+    return [table](const Observation& obs) { return table->Greedy(table->Cell(obs)); };
+  }
+  throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
+}
+
+void LoadRunConfig(const fs::path& run_dir, BoundRunConfig& bound) {
+  fs::path file = run_dir / "config.toml";
+  std::error_code ec;
+  if (!fs::exists(file, ec)) {
+    throw Error("'" + run_dir.string() + "' is not a qpole run directory (no config.toml)");
+  }
+  bound.Load(file, {});
+}
+
+void WriteLearningCurve(const std::vector<double>& returns, int64_t window,
+                        const std::string& title, const fs::path& dir) {
+  Figure f;
+  f.title = title;
+  f.x_label = "episode";
+  f.y_label = "return over the last " + std::to_string(window) + " episodes";
+  f.legend = LegendPosition::kTopLeft;
+  std::vector<double> x(returns.size());
+  for (size_t i = 0; i < x.size(); ++i) x[i] = static_cast<double>(i + 1);
+  auto add = [&](std::string name, std::vector<double> y) {
+    Series s;
+    s.name = std::move(name);
+    s.x = x;
+    s.y = std::move(y);
+    f.series.push_back(std::move(s));
+  };
+  add("average", RollingMean(returns, window));
+  add("max", RollingMax(returns, window));
+  add("min", RollingMin(returns, window));
+  WriteFigure(f, dir, "learning_curve");
+}
+
+RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
+  const RunConfig& c = bound.config();
+  const fs::path& dir = opt.out_dir;
+  std::vector<std::string> rows;
+  std::vector<double> returns;
+  std::vector<int64_t> steps;
+  std::unique_ptr<Trainer> trainer;
+
+  if (opt.resume) {
+    std::error_code ec;
+    if (fs::exists(dir / kSummary, ec)) {
+      throw Error("run '" + dir.string() + "' is already finished (summary.json exists)");
+    }
+    trainer = fs::exists(dir / kCheckpoint, ec) ? ResumeTrainer(c, dir / kCheckpoint)
+                                                : MakeTrainer(c);
+    if (trainer->episodes_done() > 0) {
+      std::stringstream in(ReadFile(dir / kEpisodes));
+      std::string line;
+      std::getline(in, line);  // header
+      while (static_cast<int64_t>(rows.size()) < trainer->episodes_done() &&
+             std::getline(in, line)) {
+        double r;
+        int64_t s;
+        ParseRow(line, r, s);
+        rows.push_back(line + "\n");
+        returns.push_back(r);
+        steps.push_back(s);
+      }
+      if (static_cast<int64_t>(rows.size()) != trainer->episodes_done()) {
+        throw Error("run '" + dir.string() + "': episodes.csv has fewer rows than the checkpoint");
+      }
+    }
+  } else {
+    if (!IsEmptyDir(dir)) {
+      throw Error("output directory '" + dir.string() +
+                  "' already exists and is not empty; choose another --out, or "
+                  "continue it with --resume");
+    }
+    EnsureWritableDirectory(dir);
+    WriteFileAtomic(dir / "config.toml", bound.ResolvedToml());
+    trainer = MakeTrainer(c);
+  }
+
+  const std::string header = CsvHeader(*trainer);
+  auto write_episodes = [&] {
+    std::string csv = header;
+    for (const auto& r : rows) csv += r;
+    WriteFileAtomic(dir / kEpisodes, csv);
+  };
+  auto checkpoint = [&] {
+    write_episodes();  // first: it may hold more rows than the checkpoint
+    trainer->SaveCheckpoint(dir / kCheckpoint);
+  };
+
+  Progress progress(opt.progress);
+  std::string description = trainer->Describe();
+  if (opt.progress && !description.empty()) std::fprintf(stderr, "%s\n", description.c_str());
+  const int64_t start_steps = trainer->total_steps();
+  RunResult result;
+  result.dir = dir;
+  bool stopped = false;
+  while (!trainer->Finished()) {
+    EpisodeStats s = trainer->RunEpisode();
+    rows.push_back(CsvRow(s));
+    returns.push_back(s.ret);
+    steps.push_back(s.total_steps);
+    if (opt.progress) {
+      const size_t n = std::min<size_t>(returns.size(), 100);
+      double avg = 0;
+      for (size_t i = returns.size() - n; i < returns.size(); ++i) avg += returns[i];
+      avg /= static_cast<double>(n);
+      double elapsed = progress.ElapsedSeconds();
+      char text[160];
+      std::snprintf(text, sizeof text, "episode %lld  eps %.3f  avg100 %.1f  %.2fM steps/s",
+                    static_cast<long long>(s.episode + 1), s.epsilon, avg,
+                    elapsed > 0 ? (s.total_steps - start_steps) / elapsed / 1e6 : 0.0);
+      progress.Update(trainer->Progress(), text);
+    }
+    if (c.output.checkpoint_every > 0 &&
+        trainer->episodes_done() % c.output.checkpoint_every == 0 &&
+        !trainer->Finished()) {
+      checkpoint();
+    }
+    if (opt.keep_going && !opt.keep_going()) {
+      stopped = true;
+      break;
+    }
+  }
+  checkpoint();
+  result.episodes = trainer->episodes_done();
+  result.total_steps = trainer->total_steps();
+  result.wall_seconds = progress.ElapsedSeconds();
+  if (stopped) {
+    progress.Finish("stopped; checkpoint written to " + (dir / kCheckpoint).string() +
+                    " (continue with --resume)");
+    return result;
+  }
+  progress.Finish("trained " + std::to_string(result.episodes) + " episodes, " +
+                  std::to_string(result.total_steps) + " steps");
+
+  nlohmann::ordered_json j;
+  j["algo"] = c.algo;
+  j["seed"] = c.seed;
+  j["episodes"] = result.episodes;
+  j["env_steps"] = result.total_steps;
+  const size_t window = static_cast<size_t>(c.output.window);
+  const size_t n = std::min(returns.size(), window);
+  std::vector<double> last(returns.end() - n, returns.end());
+  std::vector<double> rolling = RollingMean(returns, window);
+  j["final_avg_return"] = Mean(last);
+  j["best_avg_return"] = returns.size() >= window
+      ? *std::max_element(rolling.begin() + (window - 1), rolling.end())
+      : Mean(returns);
+  j["window"] = window;
+  j["auc"] = AreaUnderCurve(returns);
+  j["avg_195"] = Crossing(returns, steps, 195.0, window);
+  j["avg_475"] = Crossing(returns, steps, 475.0, window);
+  if (c.eval.episodes > 0) {
+    CartPoleConfig eval_env = c.env;
+    eval_env.max_episode_steps = c.eval.max_episode_steps;
+    EvalResult e = EvaluatePolicy([&](const Observation& o) { return trainer->GreedyAction(o); },
+                                  eval_env, c.eval.episodes,
+                                  static_cast<uint64_t>(c.eval.seed));
+    j["eval"] = {{"episodes", e.episodes}, {"seed", c.eval.seed},
+                 {"mean", e.mean}, {"std", e.std}, {"min", e.min}, {"max", e.max}};
+  }
+  if (c.output.figures) {
+    WriteLearningCurve(returns, c.output.window,
+                       c.algo + " seed " + std::to_string(c.seed) + ": return over " +
+                           std::to_string(window) + " episodes",
+                       dir);
+  }
+  nlohmann::ordered_json timing;
+  timing["wall_seconds"] = result.wall_seconds;
+  timing["env_steps_per_second"] =
+      result.wall_seconds > 0 ? (result.total_steps - start_steps) / result.wall_seconds : 0;
+  WriteFileAtomic(dir / "timing.json", timing.dump(2) + "\n");
+  WriteFileAtomic(dir / kSummary, j.dump(2) + "\n");
+  result.finished = true;
+  return result;
+}
+
+}  // namespace qpole

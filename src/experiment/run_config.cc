@@ -1,0 +1,107 @@
+#include "experiment/run_config.h"
+
+#include "core/error.h"
+
+namespace qpole {
+
+const std::vector<std::string>& Algorithms() {
+  static const std::vector<std::string> algos = {"tabular"};
+  return algos;
+}
+
+namespace {
+
+void DescribeEnv(RunConfig& c, Schema& s) {
+  CartPoleConfig& e = c.env;
+  s.AddDouble("env.gravity", &e.gravity, Range::Above(0), "gravity (m/s^2)");
+  s.AddDouble("env.masscart", &e.masscart, Range::Above(0), "cart mass (kg)");
+  s.AddDouble("env.masspole", &e.masspole, Range::Above(0), "pole mass (kg)");
+  s.AddDouble("env.length", &e.length, Range::Above(0),
+              "half the pole's length (m)");
+  s.AddDouble("env.force_mag", &e.force_mag, Range::Above(0),
+              "force of a push (N)");
+  s.AddDouble("env.tau", &e.tau, Range::Above(0), "seconds between updates");
+  s.AddString("env.integrator", &c.env_integrator, {"euler", "semi-implicit euler"},
+              "integration scheme");
+  s.AddDouble("env.theta_threshold_radians", &e.theta_threshold_radians,
+              Range::Above(0), "pole angle beyond which the episode terminates");
+  s.AddDouble("env.x_threshold", &e.x_threshold, Range::Above(0),
+              "cart position beyond which the episode terminates (m)");
+  s.AddInt("env.max_episode_steps", &e.max_episode_steps, Range::AtLeast(0),
+           "time limit: episodes are truncated after this many steps (0: none)");
+  s.AddDouble("env.reset_low", &e.reset_low, Range::Any(),
+              "reset draws each state variable uniform in [reset_low, reset_high)");
+  s.AddDouble("env.reset_high", &e.reset_high, Range::Any(), "see reset_low");
+  s.AddBool("env.sutton_barto_reward", &e.sutton_barto_reward,
+            "reward 0 per step and -1 on termination instead of +1 per step");
+}
+
+}  // namespace
+
+BoundRunConfig::BoundRunConfig() {
+  RunConfig& c = config_;
+  schema_.AddString("run.algo", &c.algo, Algorithms(), "the learning algorithm");
+  schema_.AddInt("run.seed", &c.seed, Range::AtLeast(0),
+                 "seed of the run; every random stream derives from it");
+  DescribeEnv(c, schema_);
+  Describe(c.tabular, schema_);
+  schema_.AddInt("eval.episodes", &c.eval.episodes, Range::AtLeast(0),
+                 "episodes of the final greedy evaluation (0: none)");
+  schema_.AddInt("eval.seed", &c.eval.seed, Range::AtLeast(0),
+                 "seed of the evaluation environment's first reset");
+  schema_.AddInt("eval.max_episode_steps", &c.eval.max_episode_steps,
+                 Range::AtLeast(1), "time limit of evaluation episodes");
+  schema_.AddInt("output.window", &c.output.window, Range::AtLeast(1),
+                 "episodes in the rolling window of the learning-curve figure");
+  schema_.AddBool("output.figures", &c.output.figures,
+                  "draw figures with gnuplot (PNG and SVG)");
+  schema_.AddInt("output.checkpoint_every", &c.output.checkpoint_every,
+                 Range::AtLeast(0),
+                 "episodes between checkpoints (0: only at the end)");
+  schema_.AddCheck([&c] {
+    if (!(c.env.reset_low < c.env.reset_high)) {
+      throw Error("config keys 'env.reset_low' = " + FormatDouble(c.env.reset_low) +
+                  " and 'env.reset_high' = " + FormatDouble(c.env.reset_high) +
+                  ": reset_low must be below reset_high");
+    }
+  });
+}
+
+void BoundRunConfig::Finalize() {
+  config_.env.integrator = config_.env_integrator == "euler"
+                               ? Integrator::kEuler
+                               : Integrator::kSemiImplicitEuler;
+  schema_.Validate();
+  Validate(config_.env);
+}
+
+void BoundRunConfig::Load(const std::filesystem::path& file,
+                          const std::vector<std::string>& overrides) {
+  schema_.ApplyTomlFile(file);
+  for (const std::string& o : overrides) schema_.SetAssignment(o);
+  Finalize();
+}
+
+std::string BoundRunConfig::ResolvedToml() const {
+  std::string toml = schema_.ToToml();
+  // Drop the sections of algorithms that do not run.
+  std::string out, section;
+  size_t pos = 0;
+  bool keep = true;
+  while (pos < toml.size()) {
+    size_t end = toml.find('\n', pos);
+    if (end == std::string::npos) end = toml.size();
+    std::string line = toml.substr(pos, end - pos);
+    if (!line.empty() && line[0] == '[') {
+      section = line.substr(1, line.size() - 2);
+      bool is_algo = false;
+      for (const auto& a : Algorithms()) is_algo |= section == a;
+      keep = !is_algo || section == config_.algo;
+    }
+    if (keep) out += line + "\n";
+    pos = end + 1;
+  }
+  return out;
+}
+
+}  // namespace qpole

@@ -1,0 +1,72 @@
+// The complete configuration of one training run: which algorithm, its seed,
+// the environment, each algorithm's settings, evaluation and output. One
+// Schema binds every key (see `qpole train --help`).
+#ifndef QPOLE_EXPERIMENT_RUN_CONFIG_H_
+#define QPOLE_EXPERIMENT_RUN_CONFIG_H_
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "config/schema.h"
+#include "env/cartpole.h"
+#include "tabular/q_learning.h"
+
+namespace qpole {
+
+// Greedy evaluation of the trained policy on CartPole-v1.
+struct EvalConfig {
+  int64_t episodes = 100;  // episodes of the final greedy evaluation (0: none)
+  // Seed of the evaluation environment's first reset; later resets continue
+  // its generator. Kept apart from the training streams.
+  int64_t seed = 1000003;
+  // Time limit of evaluation episodes (CartPole-v1: 500).
+  int64_t max_episode_steps = 500;
+};
+
+struct OutputConfig {
+  int64_t window = 100;          // episodes in the rolling window of the figure
+  bool figures = true;           // draw the learning-curve figure with gnuplot
+  int64_t checkpoint_every = 0;  // episodes between checkpoints (0: at the end only)
+};
+
+struct RunConfig {
+  std::string algo = "tabular";  // which learner trains
+  int64_t seed = 0;              // the run's seed; every stream derives from it
+  CartPoleConfig env;
+  std::string env_integrator = "euler";  // bound to env.integrator
+  TabularConfig tabular;
+  EvalConfig eval;
+  OutputConfig output;
+};
+
+// The algorithms `run.algo` may name.
+const std::vector<std::string>& Algorithms();
+
+// A RunConfig together with the Schema bound to it. Not copyable (the schema
+// points into the config).
+class BoundRunConfig {
+ public:
+  BoundRunConfig();
+  RunConfig& config() { return config_; }
+  const RunConfig& config() const { return config_; }
+  Schema& schema() { return schema_; }
+  const Schema& schema() const { return schema_; }
+  // Applies a config file, then each "key=value" override, then validates
+  // (including CartPole's own Validate()).
+  void Load(const std::filesystem::path& file,
+            const std::vector<std::string>& overrides);
+  // Runs all cross-field checks; copies env.integrator into the env config.
+  void Finalize();
+  // The resolved config as TOML: the run, env, eval and output sections and
+  // the section of the chosen algorithm.
+  std::string ResolvedToml() const;
+
+ private:
+  RunConfig config_;
+  Schema schema_;
+};
+
+}  // namespace qpole
+
+#endif  // QPOLE_EXPERIMENT_RUN_CONFIG_H_
