@@ -1,1 +1,5 @@
 # report
+add_library(qpole_figure figure.cc)
+target_link_libraries(qpole_figure PUBLIC qpole_core)
+target_link_libraries(qpole_all INTERFACE qpole_figure)
+qpole_test(figure_test SOURCES figure_test.cc LIBS qpole_figure)
