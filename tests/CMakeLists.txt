@@ -1,0 +1,5 @@
+# Whole-program tests of the qpole binary.
+if(QPOLE_BUILD_TESTS)
+  add_test(NAME cli_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,0 +1,127 @@
+#!/usr/bin/env bash
+# End-to-end checks of the qpole command line: a short training run, its
+# evaluation, determinism, and every class of bad input (exit status 2, a
+# message naming the key and value, nothing left behind).
+# Usage: cli_test.sh QPOLE_BINARY SOURCE_DIR
+set -u
+qpole="$1"
+src="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+pass=0
+fail=0
+
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect_error NAME PATTERN CMD...: exit 2, stderr matches PATTERN.
+expect_error() {
+  local name="$1" pattern="$2"
+  shift 2
+  "$@" >"$work/out" 2>"$work/err"
+  local rc=$?
+  if [[ $rc -ne 2 ]]; then bad "$name: exit $rc, want 2"; cat "$work/err"; return; fi
+  if ! grep -qE -- "$pattern" "$work/err"; then
+    bad "$name: stderr lacks /$pattern/:"; cat "$work/err"; return
+  fi
+  ok
+}
+
+cfg="$src/configs/seed/tabular.toml"
+short=(--set tabular.episodes=300 --set eval.episodes=5 -q)
+
+# A short run writes the whole run directory.
+if "$qpole" train "$cfg" "${short[@]}" --out run1 >/dev/null 2>"$work/err"; then ok; else bad "train"; cat "$work/err"; fi
+for f in config.toml episodes.csv summary.json checkpoint.bin learning_curve.png learning_curve.svg learning_curve.gp learning_curve.csv; do
+  [[ -s run1/$f ]] && ok || bad "run1/$f missing"
+done
+rows=$(($(wc -l <run1/episodes.csv) - 1))
+[[ $rows -eq 300 ]] && ok || bad "episodes.csv has $rows rows, want 300"
+grep -q '^episodes = 300$' run1/config.toml && ok || bad "config.toml not resolved"
+
+# Same config and seed: identical bytes. Another seed: different.
+"$qpole" train "$cfg" "${short[@]}" --out run2 >/dev/null 2>&1
+for f in episodes.csv checkpoint.bin summary.json config.toml learning_curve.csv; do
+  cmp -s run1/$f run2/$f && ok || bad "$f differs between identical runs"
+done
+"$qpole" train "$cfg" "${short[@]}" --seed 5 --out run3 >/dev/null 2>&1
+cmp -s run1/episodes.csv run3/episodes.csv && bad "seed 5 gave seed 0's episodes" || ok
+
+# eval: text and JSON; deterministic.
+"$qpole" eval run1 --episodes 3 >"$work/eval.txt" 2>&1 && grep -q "mean" "$work/eval.txt" && ok || bad "eval text"
+j1=$("$qpole" eval run1 --episodes 4 --json)
+j2=$("$qpole" eval run1 --episodes 4 --json)
+[[ "$j1" == "$j2" && "$j1" == *'"mean":'* && "$j1" == *'"episodes":4'* ]] && ok || bad "eval --json: $j1"
+
+# Resume equals the uninterrupted run: a 200-episode run of the same seed,
+# its budget raised to 300 and its summary removed (an unfinished run), is
+# continued with --resume.
+"$qpole" train "$cfg" --set tabular.episodes=200 --set eval.episodes=5 -q --out part >/dev/null 2>&1
+sed -i 's/^episodes = 200$/episodes = 300/' part/config.toml
+rm part/summary.json
+"$qpole" train --resume part -q >/dev/null 2>"$work/err" || { bad "resume"; cat "$work/err"; }
+cmp -s part/episodes.csv run1/episodes.csv && ok || bad "resumed episodes.csv differs"
+cmp -s part/checkpoint.bin run1/checkpoint.bin && ok || bad "resumed checkpoint differs"
+expect_error "resume finished" "already finished" "$qpole" train --resume run1
+
+# Bad input: exit 2, a clear message, no run directory left behind.
+expect_error "unknown key" "unknown config key 'tabular.alpah'.*did you mean 'tabular.alpha'" \
+  "$qpole" train "$cfg" --set tabular.alpah=0.5 --out badrun
+expect_error "gamma range" "'tabular.gamma' = 1.5 is out of range: must be in \[0, 1\]" \
+  "$qpole" train "$cfg" --set tabular.gamma=1.5 --out badrun
+expect_error "alpha range" "'tabular.alpha' = 0.0 is out of range: must be in \(0, 1\]" \
+  "$qpole" train "$cfg" --set tabular.alpha=0 --out badrun
+expect_error "bins" "'tabular.bins\[1\]' = 0 is out of range" \
+  "$qpole" train "$cfg" --set 'tabular.bins=[20,0,20,50]' --out badrun
+expect_error "bounds" "'tabular.lows'.*'tabular.highs'.*below" \
+  "$qpole" train "$cfg" --set 'tabular.lows=[5,-10,-0.4,-10]' --out badrun
+expect_error "episodes" "'tabular.episodes' = 0 is out of range: must be >= 1" \
+  "$qpole" train "$cfg" --set tabular.episodes=0 --out badrun
+expect_error "penalty threshold" "'tabular.penalty_threshold' = -1.0 is out of range" \
+  "$qpole" train "$cfg" --set tabular.penalty_threshold=-1 --out badrun
+expect_error "wrong type" "'tabular.episodes' must be an integer" \
+  "$qpole" train "$cfg" --set tabular.episodes=ten --out badrun
+expect_error "env mass" "'env.masspole' = -0.1 is out of range: must be > 0" \
+  "$qpole" train "$cfg" --set env.masspole=-0.1 --out badrun
+expect_error "enum" "'env.integrator' = \"rk4\" is not allowed" \
+  "$qpole" train "$cfg" --set env.integrator=rk4 --out badrun
+expect_error "missing file" "config file 'nope.toml' does not exist" \
+  "$qpole" train nope.toml --out badrun
+printf '[tabular]\nalpha = \n' >broken.toml
+expect_error "invalid toml" "broken.toml:2:.*invalid TOML" "$qpole" train broken.toml --out badrun
+printf '[tabular]\nalhpa = 0.2\n' >typo.toml
+expect_error "unknown key in file" "unknown config key 'tabular.alhpa' \(in typo.toml\)" \
+  "$qpole" train typo.toml --out badrun
+[[ ! -e badrun ]] && ok || bad "a failed train left badrun behind"
+mkdir ro && chmod 555 ro
+if [[ $(id -u) -ne 0 ]]; then
+  expect_error "unwritable" "not writable|cannot" "$qpole" train "$cfg" "${short[@]}" --out ro/run
+fi
+expect_error "existing run" "already exists and is not empty" \
+  "$qpole" train "$cfg" "${short[@]}" --out run1
+cmp -s run1/episodes.csv run2/episodes.csv && ok || bad "refused train touched run1"
+
+# A corrupt or truncated checkpoint is detected by eval.
+cp -r run1 corrupt
+printf '\x01' | dd of=corrupt/checkpoint.bin bs=1 seek=5000 conv=notrunc status=none
+expect_error "corrupt checkpoint" "checksum" "$qpole" eval corrupt
+cp -r run1 short
+truncate -s 1000 short/checkpoint.bin
+expect_error "truncated checkpoint" "truncated" "$qpole" eval short
+expect_error "not a run" "not a qpole run directory" "$qpole" eval "$work"
+
+# verify-env: the golden file passes; a modified copy fails with exit 1.
+"$qpole" verify-env "$src/tests/data/cartpole_golden_public.json" >"$work/v" 2>&1 && ok || bad "verify-env golden"
+sed '0,/"reward":1.0/s//"reward":2.0/' "$src/tests/data/cartpole_golden_public.json" >mod.json
+"$qpole" verify-env mod.json >"$work/v" 2>&1
+rc=$?
+[[ $rc -eq 1 ]] && grep -q "mismatch" "$work/v" && ok || { bad "verify-env modified: rc $rc"; cat "$work/v"; }
+expect_error "verify-env missing" "cannot read|does not exist|no such" "$qpole" verify-env missing.json
+
+# Help lists the config keys with defaults.
+"$qpole" train --help >"$work/help" 2>&1
+grep -q "tabular.alpha (number, default 0.1, in (0, 1\])" "$work/help" && ok || { bad "train --help lacks keys"; head -50 "$work/help"; }
+
+echo "cli: $pass passed, $fail failed"
+[[ $fail -eq 0 ]]
