@@ -230,8 +230,7 @@ void ReplayCase(const Parser& p, const json& c, const std::string& where,
     config.integrator = Integrator::kSemiImplicitEuler;
   } else {
     p.Fail(cwhere + ".integrator",
-           "expected \"euler\" or \"semi-implicit "
-           "euler\", got " +
+           "expected \"euler\" or \"semi-implicit euler\", got " +
                integrator.dump());
   }
   const json& range = p.Field(c, "init_range", cwhere);
