@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "env/cartpole.h"
@@ -47,6 +48,15 @@ class Trainer {
   // A human-readable description printed when training starts (e.g. the
   // network summary); may be empty.
   virtual std::string Describe() const { return ""; }
+  // Logs the algorithm keeps besides episodes.csv, as (file name, contents),
+  // written into the run directory with every checkpoint (e.g. eval.csv).
+  virtual std::vector<std::pair<std::string, std::string>> LogFiles() const {
+    return {};
+  }
+  // Whether the run kept a best-evaluated policy apart from the final one,
+  // and its greedy action.
+  virtual bool HasBestPolicy() const { return false; }
+  virtual int BestGreedyAction(const Observation& obs) { return GreedyAction(obs); }
 };
 
 struct EvalResult {

@@ -85,13 +85,14 @@ struct EvalArgs {
   int64_t episodes = -1;
   int64_t seed = -1;
   bool json = false;
+  bool best = false;
 };
 
 int Eval(const EvalArgs& a) {
   BoundRunConfig bound;
   LoadRunConfig(a.run_dir, bound);
   const RunConfig& c = bound.config();
-  auto policy = LoadPolicy(c, fs::path(a.run_dir) / "checkpoint.bin");
+  auto policy = LoadPolicy(c, fs::path(a.run_dir) / "checkpoint.bin", a.best);
   CartPoleConfig env = c.env;
   env.max_episode_steps = c.eval.max_episode_steps;
   int64_t episodes = a.episodes >= 0 ? a.episodes : std::max<int64_t>(c.eval.episodes, 1);
@@ -144,6 +145,8 @@ int Main(int argc, char** argv) {
   eval->add_option("--seed", ea.seed, "seed of the first reset (default: the run's eval.seed)")
       ->check(CLI::NonNegativeNumber);
   eval->add_flag("--json", ea.json, "print one JSON object");
+  eval->add_flag("--best", ea.best,
+                 "evaluate the best network kept by periodic evaluation (DQN) instead of the final one");
 
   std::string golden;
   CLI::App* verify = app.add_subcommand(

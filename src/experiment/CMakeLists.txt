@@ -5,6 +5,6 @@ target_link_libraries(qpole_all INTERFACE qpole_stats)
 qpole_test(stats_test SOURCES stats_test.cc LIBS qpole_stats)
 
 add_library(qpole_run run_config.cc run.cc progress.cc)
-target_link_libraries(qpole_run PUBLIC qpole_tabular qpole_trainer qpole_stats qpole_figure
+target_link_libraries(qpole_run PUBLIC qpole_tabular qpole_agents qpole_trainer qpole_stats qpole_figure
                       qpole_config nlohmann_json::nlohmann_json)
 target_link_libraries(qpole_all INTERFACE qpole_run)

@@ -70,6 +70,9 @@ std::unique_ptr<Trainer> MakeTrainer(const RunConfig& c) {
     return std::make_unique<TabularTrainer>(c.tabular, c.env,
                                             static_cast<uint64_t>(c.seed));
   }
+  if (c.algo == "dqn") {
+    return std::make_unique<DqnTrainer>(c.dqn, c.env, static_cast<uint64_t>(c.seed));
+  }
   throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
 }
 
@@ -77,11 +80,15 @@ std::unique_ptr<Trainer> ResumeTrainer(const RunConfig& c, const fs::path& ckpt)
   if (c.algo == "tabular") {
     return TabularTrainer::Resume(c.tabular, c.env, static_cast<uint64_t>(c.seed), ckpt);
   }
+  if (c.algo == "dqn") {
+    return DqnTrainer::Resume(c.dqn, c.env, static_cast<uint64_t>(c.seed), ckpt);
+  }
   throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
 }
 
 std::function<int(const Observation&)> LoadPolicy(const RunConfig& c,
-                                                  const fs::path& ckpt) {
+                                                  const fs::path& ckpt, bool best) {
+  if (c.algo == "dqn") return LoadDqnPolicy(ckpt, best);
   if (c.algo == "tabular") {
     auto table = std::make_shared<QTable>(LoadTabularPolicy(ckpt));
     return [table](const Observation& obs) { return table->Greedy(table->Cell(obs)); };
@@ -169,8 +176,14 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
     for (const auto& r : rows) csv += r;
     WriteFileAtomic(dir / kEpisodes, csv);
   };
+  auto write_logs = [&] {
+    write_episodes();
+    for (const auto& [name, contents] : trainer->LogFiles()) {
+      WriteFileAtomic(dir / name, contents);
+    }
+  };
   auto checkpoint = [&] {
-    write_episodes();  // first: it may hold more rows than the checkpoint
+    write_logs();  // first: they may hold more rows than the checkpoint
     trainer->SaveCheckpoint(dir / kCheckpoint);
   };
 
@@ -182,7 +195,14 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   result.dir = dir;
   bool stopped = false;
   while (!trainer->Finished()) {
-    EpisodeStats s = trainer->RunEpisode();
+    EpisodeStats s;
+    try {
+      s = trainer->RunEpisode();
+    } catch (const NumericalError&) {
+      // Keep the last good checkpoint; save what was logged so far.
+      write_logs();
+      throw;
+    }
     rows.push_back(CsvRow(s));
     returns.push_back(s.ret);
     steps.push_back(s.total_steps);
@@ -245,6 +265,13 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
                                   static_cast<uint64_t>(c.eval.seed));
     j["eval"] = {{"episodes", e.episodes}, {"seed", c.eval.seed},
                  {"mean", e.mean}, {"std", e.std}, {"min", e.min}, {"max", e.max}};
+    if (trainer->HasBestPolicy()) {
+      EvalResult b = EvaluatePolicy(
+          [&](const Observation& o) { return trainer->BestGreedyAction(o); }, eval_env,
+          c.eval.episodes, static_cast<uint64_t>(c.eval.seed));
+      j["eval_best"] = {{"episodes", b.episodes}, {"seed", c.eval.seed},
+                        {"mean", b.mean}, {"std", b.std}, {"min", b.min}, {"max", b.max}};
+    }
   }
   if (c.output.figures) {
     WriteLearningCurve(returns, c.output.window,

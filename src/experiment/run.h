@@ -4,6 +4,7 @@
 //   config.toml         the fully resolved config (written first)
 //   episodes.csv        one row per training episode
 //   checkpoint.bin      everything needed to evaluate and to resume
+//   eval.csv, targets.csv  the algorithm's own logs, when it keeps them
 //   learning_curve.*    the report's Figure 2 (rolling mean/max/min), PNG,
 //                       SVG, its gnuplot script and the CSV behind it
 //   summary.json        final metrics; written last, so a directory without
@@ -44,9 +45,11 @@ std::unique_ptr<Trainer> MakeTrainer(const RunConfig& config);
 // Recreates the learner of an unfinished run from its checkpoint.
 std::unique_ptr<Trainer> ResumeTrainer(const RunConfig& config,
                                        const std::filesystem::path& checkpoint);
-// The greedy policy saved in a run directory's checkpoint.
+// The greedy policy saved in a run directory's checkpoint; `best` picks the
+// best-evaluated networks where the run kept them (DQN with dqn.eval_every).
 std::function<int(const Observation&)> LoadPolicy(
-    const RunConfig& config, const std::filesystem::path& checkpoint);
+    const RunConfig& config, const std::filesystem::path& checkpoint,
+    bool best = false);
 
 // Trains and writes the run directory. `bound` must be finalized. Throws
 // Error when out_dir already holds a run (unless resuming it) or cannot be

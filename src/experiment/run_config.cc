@@ -5,7 +5,7 @@
 namespace qpole {
 
 const std::vector<std::string>& Algorithms() {
-  static const std::vector<std::string> algos = {"tabular"};
+  static const std::vector<std::string> algos = {"tabular", "dqn"};
   return algos;
 }
 
@@ -45,6 +45,7 @@ BoundRunConfig::BoundRunConfig() {
                  "seed of the run; every random stream derives from it");
   DescribeEnv(c, schema_);
   Describe(c.tabular, schema_);
+  Describe(c.dqn, schema_);
   schema_.AddInt("eval.episodes", &c.eval.episodes, Range::AtLeast(0),
                  "episodes of the final greedy evaluation (0: none)");
   schema_.AddInt("eval.seed", &c.eval.seed, Range::AtLeast(0),

@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "agents/dqn.h"
 #include "config/schema.h"
 #include "env/cartpole.h"
 #include "tabular/q_learning.h"
@@ -36,6 +37,7 @@ struct RunConfig {
   CartPoleConfig env;
   std::string env_integrator = "euler";  // bound to env.integrator
   TabularConfig tabular;
+  DqnConfig dqn;
   EvalConfig eval;
   OutputConfig output;
 };

@@ -1,0 +1,205 @@
+// Deep Q-learning on CartPole: DQN (Mnih et al. 2015) and Double DQN in both
+// forms the seed report discusses (section VI):
+//
+//   target = "online": the bootstrap value comes from the online network
+//       itself, as the report's Keras agent does (model.predict(next_state)).
+//   target = "hard": a target network copied every target_update_interval
+//       env steps (Mnih et al. 2015).       target = "soft": Polyak-averaged
+//       after every update with rate tau (Lillicrap et al. 2016).
+//   double = "none": y = r + gamma * max_a Q_E(s', a), E the evaluating
+//       network (the target network, or the online one for target="online").
+//   double = "target": van Hasselt, Guez & Silver (2016), eq. 4: the online
+//       network selects, the target network evaluates:
+//       y = r + gamma * Q_target(s', argmax_a Q_online(s', a)).
+//   double = "symmetric": double Q-learning with two networks A and B
+//       (van Hasselt 2010, Algorithm 1, with networks instead of tables), the
+//       report's "two networks switching roles": each update picks A or B
+//       with probability 1/2 (Stream::kAgent); the picked network X learns
+//       towards y = r + gamma * Q_Y(s', argmax_a Q_X(s', a)) with Y the other
+//       one. Acting is epsilon-greedy on (Q_A + Q_B) / 2. `target` must be
+//       "online" (each network is the other's target).
+//
+// Bootstrapping never crosses a termination; a truncated transition
+// bootstraps from its next state (Gymnasium's convention) unless
+// truncation_as_terminal is set, so the difference can be measured.
+#ifndef QPOLE_AGENTS_DQN_H_
+#define QPOLE_AGENTS_DQN_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agents/trainer.h"
+#include "config/schema.h"
+#include "core/random.h"
+#include "env/cartpole.h"
+#include "nn/loss.h"
+#include "nn/mlp.h"
+#include "nn/optimizer.h"
+#include "replay/replay_buffer.h"
+
+namespace qpole {
+
+// Defaults are the report's DQN (section V) where the report gives a value;
+// the rest follow the Keras agent the report's description matches (see
+// configs/seed/dqn.toml for what the report leaves unsaid).
+struct DqnConfig {
+  // Budget: training stops at the first episode boundary where either is
+  // reached; 0 disables that budget (at least one must be set).
+  int64_t episodes = 180;
+  int64_t total_steps = 0;
+
+  std::vector<int64_t> hidden = {24, 24};  // hidden layer widths (ReLU)
+  std::string init = "glorot_uniform";     // glorot_uniform | he_uniform | torch_default
+  double gamma = 0.95;
+  double learning_rate = 0.001;
+  std::string optimizer = "adam";          // adam | sgd
+  double adam_epsilon = 1e-7;              // Keras' default
+  std::string adam_mode = "keras";         // keras | pytorch (where epsilon goes)
+  double sgd_momentum = 0.0;
+  std::string loss = "mse";                // mse | huber
+  // "keras": MSE over the full (batch, actions) output, i.e. the chosen-action
+  // sum / (batch * actions); "mean": mean over the batch's chosen actions.
+  std::string loss_normalization = "keras";
+  double max_grad_norm = 0.0;              // global-norm clipping (0: off)
+
+  int64_t buffer_size = 5000;
+  int64_t batch_size = 64;
+  int64_t learning_starts = 64;            // env steps stored before updates begin
+  int64_t train_freq = 1;                  // env steps between update rounds
+  int64_t gradient_steps = 1;              // updates per round
+
+  std::string target = "online";           // online | hard | soft
+  int64_t target_update_interval = 500;    // env steps between hard copies
+  double tau = 0.005;                      // soft update rate
+  std::string double_q = "none";           // none | target | symmetric
+  bool truncation_as_terminal = false;
+
+  // Exploration. "step": epsilon *= epsilon_decay after every update round
+  // (the Keras agent); "episode": after every episode; "linear": from
+  // epsilon_start to epsilon_min over exploration_fraction of the step budget
+  // (SB3 / CleanRL; needs total_steps).
+  std::string epsilon_schedule = "step";
+  double epsilon_start = 1.0;
+  double epsilon_min = 0.01;
+  double epsilon_decay = 0.995;
+  double exploration_fraction = 0.1;
+
+  // Greedy evaluation during training on a separate environment: every
+  // eval_every env steps (0: never), eval_episodes episodes from reset(seed =
+  // eval_seed) each time; the best-scoring network is kept.
+  int64_t eval_every = 0;
+  int64_t eval_episodes = 10;
+  int64_t eval_seed = 7919;
+  // Stop once a periodic evaluation reaches this mean return (0: never).
+  double stop_at_eval_return = 0.0;
+
+  // Log, for every update, the batch means of the DQN target and of the
+  // Double DQN target computed on the same batch (targets.csv).
+  bool log_targets = false;
+};
+
+// Binds every field to "dqn.<name>" keys, with ranges and cross-field checks.
+void Describe(DqnConfig& config, Schema& schema);
+
+// Bootstrap targets of one batch. REQUIRES: equal sizes; next_eval,
+// next_select are (n_actions x batch), one transition per column.
+// y_i = r_i + gamma * (1 - done_i) * max_a next_eval(a, i)
+void DqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& done,
+                const Eigen::MatrixXf& next_eval, float gamma, Eigen::VectorXf* y);
+// y_i = r_i + gamma * (1 - done_i) * next_eval(argmax_a next_select(a, i), i),
+// ties to the lowest action.
+void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& done,
+                      const Eigen::MatrixXf& next_select,
+                      const Eigen::MatrixXf& next_eval, float gamma,
+                      Eigen::VectorXf* y);
+
+// One row of eval.csv.
+struct EvalPoint {
+  int64_t env_steps = 0;
+  int64_t episodes = 0;
+  double mean = 0, std = 0;
+};
+
+class DqnTrainer : public Trainer {
+ public:
+  // Streams: network n from Stream::kNetworkInit index n, exploration
+  // kExploration, replay sampling kReplay, the symmetric coin kAgent; the
+  // environment's first reset(seed) seed is the first output of kEnvReset.
+  DqnTrainer(const DqnConfig& config, const CartPoleConfig& env_config,
+             uint64_t seed);
+  ~DqnTrainer() override;
+  // Continues the run saved in `checkpoint` (same config and seed).
+  static std::unique_ptr<DqnTrainer> Resume(const DqnConfig& config,
+                                            const CartPoleConfig& env_config,
+                                            uint64_t seed,
+                                            const std::filesystem::path& checkpoint);
+
+  std::vector<std::string> ExtraColumns() const override;
+  bool Finished() const override;
+  double Progress() const override;
+  // Throws NumericalError naming the env step and the quantity when a loss or
+  // Q-value becomes NaN or infinite.
+  EpisodeStats RunEpisode() override;
+  int64_t episodes_done() const override { return episodes_done_; }
+  int64_t total_steps() const override { return total_steps_; }
+  int GreedyAction(const Observation& obs) override;
+  void SaveCheckpoint(const std::filesystem::path& path) const override;
+  std::string Describe() const override;
+  std::vector<std::pair<std::string, std::string>> LogFiles() const override;
+  bool HasBestPolicy() const override { return best_.has_value(); }
+  int BestGreedyAction(const Observation& obs) override;
+
+  int64_t updates() const { return updates_; }
+  double epsilon() const { return epsilon_; }
+  const Mlp<float>& online() const { return nets_[0]; }
+  const std::vector<EvalPoint>& evaluations() const { return evals_; }
+
+ private:
+  struct BestNets;
+  void Update();
+  void Evaluate();
+  int Act(const Observation& obs, bool greedy, double* max_q);
+  void UpdateEpsilonAfterRound();
+
+  DqnConfig config_;
+  CartPoleConfig env_config_;
+  CartPole env_;
+  // nets_[0] online (A); nets_[1] the target network or B (symmetric);
+  // absent for target = "online" without symmetric.
+  std::vector<Mlp<float>> nets_;
+  std::vector<std::unique_ptr<Optimizer<float>>> optimizers_;
+  std::unique_ptr<ReplayBuffer> replay_;
+  Pcg64 explore_, replay_rng_, agent_rng_;
+  uint64_t env_seed_;
+  LossKind loss_kind_;
+  double loss_denominator_;
+
+  int64_t episodes_done_ = 0, total_steps_ = 0, updates_ = 0;
+  double epsilon_;
+  bool stop_ = false;
+  std::vector<EvalPoint> evals_;
+  std::optional<std::vector<Mlp<float>>> best_;
+  double best_score_ = -1e300;
+  std::string targets_csv_;
+
+  // Per-episode accumulators and update scratch.
+  double ep_loss_ = 0, ep_target_ = 0;
+  int64_t ep_updates_ = 0;
+  ReplayBatch batch_;
+  Eigen::MatrixXf next_a_, next_b_, grad_out_;
+  Eigen::VectorXf y_, y_alt_, chosen_, grad_chosen_, done_;
+};
+
+// The greedy policy of a DQN checkpoint (best = the best evaluated networks
+// when the run kept them). Throws Error when the file is missing, truncated
+// or corrupt.
+std::function<int(const Observation&)> LoadDqnPolicy(
+    const std::filesystem::path& checkpoint, bool best);
+
+}  // namespace qpole
+
+#endif  // QPOLE_AGENTS_DQN_H_
