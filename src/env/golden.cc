@@ -331,11 +331,11 @@ std::string FormatReport(const GoldenReport& report) {
       << " steps, " << report.reset_examples << " reset examples, "
       << report.constants << " constants: ";
   if (report.ok()) {
-    out << "all bit-exact\n";
+    out << "all bit-exact";
   } else {
     out << report.mismatches
         << (report.mismatches == 1 ? " mismatch" : " mismatches")
-        << "\nfirst mismatch: " << report.first_mismatch << "\n";
+        << "\nfirst mismatch: " << report.first_mismatch;
   }
   return out.str();
 }

@@ -53,8 +53,8 @@ GoldenReport VerifyGoldenFile(const std::filesystem::path& path);
 GoldenReport VerifyGoldenJson(std::string_view json_text,
                               const std::string& source);
 
-// A human-readable summary: counts, then "all bit-exact" or the number of
-// mismatches and the first one.
+// A human-readable summary, without a trailing newline: counts, then "all
+// bit-exact" or the number of mismatches and, on a second line, the first.
 std::string FormatReport(const GoldenReport& report);
 
 }  // namespace qpole
