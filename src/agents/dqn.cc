@@ -365,7 +365,7 @@ EpisodeStats DqnTrainer::RunEpisode() {
     ++total_steps_;
     ++st.length;
     st.ret += step.reward;
-    const bool done = step.terminated || (c.truncation_as_terminal && step.truncated);
+    const bool done = StopsBootstrap(step, c.truncation_as_terminal);
     replay_->Add(obs, action, static_cast<float>(step.reward), step.obs, done);
     if (total_steps_ >= c.learning_starts &&
         replay_->size() >= static_cast<size_t>(c.batch_size) &&

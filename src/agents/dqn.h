@@ -117,6 +117,13 @@ void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& don
                       const Eigen::MatrixXf& next_eval, float gamma,
                       Eigen::VectorXf* y);
 
+// Whether bootstrapping stops after this step: on termination always, on
+// truncation only when truncation_as_terminal (Gymnasium's convention is to
+// bootstrap from a truncated transition's next state).
+inline bool StopsBootstrap(const StepResult& step, bool truncation_as_terminal) {
+  return step.terminated || (truncation_as_terminal && step.truncated);
+}
+
 // One row of eval.csv.
 struct EvalPoint {
   int64_t env_steps = 0;

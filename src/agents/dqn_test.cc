@@ -1,0 +1,265 @@
+#include "agents/dqn.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <sstream>
+
+#include "core/io.h"
+
+#include "core/error.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+fs::path TempDir(const std::string& name) {
+  fs::path p = fs::temp_directory_path() / ("qpole_dqn_test_" + name);
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+// A hand-made batch of three transitions: ordinary, terminated, and one that
+// was truncated by the time limit (stored with done = 0, so it bootstraps).
+struct HandBatch {
+  Eigen::VectorXf rewards{{1.0f, 1.0f, 1.0f}};
+  Eigen::VectorXf done{{0.0f, 1.0f, 0.0f}};
+  // Columns are transitions, rows actions.
+  Eigen::MatrixXf eval{{2.0f, 5.0f, 3.0f}, {4.0f, 1.0f, -1.0f}};
+  Eigen::MatrixXf select{{0.5f, 9.0f, 7.0f}, {0.1f, 0.0f, 7.0f}};
+};
+
+TEST(DqnTargets, MaxOverEvaluatorNoBootstrapOnTermination) {
+  HandBatch b;
+  Eigen::VectorXf y;
+  DqnTargets(b.rewards, b.done, b.eval, 0.5f, &y);
+  EXPECT_FLOAT_EQ(y(0), 1.0f + 0.5f * 4.0f);
+  EXPECT_FLOAT_EQ(y(1), 1.0f);               // terminated
+  EXPECT_FLOAT_EQ(y(2), 1.0f + 0.5f * 3.0f);  // truncated: bootstrapped
+}
+
+TEST(DoubleDqnTargets, SelectorPicksEvaluatorValues) {
+  HandBatch b;
+  Eigen::VectorXf y;
+  DoubleDqnTargets(b.rewards, b.done, b.select, b.eval, 0.5f, &y);
+  // Column 0: selector prefers action 0 (0.5 > 0.1), evaluator says 2.
+  EXPECT_FLOAT_EQ(y(0), 1.0f + 0.5f * 2.0f);
+  EXPECT_FLOAT_EQ(y(1), 1.0f);
+  // Column 2: a tie in the selector goes to action 0: evaluator 3.
+  EXPECT_FLOAT_EQ(y(2), 1.0f + 0.5f * 3.0f);
+  // Double DQN's target is never above DQN's on the same batch.
+  Eigen::VectorXf y_dqn;
+  DqnTargets(b.rewards, b.done, b.eval, 0.5f, &y_dqn);
+  for (int i = 0; i < 3; ++i) EXPECT_LE(y(i), y_dqn(i));
+}
+
+TEST(StopsBootstrap, TruncationBootstrapsUnlessAsked) {
+  StepResult s;
+  s.truncated = true;
+  EXPECT_FALSE(StopsBootstrap(s, false));
+  EXPECT_TRUE(StopsBootstrap(s, true));
+  s.truncated = false;
+  s.terminated = true;
+  EXPECT_TRUE(StopsBootstrap(s, false));
+  s.terminated = false;
+  EXPECT_FALSE(StopsBootstrap(s, true));
+}
+
+DqnConfig Small() {
+  DqnConfig c;
+  c.episodes = 25;
+  c.hidden = {16, 16};
+  c.buffer_size = 500;
+  c.batch_size = 32;
+  c.learning_starts = 32;
+  return c;
+}
+
+std::vector<float> Params(const DqnTrainer& t) {
+  auto p = t.online().parameters();
+  return {p.begin(), p.end()};
+}
+
+void ExpectSameRun(const DqnConfig& c) {
+  DqnTrainer a(c, {}, 5), b(c, {}, 5);
+  while (!a.Finished()) {
+    EpisodeStats x = a.RunEpisode(), y = b.RunEpisode();
+    ASSERT_EQ(x.ret, y.ret);
+    ASSERT_EQ(x.extra, y.extra);
+  }
+  EXPECT_GT(a.updates(), 0);
+  EXPECT_EQ(Params(a), Params(b));
+}
+
+TEST(DqnTrainer, SameSeedSameRunEveryVariant) {
+  DqnConfig c = Small();
+  ExpectSameRun(c);
+  c.double_q = "symmetric";
+  ExpectSameRun(c);
+  c.double_q = "target";
+  c.target = "hard";
+  c.target_update_interval = 50;
+  ExpectSameRun(c);
+  c.target = "soft";
+  c.loss = "huber";
+  c.optimizer = "sgd";
+  ExpectSameRun(c);
+}
+
+TEST(DqnTrainer, DifferentSeedDiffers) {
+  DqnConfig c = Small();
+  DqnTrainer a(c, {}, 1), b(c, {}, 2);
+  while (!a.Finished()) {
+    a.RunEpisode();
+    b.RunEpisode();
+  }
+  EXPECT_NE(Params(a), Params(b));
+}
+
+void ExpectResumeExact(DqnConfig c) {
+  fs::path dir = TempDir("resume");
+  c.eval_every = 100;
+  c.eval_episodes = 2;
+  c.log_targets = true;
+  DqnTrainer full(c, {}, 9);
+  std::vector<EpisodeStats> rows;
+  while (!full.Finished()) rows.push_back(full.RunEpisode());
+
+  DqnTrainer first(c, {}, 9);
+  for (int i = 0; i < 11; ++i) first.RunEpisode();
+  first.SaveCheckpoint(dir / "ckpt.bin");
+  auto resumed = DqnTrainer::Resume(c, {}, 9, dir / "ckpt.bin");
+  for (size_t i = 11; i < rows.size(); ++i) {
+    EpisodeStats s = resumed->RunEpisode();
+    ASSERT_EQ(s.ret, rows[i].ret) << i;
+    ASSERT_EQ(s.extra, rows[i].extra) << i;
+    ASSERT_EQ(s.epsilon, rows[i].epsilon) << i;
+  }
+  EXPECT_TRUE(resumed->Finished());
+  EXPECT_EQ(Params(*resumed), Params(full));
+  EXPECT_EQ(resumed->LogFiles(), full.LogFiles());
+  EXPECT_EQ(resumed->updates(), full.updates());
+}
+
+TEST(DqnTrainer, ResumeEqualsUninterrupted) {
+  DqnConfig c = Small();
+  ExpectResumeExact(c);
+  c.double_q = "symmetric";
+  ExpectResumeExact(c);
+  c.double_q = "target";
+  c.target = "hard";
+  c.target_update_interval = 40;
+  ExpectResumeExact(c);
+}
+
+TEST(DqnTrainer, CorruptCheckpointRejected) {
+  fs::path dir = TempDir("corrupt");
+  DqnConfig c = Small();
+  c.episodes = 3;
+  DqnTrainer t(c, {}, 1);
+  t.RunEpisode();
+  t.SaveCheckpoint(dir / "ckpt.bin");
+  std::string data = ReadFile(dir / "ckpt.bin");
+  data[data.size() / 3] ^= 1;
+  WriteFileAtomic(dir / "bad.bin", data);
+  EXPECT_THROW(LoadDqnPolicy(dir / "bad.bin", false), Error);
+  EXPECT_THROW(DqnTrainer::Resume(c, {}, 1, dir / "bad.bin"), Error);
+  // A checkpoint of another architecture is refused by Resume.
+  DqnConfig other = c;
+  other.hidden = {8};
+  EXPECT_THROW(DqnTrainer::Resume(other, {}, 1, dir / "ckpt.bin"), Error);
+}
+
+TEST(DqnTrainer, DivergenceStopsWithStepAndQuantity) {
+  DqnConfig c = Small();
+  c.episodes = 200;
+  c.optimizer = "sgd";
+  c.learning_rate = 1e30;
+  DqnTrainer t(c, {}, 3);
+  try {
+    while (!t.Finished()) t.RunEpisode();
+    FAIL() << "no numerical fault detected";
+  } catch (const NumericalError& e) {
+    std::string m = e.what();
+    EXPECT_NE(m.find("env step"), std::string::npos) << m;
+    EXPECT_TRUE(m.find("loss") != std::string::npos ||
+                m.find("Q-value") != std::string::npos) << m;
+  }
+}
+
+TEST(DqnTrainer, HardTargetCopiedOnSchedule) {
+  DqnConfig c = Small();
+  c.target = "hard";
+  c.target_update_interval = 1;  // copied after every step
+  c.double_q = "target";
+  c.log_targets = true;
+  c.episodes = 6;
+  DqnTrainer t(c, {}, 4);
+  while (!t.Finished()) t.RunEpisode();
+  // With the target equal to the online network at every update, the
+  // Double DQN target equals the DQN target whenever the argmax agrees with
+  // the max, i.e. always: both columns of targets.csv are identical.
+  std::string csv = t.LogFiles()[0].second;
+  std::stringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  int rows = 0;
+  while (std::getline(in, line)) {
+    size_t c3 = line.rfind(','), c2 = line.rfind(',', c3 - 1);
+    EXPECT_EQ(line.substr(c2 + 1, c3 - c2 - 1), line.substr(c3 + 1)) << line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, t.updates());
+}
+
+TEST(DqnTrainer, PeriodicEvaluationKeepsBest) {
+  DqnConfig c = Small();
+  c.episodes = 40;
+  c.eval_every = 200;
+  c.eval_episodes = 3;
+  DqnTrainer t(c, {}, 2);
+  while (!t.Finished()) t.RunEpisode();
+  ASSERT_FALSE(t.evaluations().empty());
+  EXPECT_EQ(t.evaluations()[0].env_steps, 200);
+  EXPECT_TRUE(t.HasBestPolicy());
+  double best = 0;
+  for (const auto& e : t.evaluations()) best = std::max(best, e.mean);
+  EvalResult r = EvaluatePolicy([&](const Observation& o) { return t.BestGreedyAction(o); },
+                                CartPoleConfig{}, 3, 7919);
+  EXPECT_EQ(r.mean, best);  // the same episodes as the evaluation that kept it
+}
+
+TEST(DqnConfig, ValidationNamesKeys) {
+  DqnConfig c;
+  Schema s;
+  Describe(c, s);
+  auto message = [&](const std::string& set) {
+    DqnConfig d;
+    Schema t;
+    Describe(d, t);
+    try {
+      for (size_t a = 0, b; a < set.size(); a = b + 1) {
+        b = set.find(';', a);
+        if (b == std::string::npos) b = set.size();
+        t.SetAssignment(set.substr(a, b - a));
+      }
+      t.Validate();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("dqn.batch_size=6000").find("'dqn.batch_size' = 6000 exceeds"), std::string::npos);
+  EXPECT_NE(message("dqn.hidden=[24, 0]").find("dqn.hidden[1]"), std::string::npos);
+  EXPECT_NE(message("dqn.learning_rate=0").find("'dqn.learning_rate'"), std::string::npos);
+  EXPECT_NE(message("dqn.gamma=2").find("'dqn.gamma' = 2"), std::string::npos);
+  EXPECT_NE(message("dqn.double_q=target").find("needs a target network"), std::string::npos);
+  EXPECT_NE(message("dqn.double_q=symmetric;dqn.target=hard").find("needs 'dqn.target'"),
+            std::string::npos);
+  EXPECT_NE(message("dqn.episodes=0").find("both 0"), std::string::npos);
+  EXPECT_EQ(message(""), "");
+}
+
+}  // namespace
+}  // namespace qpole
