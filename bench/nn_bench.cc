@@ -1,0 +1,126 @@
+// Cost of the DQN inner loop: one training update on a batch of 64 and one
+// greedy action selection. Run by hand:
+//   build/bench/nn_bench --benchmark_min_time=2
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "core/random.h"
+#include "nn/loss.h"
+#include "nn/mlp.h"
+#include "nn/optimizer.h"
+
+namespace qpole {
+namespace {
+
+using Net = Mlp<float>;
+using Matrix = Net::Matrix;
+
+constexpr int kBatch = 64;
+constexpr float kGamma = 0.95f;  // the report's discount
+
+// Everything one update touches, allocated once.
+struct UpdateFixture {
+  explicit UpdateFixture(std::vector<int> sizes)
+      : rng(7),
+        online(sizes, InitScheme::kGlorotUniform, rng),
+        target(online),
+        adam(online.num_parameters(), AdamConfig{}) {
+    const int obs_dim = sizes.front();
+    const int n_actions = sizes.back();
+    obs.resize(obs_dim, kBatch);
+    next_obs.resize(obs_dim, kBatch);
+    for (Eigen::Index i = 0; i < obs.size(); ++i) {
+      obs(i) = static_cast<float>(rng.Uniform(-2, 2));
+      next_obs(i) = static_cast<float>(rng.Uniform(-2, 2));
+    }
+    for (int i = 0; i < kBatch; ++i) {
+      actions.push_back(static_cast<int32_t>(rng.UniformInt(n_actions)));
+      rewards.push_back(1.0f);
+      not_done.push_back(rng.Bernoulli(0.05) ? 0.0f : 1.0f);
+    }
+    q_chosen.resize(kBatch);
+    td_target.resize(kBatch);
+    grad_chosen.resize(kBatch);
+    grad_out.setZero(n_actions, kBatch);
+  }
+
+  // One DQN update (Mnih et al. 2015): y = r + gamma (1 - terminated)
+  // max_a Q_target(s', a); MSE on Q(s, a_i); Adam step.
+  float Update() {
+    const Matrix& q = online.Forward(obs);
+    target.Predict(next_obs, &q_next);
+    for (int i = 0; i < kBatch; ++i) {
+      td_target[i] = rewards[i] + kGamma * not_done[i] * q_next.col(i).maxCoeff();
+    }
+    GatherChosen<float>(q, actions, q_chosen);
+    const double loss = MseLoss<float>(q_chosen, td_target, grad_chosen, kBatch);
+    ScatterChosen<float>(grad_chosen, actions, online.output_size(), &grad_out);
+    online.Backward(grad_out);
+    adam.Step(online.parameters(), online.gradients());
+    return static_cast<float>(loss);
+  }
+
+  Pcg64 rng;
+  Net online;
+  Net target;
+  Adam<float> adam;
+  Matrix obs, next_obs, q_next, grad_out;
+  std::vector<int32_t> actions;
+  std::vector<float> rewards, not_done, q_chosen, td_target, grad_chosen;
+};
+
+void BM_DqnUpdate(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0));
+  UpdateFixture f({4, width, width, 2});
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(f.Update());
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_DqnUpdate)->Arg(24)->Arg(64)->Arg(256);
+
+// The optimiser alone, on the parameter count of each network.
+void BM_AdamStep(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0));
+  Pcg64 rng(5);
+  Net net({4, width, width, 2}, InitScheme::kGlorotUniform, rng);
+  for (float& g : net.gradients()) g = static_cast<float>(rng.Uniform(-1, 1));
+  Adam<float> adam(net.num_parameters(), AdamConfig{});
+  for (auto _ : state) {
+    adam.Step(net.parameters(), net.gradients());
+    benchmark::DoNotOptimize(net.parameters().data());
+  }
+}
+BENCHMARK(BM_AdamStep)->Arg(24)->Arg(64)->Arg(256);
+
+void BM_GreedyAction(benchmark::State& state) {
+  Pcg64 rng(3);
+  Net net({4, 24, 24, 2}, InitScheme::kGlorotUniform, rng);
+  std::vector<float> states(4 * 256);
+  for (float& x : states) x = static_cast<float>(rng.Uniform(-2, 2));
+  size_t k = 0;
+  for (auto _ : state) {
+    std::span<const float> s(states.data() + 4 * k, 4);
+    benchmark::DoNotOptimize(net.GreedyAction(s));
+    k = (k + 1) & 255;
+  }
+}
+BENCHMARK(BM_GreedyAction);
+
+// The batch path on one state, for comparison with BM_GreedyAction.
+void BM_PredictOneColumnBatch(benchmark::State& state) {
+  Pcg64 rng(3);
+  Net net({4, 24, 24, 2}, InitScheme::kGlorotUniform, rng);
+  Matrix x = Matrix::Random(4, 1), y;
+  for (auto _ : state) {
+    net.Predict(x, &y);
+    benchmark::DoNotOptimize(y.data());
+  }
+}
+BENCHMARK(BM_PredictOneColumnBatch);
+
+}  // namespace
+}  // namespace qpole
+
+BENCHMARK_MAIN();
