@@ -48,6 +48,28 @@ done
 "$qpole" train "$cfg" "${short[@]}" --seed 5 --out run3 >/dev/null 2>&1
 cmp -s run1/episodes.csv run3/episodes.csv && bad "seed 5 gave seed 0's episodes" || ok
 
+# DQN: same bytes whatever else differs between the two invocations
+# (progress display, figures), and --best evaluates the kept network.
+dcfg="$src/configs/seed/dqn.toml"
+dqn=(--set dqn.episodes=30 --set eval.episodes=3 --set dqn.eval_every=300)
+"$qpole" train "$dcfg" "${dqn[@]}" --out dqn1 >/dev/null 2>&1
+"$qpole" train "$dcfg" "${dqn[@]}" -q --set output.figures=false --out dqn2 >/dev/null 2>&1
+for f in episodes.csv checkpoint.bin eval.csv summary.json; do
+  cmp -s dqn1/$f dqn2/$f && ok || bad "dqn $f differs between runs"
+done
+grep -q '"eval_best"' dqn1/summary.json && ok || bad "dqn summary lacks eval_best"
+"$qpole" eval dqn1 --best --episodes 2 --json | grep -q '"mean"' && ok || bad "eval --best"
+expect_error "dqn batch" "'dqn.batch_size' = 6000 exceeds 'dqn.buffer_size' = 5000" \
+  "$qpole" train "$dcfg" --set dqn.batch_size=6000 --out badrun
+expect_error "dqn hidden" "'dqn.hidden\[0\]' = 0 is out of range" \
+  "$qpole" train "$dcfg" --set 'dqn.hidden=[0]' --out badrun
+# A diverging run stops with the step and the quantity, exits non-zero, and
+# keeps what was logged.
+"$qpole" train "$dcfg" --set dqn.optimizer=sgd --set dqn.learning_rate=1e30 --set output.checkpoint_every=1 -q --out diverge >/dev/null 2>"$work/err"
+rc=$?
+[[ $rc -eq 3 ]] && grep -q "numerical fault: env step" "$work/err" && ok || { bad "divergence: rc $rc"; cat "$work/err"; }
+[[ -s diverge/episodes.csv && -s diverge/checkpoint.bin && ! -e diverge/summary.json ]] && ok || bad "divergence lost its logs"
+
 # eval: text and JSON; deterministic.
 "$qpole" eval run1 --episodes 3 >"$work/eval.txt" 2>&1 && grep -q "mean" "$work/eval.txt" && ok || bad "eval text"
 j1=$("$qpole" eval run1 --episodes 4 --json)

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <memory>
+#include <set>
 #include <sstream>
 
 #include "core/io.h"
@@ -259,6 +261,36 @@ TEST(DqnConfig, ValidationNamesKeys) {
             std::string::npos);
   EXPECT_NE(message("dqn.episodes=0").find("both 0"), std::string::npos);
   EXPECT_EQ(message(""), "");
+}
+
+}  // namespace
+}  // namespace qpole
+
+namespace qpole {
+namespace {
+
+// Vectorised kernels must not make results depend on where the heap placed
+// a buffer (Eigen peels unaligned heads differently): trainers built after
+// allocations of assorted sizes must agree bit for bit.
+TEST(DqnTrainer, ResultsIndependentOfHeapLayout) {
+  DqnConfig c = Small();
+  c.episodes = 12;
+  std::vector<float> reference;
+  std::vector<std::unique_ptr<char[]>> junk;
+  std::set<uintptr_t> alignments;
+  for (int shift = 0; shift < 16; ++shift) {
+    junk.emplace_back(new char[16 * shift + 8]);
+    auto t = std::make_unique<DqnTrainer>(c, CartPoleConfig{}, 21);
+    alignments.insert(reinterpret_cast<uintptr_t>(t->online().parameters().data()) % 64);
+    while (!t->Finished()) t->RunEpisode();
+    if (shift == 0) {
+      reference = Params(*t);
+    } else {
+      ASSERT_EQ(Params(*t), reference) << "heap shift " << shift;
+    }
+  }
+  // The test only proves something if the parameters really moved.
+  EXPECT_GT(alignments.size(), 1u);
 }
 
 }  // namespace
