@@ -8,3 +8,11 @@ add_library(qpole_run run_config.cc run.cc progress.cc)
 target_link_libraries(qpole_run PUBLIC qpole_tabular qpole_agents qpole_trainer qpole_stats qpole_figure
                       qpole_config nlohmann_json::nlohmann_json)
 target_link_libraries(qpole_all INTERFACE qpole_run)
+
+# Studies: grid expansion, sweeps (parallel, resumable) and their summaries.
+add_library(qpole_sweep study.cc sweep.cc aggregate.cc)
+target_link_libraries(qpole_sweep PUBLIC qpole_run qpole_stats qpole_config qpole_core
+                      PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+target_link_libraries(qpole_all INTERFACE qpole_sweep)
+qpole_test(sweep_test SOURCES study_test.cc sweep_test.cc aggregate_test.cc LIBS qpole_sweep)
+qpole_test(presets_test SOURCES presets_test.cc LIBS qpole_run)

@@ -1,0 +1,73 @@
+// Every shipped config parses and validates, and the tuned Double DQN preset
+// solves CartPole-v1.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "agents/dqn.h"
+#include "experiment/run_config.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kConfigs = fs::path(QPOLE_SOURCE_DIR) / "configs";
+
+TEST(Presets, EveryConfigLoads) {
+  int n = 0;
+  for (const char* dir : {"seed", "tuned"}) {
+    for (const auto& entry : fs::directory_iterator(kConfigs / dir)) {
+      BoundRunConfig bound;
+      EXPECT_NO_THROW(bound.Load(entry.path(), {})) << entry.path();
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 5);
+}
+
+TEST(Presets, SeedPresetsHoldTheReportsValues) {
+  BoundRunConfig dqn;
+  dqn.Load(kConfigs / "seed" / "dqn.toml", {});
+  const DqnConfig& c = dqn.config().dqn;
+  EXPECT_EQ(c.buffer_size, 5000);
+  EXPECT_EQ(c.batch_size, 64);
+  EXPECT_EQ(c.hidden, (std::vector<int64_t>{24, 24}));
+  EXPECT_EQ(c.learning_rate, 0.001);
+  EXPECT_EQ(c.gamma, 0.95);
+  EXPECT_EQ(c.episodes, 180);
+  EXPECT_EQ(c.loss, "mse");
+  BoundRunConfig ddqn;
+  ddqn.Load(kConfigs / "seed" / "ddqn.toml", {});
+  EXPECT_EQ(ddqn.config().dqn.double_q, "symmetric");
+  BoundRunConfig tab;
+  tab.Load(kConfigs / "seed" / "tabular.toml", {});
+  EXPECT_EQ(tab.config().tabular.bins, (std::vector<int64_t>{20, 50, 20, 50}));
+  EXPECT_EQ(tab.config().tabular.epsilon_decay, 0.0002);
+}
+
+// Issue 3's learning test: the tuned Double DQN preset reaches a greedy
+// evaluation mean of at least 475 over 100 episodes (CartPole-v1, the run's
+// eval seed) in at least 4 of the 5 fixed seeds 0-4, using the network kept
+// by periodic evaluation. No retries.
+TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
+  BoundRunConfig bound;
+  bound.Load(kConfigs / "tuned" / "ddqn.toml", {});
+  const RunConfig& rc = bound.config();
+  int solved = 0;
+  std::string results;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    DqnTrainer t(rc.dqn, rc.env, seed);
+    while (!t.Finished()) t.RunEpisode();
+    CartPoleConfig eval_env = rc.env;
+    eval_env.max_episode_steps = rc.eval.max_episode_steps;
+    EvalResult r = EvaluatePolicy(
+        [&](const Observation& o) { return t.BestGreedyAction(o); }, eval_env, 100,
+        static_cast<uint64_t>(rc.eval.seed));
+    results += " " + std::to_string(r.mean);
+    if (r.mean >= 475.0) ++solved;
+  }
+  EXPECT_GE(solved, 4) << "greedy means over 100 episodes:" << results;
+}
+
+}  // namespace
+}  // namespace qpole
