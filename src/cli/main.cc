@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/sweep_commands.h"
 #include "core/error.h"
 #include "env/golden.h"
 #include "experiment/run.h"
@@ -154,6 +155,8 @@ int Main(int argc, char** argv) {
   verify->add_option("file", golden, "golden file, e.g. tests/data/cartpole_golden_public.json")
       ->required();
 
+  SweepCommands sweep_commands(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -164,6 +167,7 @@ int Main(int argc, char** argv) {
     if (*train) return Train(ta);
     if (*eval) return Eval(ea);
     if (*verify) return VerifyEnv(golden);
+    if (auto rc = sweep_commands.RunIfSelected()) return *rc;
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "\nqpole: numerical fault: %s\n", e.what());
     return 3;
