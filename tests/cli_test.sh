@@ -70,6 +70,26 @@ rc=$?
 [[ $rc -eq 3 ]] && grep -q "numerical fault: env step" "$work/err" && ok || { bad "divergence: rc $rc"; cat "$work/err"; }
 [[ -s diverge/episodes.csv && -s diverge/checkpoint.bin && ! -e diverge/summary.json ]] && ok || bad "divergence lost its logs"
 
+# Ctrl-C writes a checkpoint and exits 130; --resume then finishes the run
+# with the same bytes as an uninterrupted one.
+long=(--set dqn.episodes=400 --set eval.episodes=2 --set output.figures=false -q)
+"$qpole" train "$dcfg" "${long[@]}" --out whole >/dev/null 2>&1
+"$qpole" train "$dcfg" "${long[@]}" --out cut >/dev/null 2>"$work/err" &
+pid=$!
+sleep 0.4
+kill -INT $pid 2>/dev/null
+wait $pid
+rc=$?
+if [[ $rc -eq 130 ]]; then
+  [[ -s cut/checkpoint.bin && ! -e cut/summary.json ]] && ok || bad "interrupted run: no checkpoint"
+  "$qpole" train --resume cut -q >/dev/null 2>"$work/err" && ok || { bad "resume after Ctrl-C"; cat "$work/err"; }
+else
+  echo "note: the run finished (rc $rc) before Ctrl-C arrived"
+fi
+for f in episodes.csv checkpoint.bin summary.json; do
+  cmp -s whole/$f cut/$f && ok || bad "interrupted+resumed $f differs"
+done
+
 # eval: text and JSON; deterministic.
 "$qpole" eval run1 --episodes 3 >"$work/eval.txt" 2>&1 && grep -q "mean" "$work/eval.txt" && ok || bad "eval text"
 j1=$("$qpole" eval run1 --episodes 4 --json)

@@ -127,6 +127,7 @@ int Main(int argc, char** argv) {
                "(tabular Q-learning, DQN, Double DQN)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "qpole 0.1.0");
+  app.footer(KeyHelp());
 
   TrainArgs ta;
   CLI::App* train = app.add_subcommand("train", "train an agent and write a run directory");
