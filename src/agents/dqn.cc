@@ -260,6 +260,48 @@ int DqnTrainer::GreedyAction(const Observation& obs) {
   return ActingArgmax(nets_, Symmetric(config_) ? 2 : 1, obs, nullptr);
 }
 
+std::vector<std::pair<std::string, double>> DqnTrainer::SummaryMetrics() {
+  CartPoleConfig ec = env_config_;
+  if (ec.max_episode_steps == 0) ec.max_episode_steps = 500;
+  CartPole env(ec);
+  const size_t acting = Symmetric(config_) ? 2 : 1;
+  double q_sum = 0, g_sum = 0, q_start = 0, g_start = 0;
+  int64_t n = 0;
+  std::vector<double> q, r;
+  for (int64_t e = 0; e < config_.eval_episodes; ++e) {
+    Observation obs = e == 0 ? env.Reset(static_cast<uint64_t>(config_.eval_seed)) : env.Reset();
+    q.clear();
+    r.clear();
+    while (true) {
+      double max_q = 0;
+      const int a = ActingArgmax(nets_, acting, obs, &max_q);
+      q.push_back(max_q);  // Q(s, greedy a) = max_a Q(s, a)
+      StepResult step = env.Step(a);
+      r.push_back(step.reward);
+      obs = step.obs;
+      if (step.terminated || step.truncated) break;
+    }
+    double g = 0;
+    for (size_t t = r.size(); t-- > 0;) {
+      g = r[t] + config_.gamma * g;
+      q_sum += q[t];
+      g_sum += g;
+      if (t == 0) {
+        q_start += q[0];
+        g_start += g;
+      }
+    }
+    n += static_cast<int64_t>(r.size());
+  }
+  const double episodes = static_cast<double>(config_.eval_episodes);
+  return {{"q_estimate", q_sum / n},
+          {"true_return", g_sum / n},
+          {"q_bias", (q_sum - g_sum) / n},
+          {"q_start", q_start / episodes},
+          {"return_start", g_start / episodes},
+          {"updates", static_cast<double>(updates_)}};
+}
+
 int DqnTrainer::BestGreedyAction(const Observation& obs) {
   if (!best_) return GreedyAction(obs);
   return ActingArgmax(*best_, best_->size(), obs, nullptr);

@@ -159,6 +159,16 @@ class DqnTrainer : public Trainer {
   std::vector<std::pair<std::string, std::string>> LogFiles() const override;
   bool HasBestPolicy() const override { return best_.has_value(); }
   int BestGreedyAction(const Observation& obs) override;
+  // Value estimates against the truth (the overestimation study, van Hasselt
+  // et al. 2016 Sec. 5): greedy rollouts of the final policy on the
+  // evaluation environment (eval_episodes episodes from reset(eval_seed),
+  // CartPole-v1's 500-step limit). Over every visited state s_t with greedy
+  // action a_t: q_estimate = mean Q(s_t, a_t) (the acting networks' value),
+  // true_return = mean discounted return G_t = sum_k gamma^k r_{t+k} observed
+  // from s_t to the episode's end, q_bias = their difference; and the same
+  // at the start states only (q_start, return_start). G_t is cut at the time
+  // limit, which underestimates the truth by at most gamma^(500-t)/(1-gamma).
+  std::vector<std::pair<std::string, double>> SummaryMetrics() override;
 
   int64_t updates() const { return updates_; }
   double epsilon() const { return epsilon_; }

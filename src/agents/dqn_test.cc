@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <set>
 #include <sstream>
@@ -291,6 +292,29 @@ TEST(DqnTrainer, ResultsIndependentOfHeapLayout) {
   }
   // The test only proves something if the parameters really moved.
   EXPECT_GT(alignments.size(), 1u);
+}
+
+}  // namespace
+}  // namespace qpole
+
+namespace qpole {
+namespace {
+
+TEST(DqnTrainer, SummaryMetricsCompareEstimatesWithRollouts) {
+  DqnConfig c = Small();
+  c.episodes = 5;
+  c.eval_episodes = 3;
+  DqnTrainer t(c, {}, 8);
+  while (!t.Finished()) t.RunEpisode();
+  std::map<std::string, double> m;
+  for (const auto& [k, v] : t.SummaryMetrics()) m[k] = v;
+  ASSERT_EQ(m.size(), 6u);
+  EXPECT_DOUBLE_EQ(m["q_bias"], m["q_estimate"] - m["true_return"]);
+  // Rewards are 1 per step: every discounted return lies in [1, 1/(1-gamma)).
+  EXPECT_GE(m["true_return"], 1.0);
+  EXPECT_LT(m["true_return"], 1.0 / (1.0 - c.gamma));
+  EXPECT_GE(m["return_start"], m["true_return"] - 1e-9);  // the start has the longest future
+  EXPECT_EQ(m["updates"], static_cast<double>(t.updates()));
 }
 
 }  // namespace

@@ -56,6 +56,10 @@ class Trainer {
   // Whether the run kept a best-evaluated policy apart from the final one,
   // and its greedy action.
   virtual bool HasBestPolicy() const { return false; }
+  // Algorithm-specific final metrics for summary.json, as (name, value).
+  virtual std::vector<std::pair<std::string, double>> SummaryMetrics() {
+    return {};
+  }
   virtual int BestGreedyAction(const Observation& obs) { return GreedyAction(obs); }
 };
 

@@ -273,6 +273,7 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
                         {"mean", b.mean}, {"std", b.std}, {"min", b.min}, {"max", b.max}};
     }
   }
+  for (const auto& [name, value] : trainer->SummaryMetrics()) j[name] = value;
   if (c.output.figures) {
     WriteLearningCurve(returns, c.output.window,
                        c.algo + " seed " + std::to_string(c.seed) + ": return over " +
