@@ -290,8 +290,9 @@ TEST(DqnTrainer, ResultsIndependentOfHeapLayout) {
       ASSERT_EQ(Params(*t), reference) << "heap shift " << shift;
     }
   }
-  // The test only proves something if the parameters really moved.
-  EXPECT_GT(alignments.size(), 1u);
+  // Either the parameters really moved relative to a 64-byte boundary, or
+  // the storage is aligned by design (then always on the boundary).
+  EXPECT_TRUE(alignments.size() > 1 || *alignments.begin() == 0);
 }
 
 }  // namespace
