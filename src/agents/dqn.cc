@@ -294,12 +294,17 @@ std::vector<std::pair<std::string, double>> DqnTrainer::SummaryMetrics() {
     n += static_cast<int64_t>(r.size());
   }
   const double episodes = static_cast<double>(config_.eval_episodes);
-  return {{"q_estimate", q_sum / n},
-          {"true_return", g_sum / n},
-          {"q_bias", (q_sum - g_sum) / n},
-          {"q_start", q_start / episodes},
-          {"return_start", g_start / episodes},
-          {"updates", static_cast<double>(updates_)}};
+  std::vector<std::pair<std::string, double>> m = {
+      {"q_estimate", q_sum / n},         {"true_return", g_sum / n},
+      {"q_bias", (q_sum - g_sum) / n},   {"q_start", q_start / episodes},
+      {"return_start", g_start / episodes}, {"updates", static_cast<double>(updates_)}};
+  if (config_.log_targets && updates_ > 0) {
+    const double u = static_cast<double>(updates_);
+    m.emplace_back("dqn_target_mean", sum_dqn_target_ / u);
+    m.emplace_back("double_dqn_target_mean", sum_double_target_ / u);
+    m.emplace_back("target_gap", (sum_dqn_target_ - sum_double_target_) / u);
+  }
+  return m;
 }
 
 int DqnTrainer::BestGreedyAction(const Observation& obs) {
@@ -334,6 +339,8 @@ void DqnTrainer::Update() {
     }
     const Eigen::VectorXf& dqn = c.double_q == "none" ? y_ : y_alt_;
     const Eigen::VectorXf& ddqn = c.double_q == "none" ? y_alt_ : y_;
+    sum_dqn_target_ += dqn.mean();
+    sum_double_target_ += ddqn.mean();
     targets_csv_ += std::to_string(updates_ + 1) + "," + std::to_string(total_steps_) +
                     "," + Num(dqn.mean()) + "," + Num(ddqn.mean()) + "\n";
   }
@@ -490,6 +497,8 @@ void DqnTrainer::SaveCheckpoint(const std::filesystem::path& path) const {
   w.Put(env_.rng_state());
   w.PutVector(evals_);
   w.PutString(targets_csv_);
+  w.Put<double>(sum_dqn_target_);
+  w.Put<double>(sum_double_target_);
   WriteChecksummedFile(path, std::string_view(kMagic, 8), kVersion, w.buffer());
 }
 
@@ -566,6 +575,8 @@ std::unique_ptr<DqnTrainer> DqnTrainer::Resume(const DqnConfig& config,
   t->env_.set_rng_state(r.Get<Pcg64::State>());
   t->evals_ = r.GetVector<EvalPoint>();
   t->targets_csv_ = r.GetString();
+  t->sum_dqn_target_ = r.Get<double>();
+  t->sum_double_target_ = r.Get<double>();
   if (!r.AtEnd()) throw Error(r.what() + ": corrupt (trailing data)");
   return t;
 }

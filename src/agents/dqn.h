@@ -168,6 +168,8 @@ class DqnTrainer : public Trainer {
   // from s_t to the episode's end, q_bias = their difference; and the same
   // at the start states only (q_start, return_start). G_t is cut at the time
   // limit, which underestimates the truth by at most gamma^(500-t)/(1-gamma).
+  // With log_targets also dqn_target_mean, double_dqn_target_mean (means over
+  // all updates of the batch means) and target_gap (their difference).
   std::vector<std::pair<std::string, double>> SummaryMetrics() override;
 
   int64_t updates() const { return updates_; }
@@ -202,6 +204,9 @@ class DqnTrainer : public Trainer {
   std::optional<std::vector<Mlp<float>>> best_;
   double best_score_ = -1e300;
   std::string targets_csv_;
+  // Sums over all updates of the batch-mean DQN and Double DQN targets
+  // (log_targets), for the summary.
+  double sum_dqn_target_ = 0, sum_double_target_ = 0;
 
   // Per-episode accumulators and update scratch.
   double ep_loss_ = 0, ep_target_ = 0;

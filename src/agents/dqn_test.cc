@@ -143,6 +143,7 @@ void ExpectResumeExact(DqnConfig c) {
   EXPECT_EQ(Params(*resumed), Params(full));
   EXPECT_EQ(resumed->LogFiles(), full.LogFiles());
   EXPECT_EQ(resumed->updates(), full.updates());
+  EXPECT_EQ(resumed->SummaryMetrics(), full.SummaryMetrics());
 }
 
 TEST(DqnTrainer, ResumeEqualsUninterrupted) {
