@@ -279,11 +279,9 @@ TEST(DqnTrainer, ResultsIndependentOfHeapLayout) {
   c.episodes = 12;
   std::vector<float> reference;
   std::vector<std::unique_ptr<char[]>> junk;
-  std::set<uintptr_t> alignments;
   for (int shift = 0; shift < 16; ++shift) {
     junk.emplace_back(new char[16 * shift + 8]);
     auto t = std::make_unique<DqnTrainer>(c, CartPoleConfig{}, 21);
-    alignments.insert(reinterpret_cast<uintptr_t>(t->online().parameters().data()) % 64);
     while (!t->Finished()) t->RunEpisode();
     if (shift == 0) {
       reference = Params(*t);
@@ -291,9 +289,6 @@ TEST(DqnTrainer, ResultsIndependentOfHeapLayout) {
       ASSERT_EQ(Params(*t), reference) << "heap shift " << shift;
     }
   }
-  // (With malloc'd storage the parameters move relative to 64-byte
-  // boundaries between iterations; with storage aligned by design they stay.)
-  EXPECT_GE(alignments.size(), 1u);
 }
 
 }  // namespace
