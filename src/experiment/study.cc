@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <sstream>
 #include <toml++/toml.h>
@@ -68,12 +70,24 @@ std::string QuoteToml(const std::string& s) {
   return out + "\"";
 }
 
+// A float as TOML text that reads back to exactly `v`: plain decimals
+// ("0.0005", not "5e-04") where that is short, as a study's reader wrote them.
+std::string FloatText(double v) {
+  const double a = std::fabs(v);
+  if (!(a >= 1e-6 && a < 1e15)) return FormatDouble(v);
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+  std::string s(buf, r.ptr);
+  if (s.find('.') == std::string::npos) s += ".0";
+  return s;
+}
+
 // A TOML value written back as TOML text, numbers in their shortest
 // round-trip form. Throws Error (naming `what`) for tables and dates.
 std::string TomlText(const toml::node& node, const std::string& what) {
   if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
   if (auto v = node.value_exact<int64_t>()) return std::to_string(*v);
-  if (auto v = node.value_exact<double>()) return FormatDouble(*v);
+  if (auto v = node.value_exact<double>()) return FloatText(*v);
   if (auto v = node.value_exact<std::string>()) return QuoteToml(*v);
   if (const toml::array* a = node.as_array()) {
     std::string s = "[";
@@ -199,7 +213,8 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
 
   // [study]
   static const std::vector<std::string> study_keys = {
-      "name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds", "metrics"};
+      "name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds", "metrics",
+      "keep_checkpoints"};
   for (const auto& [k, v] : *study) {
     std::string key(k.str());
     if (std::find(study_keys.begin(), study_keys.end(), key) == study_keys.end()) {
@@ -247,6 +262,11 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   }
   s.base_text_ = ReadFile(s.base_);
   s.seed_ = static_cast<uint64_t>(int_key("seed", 0, 0));
+  if (const toml::node* n = study->get("keep_checkpoints")) {
+    auto v = n->value_exact<bool>();
+    if (!v) throw Error(f + ": 'study.keep_checkpoints' must be true or false");
+    s.keep_checkpoints_ = *v;
+  }
 
   const bool has_list = study->contains("seed_list");
   if (has_list && study->contains("seeds")) {

@@ -11,6 +11,8 @@
 //   seeds = 10                        # seed count; or seed_list = [0, 1, 2]
 //   quick_seeds = 2                   # seed count of --quick (default min(seeds, 2))
 //   metrics = ["final_avg_return"]    # optional; default StandardMetrics()
+//   keep_checkpoints = false          # delete each finished run's checkpoint.bin
+//                                     # (default true; a tabular one is 16 MB)
 //
 //   [set]                             # config keys applied to every run
 //   output.figures = false
@@ -127,6 +129,9 @@ class Study {
   // Whether the seeds come from seed_list (verbatim) rather than DeriveRunSeed.
   bool uses_seed_list() const { return !seed_list_.empty(); }
   const std::vector<std::string>& metrics() const { return metrics_; }
+  // false: a sweep deletes checkpoint.bin of each run it finishes (the run
+  // can then no longer be evaluated or resumed).
+  bool keep_checkpoints() const { return keep_checkpoints_; }
   // [set] (and, with --quick, [quick]) as (key, TOML text), in file order.
   const std::vector<std::pair<std::string, std::string>>& settings() const {
     return settings_;
@@ -156,6 +161,7 @@ class Study {
   std::string base_text_;
   uint64_t seed_ = 0;
   bool quick_ = false;
+  bool keep_checkpoints_ = true;
   std::vector<int64_t> seed_list_;
   std::vector<std::string> metrics_;
   std::vector<std::pair<std::string, std::string>> settings_;

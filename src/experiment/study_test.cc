@@ -234,5 +234,40 @@ TEST_F(StudyTest, BadInputIsAClearError) {
   }
 }
 
+// Every shipped study loads, in full and in --quick mode, and its points'
+// configs validate (Study::Load builds every one).
+TEST(ShippedStudiesTest, EveryStudyLoads) {
+  int n = 0;
+  for (const auto& entry :
+       fs::directory_iterator(fs::path(QPOLE_SOURCE_DIR) / "configs/studies")) {
+    if (entry.path().extension() != ".toml") continue;
+    StudyOptions quick;
+    quick.quick = true;
+    EXPECT_NO_THROW(Study::Load(entry.path())) << entry.path();
+    EXPECT_NO_THROW(Study::Load(entry.path(), quick)) << entry.path();
+    ++n;
+  }
+  EXPECT_GE(n, 5);
+}
+
+TEST(ShippedStudiesTest, TabularStudiesUseTheReportsValues) {
+  const fs::path dir = fs::path(QPOLE_SOURCE_DIR) / "configs/studies";
+  Study alpha = Study::Load(dir / "tabular_alpha.toml");
+  ASSERT_EQ(alpha.axes().size(), 1u);
+  EXPECT_EQ(alpha.axes()[0].key, "tabular.alpha");
+  EXPECT_EQ(alpha.axes()[0].values,
+            (std::vector<std::string>{"0.01", "0.05", "0.1", "0.5", "1.0"}));
+  EXPECT_EQ(alpha.seeds(), 10u);
+  BoundRunConfig b;
+  alpha.BuildRunConfig(0, b);
+  EXPECT_EQ(b.config().tabular.episodes, 10000);  // the report's budget
+  Study decay = Study::Load(dir / "tabular_epsilon_decay.toml");
+  ASSERT_EQ(decay.axes().size(), 1u);
+  EXPECT_EQ(decay.axes()[0].key, "tabular.epsilon_decay");
+  bool has_best = false;
+  for (const std::string& v : decay.axes()[0].values) has_best |= v == "0.0005";
+  EXPECT_TRUE(has_best);
+}
+
 }  // namespace
 }  // namespace qpole

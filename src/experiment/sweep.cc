@@ -173,6 +173,7 @@ std::string StudyJson(const Study& s) {
   j["seed_list"] = identity["seed_list"];
   j["quick"] = s.quick();
   j["metrics"] = s.metrics();
+  j["keep_checkpoints"] = s.keep_checkpoints();
   Json settings = Json::object();
   for (const auto& [key, text] : s.settings()) settings[key] = TomlTextToJson(text);
   j["settings"] = settings;
@@ -322,6 +323,7 @@ SweepResult RunSweep(const Study& study, const SweepOptions& opt) {
           stop = true;
           break;
         }
+        if (!study.keep_checkpoints()) fs::remove(dir / "checkpoint.bin", ec);
         ok = true;
       } catch (const NumericalError& e) {
         std::lock_guard<std::mutex> lock(mu);

@@ -61,10 +61,10 @@ struct SweepResult {
 std::filesystem::path DefaultStudyDir(const Study& study);
 
 // The contents of study.json for `study`: format, name, description, file,
-// base, seed, seeds, seed_list, quick, metrics, settings, axes (key and
-// values), fingerprint (CRC-32C of the identity, hex), points (id, index,
-// label, axis values, resolved config) and runs (index, id, point,
-// seed_index, seed).
+// base, seed, seeds, seed_list, quick, metrics, keep_checkpoints, settings,
+// axes (key and values), fingerprint (CRC-32C of the identity, hex), points
+// (id, index, label, axis values, resolved config) and runs (index, id,
+// point, seed_index, seed).
 std::string StudyJson(const Study& study);
 
 // Makes `dir` a directory of `study`: creates it and writes study.json, or
@@ -85,7 +85,8 @@ std::vector<std::string> ListRuns(const Study& study,
 
 // Trains every selected run that is not finished yet into
 // out_dir/runs/<id>/ (first deleting an unfinished directory), `jobs` at a
-// time, each run's own progress display off. After a full sweep (no index)
+// time, each run's own progress display off (and its checkpoint.bin deleted
+// once finished unless study.keep_checkpoints()). After a full sweep (no index)
 // that was not stopped, aggregates when options.aggregate. Runs' outputs do
 // not depend on `jobs`. Throws Error for an index out of range or a directory
 // of another study (both before anything is written), or the first I/O error

@@ -221,6 +221,19 @@ TEST_F(SweepTest, ADifferentStudyIsRefusedAndNothingIsTouched) {
   expect_refused(changed, "tabular.epsilon_decay=0.02");
 }
 
+TEST_F(SweepTest, CheckpointsAreDeletedOnlyWhenTheStudySaysSo) {
+  Study keep = Load();
+  Sweep(keep, dir_ / "keep", 2, 0);
+  EXPECT_TRUE(fs::exists(dir_ / "keep/runs/p00-s000/checkpoint.bin"));
+  study_file_ = WriteStudy("drop", "tabular.alpha = [0.1]\n",
+                           "seeds = 1\nkeep_checkpoints = false\n");
+  Study drop = Load();
+  EXPECT_FALSE(drop.keep_checkpoints());
+  Sweep(drop, dir_ / "drop", 1);
+  EXPECT_TRUE(fs::exists(dir_ / "drop/runs/p00-s000/summary.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "drop/runs/p00-s000/checkpoint.bin"));
+}
+
 TEST_F(SweepTest, NonStudyDirectoryAndIndexOutOfRangeAreRefused) {
   fs::create_directories(dir_ / "busy");
   std::ofstream(dir_ / "busy/notes.txt") << "mine";
