@@ -7,3 +7,7 @@ if(QPOLE_BUILD_TESTS)
   add_test(NAME sweep_cli_test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
 endif()
+if(QPOLE_BUILD_TESTS)
+  add_test(NAME readme_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
+endif()

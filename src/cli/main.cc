@@ -150,6 +150,8 @@ int Main(int argc, char** argv) {
   eval->add_flag("--best", ea.best,
                  "evaluate the best network kept by periodic evaluation (DQN) instead of the final one");
 
+  CLI::App* keys = app.add_subcommand("keys", "list every config key with its type, default, range and meaning");
+
   std::string golden;
   CLI::App* verify = app.add_subcommand(
       "verify-env", "replay Gymnasium-recorded CartPole trajectories and compare bit for bit");
@@ -168,6 +170,11 @@ int Main(int argc, char** argv) {
     if (*train) return Train(ta);
     if (*eval) return Eval(ea);
     if (*verify) return VerifyEnv(golden);
+    if (*keys) {
+      BoundRunConfig bound;
+      std::printf("%s", bound.schema().HelpText().c_str());
+      return 0;
+    }
     if (auto rc = sweep_commands.RunIfSelected()) return *rc;
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "\nqpole: numerical fault: %s\n", e.what());
