@@ -210,32 +210,36 @@ void PrepareStudyDirectory(const Study& study, const fs::path& dir) {
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
     throw Error("output directory '" + dir.string() + "' exists and is not a directory");
   }
-  if (fs::exists(file, ec)) {
-    const std::string old = ReadFile(file);
-    if (old == contents) return;
-    Json have;
-    try {
-      have = Json::parse(old);
-      if (have.value("format", "") != kFormat) throw Error("");
-      have = IdentityOf(have);
-    } catch (const std::exception&) {
-      throw Error("'" + file.string() + "' is not a qpole study file; choose another --out");
+  if (!fs::exists(file, ec)) {
+    if (!fs::exists(dir, ec) || EmptyButForStudyTemp(dir)) {
+      EnsureWritableDirectory(dir);
+      WriteFileAtomic(file, contents);  // concurrent writers write the same bytes
+      return;
     }
-    Json want = Identity(study);
-    if (have != want) {
-      throw Error("output directory '" + dir.string() + "' holds a different study: " +
-                  Difference(have, want) +
-                  "; nothing was changed. Choose another --out (or delete that directory)");
+    // Not empty: a study directory only if another sweep (--index) has just
+    // written its study.json.
+    if (!fs::exists(file, ec)) {
+      throw Error("output directory '" + dir.string() +
+                  "' is not empty and holds no study.json, so it is not a study "
+                  "directory; choose another --out");
     }
-    WriteFileAtomic(file, contents);
-    return;
   }
-  if (fs::exists(dir, ec) && !EmptyButForStudyTemp(dir)) {
-    throw Error("output directory '" + dir.string() +
-                "' is not empty and holds no study.json, so it is not a study directory; "
-                "choose another --out");
+  const std::string old = ReadFile(file);
+  if (old == contents) return;
+  Json have;
+  try {
+    have = Json::parse(old);
+    if (have.value("format", "") != kFormat) throw Error("");
+    have = IdentityOf(have);
+  } catch (const std::exception&) {
+    throw Error("'" + file.string() + "' is not a qpole study file; choose another --out");
   }
-  EnsureWritableDirectory(dir);
+  Json want = Identity(study);
+  if (have != want) {
+    throw Error("output directory '" + dir.string() + "' holds a different study: " +
+                Difference(have, want) +
+                "; nothing was changed. Choose another --out (or delete that directory)");
+  }
   WriteFileAtomic(file, contents);
 }
 

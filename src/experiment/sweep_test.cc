@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "core/error.h"
 #include "core/io.h"
@@ -232,6 +233,31 @@ TEST_F(SweepTest, CheckpointsAreDeletedOnlyWhenTheStudySaysSo) {
   Sweep(drop, dir_ / "drop", 1);
   EXPECT_TRUE(fs::exists(dir_ / "drop/runs/p00-s000/summary.json"));
   EXPECT_FALSE(fs::exists(dir_ / "drop/runs/p00-s000/checkpoint.bin"));
+}
+
+TEST_F(SweepTest, ConcurrentPreparationOfOneDirectoryIsSafe) {
+  Study s = Load();
+  for (int round = 0; round < 50; ++round) {
+    const fs::path out = dir_ / ("c" + std::to_string(round));
+    std::atomic<int> errors{0}, ready{0};
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t) {
+      threads.emplace_back([&] {
+        ++ready;
+        while (ready < 4) {  // start together
+        }
+        try {
+          PrepareStudyDirectory(s, out);
+          fs::create_directories(out / "runs");  // as RunSweep does next
+        } catch (const Error&) {
+          ++errors;
+        }
+      });
+    }
+    for (auto& t : threads) t.join();
+    EXPECT_EQ(errors, 0);
+    EXPECT_EQ(Read(out / "study.json"), StudyJson(s));
+  }
 }
 
 TEST_F(SweepTest, NonStudyDirectoryAndIndexOutOfRangeAreRefused) {
