@@ -218,11 +218,13 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
                     elapsed > 0 ? (s.total_steps - start_steps) / elapsed / 1e6 : 0.0);
       progress.Update(trainer->Progress(), text);
     }
-    if (c.output.checkpoint_every > 0 &&
-        trainer->episodes_done() % c.output.checkpoint_every == 0 &&
-        !trainer->Finished()) {
-      checkpoint();
-    }
+    const bool by_episodes = c.output.checkpoint_every > 0 &&
+                             trainer->episodes_done() % c.output.checkpoint_every == 0;
+    const bool by_steps =
+        c.output.checkpoint_every_steps > 0 &&
+        trainer->total_steps() / c.output.checkpoint_every_steps !=
+            (trainer->total_steps() - s.length) / c.output.checkpoint_every_steps;
+    if ((by_episodes || by_steps) && !trainer->Finished()) checkpoint();
     if (opt.keep_going && !opt.keep_going()) {
       stopped = true;
       break;

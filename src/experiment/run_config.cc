@@ -59,6 +59,9 @@ BoundRunConfig::BoundRunConfig() {
   schema_.AddInt("output.checkpoint_every", &c.output.checkpoint_every,
                  Range::AtLeast(0),
                  "episodes between checkpoints (0: only at the end)");
+  schema_.AddInt("output.checkpoint_every_steps", &c.output.checkpoint_every_steps,
+                 Range::AtLeast(0),
+                 "env steps between checkpoints, written at the next episode end (0: off)");
   schema_.AddCheck([&c] {
     if (!(c.env.reset_low < c.env.reset_high)) {
       throw Error("config keys 'env.reset_low' = " + FormatDouble(c.env.reset_low) +

@@ -29,6 +29,8 @@ struct OutputConfig {
   int64_t window = 100;          // episodes in the rolling window of the figure
   bool figures = true;           // draw the learning-curve figure with gnuplot
   int64_t checkpoint_every = 0;  // episodes between checkpoints (0: at the end only)
+  // Env steps between checkpoints (0: off); checked at episode boundaries.
+  int64_t checkpoint_every_steps = 0;
 };
 
 struct RunConfig {
