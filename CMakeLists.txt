@@ -15,6 +15,10 @@ option(QPOLE_BUILD_TESTS "Build the test suite" ON)
 option(QPOLE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra)
+# GCC 12 reports a false -Wrestrict in std::string concatenation (GCC bug 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(QPOLE_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -230,7 +230,11 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
       break;
     }
   }
-  checkpoint();
+  if (stopped || opt.final_checkpoint) {
+    checkpoint();
+  } else {
+    write_logs();
+  }
   result.episodes = trainer->episodes_done();
   result.total_steps = trainer->total_steps();
   result.wall_seconds = progress.ElapsedSeconds();

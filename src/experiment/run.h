@@ -27,6 +27,9 @@ struct RunOptions {
   std::filesystem::path out_dir;
   bool progress = true;  // progress display on stderr
   bool resume = false;   // continue the unfinished run in out_dir
+  // Write checkpoint.bin when the run finishes (a stopped run always writes
+  // one). Sweeps that do not keep checkpoints skip the write.
+  bool final_checkpoint = true;
   // Called after every episode with the run's state; returning false stops
   // the run after writing a checkpoint (Ctrl-C).
   bool (*keep_going)() = nullptr;

@@ -322,6 +322,7 @@ SweepResult RunSweep(const Study& study, const SweepOptions& opt) {
         ro.out_dir = dir;
         ro.progress = false;
         ro.keep_going = opt.keep_going;
+        ro.final_checkpoint = study.keep_checkpoints();
         RunResult r = TrainRun(bound, ro);
         if (!r.finished) {
           stop = true;
