@@ -1,8 +1,12 @@
 // Cost of the DQN inner loop: one training update on a batch of 64 and one
 // greedy action selection. Run by hand:
-//   build/bench/nn_bench --benchmark_min_time=2
+//   build/bench/nn_bench --benchmark_repetitions=5
+//       --benchmark_report_aggregates_only=true
+// (min and median over the repetitions; the machine is usually shared, so
+// compare builds back to back).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "core/random.h"
@@ -18,6 +22,11 @@ using Matrix = Net::Matrix;
 
 constexpr int kBatch = 64;
 constexpr float kGamma = 0.95f;  // the report's discount
+
+// The least-disturbed repetition, next to Google Benchmark's mean/median.
+double Min(const std::vector<double>& v) {
+  return *std::min_element(v.begin(), v.end());
+}
 
 // Everything one update touches, allocated once.
 struct UpdateFixture {
@@ -78,7 +87,36 @@ void BM_DqnUpdate(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_DqnUpdate)->Arg(24)->Arg(64)->Arg(256);
+BENCHMARK(BM_DqnUpdate)->Arg(24)->Arg(64)->Arg(256)->ComputeStatistics("min", Min);
+
+// The parts of the update, to see where its time goes.
+void BM_UpdateForward(benchmark::State& state) {
+  UpdateFixture f({4, static_cast<int>(state.range(0)),
+                   static_cast<int>(state.range(0)), 2});
+  for (auto _ : state) benchmark::DoNotOptimize(f.online.Forward(f.obs).data());
+}
+BENCHMARK(BM_UpdateForward)->Arg(24)->Arg(64)->Arg(256)->ComputeStatistics("min", Min);
+
+void BM_UpdatePredict(benchmark::State& state) {
+  UpdateFixture f({4, static_cast<int>(state.range(0)),
+                   static_cast<int>(state.range(0)), 2});
+  for (auto _ : state) {
+    f.target.Predict(f.next_obs, &f.q_next);
+    benchmark::DoNotOptimize(f.q_next.data());
+  }
+}
+BENCHMARK(BM_UpdatePredict)->Arg(24)->Arg(64)->Arg(256)->ComputeStatistics("min", Min);
+
+void BM_UpdateBackward(benchmark::State& state) {
+  UpdateFixture f({4, static_cast<int>(state.range(0)),
+                   static_cast<int>(state.range(0)), 2});
+  f.Update();
+  for (auto _ : state) {
+    f.online.Backward(f.grad_out);
+    benchmark::DoNotOptimize(f.online.gradients().data());
+  }
+}
+BENCHMARK(BM_UpdateBackward)->Arg(24)->Arg(64)->Arg(256)->ComputeStatistics("min", Min);
 
 // The optimiser alone, on the parameter count of each network.
 void BM_AdamStep(benchmark::State& state) {
@@ -92,7 +130,7 @@ void BM_AdamStep(benchmark::State& state) {
     benchmark::DoNotOptimize(net.parameters().data());
   }
 }
-BENCHMARK(BM_AdamStep)->Arg(24)->Arg(64)->Arg(256);
+BENCHMARK(BM_AdamStep)->Arg(24)->Arg(64)->Arg(256)->ComputeStatistics("min", Min);
 
 void BM_GreedyAction(benchmark::State& state) {
   Pcg64 rng(3);
@@ -106,7 +144,7 @@ void BM_GreedyAction(benchmark::State& state) {
     k = (k + 1) & 255;
   }
 }
-BENCHMARK(BM_GreedyAction);
+BENCHMARK(BM_GreedyAction)->ComputeStatistics("min", Min);
 
 // The batch path on one state, for comparison with BM_GreedyAction.
 void BM_PredictOneColumnBatch(benchmark::State& state) {
@@ -118,7 +156,7 @@ void BM_PredictOneColumnBatch(benchmark::State& state) {
     benchmark::DoNotOptimize(y.data());
   }
 }
-BENCHMARK(BM_PredictOneColumnBatch);
+BENCHMARK(BM_PredictOneColumnBatch)->ComputeStatistics("min", Min);
 
 }  // namespace
 }  // namespace qpole

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 #include <utility>
 
 #include "core/error.h"
+#include "nn/dense_kernel.h"
 #include "nn/flush_denormals.h"
 
 namespace qpole {
@@ -50,6 +52,56 @@ void DenseForward(const W& w, const B& b, const A& a, bool relu,
   }
 }
 
+// Float networks run on the AVX-512 kernel of nn/dense_kernel.h; double
+// networks (gradient checks) and builds without AVX-512 on Eigen.
+template <typename Scalar>
+constexpr bool kUseKernel =
+#ifdef QPOLE_NN_HAVE_AVX512
+    std::is_same_v<Scalar, float>;
+#else
+    false;
+#endif
+
+#ifdef QPOLE_NN_HAVE_AVX512
+// out (fan_out x batch, leading dimension fan_out) = W * in + b, then ReLU
+// if relu; in(k, j) = in[k + j * ld_in].
+void KernelDense(const float* w, const float* b, int fan_out, int fan_in,
+                 const float* in, std::ptrdiff_t ld_in, int batch, bool relu,
+                 float* out) {
+  internal::GemmArgs g;
+  g.m = fan_out;
+  g.n = batch;
+  g.p = fan_in;
+  g.l = w;
+  g.ldl = fan_out;
+  g.r = in;
+  g.rk = 1;
+  g.rn = ld_in;
+  g.c = out;
+  g.ldc = fan_out;
+  g.bias = b;
+  g.epilogue = relu ? internal::Epilogue::kRelu : internal::Epilogue::kNone;
+  internal::Gemm(g);
+}
+
+// t (cols x rows, column-major) = transpose of a (rows x cols, column-major).
+void Transpose(const float* a, int rows, int cols, float* t) {
+  constexpr int kBlock = 16;
+  for (int j0 = 0; j0 < cols; j0 += kBlock) {
+    const int j1 = std::min(cols, j0 + kBlock);
+    for (int i0 = 0; i0 < rows; i0 += kBlock) {
+      const int i1 = std::min(rows, i0 + kBlock);
+      for (int j = j0; j < j1; ++j) {
+        for (int i = i0; i < i1; ++i) {
+          t[j + static_cast<std::ptrdiff_t>(i) * cols] =
+              a[i + static_cast<std::ptrdiff_t>(j) * rows];
+        }
+      }
+    }
+  }
+}
+#endif
+
 }  // namespace
 
 std::string_view InitSchemeName(InitScheme scheme) {
@@ -87,6 +139,14 @@ Mlp<Scalar>::Mlp(std::vector<int> layer_sizes) : sizes_(std::move(layer_sizes)) 
   predict_scratch_.resize(std::max(0, num_layers() - 1));
   single_a_ = Vector::Zero(widest);
   single_b_ = Vector::Zero(widest);
+  size_t largest_layer = 0;
+  for (int l = 0; l < num_layers(); ++l) {
+    largest_layer = std::max(largest_layer,
+                             static_cast<size_t>(sizes_[l]) * sizes_[l + 1]);
+  }
+  if constexpr (kUseKernel<Scalar>) {
+    kernel_scratch_.assign(largest_layer + widest, Scalar(0));
+  }
 }
 
 template <typename Scalar>
@@ -191,6 +251,15 @@ const typename Mlp<Scalar>::Matrix& Mlp<Scalar>::Forward(
   }
   activations_[0] = inputs;
   const int n = num_layers();
+  if constexpr (kUseKernel<Scalar>) {
+    for (int l = 0; l < n; ++l) {
+      KernelDense(params_.data() + WeightOffset(l),
+                  params_.data() + BiasOffset(l), sizes_[l + 1], sizes_[l],
+                  activations_[l].data(), sizes_[l], static_cast<int>(batch),
+                  l + 1 < n, activations_[l + 1].data());
+    }
+    return activations_[n];
+  }
   for (int l = 0; l < n; ++l) {
     DenseForward<Scalar>(Weights(l), Biases(l), activations_[l], l + 1 < n,
                          &activations_[l + 1]);
@@ -208,6 +277,10 @@ void Mlp<Scalar>::Backward(const ConstMatrixRef& grad_outputs,
   QPOLE_CHECK_EQ(grad_outputs.cols(), batch);
   const bool add = mode == GradientMode::kAccumulate;
   internal::ScopedFlushDenormals flush;
+  if constexpr (kUseKernel<Scalar>) {
+    BackwardKernel(grad_outputs, add);
+    return;
+  }
   for (int l = n - 1; l >= 0; --l) {
     // delta = dLoss/dZ of layer l (0-based dense layer index).
     const ConstMatrixRef delta =
@@ -238,6 +311,94 @@ void Mlp<Scalar>::Backward(const ConstMatrixRef& grad_outputs,
 }
 
 template <typename Scalar>
+void Mlp<Scalar>::BackwardKernel(const ConstMatrixRef& grad_outputs, bool add) {
+#ifdef QPOLE_NN_HAVE_AVX512
+  if constexpr (kUseKernel<Scalar>) {
+    const int n = num_layers();
+    const int batch = static_cast<int>(activations_[0].cols());
+    float* scratch = kernel_scratch_.data();
+    for (int l = n - 1; l >= 0; --l) {
+      const int fan_in = sizes_[l];
+      const int fan_out = sizes_[l + 1];
+      const float* delta =
+          l == n - 1 ? grad_outputs.data() : deltas_[l].data();
+      const std::ptrdiff_t ld_delta =
+          l == n - 1 ? grad_outputs.outerStride() : fan_out;
+      const float* a_prev = activations_[l].data();
+      float* dw = grads_.data() + WeightOffset(l);
+      float* db = grads_.data() + BiasOffset(l);
+      // dW = delta * a_prev^T, summed over the batch in order.
+      internal::GemmArgs g;
+      g.p = batch;
+      if (fan_out >= 16 || fan_out >= fan_in) {
+        g.m = fan_out;
+        g.n = fan_in;
+        g.l = delta;
+        g.ldl = ld_delta;
+        g.r = a_prev;
+        g.rk = fan_in;
+        g.rn = 1;
+        g.c = dw;
+        g.ldc = fan_out;
+        g.accumulate = add;
+        internal::Gemm(g);
+      } else {
+        // Narrow output layer: dW^T = a_prev * delta^T keeps the vector
+        // lanes full, then transpose into place.
+        g.m = fan_in;
+        g.n = fan_out;
+        g.l = a_prev;
+        g.ldl = fan_in;
+        g.r = delta;
+        g.rk = ld_delta;
+        g.rn = 1;
+        g.c = scratch;
+        g.ldc = fan_in;
+        internal::Gemm(g);
+        for (int k = 0; k < fan_in; ++k) {
+          for (int o = 0; o < fan_out; ++o) {
+            const float v = scratch[k + static_cast<std::ptrdiff_t>(o) * fan_in];
+            float& d = dw[o + static_cast<std::ptrdiff_t>(k) * fan_out];
+            d = add ? d + v : v;
+          }
+        }
+      }
+      // db = sum of delta's columns, in batch order.
+      float* sum = scratch;
+      std::fill(sum, sum + fan_out, 0.0f);
+      for (int j = 0; j < batch; ++j) {
+        const float* col = delta + j * ld_delta;
+        for (int o = 0; o < fan_out; ++o) sum[o] += col[o];
+      }
+      for (int o = 0; o < fan_out; ++o) db[o] = add ? db[o] + sum[o] : sum[o];
+      if (l > 0) {
+        // delta_prev = (W^T delta) masked by ReLU'(z_prev) = [a_prev > 0].
+        Transpose(params_.data() + WeightOffset(l), fan_out, fan_in, scratch);
+        internal::GemmArgs d;
+        d.m = fan_in;
+        d.n = batch;
+        d.p = fan_out;
+        d.l = scratch;
+        d.ldl = fan_in;
+        d.r = delta;
+        d.rk = 1;
+        d.rn = ld_delta;
+        d.c = deltas_[l - 1].data();
+        d.ldc = fan_in;
+        d.epilogue = internal::Epilogue::kReluMask;
+        d.mask = a_prev;
+        d.ldm = fan_in;
+        internal::Gemm(d);
+      }
+    }
+  }
+#else
+  (void)grad_outputs;
+  (void)add;
+#endif
+}
+
+template <typename Scalar>
 void Mlp<Scalar>::Predict(const ConstMatrixRef& inputs, Matrix* outputs) const {
   QPOLE_CHECK_EQ(inputs.rows(), static_cast<Eigen::Index>(input_size()));
   QPOLE_CHECK_GE(inputs.cols(), 1);
@@ -246,6 +407,18 @@ void Mlp<Scalar>::Predict(const ConstMatrixRef& inputs, Matrix* outputs) const {
   ResizeBatch(predict_scratch_, batch);
   outputs->resize(output_size(), batch);
   const int n = num_layers();
+  if constexpr (kUseKernel<Scalar>) {
+    for (int l = 0; l < n; ++l) {
+      const bool hidden = l + 1 < n;
+      const float* in = l == 0 ? inputs.data() : predict_scratch_[l - 1].data();
+      const std::ptrdiff_t ld = l == 0 ? inputs.outerStride() : sizes_[l];
+      KernelDense(params_.data() + WeightOffset(l),
+                  params_.data() + BiasOffset(l), sizes_[l + 1], sizes_[l], in,
+                  ld, static_cast<int>(batch), hidden,
+                  hidden ? predict_scratch_[l].data() : outputs->data());
+    }
+    return;
+  }
   for (int l = 0; l < n; ++l) {
     Matrix* z = (l + 1 < n) ? &predict_scratch_[l] : outputs;
     if (l == 0) {
@@ -265,6 +438,18 @@ std::span<const Scalar> Mlp<Scalar>::PredictOne(
   const Scalar* in = state.data();
   Scalar* bufs[2] = {single_a_.data(), single_b_.data()};
   Scalar* out = bufs[0];
+  if constexpr (kUseKernel<Scalar>) {
+    // The batch kernel on one column: the same values as Predict, bit for
+    // bit (subnormals aside: this path keeps the caller's FP mode).
+    for (int l = 0; l < n; ++l) {
+      out = bufs[l & 1];
+      KernelDense(params_.data() + WeightOffset(l),
+                  params_.data() + BiasOffset(l), sizes_[l + 1], sizes_[l], in,
+                  sizes_[l], 1, l + 1 < n, out);
+      in = out;
+    }
+    return {out, static_cast<size_t>(output_size())};
+  }
   for (int l = 0; l < n; ++l) {
     const int fan_in = sizes_[l];
     const int fan_out = sizes_[l + 1];

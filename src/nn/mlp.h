@@ -182,6 +182,8 @@ class Mlp {
   size_t BiasOffset(int l) const {
     return offsets_[l] + static_cast<size_t>(sizes_[l]) * sizes_[l + 1];
   }
+  // Backward on the float kernel (nn/dense_kernel.h).
+  void BackwardKernel(const ConstMatrixRef& grad_outputs, bool add);
   // Resizes the per-layer matrices of `cache` to `batch` columns.
   void ResizeBatch(std::vector<Matrix>& cache, Eigen::Index batch) const;
 
@@ -201,6 +203,9 @@ class Mlp {
   // PredictOne scratch: two ping-pong buffers of the widest layer.
   mutable Vector single_a_;
   mutable Vector single_b_;
+  // Float-kernel scratch (transposed weights, a weight gradient before it is
+  // transposed into place, a bias-gradient sum); used within one call only.
+  mutable std::vector<Scalar> kernel_scratch_;
 };
 
 extern template class Mlp<float>;
