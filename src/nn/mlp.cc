@@ -84,21 +84,58 @@ void KernelDense(const float* w, const float* b, int fan_out, int fan_in,
   internal::Gemm(g);
 }
 
+// t[0..15] (stride ldt) = transpose of the 16 x 16 block a (stride lda).
+inline void Transpose16x16(const float* a, std::ptrdiff_t lda, float* t,
+                           std::ptrdiff_t ldt) {
+  __m512 r[16], u[16];
+  for (int i = 0; i < 16; ++i) r[i] = _mm512_loadu_ps(a + i * lda);
+  for (int i = 0; i < 16; i += 2) {
+    u[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
+    u[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 16; i += 4) {
+    const __m512d a0 = _mm512_castps_pd(u[i]), a1 = _mm512_castps_pd(u[i + 1]);
+    const __m512d a2 = _mm512_castps_pd(u[i + 2]), a3 = _mm512_castps_pd(u[i + 3]);
+    r[i] = _mm512_castpd_ps(_mm512_unpacklo_pd(a0, a2));
+    r[i + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(a0, a2));
+    r[i + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(a1, a3));
+    r[i + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(a1, a3));
+  }
+  // r[4q + c] holds, in each 128-bit lane L, column 4L' + c... of rows
+  // 4q..4q+3; gather the lanes across the four groups.
+  for (int c = 0; c < 4; ++c) {
+    const __m512 x0 = _mm512_shuffle_f32x4(r[c], r[4 + c], 0x88);
+    const __m512 x1 = _mm512_shuffle_f32x4(r[c], r[4 + c], 0xdd);
+    const __m512 x2 = _mm512_shuffle_f32x4(r[8 + c], r[12 + c], 0x88);
+    const __m512 x3 = _mm512_shuffle_f32x4(r[8 + c], r[12 + c], 0xdd);
+    u[c] = _mm512_shuffle_f32x4(x0, x2, 0x88);
+    u[c + 8] = _mm512_shuffle_f32x4(x0, x2, 0xdd);
+    u[c + 4] = _mm512_shuffle_f32x4(x1, x3, 0x88);
+    u[c + 12] = _mm512_shuffle_f32x4(x1, x3, 0xdd);
+  }
+  for (int i = 0; i < 16; ++i) _mm512_storeu_ps(t + i * ldt, u[i]);
+}
+
 // t (cols x rows, column-major) = transpose of a (rows x cols, column-major).
 void Transpose(const float* a, int rows, int cols, float* t) {
-  constexpr int kBlock = 16;
-  for (int j0 = 0; j0 < cols; j0 += kBlock) {
-    const int j1 = std::min(cols, j0 + kBlock);
-    for (int i0 = 0; i0 < rows; i0 += kBlock) {
-      const int i1 = std::min(rows, i0 + kBlock);
-      for (int j = j0; j < j1; ++j) {
-        for (int i = i0; i < i1; ++i) {
-          t[j + static_cast<std::ptrdiff_t>(i) * cols] =
-              a[i + static_cast<std::ptrdiff_t>(j) * rows];
-        }
-      }
+  const int rows16 = rows & ~15, cols16 = cols & ~15;
+  for (int j0 = 0; j0 < cols16; j0 += 16) {
+    for (int i0 = 0; i0 < rows16; i0 += 16) {
+      // Columns j0.. of a are rows of the block; they become columns of t.
+      Transpose16x16(a + i0 + static_cast<std::ptrdiff_t>(j0) * rows, rows,
+                     t + j0 + static_cast<std::ptrdiff_t>(i0) * cols, cols);
     }
   }
+  auto scalar = [&](int i_begin, int i_end, int j_begin, int j_end) {
+    for (int j = j_begin; j < j_end; ++j) {
+      for (int i = i_begin; i < i_end; ++i) {
+        t[j + static_cast<std::ptrdiff_t>(i) * cols] =
+            a[i + static_cast<std::ptrdiff_t>(j) * rows];
+      }
+    }
+  };
+  scalar(rows16, rows, 0, cols);
+  scalar(0, rows16, cols16, cols);
 }
 #endif
 

@@ -230,6 +230,54 @@ TEST(MlpTest, SingleStatePathEqualsBatchPath) {
   }
 }
 
+// The float networks run on their own kernel (nn/dense_kernel.h), the
+// double ones on Eigen, checked above against finite differences. Same
+// weights, inputs and output gradients: float outputs, gradients (both
+// modes) and PredictOne must match the double results to float rounding.
+// Sizes cover row tails (33, 40 not multiples of 16), tiles taller than 64
+// rows (130), the narrow-output path (fan_out < 16) and a batch that is not
+// a multiple of the tile width.
+TEST(MlpTest, FloatKernelMatchesDoubleReference) {
+  Pcg64 rng(11);
+  for (const std::vector<int>& sizes :
+       {std::vector<int>{4, 24, 24, 2}, std::vector<int>{4, 33, 40, 3},
+        std::vector<int>{5, 130, 17, 1}, std::vector<int>{3, 2}}) {
+    for (int batch : {1, 13, 64}) {
+      MlpD d(sizes, InitScheme::kTorchDefault, rng);
+      MlpF f(sizes, InitScheme::kTorchDefault, rng);
+      for (size_t i = 0; i < d.num_parameters(); ++i) {
+        f.parameters()[i] = static_cast<float>(d.parameters()[i]);
+        d.parameters()[i] = f.parameters()[i];
+      }
+      const MlpF::Matrix xf = RandomMatrix<float>(sizes.front(), batch, 2.0, rng);
+      const MlpF::Matrix gf = RandomMatrix<float>(sizes.back(), batch, 1.0, rng);
+      const MlpD::Matrix xd = xf.cast<double>(), gd = gf.cast<double>();
+      const MlpD::Matrix out_d = d.Forward(xd);
+      const MlpF::Matrix out_f = f.Forward(xf);
+      MlpF::Matrix pred_f;
+      f.Predict(xf, &pred_f);
+      for (Eigen::Index i = 0; i < out_d.size(); ++i) {
+        EXPECT_NEAR(out_f(i), out_d(i), 1e-5 * (1 + std::abs(out_d(i))));
+        EXPECT_EQ(pred_f(i), out_f(i));  // same kernel, same bits
+      }
+      for (int j = 0; j < batch; ++j) {
+        std::span<const float> q = f.PredictOne(
+            std::span<const float>(xf.col(j).data(), sizes.front()));
+        for (int i = 0; i < sizes.back(); ++i) EXPECT_EQ(q[i], out_f(i, j));
+      }
+      for (GradientMode mode : {GradientMode::kOverwrite, GradientMode::kAccumulate}) {
+        d.Backward(gd, mode);
+        f.Backward(gf, mode);
+        for (size_t i = 0; i < d.num_parameters(); ++i) {
+          const double want = d.gradients()[i];
+          ASSERT_NEAR(f.gradients()[i], want, 1e-4 * (1 + std::abs(want)))
+              << "parameter " << i << " batch " << batch;
+        }
+      }
+    }
+  }
+}
+
 TEST(MlpTest, GreedyActionBreaksTiesTowardsTheLowestIndex) {
   Pcg64 rng(9);
   MlpF net({4, 3, 3}, InitScheme::kGlorotUniform, rng);
