@@ -16,3 +16,10 @@ target_link_libraries(qpole_sweep PUBLIC qpole_run qpole_stats qpole_config qpol
 target_link_libraries(qpole_all INTERFACE qpole_sweep)
 qpole_test(sweep_test SOURCES study_test.cc sweep_test.cc aggregate_test.cc LIBS qpole_sweep)
 qpole_test(presets_test SOURCES presets_test.cc LIBS qpole_run)
+
+# Reproducing the seed report: every study of configs/studies/ into one directory.
+add_library(qpole_reproduce reproduce.cc)
+target_link_libraries(qpole_reproduce PUBLIC qpole_sweep qpole_core nlohmann_json::nlohmann_json)
+target_compile_definitions(qpole_reproduce PRIVATE QPOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(qpole_all INTERFACE qpole_reproduce)
+qpole_test(reproduce_test SOURCES reproduce_test.cc LIBS qpole_reproduce)

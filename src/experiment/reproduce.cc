@@ -1,0 +1,188 @@
+#include "experiment/reproduce.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "experiment/progress.h"
+#include "experiment/study.h"
+
+#ifndef QPOLE_SOURCE_DIR
+#define QPOLE_SOURCE_DIR ""
+#endif
+
+namespace qpole {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr char kReproduceJson[] = "reproduce.json";
+constexpr char kFormat[] = "qpole-reproduce/1";
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Refuses an out_dir that is not empty and was not made by a reproduction.
+void CheckOutDirectory(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::exists(dir, ec)) return;
+  if (!fs::is_directory(dir, ec)) {
+    throw Error("output directory '" + dir.string() + "' exists and is not a directory");
+  }
+  if (fs::exists(dir / kReproduceJson, ec)) {
+    Json j;
+    try {
+      j = Json::parse(ReadFile(dir / kReproduceJson));
+    } catch (const Json::parse_error&) {
+    }
+    if (!j.is_object() || j.value("format", "") != kFormat) {
+      throw Error("'" + (dir / kReproduceJson).string() +
+                  "' is not a qpole reproduction file; choose another --out");
+    }
+    return;
+  }
+  if (fs::directory_iterator(dir, ec) != fs::directory_iterator()) {
+    throw Error("output directory '" + dir.string() +
+                "' is not empty and holds no reproduce.json, so it is not a reproduction "
+                "directory; choose another --out (or an empty directory)");
+  }
+}
+
+}  // namespace
+
+fs::path SourceDirectory() { return fs::path(QPOLE_SOURCE_DIR); }
+
+fs::path ResolveProjectPath(const fs::path& relative) {
+  std::error_code ec;
+  const fs::path here = fs::current_path(ec) / relative;
+  if (!ec && fs::exists(here, ec)) return relative;
+  const fs::path source = SourceDirectory();
+  if (!source.empty() && fs::exists(source / relative, ec)) return source / relative;
+  throw Error("cannot find '" + relative.string() + "': neither in the current directory nor " +
+              (source.empty() ? std::string("in the source tree (unknown)")
+                              : "in the source tree '" + source.string() + "'"));
+}
+
+std::vector<fs::path> ListStudyFiles(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw Error("studies directory '" + dir.string() + "' is not a directory");
+  }
+  std::vector<fs::path> files;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_regular_file() && e.path().extension() == ".toml") files.push_back(e.path());
+  }
+  if (ec) throw Error("cannot list '" + dir.string() + "': " + ec.message());
+  std::sort(files.begin(), files.end(),
+            [](const fs::path& a, const fs::path& b) { return a.filename() < b.filename(); });
+  if (files.empty()) throw Error("studies directory '" + dir.string() + "' holds no *.toml file");
+  return files;
+}
+
+ReproduceResult RunReproduction(const ReproduceOptions& options) {
+  QPOLE_CHECK(!options.studies_dir.empty());
+  QPOLE_CHECK(!options.out_dir.empty());
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<fs::path> files = ListStudyFiles(options.studies_dir);
+
+  // Every study is loaded and validated before anything runs.
+  StudyOptions so;
+  so.quick = options.quick;
+  so.seeds = options.seeds;
+  std::vector<Study> studies;
+  std::set<std::string> names;
+  for (const fs::path& f : files) {
+    Study s = Study::Load(f, so);
+    if (!names.insert(s.name()).second) {
+      throw Error("two study files in '" + options.studies_dir.string() + "' are named '" +
+                  s.name() + "' (the second is '" + f.string() + "')");
+    }
+    studies.push_back(std::move(s));
+  }
+  if (!options.only.empty()) {
+    for (const std::string& n : options.only) {
+      if (!names.count(n)) {
+        std::string all;
+        for (const std::string& k : names) all += (all.empty() ? "" : ", ") + k;
+        throw Error("no study named '" + n + "' in '" + options.studies_dir.string() +
+                    "' (studies: " + all + ")");
+      }
+    }
+    std::erase_if(studies, [&](const Study& s) {
+      return std::find(options.only.begin(), options.only.end(), s.name()) == options.only.end();
+    });
+  }
+
+  CheckOutDirectory(options.out_dir);
+  // Refuse a directory of another study before any run starts.
+  for (const Study& s : studies) PrepareStudyDirectory(s, options.out_dir / s.name());
+
+  Json record;
+  record["format"] = kFormat;
+  record["quick"] = options.quick;
+  record["seeds"] = options.seeds;
+  record["command"] = options.command;
+  record["studies_dir"] = options.studies_dir.string();
+  Json list = Json::array();
+  for (const Study& s : studies) {
+    list.push_back({{"name", s.name()},
+                    {"file", s.file().string()},
+                    {"dir", s.name()},
+                    {"points", s.points().size()},
+                    {"seeds", s.seeds()}});
+  }
+  record["studies"] = list;
+  WriteFileAtomic(options.out_dir / kReproduceJson, record.dump(2) + "\n");
+
+  ReproduceResult result;
+  Json timing_studies = Json::array();
+  for (size_t i = 0; i < studies.size(); ++i) {
+    const Study& s = studies[i];
+    if (options.progress) {
+      std::fprintf(stderr, "[%zu/%zu] %s: %zu point(s) x %zu seed(s)\n", i + 1, studies.size(),
+                   s.name().c_str(), s.points().size(), s.seeds());
+    }
+    SweepOptions sw;
+    sw.out_dir = options.out_dir / s.name();
+    sw.jobs = options.jobs;
+    sw.progress = options.progress;
+    sw.keep_going = options.keep_going;
+    StudyOutcome outcome;
+    outcome.name = s.name();
+    outcome.file = s.file();
+    outcome.dir = sw.out_dir;
+    outcome.points = s.points().size();
+    outcome.seeds = s.seeds();
+    outcome.sweep = RunSweep(s, sw);
+    for (const std::string& f : outcome.sweep.failed) result.failed.push_back(s.name() + "/" + f);
+    timing_studies.push_back({{"name", s.name()},
+                              {"wall_seconds", outcome.sweep.wall_seconds},
+                              {"runs_trained", outcome.sweep.trained},
+                              {"runs_already_finished", outcome.sweep.skipped}});
+    const bool stopped = outcome.sweep.stopped;
+    result.studies.push_back(std::move(outcome));
+    if (stopped) {
+      result.stopped = true;
+      break;
+    }
+  }
+  result.wall_seconds = SecondsSince(start);
+  size_t trained = 0;
+  for (const StudyOutcome& o : result.studies) trained += o.sweep.trained;
+  if (!result.stopped && trained > 0) {
+    Json timing;
+    timing["wall_seconds"] = result.wall_seconds;
+    timing["jobs"] = options.jobs;
+    timing["studies"] = timing_studies;
+    WriteFileAtomic(options.out_dir / "timing.json", timing.dump(2) + "\n");
+  }
+  return result;
+}
+
+}  // namespace qpole

@@ -1,0 +1,89 @@
+// Reproducing the seed report: every study of a directory of study files
+// (configs/studies/), each swept into its own study directory of one
+// reproduction directory.
+//
+// A reproduction directory holds:
+//   reproduce.json      what was run: format, quick, seeds, the command, and
+//                       per study its name, file and directory (relative);
+//                       deterministic for a given command
+//   timing.json         wall time of the last reproduction that trained runs,
+//                       in total and per study (not deterministic, so kept
+//                       apart)
+//   <study name>/       a study directory (experiment/sweep.h)
+//   report.html         written by the report (report/study_report.h)
+//
+// Rerunning the same reproduction skips every finished run (RunSweep is
+// resumable), so an interrupted reproduction continues where it stopped.
+#ifndef QPOLE_EXPERIMENT_REPRODUCE_H_
+#define QPOLE_EXPERIMENT_REPRODUCE_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "experiment/sweep.h"
+
+namespace qpole {
+
+// The source tree qpole was built from (QPOLE_SOURCE_DIR at compile time).
+std::filesystem::path SourceDirectory();
+
+// `relative` (e.g. "configs/studies") under the current directory when it
+// exists there, else under SourceDirectory(). Returns the first candidate
+// that exists; throws Error naming both places when neither does.
+std::filesystem::path ResolveProjectPath(const std::filesystem::path& relative);
+
+// The study files (*.toml) directly in `dir`, sorted by file name. Throws
+// Error when `dir` is not a directory or holds no study file.
+std::vector<std::filesystem::path> ListStudyFiles(const std::filesystem::path& dir);
+
+struct ReproduceOptions {
+  std::filesystem::path studies_dir;  // study files; REQUIRES: non-empty
+  std::filesystem::path out_dir;      // the reproduction directory; REQUIRES: non-empty
+  // Seeds per point for every study; 0: each study's own count (quick_seeds
+  // with `quick`).
+  int64_t seeds = 10;
+  int jobs = 0;          // worker threads per sweep; 0: hardware_concurrency()
+  bool quick = false;    // each study's [quick] settings and quick_seeds
+  // Only the studies with these names (empty: all). An unknown name is an
+  // error.
+  std::vector<std::string> only;
+  bool progress = true;  // a line per study and each sweep's progress on stderr
+  // The command line recorded in reproduce.json (display only).
+  std::string command;
+  // As SweepOptions::keep_going: returning false stops after the current
+  // episodes; the next reproduction continues.
+  bool (*keep_going)() = nullptr;
+};
+
+struct StudyOutcome {
+  std::string name;
+  std::filesystem::path file;  // the study file
+  std::filesystem::path dir;   // its study directory
+  size_t points = 0;
+  size_t seeds = 0;
+  SweepResult sweep;
+};
+
+struct ReproduceResult {
+  std::vector<StudyOutcome> studies;  // in the order they ran
+  bool stopped = false;               // keep_going returned false
+  // "<study>/<run>: <message>" for every run stopped by a numerical fault.
+  std::vector<std::string> failed;
+  double wall_seconds = 0;
+};
+
+// Loads and validates every study first (so a bad study file fails before
+// any run), checks that no two share a name, then sweeps each (in file name
+// order) into out_dir/<study name>/ and aggregates it, and writes
+// reproduce.json and (when it trained runs and was not stopped) timing.json. Throws Error for a bad study file, a
+// duplicate study name, an unknown name in `only`, an out_dir that is not
+// empty and holds no reproduce.json (nothing is written then), a study
+// directory of another study, or an I/O error. Runs stopped by numerical
+// faults do not stop the reproduction: they are listed in `failed`.
+ReproduceResult RunReproduction(const ReproduceOptions& options);
+
+}  // namespace qpole
+
+#endif  // QPOLE_EXPERIMENT_REPRODUCE_H_

@@ -1,0 +1,150 @@
+// Running a directory of studies: each into its own study directory,
+// resumable (a second run trains nothing), checked before anything runs.
+#include "experiment/reproduce.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/io.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kRoot = QPOLE_SOURCE_DIR;
+
+class ReproduceTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::path(testing::TempDir()) /
+           ("qpole_reproduce_test_" +
+            std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_ / "studies");
+    WriteStudy("b_second.toml", "second", "[0.1, 0.5]");
+    WriteStudy("a_first.toml", "first", "[0.5]");
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void WriteStudy(const std::string& file, const std::string& name, const std::string& alphas) {
+    std::ofstream(dir_ / "studies" / file)
+        << "[study]\nname = \"" << name << "\"\nbase = \""
+        << (kRoot / "configs/seed/tabular.toml").string()
+        << "\"\nseeds = 5\nquick_seeds = 2\nkeep_checkpoints = false\n"
+           "[set]\n\"tabular.episodes\" = 400\n\"eval.episodes\" = 2\n"
+           "[axes]\n\"tabular.alpha\" = "
+        << alphas << "\n[quick]\n\"tabular.episodes\" = 40\n";
+  }
+
+  ReproduceOptions Options() const {
+    ReproduceOptions o;
+    o.studies_dir = dir_ / "studies";
+    o.out_dir = dir_ / "out";
+    o.quick = true;
+    o.seeds = 0;
+    o.jobs = 2;
+    o.progress = false;
+    o.command = "qpole reproduce --quick";
+    return o;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(ReproduceTest, ListStudyFilesSortsByFileName) {
+  std::ofstream(dir_ / "studies" / "notes.txt") << "not a study\n";
+  auto files = ListStudyFiles(dir_ / "studies");
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[0].filename(), "a_first.toml");
+  EXPECT_EQ(files[1].filename(), "b_second.toml");
+  fs::create_directories(dir_ / "none");
+  EXPECT_THROW(ListStudyFiles(dir_ / "none"), Error);
+  EXPECT_THROW(ListStudyFiles(dir_ / "missing"), Error);
+}
+
+TEST_F(ReproduceTest, RunsEveryStudyThenResumesWithoutTraining) {
+  ReproduceResult r = RunReproduction(Options());
+  ASSERT_EQ(r.studies.size(), 2u);
+  EXPECT_EQ(r.studies[0].name, "first");
+  EXPECT_EQ(r.studies[1].name, "second");
+  EXPECT_EQ(r.studies[0].sweep.trained, 2u);  // quick_seeds = 2, one point
+  EXPECT_EQ(r.studies[1].sweep.trained, 4u);
+  EXPECT_FALSE(r.stopped);
+  EXPECT_TRUE(r.failed.empty());
+  for (const char* f : {"reproduce.json", "timing.json", "first/summary.json",
+                        "second/summary.csv", "second/curves/p01.csv"}) {
+    EXPECT_TRUE(fs::exists(dir_ / "out" / f)) << f;
+  }
+  const std::string record = ReadFile(dir_ / "out/reproduce.json");
+  nlohmann::json j = nlohmann::json::parse(record);
+  EXPECT_EQ(j["command"], "qpole reproduce --quick");
+  EXPECT_EQ(j["quick"], true);
+  ASSERT_EQ(j["studies"].size(), 2u);
+  EXPECT_EQ(j["studies"][1]["dir"], "second");
+  const std::string summary = ReadFile(dir_ / "out/second/summary.json");
+
+  ReproduceResult again = RunReproduction(Options());
+  EXPECT_EQ(again.studies[0].sweep.trained, 0u);
+  EXPECT_EQ(again.studies[1].sweep.trained, 0u);
+  EXPECT_EQ(again.studies[1].sweep.skipped, 4u);
+  EXPECT_EQ(ReadFile(dir_ / "out/reproduce.json"), record);
+  EXPECT_EQ(ReadFile(dir_ / "out/second/summary.json"), summary);
+}
+
+TEST_F(ReproduceTest, SeedsAndOnly) {
+  ReproduceOptions o = Options();
+  o.seeds = 3;
+  o.only = {"second"};
+  ReproduceResult r = RunReproduction(o);
+  ASSERT_EQ(r.studies.size(), 1u);
+  EXPECT_EQ(r.studies[0].seeds, 3u);
+  EXPECT_EQ(r.studies[0].sweep.trained, 6u);
+  EXPECT_FALSE(fs::exists(dir_ / "out/first"));
+  o.only = {"third"};
+  try {
+    RunReproduction(o);
+    ADD_FAILURE() << "no error for an unknown study";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no study named 'third'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST_F(ReproduceTest, RefusesBadInputBeforeRunningAnything) {
+  // A directory that is not a reproduction's.
+  fs::create_directories(dir_ / "out");
+  std::ofstream(dir_ / "out" / "precious.txt") << "keep me\n";
+  EXPECT_THROW(RunReproduction(Options()), Error);
+  EXPECT_EQ(ReadFile(dir_ / "out" / "precious.txt"), "keep me\n");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "first"));
+  fs::remove_all(dir_ / "out");
+
+  // Two study files with one name.
+  WriteStudy("c_dup.toml", "first", "[0.1]");
+  EXPECT_THROW(RunReproduction(Options()), Error);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+  fs::remove(dir_ / "studies" / "c_dup.toml");
+
+  // A bad study file anywhere stops everything before the first run.
+  std::ofstream(dir_ / "studies" / "z_bad.toml")
+      << "[study]\nname = \"bad\"\nbase = \"" << (kRoot / "configs/seed/tabular.toml").string()
+      << "\"\nseeds = 2\n[axes]\n\"tabular.alpah\" = [0.1]\n";
+  EXPECT_THROW(RunReproduction(Options()), Error);
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+TEST(ResolveProjectPathTest, FallsBackToTheSourceTree) {
+  const fs::path cwd = fs::current_path();
+  fs::current_path(testing::TempDir());
+  const fs::path studies = ResolveProjectPath("configs/studies");
+  EXPECT_EQ(studies, SourceDirectory() / "configs/studies");
+  EXPECT_FALSE(ListStudyFiles(studies).empty());
+  EXPECT_THROW(ResolveProjectPath("configs/no_such_thing"), Error);
+  fs::current_path(cwd);
+}
+
+}  // namespace
+}  // namespace qpole
