@@ -1,0 +1,523 @@
+#include "report/findings.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "core/error.h"
+#include "core/random.h"
+#include "experiment/aggregate.h"
+
+namespace qpole {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Fmt(double v) { return FormatShort(v); }
+
+std::string Interval(const Estimate& e) { return "[" + Fmt(e.lower) + ", " + Fmt(e.upper) + "]"; }
+
+// Values with "better" meaning larger.
+std::vector<double> Oriented(const std::vector<double>& values, bool higher_is_better) {
+  std::vector<double> out = values;
+  if (!higher_is_better) {
+    for (double& v : out) v = -v;
+  }
+  return out;
+}
+
+Estimate Improvement(const PointSample& x, const PointSample& y, bool higher_is_better,
+                     const BootstrapOptions& options) {
+  const std::vector<double> xs = Oriented(x.values, higher_is_better);
+  const std::vector<double> ys = Oriented(y.values, higher_is_better);
+  return ProbabilityOfImprovementCi(ScoreMatrix::SingleTask(xs), ScoreMatrix::SingleTask(ys),
+                                    options);
+}
+
+bool AllFinite(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+// "label: mean 12.3 [10.1, 14.5], n = 10", or for censored values the median
+// and how many runs reached.
+std::string Describe(const PointSample& s, const BootstrapOptions& options) {
+  const size_t n = s.values.size();
+  if (!AllFinite(s.values)) {
+    size_t reached = 0;
+    for (double v : s.values) reached += std::isfinite(v) ? 1 : 0;
+    const double median = Median(s.values);
+    return s.label + ": median " + (std::isfinite(median) ? Fmt(median) : "not reached") + ", " +
+           std::to_string(reached) + "/" + std::to_string(n) + " runs reached";
+  }
+  Estimate m = StratifiedBootstrapCi(s.values, Aggregate::kMean, options);
+  return s.label + ": mean " + Fmt(m.point) + " " + Interval(m) + ", n = " + std::to_string(n);
+}
+
+// Makes `f` inconclusive when a sample has fewer than kMinRunsForVerdict
+// runs; returns whether it did.
+bool TooFewRuns(const std::vector<const PointSample*>& samples, Finding& f) {
+  for (const PointSample* s : samples) {
+    if (s->values.size() < kMinRunsForVerdict) {
+      f.verdict = Verdict::kInconclusive;
+      f.reason = "only " + std::to_string(s->values.size()) + " run(s) at " + s->label +
+                 "; a verdict needs at least " + std::to_string(kMinRunsForVerdict) +
+                 " per point";
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string PString(const Comparison& c) {
+  return "P(" + c.label + ") = " + Fmt(c.probability.point) + " " + Interval(c.probability);
+}
+
+// best: samples[index] against all others (higher_is_better as given); worst
+// is best with the orientation flipped.
+Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
+                     bool higher_is_better, const BootstrapOptions& bootstrap, bool best) {
+  QPOLE_CHECK_LT(index, samples.size());
+  QPOLE_CHECK_GE(samples.size(), size_t{2});
+  Finding f;
+  BootstrapOptions b = bootstrap;
+  for (const PointSample& s : samples) {
+    QPOLE_CHECK(!s.values.empty());
+    f.measured.push_back(Describe(s, b));
+    ++b.stream_index;
+  }
+  const bool oriented = best ? higher_is_better : !higher_is_better;
+  const char* verb = best ? " beats " : " is beaten by ";
+  std::vector<std::string> beaten_by, unclear;
+  double min_lower = 1.0;
+  for (size_t j = 0; j < samples.size(); ++j) {
+    if (j == index) continue;
+    Comparison c;
+    c.label = samples[index].label + (best ? " better than " : " worse than ") + samples[j].label;
+    c.probability = Improvement(samples[index], samples[j], oriented, b);
+    ++b.stream_index;
+    if (c.probability.upper < 0.5) {
+      beaten_by.push_back(samples[j].label);
+    } else if (!(c.probability.lower > 0.5)) {
+      unclear.push_back(samples[j].label);
+    }
+    min_lower = std::min(min_lower, c.probability.lower);
+    f.comparison_lines.push_back(PString(c));
+    f.comparisons.push_back(c);
+  }
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+    return s;
+  };
+  const std::string& me = samples[index].label;
+  std::vector<const PointSample*> all;
+  for (const PointSample& s : samples) all.push_back(&s);
+  if (TooFewRuns(all, f)) return f;
+  if (!beaten_by.empty()) {
+    f.verdict = Verdict::kDoesNotHold;
+    f.reason = best ? me + " is significantly worse than " + join(beaten_by)
+                    : me + " is significantly better than " + join(beaten_by);
+  } else if (!unclear.empty()) {
+    f.verdict = Verdict::kInconclusive;
+    f.reason = "no other point is significantly " + std::string(best ? "better" : "worse") +
+               " than " + me + ", but its difference from " + join(unclear) +
+               " is not significant (interval contains 1/2)";
+  } else {
+    f.verdict = Verdict::kHolds;
+    f.reason = me + std::string(verb) + "each of the " + std::to_string(samples.size() - 1) +
+               " other points significantly (lowest lower end " + Fmt(min_lower) + " > 1/2)";
+  }
+  return f;
+}
+
+ClaimKind ParseKind(const std::string& s, const std::string& where) {
+  if (s == "best") return ClaimKind::kBest;
+  if (s == "worst") return ClaimKind::kWorst;
+  if (s == "better") return ClaimKind::kBetter;
+  if (s == "ratio") return ClaimKind::kRatio;
+  if (s == "above") return ClaimKind::kAbove;
+  throw Error(where + ": kind = \"" + s +
+              "\" is not one of \"best\", \"worst\", \"better\", \"ratio\", \"above\"");
+}
+
+void FlattenSelector(const toml::table& t, const std::string& prefix, SettingValues& out,
+                     const std::string& where) {
+  for (const auto& [key, node] : t) {
+    const std::string name =
+        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    if (const toml::table* sub = node.as_table()) {
+      FlattenSelector(*sub, name, out, where);
+      continue;
+    }
+    // Round-trip through TOML text so the value parses exactly as a config
+    // value does.
+    std::ostringstream text;
+    text << "v = " << toml::node_view<const toml::node>(&node);
+    SettingValues v = ParseConfigValues(text.str());
+    if (!v.count("v")) throw Error(where + ": '" + name + "' has a value of an unsupported type");
+    out[name] = v.at("v");
+  }
+}
+
+}  // namespace
+
+std::string VerdictName(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kHolds: return "holds";
+    case Verdict::kDoesNotHold: return "does not hold";
+    case Verdict::kInconclusive: return "inconclusive";
+    case Verdict::kNotMeasured: return "not measured";
+  }
+  return "";
+}
+
+std::vector<Claim> LoadClaims(const fs::path& file) {
+  toml::table root;
+  try {
+    root = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw Error("'" + file.string() + "': invalid TOML: " + std::string(e.description()));
+  }
+  const std::string fname = "'" + file.string() + "'";
+  for (const auto& [key, node] : root) {
+    if (key.str() != "claim") {
+      throw Error(fname + ": unknown table '" + std::string(key.str()) + "' (only [[claim]])");
+    }
+  }
+  const toml::array* arr = root["claim"].as_array();
+  if (!arr) throw Error(fname + ": no [[claim]]");
+  static const std::set<std::string> kKeys = {
+      "id",    "text",  "figure", "study",     "metric",    "better",     "kind",
+      "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note"};
+  std::vector<Claim> claims;
+  std::set<std::string> ids;
+  for (size_t i = 0; i < arr->size(); ++i) {
+    const toml::table* t = (*arr)[i].as_table();
+    if (!t) throw Error(fname + ": claim " + std::to_string(i + 1) + " is not a table");
+    std::string where = fname + ", claim " + std::to_string(i + 1);
+    for (const auto& [key, node] : *t) {
+      if (!kKeys.count(std::string(key.str()))) {
+        throw Error(where + ": unknown key '" + std::string(key.str()) + "'");
+      }
+    }
+    auto str = [&](const char* key, bool required) -> std::string {
+      const toml::node* n = t->get(key);
+      if (!n) {
+        if (required) throw Error(where + ": missing '" + key + "'");
+        return "";
+      }
+      auto v = n->value_exact<std::string>();
+      if (!v) throw Error(where + ": '" + key + "' must be a string");
+      return *v;
+    };
+    auto num = [&](const char* key, double fallback) -> double {
+      const toml::node* n = t->get(key);
+      if (!n) return fallback;
+      auto v = n->value<double>();
+      if (!v || !std::isfinite(*v)) throw Error(where + ": '" + key + "' must be a finite number");
+      return *v;
+    };
+    auto selector = [&](const char* key) -> SettingValues {
+      SettingValues out;
+      const toml::node* n = t->get(key);
+      if (!n) return out;
+      const toml::table* sel = n->as_table();
+      if (!sel || sel->empty()) {
+        throw Error(where + ": '" + key + "' must be a non-empty table of config keys, e.g. " +
+                    key + " = { \"tabular.alpha\" = 0.5 }");
+      }
+      FlattenSelector(*sel, "", out, where);
+      return out;
+    };
+    Claim c;
+    c.id = str("id", true);
+    where += " ('" + c.id + "')";
+    if (!ids.insert(c.id).second) throw Error(where + ": duplicate id");
+    c.text = str("text", true);
+    c.figure = str("figure", false);
+    c.study = str("study", true);
+    c.metric = str("metric", true);
+    c.kind = ParseKind(str("kind", true), where);
+    const std::string better = str("better", false);
+    if (better.empty()) {
+      c.higher_is_better = !IsCensoredMetric(c.metric);
+    } else if (better == "higher" || better == "lower") {
+      c.higher_is_better = better == "higher";
+    } else {
+      throw Error(where + ": better = \"" + better + "\" is not \"higher\" or \"lower\"");
+    }
+    c.point = selector("point");
+    c.other = selector("other");
+    c.ratio = num("ratio", 2.0);
+    c.ratio_low = num("ratio_low", c.ratio);
+    c.ratio_high = num("ratio_high", c.ratio);
+    c.threshold = num("threshold", 0.0);
+    c.note = str("note", false);
+    const bool needs_point = c.kind != ClaimKind::kAbove;
+    const bool needs_other = c.kind == ClaimKind::kBetter || c.kind == ClaimKind::kRatio;
+    if (needs_point && c.point.empty()) throw Error(where + ": this kind needs 'point'");
+    if (needs_other && c.other.empty()) throw Error(where + ": this kind needs 'other'");
+    if (!needs_other && !c.other.empty()) throw Error(where + ": this kind takes no 'other'");
+    if (c.kind == ClaimKind::kRatio &&
+        !(c.ratio_low > 0 && c.ratio_low <= c.ratio && c.ratio <= c.ratio_high)) {
+      throw Error(where + ": needs 0 < ratio_low <= ratio <= ratio_high (have " +
+                  std::to_string(c.ratio_low) + ", " + std::to_string(c.ratio) + ", " +
+                  std::to_string(c.ratio_high) + ")");
+    }
+    if ((c.kind == ClaimKind::kRatio || c.kind == ClaimKind::kAbove) &&
+        IsCensoredMetric(c.metric)) {
+      throw Error(where + ": metric '" + c.metric + "' is censored; kind ratio/above needs a "
+                  "plain metric");
+    }
+    claims.push_back(std::move(c));
+  }
+  return claims;
+}
+
+Finding JudgeBest(const std::vector<PointSample>& samples, size_t index, bool higher_is_better,
+                  const BootstrapOptions& bootstrap) {
+  return JudgeExtreme(samples, index, higher_is_better, bootstrap, true);
+}
+
+Finding JudgeWorst(const std::vector<PointSample>& samples, size_t index,
+                   bool higher_is_better, const BootstrapOptions& bootstrap) {
+  return JudgeExtreme(samples, index, higher_is_better, bootstrap, false);
+}
+
+Finding JudgeBetter(const PointSample& point, const PointSample& other, bool higher_is_better,
+                    const BootstrapOptions& bootstrap) {
+  QPOLE_CHECK(!point.values.empty() && !other.values.empty());
+  Finding f;
+  BootstrapOptions b = bootstrap;
+  f.measured.push_back(Describe(point, b));
+  ++b.stream_index;
+  f.measured.push_back(Describe(other, b));
+  ++b.stream_index;
+  Comparison c;
+  c.label = point.label + " better than " + other.label;
+  c.probability = Improvement(point, other, higher_is_better, b);
+  f.comparison_lines.push_back(PString(c));
+  f.comparisons.push_back(c);
+  if (TooFewRuns({&point, &other}, f)) return f;
+  if (c.probability.lower > 0.5) {
+    f.verdict = Verdict::kHolds;
+    f.reason = point.label + " is significantly better than " + other.label +
+               " (interval above 1/2)";
+  } else if (c.probability.upper < 0.5) {
+    f.verdict = Verdict::kDoesNotHold;
+    f.reason = other.label + " is significantly better than " + point.label +
+               " (interval below 1/2)";
+  } else {
+    f.verdict = Verdict::kInconclusive;
+    f.reason = "the difference is not significant (interval contains 1/2)";
+  }
+  return f;
+}
+
+Finding JudgeRatio(const PointSample& point, const PointSample& other, double ratio_low,
+                   double ratio_high, const BootstrapOptions& bootstrap) {
+  QPOLE_CHECK(!point.values.empty() && !other.values.empty());
+  QPOLE_CHECK(AllFinite(point.values) && AllFinite(other.values));
+  QPOLE_CHECK_LE(ratio_low, ratio_high);
+  Finding f;
+  BootstrapOptions b = bootstrap;
+  f.measured.push_back(Describe(point, b));
+  ++b.stream_index;
+  f.measured.push_back(Describe(other, b));
+  ++b.stream_index;
+  QPOLE_CHECK_GE(b.resamples, 1);
+  // Independent resamples of both points, as ProbabilityOfImprovementCi draws.
+  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, b.stream_index);
+  std::vector<double> ratios(static_cast<size_t>(b.resamples));
+  const size_t na = point.values.size(), nb = other.values.size();
+  for (double& r : ratios) {
+    double sa = 0, sb = 0;
+    for (size_t i = 0; i < na; ++i) sa += point.values[rng.UniformInt(na)];
+    for (size_t i = 0; i < nb; ++i) sb += other.values[rng.UniformInt(nb)];
+    QPOLE_CHECK(sb > 0);
+    r = (sa / static_cast<double>(na)) / (sb / static_cast<double>(nb));
+  }
+  f.ratio.point = Mean(point.values) / Mean(other.values);
+  f.ratio.lower = Quantile(ratios, (1 - b.confidence) / 2);
+  f.ratio.upper = Quantile(ratios, (1 + b.confidence) / 2);
+  f.measured.push_back("ratio of means " + Fmt(f.ratio.point) + " " + Interval(f.ratio));
+  const std::string band = "[" + Fmt(ratio_low) + ", " + Fmt(ratio_high) + "]";
+  const bool meets = f.ratio.lower <= ratio_high && f.ratio.upper >= ratio_low;
+  if (TooFewRuns({&point, &other}, f)) return f;
+  if (!meets) {
+    f.verdict = Verdict::kDoesNotHold;
+    f.reason = "the ratio's interval " + Interval(f.ratio) + " lies outside " + band;
+  } else if (f.ratio.lower > 1) {
+    f.verdict = Verdict::kHolds;
+    f.reason = "the ratio's interval " + Interval(f.ratio) + " excludes 1 and meets " + band;
+  } else {
+    f.verdict = Verdict::kInconclusive;
+    f.reason = "the ratio's interval " + Interval(f.ratio) + " meets " + band +
+               " but also contains 1 (no significant improvement)";
+  }
+  return f;
+}
+
+Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
+                   const BootstrapOptions& bootstrap) {
+  QPOLE_CHECK(!samples.empty());
+  Finding f;
+  BootstrapOptions b = bootstrap;
+  std::vector<std::string> below, unclear;
+  for (const PointSample& s : samples) {
+    QPOLE_CHECK(!s.values.empty() && AllFinite(s.values));
+    Estimate m = StratifiedBootstrapCi(s.values, Aggregate::kMean, b);
+    ++b.stream_index;
+    f.measured.push_back(s.label + ": mean " + Fmt(m.point) + " " + Interval(m) + ", n = " +
+                         std::to_string(s.values.size()));
+    if (m.upper < threshold) {
+      below.push_back(s.label);
+    } else if (!(m.lower > threshold)) {
+      unclear.push_back(s.label);
+    }
+  }
+  const std::string t = Fmt(threshold);
+  std::vector<const PointSample*> all;
+  for (const PointSample& s : samples) all.push_back(&s);
+  if (TooFewRuns(all, f)) return f;
+  if (!below.empty()) {
+    f.verdict = Verdict::kDoesNotHold;
+    f.reason = "the mean's interval lies below " + t + " for " + below.front();
+  } else if (!unclear.empty()) {
+    f.verdict = Verdict::kInconclusive;
+    f.reason = "the mean's interval contains " + t + " for " + unclear.front();
+  } else {
+    f.verdict = Verdict::kHolds;
+    f.reason = "the mean's interval lies above " + t;
+  }
+  return f;
+}
+
+Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* study,
+                   const std::vector<std::string>& point_labels) {
+  Finding f;
+  if (!study) {
+    f.reason = "study '" + claim.study + "' was not run";
+    return f;
+  }
+  QPOLE_CHECK_EQ(point_labels.size(), study->points.size());
+  auto describe = [](const SettingValues& sel) {
+    std::string s;
+    for (const auto& [k, v] : sel) s += (s.empty() ? "" : ", ") + k + " = " + v.ToString();
+    return s;
+  };
+  auto find = [&](const SettingValues& sel) -> std::optional<size_t> {
+    auto p = study->FindPoint(sel);
+    if (!p) f.reason = "no single point of '" + claim.study + "' has " + describe(sel);
+    return p;
+  };
+  auto sample = [&](size_t p) -> std::optional<PointSample> {
+    PointSample s{point_labels[p], PointMetricValues(study->points[p], claim.metric)};
+    if (s.values.empty()) {
+      f.reason = "no finished run of " + point_labels[p] + " has metric '" + claim.metric + "'";
+      return std::nullopt;
+    }
+    return s;
+  };
+  BootstrapOptions b;
+  b.seed = kFindingsBootstrapSeed;
+  b.stream_index = static_cast<uint64_t>(claim_index) << 16;
+
+  switch (claim.kind) {
+    case ClaimKind::kBest:
+    case ClaimKind::kWorst: {
+      auto p = find(claim.point);
+      if (!p) return f;
+      if (study->points.size() < 2) {
+        f.reason = "study '" + claim.study + "' has only one point";
+        return f;
+      }
+      std::vector<PointSample> all;
+      for (size_t i = 0; i < study->points.size(); ++i) {
+        auto s = sample(i);
+        if (!s) return f;
+        all.push_back(*s);
+      }
+      return claim.kind == ClaimKind::kBest ? JudgeBest(all, *p, claim.higher_is_better, b)
+                                            : JudgeWorst(all, *p, claim.higher_is_better, b);
+    }
+    case ClaimKind::kBetter:
+    case ClaimKind::kRatio: {
+      auto p = find(claim.point);
+      if (!p) return f;
+      auto o = find(claim.other);
+      if (!o) return f;
+      auto sp = sample(*p);
+      if (!sp) return f;
+      auto so = sample(*o);
+      if (!so) return f;
+      if (claim.kind == ClaimKind::kBetter) {
+        return JudgeBetter(*sp, *so, claim.higher_is_better, b);
+      }
+      if (!AllFinite(sp->values) || !AllFinite(so->values) ||
+          std::any_of(so->values.begin(), so->values.end(), [](double v) { return v <= 0; })) {
+        f.reason = "a ratio needs finite values and a positive denominator in every run";
+        return f;
+      }
+      return JudgeRatio(*sp, *so, claim.ratio_low, claim.ratio_high, b);
+    }
+    case ClaimKind::kAbove: {
+      std::vector<PointSample> samples;
+      if (!claim.point.empty()) {
+        auto p = find(claim.point);
+        if (!p) return f;
+        auto s = sample(*p);
+        if (!s) return f;
+        samples.push_back(*s);
+      } else {
+        for (size_t i = 0; i < study->points.size(); ++i) {
+          auto s = sample(i);
+          if (!s) return f;
+          samples.push_back(*s);
+        }
+      }
+      for (const PointSample& s : samples) {
+        if (!AllFinite(s.values)) {
+          f.reason = "metric '" + claim.metric + "' is not finite in every run";
+          return f;
+        }
+      }
+      return JudgeAbove(samples, claim.threshold, b);
+    }
+  }
+  return f;
+}
+
+std::vector<std::string> VerdictRules() {
+  return {
+      "Every interval is a 95% stratified bootstrap percentile interval (Agarwal et al. 2021), "
+      "2000 resamples, with a fixed seed, so the verdicts are reproducible.",
+      "\"X beats Y\" is judged by the probability of improvement P(X > Y): the chance that a "
+      "random run of X scores better than a random run of Y (ties count 1/2). X significantly "
+      "beats Y when the interval of P(X > Y) lies above 1/2; Y significantly beats X when it "
+      "lies below 1/2.",
+      "best: holds when the point significantly beats every other point; does not hold when "
+      "some other point significantly beats it; inconclusive otherwise. worst: the same with "
+      "the roles swapped.",
+      "better: holds when the first point significantly beats the second; does not hold when "
+      "the second significantly beats the first; inconclusive otherwise.",
+      "ratio: from the interval of mean(first) / mean(second) (independent resamples): holds "
+      "when it excludes 1 and meets the claimed range; does not hold when it misses the range; "
+      "inconclusive otherwise.",
+      "above: holds when the interval of the mean lies above the threshold; does not hold when "
+      "it lies below; inconclusive otherwise.",
+      "Episodes to reach a 100-episode average (episodes_to_195/475) count a run that never "
+      "reached it as infinitely slow.",
+      "Every verdict needs at least " + std::to_string(kMinRunsForVerdict) +
+          " runs at each compared point; with fewer it is inconclusive (a percentile "
+          "bootstrap of 2 or 3 runs is overconfident).",
+      "Inconclusive means: not decided at this number of seeds; more seeds (--seeds) may "
+      "decide it.",
+  };
+}
+
+}  // namespace qpole

@@ -1,0 +1,139 @@
+// The seed report's findings as data (configs/claims.toml) and their
+// verdicts from a study's runs.
+//
+// A claim compares grid points of one study on one metric. Verdicts are
+// decided by 95% intervals, never by point estimates alone:
+//   "X beats Y" uses the probability of improvement P(X > Y) (Agarwal et al.
+//   2021, Sec. 4.3; ties count 1/2, "lower is better" metrics are negated)
+//   with its stratified bootstrap interval [lo, hi]:
+//     X significantly beats Y        when lo > 1/2
+//     Y significantly beats X        when hi < 1/2
+//   best   holds when the point significantly beats every other point; does
+//          not hold when some other point significantly beats it; otherwise
+//          inconclusive.
+//   worst  the same with the roles swapped.
+//   better holds when `point` significantly beats `other`; does not hold when
+//          `other` significantly beats `point`; otherwise inconclusive.
+//   ratio  from the bootstrap interval [lo, hi] of mean(point) / mean(other)
+//          (both resampled independently): holds when lo > 1 and [lo, hi]
+//          meets [ratio_low, ratio_high]; does not hold when [lo, hi] misses
+//          [ratio_low, ratio_high]; otherwise inconclusive.
+//   above  from the bootstrap interval [lo, hi] of the mean at the point (at
+//          every point when none is given): holds when lo > threshold (at
+//          every point); does not hold when hi < threshold (at some point);
+//          otherwise inconclusive.
+// Every verdict needs at least kMinRunsForVerdict runs at each point it
+// compares: with fewer, a percentile bootstrap is overconfident (two runs
+// each that never overlap give the interval [1, 1]), so the verdict is
+// inconclusive whatever the intervals say.
+// Censored metrics (episodes_to_*): a run that never reached the threshold
+// counts as +inf, which the probability of improvement handles by rank; they
+// may not be used with ratio or above.
+#ifndef QPOLE_REPORT_FINDINGS_H_
+#define QPOLE_REPORT_FINDINGS_H_
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "experiment/stats.h"
+#include "report/study_data.h"
+
+namespace qpole {
+
+enum class ClaimKind { kBest, kWorst, kBetter, kRatio, kAbove };
+
+// One claim of the seed report (see configs/claims.toml for the fields).
+struct Claim {
+  std::string id;
+  std::string text;
+  std::string figure;  // the seed report's figure number; "" beyond it
+  std::string study;
+  std::string metric;
+  bool higher_is_better = true;
+  ClaimKind kind = ClaimKind::kBest;
+  SettingValues point;  // best/worst/above: the point; better/ratio: the first
+  SettingValues other;  // better/ratio: the second point
+  double ratio = 2.0, ratio_low = 2.0, ratio_high = 2.0;  // ratio
+  double threshold = 0.0;                                 // above
+  std::string note;
+};
+
+// Reads a claims file. Throws Error naming the file, the claim and the key
+// for invalid TOML, an unknown key, a missing id/text/study/metric/kind, a
+// duplicate id, an unknown kind or `better`, a kind that lacks `point` or
+// `other`, or a ratio range that does not hold ratio_low <= ratio <=
+// ratio_high with ratio_low > 0.
+std::vector<Claim> LoadClaims(const std::filesystem::path& file);
+
+enum class Verdict { kHolds, kDoesNotHold, kInconclusive, kNotMeasured };
+
+// "holds", "does not hold", "inconclusive", "not measured".
+std::string VerdictName(Verdict verdict);
+
+// The values of one point: its label and one value per finished run (+inf
+// for a censored metric never reached).
+struct PointSample {
+  std::string label;
+  std::vector<double> values;
+};
+
+// One pairwise comparison behind a verdict.
+struct Comparison {
+  std::string label;     // "α = 0.5 vs α = 0.1"
+  Estimate probability;  // P(first beats second) with its interval
+};
+
+// Fewer runs than this at a compared point make any verdict inconclusive.
+inline constexpr size_t kMinRunsForVerdict = 5;
+
+struct Finding {
+  Verdict verdict = Verdict::kNotMeasured;
+  // What qpole measured, as short lines of text: per point its mean (or
+  // median for censored metrics) with the 95% interval, and for a ratio the
+  // ratio of means with its interval.
+  std::vector<std::string> measured;
+  // The probabilities of improvement the verdict rests on (best, worst,
+  // better), one line each in `comparison_lines`.
+  std::vector<Comparison> comparisons;
+  std::vector<std::string> comparison_lines;
+  Estimate ratio;     // kind ratio
+  std::string reason;  // one sentence: why this verdict
+};
+
+// Verdicts on plain samples (the rules in the file comment). `bootstrap`
+// gives the seed and first stream index; each interval uses its own stream
+// index from there. REQUIRES: index (and other) < samples.size(), every
+// sample non-empty, samples.size() >= 2 for best/worst.
+Finding JudgeBest(const std::vector<PointSample>& samples, size_t index,
+                  bool higher_is_better, const BootstrapOptions& bootstrap);
+Finding JudgeWorst(const std::vector<PointSample>& samples, size_t index,
+                   bool higher_is_better, const BootstrapOptions& bootstrap);
+Finding JudgeBetter(const PointSample& point, const PointSample& other,
+                    bool higher_is_better, const BootstrapOptions& bootstrap);
+// REQUIRES: finite values, mean(other) > 0 and so for every resample (all
+// other.values > 0).
+Finding JudgeRatio(const PointSample& point, const PointSample& other, double ratio_low,
+                   double ratio_high, const BootstrapOptions& bootstrap);
+// REQUIRES: finite values.
+Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
+                   const BootstrapOptions& bootstrap);
+
+// Judges `claim` on `study` (nullptr: the study was not run, kNotMeasured).
+// Also kNotMeasured, with the reason, when a point is not found, a point has
+// no finished run with the metric, or a ratio's denominator is not positive.
+// The bootstrap seed is fixed (kFindingsBootstrapSeed); `claim_index`
+// separates the streams of different claims.
+Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* study,
+                   const std::vector<std::string>& point_labels);
+
+// The seed of every findings bootstrap, so verdicts are reproducible.
+inline constexpr uint64_t kFindingsBootstrapSeed = 20231215;
+
+// The rules above as HTML-free sentences, for the report.
+std::vector<std::string> VerdictRules();
+
+}  // namespace qpole
+
+#endif  // QPOLE_REPORT_FINDINGS_H_

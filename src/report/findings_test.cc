@@ -1,0 +1,363 @@
+// Verdict rules on hand-made samples (a clear winner holds, a clear loser
+// does not, overlapping samples are inconclusive), claim selection on a
+// hand-made study, the claims file parser, and that the shipped
+// configs/claims.toml matches the shipped studies.
+#include "report/findings.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+
+#include "core/error.h"
+#include "experiment/study.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// n values start, start + step, ...
+std::vector<double> Range(double start, double step, int n) {
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i) v.push_back(start + step * i);
+  return v;
+}
+
+BootstrapOptions Boot() {
+  BootstrapOptions b;
+  b.seed = 7;
+  return b;
+}
+
+TEST(JudgeBestTest, ClearWinnerHolds) {
+  std::vector<PointSample> s = {{"low", Range(0, 1, 10)},
+                                {"high", Range(100, 1, 10)},
+                                {"mid", Range(50, 1, 10)}};
+  Finding f = JudgeBest(s, 1, true, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  ASSERT_EQ(f.comparisons.size(), 2u);
+  for (const Comparison& c : f.comparisons) {
+    EXPECT_DOUBLE_EQ(c.probability.point, 1.0);
+    EXPECT_GT(c.probability.lower, 0.5);
+  }
+  // Every point's line and every comparison's line are shown.
+  EXPECT_EQ(f.measured.size(), 3u);
+  EXPECT_EQ(f.comparison_lines.size(), 2u);
+}
+
+TEST(JudgeTest, TooFewRunsIsInconclusiveWhateverTheIntervals) {
+  // Two runs each, perfectly separated: the bootstrap interval of P is
+  // [1, 1], but two seeds decide nothing.
+  PointSample hi{"hi", {100, 101}}, lo{"lo", {0, 1}};
+  Finding f = JudgeBetter(hi, lo, true, Boot());
+  EXPECT_EQ(f.comparisons[0].probability.lower, 1.0);
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive);
+  EXPECT_NE(f.reason.find("only 2 run(s)"), std::string::npos) << f.reason;
+  EXPECT_EQ(JudgeBest({hi, lo}, 0, true, Boot()).verdict, Verdict::kInconclusive);
+  EXPECT_EQ(JudgeAbove({hi}, 0, Boot()).verdict, Verdict::kInconclusive);
+  EXPECT_EQ(JudgeRatio(hi, {"lo", {1, 2}}, 1, 1000, Boot()).verdict, Verdict::kInconclusive);
+  // Exactly kMinRunsForVerdict is enough.
+  PointSample hi5{"hi", Range(100, 1, kMinRunsForVerdict)};
+  PointSample lo5{"lo", Range(0, 1, kMinRunsForVerdict)};
+  EXPECT_EQ(JudgeBetter(hi5, lo5, true, Boot()).verdict, Verdict::kHolds);
+}
+
+TEST(JudgeBestTest, ClearLoserDoesNotHold) {
+  std::vector<PointSample> s = {{"low", Range(0, 1, 10)}, {"high", Range(100, 1, 10)}};
+  Finding f = JudgeBest(s, 0, true, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kDoesNotHold) << f.reason;
+  EXPECT_NE(f.reason.find("high"), std::string::npos);
+}
+
+TEST(JudgeBestTest, OverlappingIsInconclusive) {
+  std::vector<PointSample> s = {{"a", Range(1, 1, 10)}, {"b", Range(1.5, 1, 10)}};
+  EXPECT_EQ(JudgeBest(s, 0, true, Boot()).verdict, Verdict::kInconclusive);
+  EXPECT_EQ(JudgeBest(s, 1, true, Boot()).verdict, Verdict::kInconclusive);
+}
+
+TEST(JudgeBestTest, BeatsAllButOneIsInconclusive) {
+  // Clearly above "low", indistinguishable from "twin".
+  std::vector<PointSample> s = {{"me", Range(100, 1, 10)},
+                                {"low", Range(0, 1, 10)},
+                                {"twin", Range(100.5, 1, 10)}};
+  Finding f = JudgeBest(s, 0, true, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive) << f.reason;
+  EXPECT_NE(f.reason.find("twin"), std::string::npos);
+}
+
+TEST(JudgeBestTest, LowerIsBetterFlipsTheOrder) {
+  std::vector<PointSample> s = {{"fast", Range(10, 1, 8)}, {"slow", Range(90, 1, 8)}};
+  EXPECT_EQ(JudgeBest(s, 0, false, Boot()).verdict, Verdict::kHolds);
+  EXPECT_EQ(JudgeBest(s, 1, false, Boot()).verdict, Verdict::kDoesNotHold);
+}
+
+TEST(JudgeWorstTest, ClearLoserHoldsAndWinnerDoesNot) {
+  std::vector<PointSample> s = {{"low", Range(0, 1, 10)},
+                                {"high", Range(100, 1, 10)},
+                                {"mid", Range(50, 1, 10)}};
+  EXPECT_EQ(JudgeWorst(s, 0, true, Boot()).verdict, Verdict::kHolds);
+  EXPECT_EQ(JudgeWorst(s, 1, true, Boot()).verdict, Verdict::kDoesNotHold);
+  std::vector<PointSample> t = {{"a", Range(1, 1, 10)}, {"b", Range(1.5, 1, 10)}};
+  EXPECT_EQ(JudgeWorst(t, 0, true, Boot()).verdict, Verdict::kInconclusive);
+}
+
+TEST(JudgeBetterTest, ThreeOutcomes) {
+  PointSample hi{"hi", Range(100, 1, 10)}, lo{"lo", Range(0, 1, 10)};
+  PointSample a{"a", Range(1, 1, 10)}, b{"b", Range(1.5, 1, 10)};
+  EXPECT_EQ(JudgeBetter(hi, lo, true, Boot()).verdict, Verdict::kHolds);
+  EXPECT_EQ(JudgeBetter(lo, hi, true, Boot()).verdict, Verdict::kDoesNotHold);
+  EXPECT_EQ(JudgeBetter(a, b, true, Boot()).verdict, Verdict::kInconclusive);
+  EXPECT_EQ(JudgeBetter(lo, hi, false, Boot()).verdict, Verdict::kHolds);
+}
+
+TEST(JudgeBetterTest, CensoredRunsCountAsSlowest) {
+  // Episodes to a threshold, lower is better; +inf = never reached.
+  PointSample reached{"reached", Range(100, 10, 10)};
+  PointSample never{"never", std::vector<double>(10, kInf)};
+  Finding f = JudgeBetter(reached, never, false, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  EXPECT_NE(f.measured[1].find("0/10 runs reached"), std::string::npos) << f.measured[1];
+  // Half reached, half not, against all reached late: not decided.
+  std::vector<double> half = Range(10, 1, 5);
+  half.insert(half.end(), 5, kInf);
+  EXPECT_EQ(JudgeBetter({"half", half}, {"late", Range(500, 1, 10)}, false, Boot()).verdict,
+            Verdict::kInconclusive);
+}
+
+TEST(JudgeRatioTest, ThreeOutcomes) {
+  PointSample base{"two", Range(100, 1, 10)};
+  // Twice the base (small noise): the interval sits around 2.
+  Finding f = JudgeRatio({"three", Range(200, 2, 10)}, base, 1.5, 2.5, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  EXPECT_NEAR(f.ratio.point, 2.0, 0.05);
+  EXPECT_LT(f.ratio.lower, f.ratio.point);
+  EXPECT_GT(f.ratio.upper, f.ratio.point);
+  // The same as the base: ratio about 1, far from [1.5, 2.5].
+  EXPECT_EQ(JudgeRatio({"same", Range(100, 1, 10)}, base, 1.5, 2.5, Boot()).verdict,
+            Verdict::kDoesNotHold);
+  // Very noisy numerator: the interval meets [1.5, 2.5] and contains 1.
+  std::vector<double> noisy = {10, 400, 20, 350, 30, 300, 15, 380, 25, 60};
+  Finding g = JudgeRatio({"noisy", noisy}, base, 1.5, 2.5, Boot());
+  EXPECT_EQ(g.verdict, Verdict::kInconclusive) << g.reason;
+  EXPECT_LT(g.ratio.lower, 1.0);
+  EXPECT_GT(g.ratio.upper, 1.5);
+}
+
+TEST(JudgeAboveTest, ThreeOutcomes) {
+  EXPECT_EQ(JudgeAbove({{"pos", Range(4, 0.2, 10)}}, 0.0, Boot()).verdict, Verdict::kHolds);
+  EXPECT_EQ(JudgeAbove({{"neg", Range(-6, 0.2, 10)}}, 0.0, Boot()).verdict,
+            Verdict::kDoesNotHold);
+  EXPECT_EQ(JudgeAbove({{"mixed", Range(-4.5, 1, 10)}}, 0.0, Boot()).verdict,
+            Verdict::kInconclusive);
+  // Several points: one below decides "does not hold".
+  EXPECT_EQ(JudgeAbove({{"pos", Range(4, 0.2, 10)}, {"neg", Range(-6, 0.2, 10)}}, 0.0, Boot())
+                .verdict,
+            Verdict::kDoesNotHold);
+}
+
+TEST(JudgeTest, SameInputsSameIntervals) {
+  PointSample a{"a", Range(1, 1, 10)}, b{"b", Range(1.5, 1, 10)};
+  Finding f1 = JudgeBetter(a, b, true, Boot()), f2 = JudgeBetter(a, b, true, Boot());
+  EXPECT_EQ(f1.measured, f2.measured);
+  EXPECT_EQ(f1.comparisons[0].probability.lower, f2.comparisons[0].probability.lower);
+}
+
+// A study with points alpha = 0.1, 0.5, 1.0 and hand-made run summaries.
+StudyData HandMadeStudy() {
+  StudyData d;
+  d.name = "hand";
+  const double alphas[] = {0.1, 0.5, 1.0};
+  const double centre[] = {100, 300, 20};
+  for (size_t p = 0; p < 3; ++p) {
+    PointData pt;
+    pt.id = "p0" + std::to_string(p);
+    pt.index = p;
+    pt.label = "tabular.alpha=" + std::to_string(alphas[p]);
+    pt.config = ParseConfigValues("[tabular]\nalpha = " + std::to_string(alphas[p]) +
+                                  "\nbins = [20, 50]\n[dqn]\ndouble_q = \"none\"\n");
+    for (int s = 0; s < 8; ++s) {
+      nlohmann::ordered_json j;
+      j["final_avg_return"] = centre[p] + s;
+      j["auc"] = centre[p] / 2 + s;
+      j["avg_195"] = {{"reached", p == 1}, {"episode", p == 1 ? 50 + s : 0}, {"env_steps", 0}};
+      pt.run_summaries.push_back(j);
+      pt.run_ids.push_back(pt.id + "-s00" + std::to_string(s));
+    }
+    d.points.push_back(pt);
+  }
+  return d;
+}
+
+Claim MakeClaim(ClaimKind kind, const std::string& metric, double alpha) {
+  Claim c;
+  c.id = "c";
+  c.text = "text";
+  c.study = "hand";
+  c.metric = metric;
+  c.kind = kind;
+  c.point = ParseConfigValues("tabular.alpha = " + std::to_string(alpha));
+  return c;
+}
+
+const std::vector<std::string> kLabels = {"α = 0.1", "α = 0.5", "α = 1"};
+
+TEST(JudgeClaimTest, SelectsPointsByConfigValue) {
+  const StudyData d = HandMadeStudy();
+  EXPECT_EQ(JudgeClaim(MakeClaim(ClaimKind::kBest, "final_avg_return", 0.5), 0, &d, kLabels)
+                .verdict,
+            Verdict::kHolds);
+  EXPECT_EQ(JudgeClaim(MakeClaim(ClaimKind::kBest, "final_avg_return", 0.1), 0, &d, kLabels)
+                .verdict,
+            Verdict::kDoesNotHold);
+  EXPECT_EQ(JudgeClaim(MakeClaim(ClaimKind::kWorst, "final_avg_return", 1.0), 0, &d, kLabels)
+                .verdict,
+            Verdict::kHolds);
+  // An integer in the claim selects a float config value.
+  Claim one = MakeClaim(ClaimKind::kWorst, "auc", 1.0);
+  one.point = ParseConfigValues("tabular.alpha = 1");
+  EXPECT_EQ(JudgeClaim(one, 0, &d, kLabels).verdict, Verdict::kHolds);
+  // Censored: only alpha = 0.5 reaches 195; lower is better.
+  Claim fast = MakeClaim(ClaimKind::kBest, "episodes_to_195", 0.5);
+  fast.higher_is_better = false;
+  Finding f = JudgeClaim(fast, 0, &d, kLabels);
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  // The labels given are the ones shown.
+  EXPECT_NE(f.measured[1].find("α = 0.5"), std::string::npos);
+}
+
+TEST(JudgeClaimTest, RatioAndAboveAndBetter) {
+  const StudyData d = HandMadeStudy();
+  Claim r = MakeClaim(ClaimKind::kRatio, "final_avg_return", 0.5);
+  r.other = ParseConfigValues("tabular.alpha = 0.1");
+  r.ratio = 3.0;
+  r.ratio_low = 2.5;
+  r.ratio_high = 3.5;
+  EXPECT_EQ(JudgeClaim(r, 0, &d, kLabels).verdict, Verdict::kHolds);
+  Claim b = MakeClaim(ClaimKind::kBetter, "auc", 0.1);
+  b.other = ParseConfigValues("tabular.alpha = 0.5");
+  EXPECT_EQ(JudgeClaim(b, 0, &d, kLabels).verdict, Verdict::kDoesNotHold);
+  Claim a = MakeClaim(ClaimKind::kAbove, "final_avg_return", 0.1);
+  a.point.clear();  // every point
+  a.threshold = 50;
+  EXPECT_EQ(JudgeClaim(a, 0, &d, kLabels).verdict, Verdict::kDoesNotHold);  // alpha = 1: 20
+  a.threshold = 10;
+  EXPECT_EQ(JudgeClaim(a, 0, &d, kLabels).verdict, Verdict::kHolds);
+}
+
+TEST(JudgeClaimTest, NotMeasured) {
+  const StudyData d = HandMadeStudy();
+  Claim c = MakeClaim(ClaimKind::kBest, "final_avg_return", 0.3);
+  Finding f = JudgeClaim(c, 0, &d, kLabels);
+  EXPECT_EQ(f.verdict, Verdict::kNotMeasured);
+  EXPECT_NE(f.reason.find("tabular.alpha = 0.3"), std::string::npos) << f.reason;
+  EXPECT_EQ(JudgeClaim(MakeClaim(ClaimKind::kBest, "q_bias", 0.5), 0, &d, kLabels).verdict,
+            Verdict::kNotMeasured);
+  Finding missing = JudgeClaim(c, 0, nullptr, {});
+  EXPECT_EQ(missing.verdict, Verdict::kNotMeasured);
+  EXPECT_NE(missing.reason.find("not run"), std::string::npos);
+  // A selector that matches several points is not a point.
+  Claim several = c;
+  several.point = ParseConfigValues("dqn.double_q = \"none\"");
+  EXPECT_EQ(JudgeClaim(several, 0, &d, kLabels).verdict, Verdict::kNotMeasured);
+}
+
+fs::path WriteTemp(const std::string& name, const std::string& text) {
+  const fs::path p = fs::path(testing::TempDir()) / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(LoadClaimsTest, ParsesEveryField) {
+  const fs::path f = WriteTemp("claims_ok.toml", R"(
+[[claim]]
+id = "x"
+text = "3 layers double 2"
+figure = "7"
+study = "s"
+metric = "final_avg_return"
+kind = "ratio"
+point = { "dqn.hidden" = [24, 24, 24] }
+other = { dqn.hidden = [24, 24] }
+ratio = 2.0
+ratio_low = 1.5
+ratio_high = 2.5
+note = "n"
+
+[[claim]]
+id = "y"
+text = "fast"
+study = "s"
+metric = "episodes_to_195"
+kind = "best"
+point = { "tabular.alpha" = 0.5 }
+)");
+  std::vector<Claim> c = LoadClaims(f);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(c[0].kind, ClaimKind::kRatio);
+  EXPECT_EQ(c[0].point.at("dqn.hidden").ToString(), "[24, 24, 24]");
+  EXPECT_EQ(c[0].other.at("dqn.hidden").ToString(), "[24, 24]");  // dotted key
+  EXPECT_EQ(c[0].ratio_low, 1.5);
+  EXPECT_TRUE(c[0].higher_is_better);
+  EXPECT_FALSE(c[1].higher_is_better);  // censored default
+  EXPECT_EQ(c[1].figure, "");
+}
+
+TEST(LoadClaimsTest, BadInputIsAnErrorNamingTheProblem) {
+  auto expect_error = [](const std::string& body, const std::string& needle) {
+    const fs::path f = WriteTemp("claims_bad.toml", body);
+    try {
+      LoadClaims(f);
+      ADD_FAILURE() << "no error for: " << body;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  const std::string head = "[[claim]]\nid = \"a\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"auc\"\n";
+  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\ncolour = 1\n", "unknown key 'colour'");
+  expect_error(head + "kind = \"greatest\"\npoint = { x = 1 }\n", "\"greatest\"");
+  expect_error(head + "kind = \"better\"\npoint = { x = 1 }\n", "needs 'other'");
+  expect_error(head + "kind = \"best\"\n", "needs 'point'");
+  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\nbetter = \"more\"\n", "\"more\"");
+  expect_error(head + "kind = \"ratio\"\npoint = { x = 1 }\nother = { x = 2 }\nratio_low = 3\n",
+               "ratio_low <= ratio");
+  expect_error("[[claim]]\ntext = \"t\"\n", "missing 'id'");
+  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\n" + head +
+                   "kind = \"best\"\npoint = { x = 1 }\n",
+               "duplicate id");
+  expect_error("[[claim]\n", "invalid TOML");
+}
+
+// The shipped claims name shipped studies, and every selector picks exactly
+// one point of its study.
+TEST(ShippedClaimsTest, EveryClaimSelectsPointsOfAShippedStudy) {
+  const fs::path root = QPOLE_SOURCE_DIR;
+  const std::vector<Claim> claims = LoadClaims(root / "configs/claims.toml");
+  EXPECT_GE(claims.size(), 10u);
+  for (const Claim& c : claims) {
+    SCOPED_TRACE(c.id);
+    const fs::path file = root / "configs/studies" / (c.study + ".toml");
+    ASSERT_TRUE(fs::exists(file)) << file;
+    const Study study = Study::Load(file);
+    EXPECT_EQ(study.name(), c.study);
+    StudyData d;
+    d.name = study.name();
+    for (size_t p = 0; p < study.points().size(); ++p) {
+      PointData pt;
+      pt.index = p;
+      pt.config = ParseConfigValues(study.PointConfig(p));
+      d.points.push_back(pt);
+    }
+    if (!c.point.empty()) {
+      EXPECT_TRUE(d.FindPoint(c.point).has_value());
+    }
+    if (!c.other.empty()) {
+      EXPECT_TRUE(d.FindPoint(c.other).has_value());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace qpole

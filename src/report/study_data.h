@@ -1,0 +1,97 @@
+// A study directory (experiment/sweep.h) as the report reads it: its
+// study.json, its summary.json (experiment/aggregate.h) and each finished
+// run's summary.json, with lookups by config value.
+#ifndef QPOLE_REPORT_STUDY_DATA_H_
+#define QPOLE_REPORT_STUDY_DATA_H_
+
+#include <cstddef>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace qpole {
+
+// A config value as the report compares and prints it: numbers (integer or
+// float alike) compare by value, strings and booleans exactly, arrays
+// element by element.
+struct SettingValue {
+  enum class Kind { kNumber, kString, kBool, kArray };
+  Kind kind = Kind::kNumber;
+  double number = 0;
+  std::string string;
+  bool boolean = false;
+  std::vector<SettingValue> elements;
+
+  bool operator==(const SettingValue& other) const;
+  // "0.5", "0.0002", "symmetric", "true", "[24, 24]".
+  std::string ToString() const;
+  // From a JSON value (number, string, bool, array of them). Throws Error
+  // for other kinds.
+  static SettingValue FromJson(const nlohmann::ordered_json& value);
+};
+
+// Dotted config keys and their values, e.g. "tabular.alpha" -> 0.5.
+using SettingValues = std::map<std::string, SettingValue>;
+
+// Every key of a TOML config text (tables flattened to dotted keys).
+// Throws Error when the text is not TOML.
+SettingValues ParseConfigValues(const std::string& toml_text);
+
+struct PointData {
+  std::string id;      // "p03"
+  size_t index = 0;
+  std::string label;   // the sweep's label, e.g. "tabular.alpha=0.5"
+  nlohmann::ordered_json axes;  // {key: value}
+  SettingValues config;          // the point's resolved config
+  std::string curve_file;       // relative to the study directory; "" if none
+  std::vector<std::string> run_ids;  // finished runs, in seed order
+  // Each finished run's summary.json, parsed, in run_ids order.
+  std::vector<nlohmann::ordered_json> run_summaries;
+  // The point's entry of the study's summary.json (metrics with statistics).
+  nlohmann::ordered_json summary;
+};
+
+struct StudyData {
+  std::filesystem::path dir;
+  std::string name;
+  std::string description;
+  nlohmann::ordered_json study;    // study.json
+  nlohmann::ordered_json summary;  // summary.json
+  std::vector<PointData> points;
+  size_t runs_planned = 0;
+  size_t runs_finished = 0;
+
+  // The point whose config has every (key, value) of `selector`, or nullopt
+  // when none or several do.
+  std::optional<size_t> FindPoint(const SettingValues& selector) const;
+};
+
+// Whether `dir` is a study directory (holds study.json).
+bool IsStudyDirectory(const std::filesystem::path& dir);
+
+// Reads a study directory. Its summary.json must exist and cover the runs
+// finished (run AggregateStudy first). Throws Error naming the file for a
+// missing or malformed study.json, summary.json or run summary.
+StudyData LoadStudyData(const std::filesystem::path& dir);
+
+// One run's value of `metric` (experiment/aggregate.h ReadMetric): nullopt
+// when the run's summary lacks it; +inf for a censored metric never reached.
+std::optional<double> RunMetricValue(const nlohmann::ordered_json& run_summary,
+                                     const std::string& metric);
+
+// The values of `metric` over a point's finished runs that have it, in seed
+// order (+inf for a censored metric never reached).
+std::vector<double> PointMetricValues(const PointData& point, const std::string& metric);
+
+// A number as the report prints it: about four significant digits, no
+// exponent for ordinary magnitudes ("1234", "195.3", "12.35", "0.0123"),
+// "inf"/"-inf"/"nan" for non-finite values.
+std::string FormatShort(double value);
+
+}  // namespace qpole
+
+#endif  // QPOLE_REPORT_STUDY_DATA_H_
