@@ -1,0 +1,710 @@
+#include "report/study_figures.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <set>
+#include <toml++/toml.h>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "experiment/aggregate.h"
+#include "experiment/stats.h"
+
+namespace qpole {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+// Curves are drawn with at most this many points per series (every k-th
+// episode, the last one always kept): a rolling-100 mean is smooth, and
+// 10,000-point series would make the SVGs needlessly large.
+constexpr size_t kMaxCurvePoints = 1000;
+// Targets are averaged into at most this many bins of consecutive updates.
+constexpr size_t kMaxTargetBins = 400;
+
+// Columns `names` of a CSV file with a header row, as numbers ("" or a
+// non-number reads as NaN).
+std::vector<std::vector<double>> ReadCsvColumns(const fs::path& file,
+                                                const std::vector<std::string>& names) {
+  const std::string text = ReadFile(file);
+  size_t pos = text.find('\n');
+  if (pos == std::string::npos) throw Error("'" + file.string() + "' has no header row");
+  std::vector<std::string> header;
+  {
+    const std::string h = text.substr(0, pos);
+    size_t s = 0;
+    while (s <= h.size()) {
+      size_t e = h.find(',', s);
+      if (e == std::string::npos) e = h.size();
+      header.push_back(h.substr(s, e - s));
+      s = e + 1;
+    }
+  }
+  std::vector<size_t> cols;
+  for (const std::string& n : names) {
+    auto it = std::find(header.begin(), header.end(), n);
+    if (it == header.end()) throw Error("'" + file.string() + "' has no '" + n + "' column");
+    cols.push_back(static_cast<size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> out(names.size());
+  ++pos;
+  std::vector<double> row(header.size());
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    if (end == pos) {
+      pos = end + 1;
+      continue;
+    }
+    std::fill(row.begin(), row.end(), std::numeric_limits<double>::quiet_NaN());
+    size_t col = 0, s = pos;
+    while (s <= end && col < row.size()) {
+      size_t e = text.find(',', s);
+      if (e == std::string::npos || e > end) e = end;
+      double v;
+      auto r = std::from_chars(text.data() + s, text.data() + e, v);
+      if (r.ec == std::errc() && r.ptr == text.data() + e) row[col] = v;
+      ++col;
+      s = e + 1;
+    }
+    for (size_t i = 0; i < cols.size(); ++i) out[i].push_back(row[cols[i]]);
+    pos = end + 1;
+  }
+  return out;
+}
+
+// Indices 0, k, 2k, ... and always the last one, at most about `max` of them.
+std::vector<size_t> Decimate(size_t n, size_t max) {
+  std::vector<size_t> idx;
+  if (n == 0) return idx;
+  const size_t step = (n + max - 1) / max;
+  for (size_t i = 0; i < n; i += step) idx.push_back(i);
+  if (idx.back() != n - 1) idx.push_back(n - 1);
+  return idx;
+}
+
+std::string KindName(FigureKind k) {
+  switch (k) {
+    case FigureKind::kCurves: return "curves";
+    case FigureKind::kMetric: return "metric";
+    case FigureKind::kTargets: return "targets";
+    case FigureKind::kQVsReturn: return "q-vs-return";
+  }
+  return "";
+}
+
+std::string TwoDigits(size_t i) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%02zu", i);
+  return buf;
+}
+
+// The value of config key `key` at a point, named by spec.names.
+std::string NamedValue(const StudySpec& spec, const PointData& p, const std::string& key) {
+  auto it = p.config.find(key);
+  if (it == p.config.end()) return "";
+  const std::string v = it->second.ToString();
+  auto n = spec.names.find(key);
+  if (n != spec.names.end()) {
+    auto m = n->second.find(v);
+    if (m != n->second.end()) return m->second;
+  }
+  return v;
+}
+
+// Mean of `metric` at a point with its 95% interval: from summary.json when
+// it summarises the metric, else bootstrapped here. nullopt when no finished
+// run has it.
+std::optional<Estimate> PointMean(const StudyData& study, const PointData& p,
+                                  const std::string& metric, uint64_t stream) {
+  const Json& metrics = p.summary.contains("metrics") ? p.summary.at("metrics") : Json();
+  if (metrics.is_object() && metrics.contains(metric)) {
+    const Json& m = metrics.at(metric);
+    if (m.contains("mean") && m.at("mean").is_number() && m.at("mean_ci").is_array() &&
+        m.at("mean_ci")[0].is_number()) {
+      return Estimate{m.at("mean").get<double>(), m.at("mean_ci")[0].get<double>(),
+                      m.at("mean_ci")[1].get<double>()};
+    }
+  }
+  std::vector<double> v = PointMetricValues(p, metric);
+  if (v.empty()) return std::nullopt;
+  for (double x : v) {
+    if (!std::isfinite(x)) return std::nullopt;
+  }
+  BootstrapOptions b;
+  b.seed = kFigureBootstrapSeed;
+  b.stream_index = stream;
+  (void)study;
+  return StratifiedBootstrapCi(v, Aggregate::kMean, b);
+}
+
+void AddThresholds(const FigureSpec& spec, double y_max, Figure& fig) {
+  for (double t : spec.thresholds) {
+    if (t <= y_max * 1.6) {
+      fig.reference_lines.push_back({t, FormatNumber(t)});
+    }
+  }
+}
+
+struct CurveData {
+  std::vector<double> episode, mean, lower, upper, env_steps;
+};
+
+CurveData ReadCurve(const StudyData& study, const PointData& p) {
+  auto cols = ReadCsvColumns(study.dir / p.curve_file,
+                             {"episode", "mean", "lower", "upper", "env_steps_mean"});
+  return {cols[0], cols[1], cols[2], cols[3], cols[4]};
+}
+
+// Mean over the point's runs of the rolling max and min of the return (the
+// seed report's Figure 2 shows both beside the average).
+std::pair<std::vector<double>, std::vector<double>> RollingMaxMin(const StudyData& study,
+                                                                  const PointData& p,
+                                                                  size_t window) {
+  std::vector<std::vector<double>> maxes, mins;
+  size_t length = std::numeric_limits<size_t>::max();
+  for (const std::string& run : p.run_ids) {
+    auto cols = ReadCsvColumns(study.dir / "runs" / run / "episodes.csv", {"return"});
+    maxes.push_back(RollingMax(cols[0], window));
+    mins.push_back(RollingMin(cols[0], window));
+    length = std::min(length, cols[0].size());
+  }
+  std::vector<double> mx(length, 0.0), mn(length, 0.0);
+  for (size_t r = 0; r < maxes.size(); ++r) {
+    for (size_t i = 0; i < length; ++i) {
+      mx[i] += maxes[r][i] / static_cast<double>(maxes.size());
+      mn[i] += mins[r][i] / static_cast<double>(mins.size());
+    }
+  }
+  return {mx, mn};
+}
+
+Series CurveSeries(const std::string& name, const CurveData& c, bool env_steps) {
+  Series s;
+  s.name = name;
+  for (size_t i : Decimate(c.mean.size(), kMaxCurvePoints)) {
+    s.x.push_back(env_steps ? c.env_steps[i] : c.episode[i]);
+    s.y.push_back(c.mean[i]);
+    s.lower.push_back(c.lower[i]);
+    s.upper.push_back(c.upper[i]);
+  }
+  return s;
+}
+
+class Drawer {
+ public:
+  Drawer(const StudyData& study, const StudySpec& spec, const std::vector<std::string>& labels,
+         const fs::path& dir, const FigureOptions& options)
+      : study_(study), spec_(spec), labels_(labels), dir_(dir), options_(options) {}
+
+  std::vector<DrawnFigure> DrawAll() {
+    for (size_t i = 0; i < spec_.figures.size(); ++i) {
+      const FigureSpec& f = spec_.figures[i];
+      const std::string base = TwoDigits(i + 1) + "-" + KindName(f.kind);
+      switch (f.kind) {
+        case FigureKind::kCurves: Curves(f, base); break;
+        case FigureKind::kMetric: Metric(f, base, i); break;
+        case FigureKind::kTargets: Targets(f, base); break;
+        case FigureKind::kQVsReturn: QVsReturn(f, base, i); break;
+      }
+    }
+    return std::move(out_);
+  }
+
+ private:
+  void Emit(const FigureSpec& spec, Figure fig, const std::string& basename, bool panel = false) {
+    DrawnFigure d;
+    d.spec = &spec;
+    d.title = fig.title;
+    d.basename = basename;
+    d.panel = panel;
+    WriteFigure(fig, dir_, basename, options_);
+    d.png = dir_ / (basename + ".png");
+    d.drawn = true;
+    out_.push_back(std::move(d));
+  }
+
+  void Skip(const FigureSpec& spec, const std::string& basename, const std::string& note) {
+    DrawnFigure d;
+    d.spec = &spec;
+    d.title = spec.title;
+    d.basename = basename;
+    d.note = note;
+    out_.push_back(std::move(d));
+  }
+
+  Figure Base(const FigureSpec& spec) const {
+    Figure fig;
+    fig.title = spec.title;
+    fig.x_label = spec.x_label;
+    fig.y_label = spec.y_label;
+    return fig;
+  }
+
+  void Curves(const FigureSpec& spec, const std::string& base) {
+    const bool steps = spec.x == "env_steps";
+    std::vector<std::pair<size_t, CurveData>> curves;
+    for (const PointData& p : study_.points) {
+      if (!p.curve_file.empty()) curves.emplace_back(p.index, ReadCurve(study_, p));
+    }
+    if (curves.empty()) return Skip(spec, base, "no finished run yet");
+    double y_min = 0, y_max = 1;
+    for (const auto& [p, c] : curves) {
+      for (double v : c.upper) y_max = std::max(y_max, v);
+      for (double v : c.lower) y_min = std::min(y_min, v);
+    }
+    if (spec.per_point) {
+      for (const auto& [p, c] : curves) {
+        Figure fig = Base(spec);
+        fig.title = spec.title + ": " + labels_[p];
+        fig.series.push_back(CurveSeries(
+            "mean over " + std::to_string(study_.points[p].run_ids.size()) +
+                " seeds (95% band)", c, steps));
+        fig.y_range = AxisRange{y_min, y_max * 1.05};
+        AddThresholds(spec, y_max, fig);
+        Emit(spec, fig, base + "-" + study_.points[p].id, true);
+      }
+      return;
+    }
+    Figure fig = Base(spec);
+    for (const auto& [p, c] : curves) {
+      std::string name = labels_[p];
+      if (spec.minmax) name = "average over 100 episodes (mean over seeds, 95% band)";
+      fig.series.push_back(CurveSeries(name, c, steps));
+      if (spec.minmax) {
+        const PointData& pd = study_.points[p];
+        const int64_t window = pd.summary.contains("curve") && pd.summary.at("curve").is_object()
+                                   ? pd.summary.at("curve").value("window", int64_t{100})
+                                   : 100;
+        auto [mx, mn] = RollingMaxMin(study_, pd, static_cast<size_t>(std::max<int64_t>(window, 1)));
+        Series smax, smin;
+        smax.name = "maximum over 100 episodes (mean over seeds)";
+        smin.name = "minimum over 100 episodes (mean over seeds)";
+        for (size_t i : Decimate(std::min(mx.size(), c.mean.size()), kMaxCurvePoints)) {
+          const double x = steps ? c.env_steps[i] : c.episode[i];
+          smax.x.push_back(x);
+          smax.y.push_back(mx[i]);
+          smin.x.push_back(x);
+          smin.y.push_back(mn[i]);
+          y_max = std::max(y_max, mx[i]);
+        }
+        if (!smax.x.empty()) {
+          fig.series.push_back(smax);
+          fig.series.push_back(smin);
+        }
+      }
+    }
+    AddThresholds(spec, y_max, fig);
+    Emit(spec, fig, base);
+  }
+
+  void Metric(const FigureSpec& spec, const std::string& base, size_t figure_index) {
+    const Json& axes = study_.study.at("axes");
+    std::string axis = spec.axis;
+    if (axis.empty() && !axes.empty()) axis = axes[0].at("key").get<std::string>();
+    // Numeric x when every point's value of the axis is a number.
+    bool numeric = !axis.empty();
+    for (const PointData& p : study_.points) {
+      auto it = p.config.find(axis);
+      if (it == p.config.end() || it->second.kind != SettingValue::Kind::kNumber) numeric = false;
+      if (numeric && spec.log_x && it->second.number <= 0) numeric = false;
+    }
+    // Series: one per combination of the other axes' values.
+    std::vector<std::string> other_axes;
+    for (const Json& a : axes) {
+      const std::string k = a.at("key").get<std::string>();
+      if (k != axis) other_axes.push_back(k);
+    }
+    std::vector<std::string> series_keys;
+    std::map<std::string, Series> series;
+    Figure fig = Base(spec);
+    fig.log_x = numeric && spec.log_x;
+    std::vector<std::string> categories;
+    double y_max = 0, x_min = 0, x_max = 0;
+    bool any = false;
+    for (const PointData& p : study_.points) {
+      auto est = PointMean(study_, p, spec.metric, (figure_index << 16) + p.index);
+      if (!est) continue;
+      std::string group;
+      for (const std::string& k : other_axes) {
+        group += (group.empty() ? "" : ", ") + k + " = " + NamedValue(spec_, p, k);
+      }
+      if (!series.count(group)) {
+        series_keys.push_back(group);
+        Series s;
+        s.name = group.empty() ? "mean over seeds, 95% bootstrap interval" : group;
+        s.style = SeriesStyle::kLinesPoints;
+        s.interval = IntervalStyle::kErrorBars;
+        series[group] = s;
+      }
+      double x;
+      if (numeric) {
+        x = p.config.at(axis).number;
+      } else {
+        const std::string cat = axis.empty() ? labels_[p.index] : NamedValue(spec_, p, axis);
+        auto it = std::find(categories.begin(), categories.end(), cat);
+        if (it == categories.end()) {
+          categories.push_back(cat);
+          it = categories.end() - 1;
+        }
+        x = static_cast<double>(it - categories.begin());
+      }
+      Series& s = series[group];
+      s.x.push_back(x);
+      s.y.push_back(est->point);
+      s.lower.push_back(est->lower);
+      s.upper.push_back(est->upper);
+      y_max = std::max(y_max, est->upper);
+      x_min = any ? std::min(x_min, x) : x;
+      x_max = any ? std::max(x_max, x) : x;
+      any = true;
+    }
+    if (!any) return Skip(spec, base, "no finished run has metric '" + spec.metric + "'");
+    for (const std::string& k : series_keys) {
+      Series& s = series[k];
+      if (!numeric) s.style = SeriesStyle::kPoints;
+      fig.series.push_back(s);
+    }
+    if (numeric) {
+      if (fig.log_x) {
+        fig.x_range = AxisRange{x_min / 1.5, x_max * 1.5};
+      } else {
+        const double pad = x_max > x_min ? 0.06 * (x_max - x_min) : 0.5;
+        fig.x_range = AxisRange{x_min - pad, x_max + pad};
+      }
+      if (study_.points.size() <= 12) {
+        for (const PointData& p : study_.points) {
+          const double x = p.config.at(axis).number;
+          if (std::none_of(fig.x_ticks.begin(), fig.x_ticks.end(),
+                           [&](const auto& t) { return t.first == x; })) {
+            fig.x_ticks.emplace_back(x, FormatNumber(x));
+          }
+        }
+      }
+    } else {
+      for (size_t i = 0; i < categories.size(); ++i) {
+        fig.x_ticks.emplace_back(static_cast<double>(i), categories[i]);
+      }
+      fig.x_range = AxisRange{-0.5, static_cast<double>(categories.size()) - 0.5};
+    }
+    fig.y_range = AxisRange{0, std::max(1.0, y_max * 1.12)};
+    if (spec.metric.find("return") != std::string::npos || spec.metric == "auc") {
+      AddThresholds(spec, y_max, fig);
+    }
+    Emit(spec, fig, base);
+  }
+
+  void Targets(const FigureSpec& spec, const std::string& base) {
+    Figure all = Base(spec);
+    all.legend = LegendPosition::kBottomRight;
+    if (spec.gap) {
+      all.reference_lines.push_back({0.0, "equal targets"});
+      all.legend = LegendPosition::kTopRight;
+    }
+    std::vector<std::pair<size_t, Figure>> panels;
+    for (const PointData& p : study_.points) {
+      std::vector<std::vector<double>> dqn, ddqn;
+      size_t length = std::numeric_limits<size_t>::max();
+      for (const std::string& run : p.run_ids) {
+        const fs::path file = study_.dir / "runs" / run / "targets.csv";
+        std::error_code ec;
+        if (!fs::exists(file, ec)) continue;
+        auto cols = ReadCsvColumns(file, {"dqn_target", "double_dqn_target"});
+        length = std::min(length, cols[0].size());
+        dqn.push_back(std::move(cols[0]));
+        ddqn.push_back(std::move(cols[1]));
+      }
+      if (dqn.empty() || length == 0) continue;
+      // Per run, means over bins of `bin` consecutive updates (the first
+      // `length` updates, the shortest run's count).
+      const size_t bin = (length + kMaxTargetBins - 1) / kMaxTargetBins;
+      auto binned = [&](const std::vector<std::vector<double>>& runs, bool gap) {
+        std::vector<std::vector<double>> out;
+        for (size_t r = 0; r < runs.size(); ++r) {
+          std::vector<double> b;
+          for (size_t s = 0; s < length; s += bin) {
+            const size_t e = std::min(length, s + bin);
+            double sum = 0;
+            for (size_t i = s; i < e; ++i) sum += gap ? runs[r][i] - ddqn[r][i] : runs[r][i];
+            b.push_back(sum / static_cast<double>(e - s));
+          }
+          out.push_back(std::move(b));
+        }
+        return out;
+      };
+      std::vector<double> x;
+      for (size_t s = 0; s < length; s += bin) {
+        x.push_back(static_cast<double>(s) + static_cast<double>(std::min(bin, length - s)) / 2.0);
+      }
+      const std::string n = std::to_string(dqn.size());
+      auto series = [&](const std::string& name, const CurveBand& band) {
+        Series s;
+        s.name = name;
+        s.x = x;
+        s.y = band.mean;
+        s.lower = band.lower;
+        s.upper = band.upper;
+        return s;
+      };
+      if (spec.gap) {
+        all.series.push_back(series(labels_[p.index] + ": DQN target - Double DQN target (" +
+                                        n + " seeds, 95% band)",
+                                    MeanBand(binned(dqn, true))));
+        continue;
+      }
+      const std::string who = spec.per_point ? std::string() : labels_[p.index] + ": ";
+      Series sa = series(who + "DQN target, eq. 2 (mean of " + n + " seeds, 95% band)",
+                         MeanBand(binned(dqn, false)));
+      Series sb = series(who + "Double DQN target, eq. 3 (mean of " + n + " seeds, 95% band)",
+                         MeanBand(binned(ddqn, false)));
+      if (spec.per_point) {
+        Figure fig = Base(spec);
+        fig.title = spec.title + ": " + labels_[p.index];
+        fig.legend = LegendPosition::kBottomRight;
+        fig.series = {std::move(sa), std::move(sb)};
+        panels.emplace_back(p.index, std::move(fig));
+      } else {
+        all.series.push_back(std::move(sa));
+        all.series.push_back(std::move(sb));
+      }
+    }
+    if (all.series.empty() && panels.empty()) {
+      return Skip(spec, base, "no run has targets.csv (set dqn.log_targets = true)");
+    }
+    if (!panels.empty()) {
+      for (auto& [p, fig] : panels) Emit(spec, std::move(fig), base + "-" + study_.points[p].id, true);
+      return;
+    }
+    Emit(spec, all, base);
+  }
+
+  void QVsReturn(const FigureSpec& spec, const std::string& base, size_t figure_index) {
+    Figure fig = Base(spec);
+    Series q, g;
+    q.name = "greedy Q estimate, max_a Q(s, a)";
+    g.name = "true discounted return (greedy rollouts)";
+    for (Series* s : {&q, &g}) {
+      s->style = SeriesStyle::kPoints;
+      s->interval = IntervalStyle::kErrorBars;
+    }
+    double y_max = 1, y_min = 0;
+    size_t k = 0;
+    for (const PointData& p : study_.points) {
+      auto eq = PointMean(study_, p, "q_estimate", (figure_index << 16) + 2 * p.index);
+      auto eg = PointMean(study_, p, "true_return", (figure_index << 16) + 2 * p.index + 1);
+      if (!eq || !eg) continue;
+      const double x = static_cast<double>(k);
+      fig.x_ticks.emplace_back(x, labels_[p.index]);
+      q.x.push_back(x - 0.08);
+      g.x.push_back(x + 0.08);
+      for (auto [s, e] : {std::pair{&q, *eq}, std::pair{&g, *eg}}) {
+        s->y.push_back(e.point);
+        s->lower.push_back(e.lower);
+        s->upper.push_back(e.upper);
+        y_max = std::max(y_max, e.upper);
+        y_min = std::min(y_min, e.lower);
+      }
+      ++k;
+    }
+    if (k == 0) return Skip(spec, base, "no finished run has q_estimate and true_return (DQN only)");
+    fig.series = {q, g};
+    fig.x_range = AxisRange{-0.5, static_cast<double>(k) - 0.5};
+    fig.y_range = AxisRange{y_min, y_max * 1.25};
+    Emit(spec, fig, base);
+  }
+
+  const StudyData& study_;
+  const StudySpec& spec_;
+  const std::vector<std::string>& labels_;
+  fs::path dir_;
+  const FigureOptions& options_;
+  std::vector<DrawnFigure> out_;
+};
+
+}  // namespace
+
+const StudySpec* ReportConfig::Find(const std::string& name) const {
+  for (const StudySpec& s : studies) {
+    if (s.name == name) return &s;
+  }
+  return nullptr;
+}
+
+ReportConfig LoadReportConfig(const fs::path& file) {
+  toml::table root;
+  try {
+    root = toml::parse_file(file.string());
+  } catch (const toml::parse_error& e) {
+    throw Error("'" + file.string() + "': invalid TOML: " + std::string(e.description()));
+  }
+  const std::string fname = "'" + file.string() + "'";
+  for (const auto& [key, node] : root) {
+    if (key.str() != "study") {
+      throw Error(fname + ": unknown table '" + std::string(key.str()) + "' (only [[study]])");
+    }
+  }
+  ReportConfig config;
+  const toml::array* studies = root["study"].as_array();
+  if (!studies) return config;
+  auto check_keys = [](const toml::table& t, const std::set<std::string>& allowed,
+                       const std::string& where) {
+    for (const auto& [key, node] : t) {
+      if (!allowed.count(std::string(key.str()))) {
+        throw Error(where + ": unknown key '" + std::string(key.str()) + "'");
+      }
+    }
+  };
+  auto get_str = [](const toml::table& t, const char* key, const std::string& where,
+                    const std::string& fallback) {
+    const toml::node* n = t.get(key);
+    if (!n) return fallback;
+    auto v = n->value_exact<std::string>();
+    if (!v) throw Error(where + ": '" + key + "' must be a string");
+    return *v;
+  };
+  auto get_bool = [](const toml::table& t, const char* key, const std::string& where) {
+    const toml::node* n = t.get(key);
+    if (!n) return false;
+    auto v = n->value_exact<bool>();
+    if (!v) throw Error(where + ": '" + key + "' must be true or false");
+    return *v;
+  };
+  for (size_t i = 0; i < studies->size(); ++i) {
+    const toml::table* t = (*studies)[i].as_table();
+    std::string where = fname + ", study " + std::to_string(i + 1);
+    if (!t) throw Error(where + " is not a table");
+    check_keys(*t, {"name", "title", "label", "names", "figure"}, where);
+    StudySpec s;
+    s.name = get_str(*t, "name", where, "");
+    if (s.name.empty()) throw Error(where + ": missing 'name'");
+    where += " ('" + s.name + "')";
+    if (config.Find(s.name)) throw Error(where + ": listed twice");
+    s.title = get_str(*t, "title", where, "");
+    s.label = get_str(*t, "label", where, "");
+    if (const toml::node* n = t->get("names")) {
+      const toml::table* names = n->as_table();
+      if (!names) throw Error(where + ": 'names' must be a table");
+      for (const auto& [key, values] : *names) {
+        const toml::table* vt = values.as_table();
+        if (!vt) throw Error(where + ": names." + std::string(key.str()) + " must be a table");
+        for (const auto& [value, name] : *vt) {
+          auto v = name.value_exact<std::string>();
+          if (!v) throw Error(where + ": names values must be strings");
+          s.names[std::string(key.str())][std::string(value.str())] = *v;
+        }
+      }
+    }
+    if (const toml::node* n = t->get("figure")) {
+      const toml::array* figs = n->as_array();
+      if (!figs) throw Error(where + ": 'figure' must be an array of tables ([[study.figure]])");
+      for (size_t j = 0; j < figs->size(); ++j) {
+        const toml::table* ft = (*figs)[j].as_table();
+        const std::string fw = where + ", figure " + std::to_string(j + 1);
+        if (!ft) throw Error(fw + " is not a table");
+        check_keys(*ft,
+                   {"kind", "number", "title", "x_label", "y_label", "metric", "axis", "log_x",
+                    "per_point", "minmax", "gap", "x", "thresholds"},
+                   fw);
+        FigureSpec f;
+        const std::string kind = get_str(*ft, "kind", fw, "");
+        if (kind == "curves") {
+          f.kind = FigureKind::kCurves;
+        } else if (kind == "metric") {
+          f.kind = FigureKind::kMetric;
+        } else if (kind == "targets") {
+          f.kind = FigureKind::kTargets;
+        } else if (kind == "q_vs_return") {
+          f.kind = FigureKind::kQVsReturn;
+        } else {
+          throw Error(fw + ": kind = \"" + kind +
+                      "\" is not one of \"curves\", \"metric\", \"targets\", \"q_vs_return\"");
+        }
+        f.number = get_str(*ft, "number", fw, "");
+        f.title = get_str(*ft, "title", fw, s.name);
+        f.x_label = get_str(*ft, "x_label", fw, f.kind == FigureKind::kTargets ? "update" : "episode");
+        f.y_label = get_str(*ft, "y_label", fw, "return (steps)");
+        f.metric = get_str(*ft, "metric", fw, f.metric);
+        if (f.kind == FigureKind::kMetric && IsCensoredMetric(f.metric)) {
+          throw Error(fw + ": metric '" + f.metric + "' is censored; a metric figure needs a "
+                      "plain metric");
+        }
+        f.axis = get_str(*ft, "axis", fw, "");
+        f.log_x = get_bool(*ft, "log_x", fw);
+        f.per_point = get_bool(*ft, "per_point", fw);
+        f.minmax = get_bool(*ft, "minmax", fw);
+        f.gap = get_bool(*ft, "gap", fw);
+        f.x = get_str(*ft, "x", fw, "episode");
+        if (f.x != "episode" && f.x != "env_steps") {
+          throw Error(fw + ": x = \"" + f.x + "\" is not \"episode\" or \"env_steps\"");
+        }
+        if (const toml::node* th = ft->get("thresholds")) {
+          const toml::array* a = th->as_array();
+          if (!a) throw Error(fw + ": 'thresholds' must be an array of numbers");
+          f.thresholds.clear();
+          for (const toml::node& e : *a) {
+            auto v = e.value<double>();
+            if (!v) throw Error(fw + ": 'thresholds' must be an array of numbers");
+            f.thresholds.push_back(*v);
+          }
+        }
+        s.figures.push_back(std::move(f));
+      }
+    }
+    config.studies.push_back(std::move(s));
+  }
+  return config;
+}
+
+StudySpec DefaultStudySpec(const std::string& name) {
+  StudySpec s;
+  s.name = name;
+  FigureSpec f;
+  f.kind = FigureKind::kCurves;
+  f.title = name + ": learning curves (mean over seeds, 95% band)";
+  f.x_label = "episode";
+  f.y_label = "100-episode average return (steps)";
+  s.figures.push_back(f);
+  return s;
+}
+
+std::vector<std::string> PointLabels(const StudySpec& spec, const StudyData& study) {
+  std::vector<std::string> sweep_labels;
+  for (const PointData& p : study.points) sweep_labels.push_back(p.label);
+  if (spec.label.empty()) return sweep_labels;
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  for (const PointData& p : study.points) {
+    std::string label;
+    size_t i = 0;
+    while (i < spec.label.size()) {
+      const size_t open = spec.label.find('{', i);
+      if (open == std::string::npos) {
+        label += spec.label.substr(i);
+        break;
+      }
+      const size_t close = spec.label.find('}', open);
+      if (close == std::string::npos) return sweep_labels;
+      label += spec.label.substr(i, open - i);
+      const std::string key = spec.label.substr(open + 1, close - open - 1);
+      if (!p.config.count(key)) return sweep_labels;
+      label += NamedValue(spec, p, key);
+      i = close + 1;
+    }
+    if (!seen.insert(label).second) return sweep_labels;
+    out.push_back(label);
+  }
+  return out;
+}
+
+std::vector<DrawnFigure> DrawStudyFigures(const StudyData& study, const StudySpec& spec,
+                                          const std::vector<std::string>& labels,
+                                          const fs::path& dir, const FigureOptions& options) {
+  QPOLE_CHECK_EQ(labels.size(), study.points.size());
+  return Drawer(study, spec, labels, dir, options).DrawAll();
+}
+
+}  // namespace qpole

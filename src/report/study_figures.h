@@ -1,0 +1,96 @@
+// The figures of a study in the report: which ones each study gets
+// (configs/report.toml), how its points are named, and drawing them from a
+// study directory with report/figure.h.
+#ifndef QPOLE_REPORT_STUDY_FIGURES_H_
+#define QPOLE_REPORT_STUDY_FIGURES_H_
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "report/figure.h"
+#include "report/study_data.h"
+
+namespace qpole {
+
+enum class FigureKind {
+  kCurves,     // mean rolling return per episode with its 95% band
+  kMetric,     // a metric's mean per point with 95% bootstrap error bars
+  kTargets,    // DQN target vs Double DQN target per update (targets.csv)
+  kQVsReturn,  // greedy Q estimate vs true discounted return per point
+};
+
+// One figure of a study (see configs/report.toml for the fields).
+struct FigureSpec {
+  FigureKind kind = FigureKind::kCurves;
+  std::string number;  // the seed report's figure number; "" beyond it
+  std::string title;
+  std::string x_label;
+  std::string y_label;
+  std::string metric = "final_avg_return";  // kMetric
+  std::string axis;                         // kMetric; "" = the first axis
+  bool log_x = false;                       // kMetric
+  bool per_point = false;                   // kCurves, kTargets: a panel per point
+  bool gap = false;                         // kTargets: the difference, all points
+  bool minmax = false;                      // kCurves: rolling max and min too
+  std::string x = "episode";                // kCurves: "episode" | "env_steps"
+  std::vector<double> thresholds = {195, 475};  // reference lines (returns)
+};
+
+// How one study is shown.
+struct StudySpec {
+  std::string name;
+  std::string title;  // "" = the study's name
+  // Point names: text with {config.key} placeholders ("" = the sweep label).
+  std::string label;
+  // config key -> (value as SettingValue::ToString -> name).
+  std::map<std::string, std::map<std::string, std::string>> names;
+  std::vector<FigureSpec> figures;
+};
+
+struct ReportConfig {
+  std::vector<StudySpec> studies;  // report order
+  // The spec of study `name`, or nullptr.
+  const StudySpec* Find(const std::string& name) const;
+};
+
+// Reads configs/report.toml. Throws Error naming the file, the study and the
+// key for invalid TOML, unknown keys, a missing name, a duplicate study, an
+// unknown figure kind or x, or a censored metric in a metric figure.
+ReportConfig LoadReportConfig(const std::filesystem::path& file);
+
+// The spec of a study report.toml does not list: its learning curves.
+StudySpec DefaultStudySpec(const std::string& name);
+
+// The name of each point of `study` under spec.label (the sweep's labels
+// when the template is empty, names a key no point has, or gives two points
+// the same name).
+std::vector<std::string> PointLabels(const StudySpec& spec, const StudyData& study);
+
+struct DrawnFigure {
+  const FigureSpec* spec = nullptr;
+  std::string title;     // the drawn title (per_point panels add the point)
+  std::string basename;  // files dir/basename.{csv,gp,png,svg}
+  std::filesystem::path png;
+  bool drawn = false;    // false: nothing to draw, see `note`
+  std::string note;      // e.g. "no run has targets.csv"
+  bool panel = false;    // one of several per_point panels
+};
+
+// Draws every figure of `spec` for `study` into `dir` (study/figures/ in the
+// report), basenames "<nn>-<kind>[-<point>]". A figure with no data (e.g.
+// no targets.csv) is returned undrawn with a note. Throws Error when a file
+// cannot be read or written, or gnuplot fails.
+std::vector<DrawnFigure> DrawStudyFigures(const StudyData& study, const StudySpec& spec,
+                                          const std::vector<std::string>& labels,
+                                          const std::filesystem::path& dir,
+                                          const FigureOptions& options = {});
+
+// The seed of the bootstrap intervals that figures compute themselves (for
+// metrics that summary.json does not summarise).
+inline constexpr uint64_t kFigureBootstrapSeed = 20231216;
+
+}  // namespace qpole
+
+#endif  // QPOLE_REPORT_STUDY_FIGURES_H_

@@ -1,0 +1,595 @@
+#include "report/study_report.h"
+
+#include <sys/utsname.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "experiment/aggregate.h"
+#include "report/study_data.h"
+#include "report/study_figures.h"
+
+#ifndef QPOLE_GIT_COMMIT
+#define QPOLE_GIT_COMMIT "unknown"
+#endif
+#ifndef QPOLE_VERSION
+#define QPOLE_VERSION "unknown"
+#endif
+
+namespace qpole {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+std::string Esc(std::string_view s) { return HtmlEscape(s); }
+
+std::optional<Json> ReadJsonIfExists(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  try {
+    return Json::parse(ReadFile(file));
+  } catch (const Json::parse_error&) {
+    return std::nullopt;
+  }
+}
+
+std::optional<std::string> ReadTextIfExists(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  return ReadFile(file);
+}
+
+std::string Duration(double seconds) {
+  char buf[64];
+  if (seconds < 60) {
+    std::snprintf(buf, sizeof buf, "%.1f s", seconds);
+  } else {
+    const long s = std::lround(seconds);
+    std::snprintf(buf, sizeof buf, "%ld min %02ld s", s / 60, s % 60);
+  }
+  return buf;
+}
+
+std::string ShellQuote(const std::string& s) {
+  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789_-./=:,+@") == std::string::npos) {
+    return s;
+  }
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+struct Machine {
+  std::string uname, cpu;
+  unsigned cores = 0;
+};
+
+Machine DescribeMachine() {
+  Machine m;
+  struct utsname u;
+  if (uname(&u) == 0) {
+    m.uname = std::string(u.sysname) + " " + u.nodename + " " + u.release + " " + u.version +
+              " " + u.machine;
+  }
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const size_t colon = line.find(':');
+      if (colon != std::string::npos) {
+        m.cpu = line.substr(colon + 1);
+        m.cpu.erase(0, m.cpu.find_first_not_of(' '));
+      }
+      break;
+    }
+  }
+  if (m.cpu.empty()) m.cpu = "unknown";
+  m.cores = std::thread::hardware_concurrency();
+  return m;
+}
+
+const char kCss[] = R"css(
+body { font-family: -apple-system, "Segoe UI", Helvetica, Arial, sans-serif; margin: 0 auto;
+       max-width: 1180px; padding: 0 24px 48px; color: #1f2328; line-height: 1.45; }
+h1 { font-size: 1.7em; margin-top: 1.2em; }
+h2 { border-bottom: 1px solid #d0d7de; padding-bottom: .2em; margin-top: 2.2em; }
+h3 { margin-top: 1.4em; }
+table { border-collapse: collapse; margin: .6em 0 1.2em; font-size: .92em; }
+th, td { border: 1px solid #d0d7de; padding: 4px 8px; vertical-align: top; text-align: left; }
+th { background: #f6f8fa; }
+td.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-nums; }
+.small { font-size: .85em; color: #57606a; }
+.measured { margin: 0; padding-left: 1.1em; font-size: .88em; }
+.verdict { display: inline-block; padding: 1px 8px; border-radius: 10px; font-weight: 600;
+           white-space: nowrap; }
+.holds { background: #dafbe1; color: #116329; border: 1px solid #4ac26b; }
+.does-not-hold { background: #ffebe9; color: #a40e26; border: 1px solid #ff8182; }
+.inconclusive { background: #fff8c5; color: #7d4e00; border: 1px solid #d4a72c; }
+.not-measured { background: #eaeef2; color: #57606a; border: 1px solid #afb8c1; }
+figure { margin: 1em 0 1.6em; }
+figure img { max-width: 100%; height: auto; border: 1px solid #eaeef2; }
+figcaption { font-size: .9em; color: #57606a; }
+.panels { display: flex; flex-wrap: wrap; gap: 8px; }
+.panels figure { width: calc(33% - 8px); margin: 0; }
+pre { background: #f6f8fa; padding: 8px 10px; overflow-x: auto; font-size: .82em;
+      border-radius: 4px; }
+code { font-size: .9em; }
+details { margin: .4em 0; }
+summary { cursor: pointer; }
+.note { background: #fff8c5; padding: 6px 10px; border-radius: 4px; }
+)css";
+
+// Writes the render check into #render-check once every image has loaded:
+// how many figures there are and how many decoded with a non-zero size (the
+// browser test reads it back with --dump-dom).
+const char kRenderCheck[] = R"js(
+window.addEventListener('load', function () {
+  var imgs = document.querySelectorAll('img.figure');
+  var ok = 0;
+  for (var i = 0; i < imgs.length; i++) {
+    if (imgs[i].complete && imgs[i].naturalWidth > 0 && imgs[i].naturalHeight > 0) ok++;
+  }
+  var el = document.getElementById('render-check');
+  el.setAttribute('data-figures', String(imgs.length));
+  el.setAttribute('data-rendered', String(ok));
+  el.textContent = ok + ' of ' + imgs.length + ' figures rendered.';
+});
+)js";
+
+std::string VerdictClass(Verdict v) {
+  switch (v) {
+    case Verdict::kHolds: return "holds";
+    case Verdict::kDoesNotHold: return "does-not-hold";
+    case Verdict::kInconclusive: return "inconclusive";
+    case Verdict::kNotMeasured: return "not-measured";
+  }
+  return "";
+}
+
+std::string Anchor(const std::string& study) { return "study-" + study; }
+
+// "12.3 [10.1, 14.5]" from a summary.json metric entry, or "—".
+std::string MeanCell(const Json& metrics, const std::string& metric, const char* stat,
+                     const char* ci) {
+  if (!metrics.is_object() || !metrics.contains(metric)) return "&mdash;";
+  const Json& m = metrics.at(metric);
+  if (!m.contains(stat) || !m.at(stat).is_number()) return "&mdash;";
+  std::string s = FormatShort(m.at(stat).get<double>());
+  if (m.contains(ci) && m.at(ci).is_array() && m.at(ci)[0].is_number()) {
+    s += " <span class=\"small\">[" + FormatShort(m.at(ci)[0].get<double>()) + ", " +
+         FormatShort(m.at(ci)[1].get<double>()) + "]</span>";
+  }
+  return s;
+}
+
+std::string ReachedCell(const Json& metrics, const std::string& metric) {
+  if (!metrics.is_object() || !metrics.contains(metric)) return "&mdash;";
+  const Json& m = metrics.at(metric);
+  if (!m.contains("reached")) return "&mdash;";
+  return std::to_string(m.at("reached").get<size_t>()) + "/" +
+         std::to_string(m.at("n").get<size_t>());
+}
+
+std::string MedianCell(const Json& metrics, const std::string& metric) {
+  if (!metrics.is_object() || !metrics.contains(metric)) return "&mdash;";
+  const Json& m = metrics.at(metric);
+  if (!m.contains("median")) return "&mdash;";
+  if (!m.at("median").is_number()) return "not reached";
+  return FormatShort(m.at("median").get<double>());
+}
+
+struct StudySection {
+  StudyData data;
+  const StudySpec* spec = nullptr;
+  std::vector<std::string> labels;
+  std::vector<DrawnFigure> figures;
+  std::optional<Json> timing;  // the study's timing.json
+  double run_seconds = 0;      // sum of the runs' wall times
+};
+
+std::string SweepCommand(const StudyData& d) {
+  std::string cmd = "qpole sweep " + ShellQuote(d.study.value("file", "STUDY.toml")) +
+                    " --out " + ShellQuote(d.dir.string()) + " --seeds " +
+                    std::to_string(d.study.value("seeds", size_t{0}));
+  if (d.study.value("quick", false)) cmd += " --quick";
+  return cmd;
+}
+
+std::string FigureHtml(const DrawnFigure& f, size_t number, const fs::path& report_dir,
+                       const fs::path& study_dir) {
+  std::string caption = "Figure " + std::to_string(number);
+  if (!f.spec->number.empty()) caption += " (the seed report's Fig. " + f.spec->number + ")";
+  caption += ". " + Esc(f.title);
+  if (!f.drawn) {
+    return "<p class=\"note\">" + caption + ": not drawn: " + Esc(f.note) + "</p>\n";
+  }
+  const std::string png = ReadFile(f.png);
+  std::error_code ec;
+  fs::path rel = fs::relative(study_dir / "figures", report_dir, ec);
+  if (ec) rel = study_dir / "figures";
+  const std::string base = (rel / f.basename).generic_string();
+  return "<figure><img class=\"figure\" width=\"900\" height=\"560\" alt=\"" + Esc(f.title) +
+         "\" src=\"data:image/png;base64," + Base64(png) + "\"><figcaption>" + caption +
+         " <span class=\"small\">Data: <code>" + Esc(base) + ".csv</code>; also " +
+         "<code>" + Esc(base) + ".svg</code>, redrawn by <code>" + Esc(base) +
+         ".gp</code>.</span></figcaption></figure>\n";
+}
+
+std::string SummaryTable(const StudySection& s) {
+  std::string h =
+      "<table><tr><th>point</th><th>seeds</th><th>final 100-episode average return: mean "
+      "[95% CI]</th><th>IQM [95% CI]</th><th>AUC (mean return over training) [95% CI]</th>"
+      "<th>greedy evaluation return [95% CI]</th><th>reached 195</th><th>median episodes to "
+      "195</th><th>reached 475</th></tr>\n";
+  for (size_t p = 0; p < s.data.points.size(); ++p) {
+    const PointData& pt = s.data.points[p];
+    const Json& m = pt.summary.contains("metrics") ? pt.summary.at("metrics") : Json();
+    h += "<tr><td>" + Esc(s.labels[p]) + "</td><td class=\"num\">" +
+         std::to_string(pt.run_ids.size()) + "</td><td class=\"num\">" +
+         MeanCell(m, "final_avg_return", "mean", "mean_ci") + "</td><td class=\"num\">" +
+         MeanCell(m, "final_avg_return", "iqm", "iqm_ci") + "</td><td class=\"num\">" +
+         MeanCell(m, "auc", "mean", "mean_ci") + "</td><td class=\"num\">" +
+         MeanCell(m, "eval_mean", "mean", "mean_ci") + "</td><td class=\"num\">" +
+         ReachedCell(m, "episodes_to_195") + "</td><td class=\"num\">" +
+         MedianCell(m, "episodes_to_195") + "</td><td class=\"num\">" +
+         ReachedCell(m, "episodes_to_475") + "</td></tr>\n";
+  }
+  h += "</table>\n";
+  return h;
+}
+
+Json FindingJson(const Claim& c, const Finding& f) {
+  Json j;
+  j["id"] = c.id;
+  j["text"] = c.text;
+  j["figure"] = c.figure;
+  j["study"] = c.study;
+  j["metric"] = c.metric;
+  j["verdict"] = VerdictName(f.verdict);
+  j["reason"] = f.reason;
+  j["measured"] = f.measured;
+  Json comps = Json::array();
+  for (const Comparison& cmp : f.comparisons) {
+    comps.push_back({{"label", cmp.label},
+                     {"probability_of_improvement", cmp.probability.point},
+                     {"ci", Json::array({cmp.probability.lower, cmp.probability.upper})}});
+  }
+  j["comparisons"] = comps;
+  if (c.kind == ClaimKind::kRatio && f.verdict != Verdict::kNotMeasured) {
+    j["ratio"] = {{"point", f.ratio.point},
+                  {"ci", Json::array({f.ratio.lower, f.ratio.upper})},
+                  {"claimed", Json::array({c.ratio_low, c.ratio_high})}};
+  }
+  return j;
+}
+
+}  // namespace
+
+std::string QpoleVersion() {
+  return std::string(QPOLE_VERSION) + " (git " + QPOLE_GIT_COMMIT + ")";
+}
+
+std::string Base64(std::string_view data) {
+  static const char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((data.size() + 2) / 3 * 4);
+  size_t i = 0;
+  for (; i + 2 < data.size(); i += 3) {
+    const uint32_t v = (static_cast<uint8_t>(data[i]) << 16) |
+                       (static_cast<uint8_t>(data[i + 1]) << 8) | static_cast<uint8_t>(data[i + 2]);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += kAlphabet[v & 63];
+  }
+  if (i + 1 == data.size()) {
+    const uint32_t v = static_cast<uint8_t>(data[i]) << 16;
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += "==";
+  } else if (i + 2 == data.size()) {
+    const uint32_t v = (static_cast<uint8_t>(data[i]) << 16) | (static_cast<uint8_t>(data[i + 1]) << 8);
+    out += kAlphabet[(v >> 18) & 63];
+    out += kAlphabet[(v >> 12) & 63];
+    out += kAlphabet[(v >> 6) & 63];
+    out += '=';
+  }
+  return out;
+}
+
+std::string HtmlEscape(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::vector<fs::path> FindStudyDirectories(const fs::path& dir,
+                                           const std::vector<std::string>& order) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error("'" + dir.string() + "' is not a directory");
+  if (IsStudyDirectory(dir)) return {dir};
+  std::vector<fs::path> found;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory() && IsStudyDirectory(e.path())) found.push_back(e.path());
+  }
+  if (found.empty()) {
+    throw Error("'" + dir.string() + "' is neither a study directory nor holds any (no "
+                "study.json in it or its subdirectories); run 'qpole sweep' or 'qpole "
+                "reproduce' first");
+  }
+  auto rank = [&](const fs::path& p) {
+    auto it = std::find(order.begin(), order.end(), p.filename().string());
+    return static_cast<size_t>(it - order.begin());
+  };
+  std::sort(found.begin(), found.end(), [&](const fs::path& a, const fs::path& b) {
+    const size_t ra = rank(a), rb = rank(b);
+    if (ra != rb) return ra < rb;
+    return a.filename() < b.filename();
+  });
+  return found;
+}
+
+ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
+  QPOLE_CHECK(!options.report_config.empty());
+  QPOLE_CHECK(!options.claims.empty());
+  const ReportConfig config = LoadReportConfig(options.report_config);
+  const std::vector<Claim> claims = LoadClaims(options.claims);
+  std::vector<std::string> order;
+  for (const StudySpec& s : config.studies) order.push_back(s.name);
+  const std::vector<fs::path> dirs = FindStudyDirectories(dir, order);
+
+  // Studies: aggregate, load, draw.
+  std::vector<StudySection> sections;
+  std::vector<StudySpec> defaults;
+  defaults.reserve(dirs.size());
+  ReportResult result;
+  for (const fs::path& d : dirs) {
+    if (options.progress) std::fprintf(stderr, "report: %s\n", d.string().c_str());
+    AggregateStudy(d);
+    StudySection s;
+    s.data = LoadStudyData(d);
+    s.spec = config.Find(s.data.name);
+    if (!s.spec) {
+      defaults.push_back(DefaultStudySpec(s.data.name));
+      s.spec = &defaults.back();
+    }
+    s.labels = PointLabels(*s.spec, s.data);
+    // figures/ is the report's own: redrawn from scratch so that no figure of
+    // an older report.toml lingers.
+    std::error_code ec;
+    fs::remove_all(d / "figures", ec);
+    s.figures = DrawStudyFigures(s.data, *s.spec, s.labels, d / "figures", options.figure);
+    for (const DrawnFigure& f : s.figures) result.figures += f.drawn ? 1 : 0;
+    s.timing = ReadJsonIfExists(d / "timing.json");
+    for (const PointData& p : s.data.points) {
+      for (const std::string& run : p.run_ids) {
+        if (auto t = ReadJsonIfExists(d / "runs" / run / "timing.json")) {
+          s.run_seconds += t->value("wall_seconds", 0.0);
+        }
+      }
+    }
+    sections.push_back(std::move(s));
+  }
+  result.studies = sections.size();
+
+  // Findings.
+  std::vector<Finding> findings;
+  Json findings_json = Json::array();
+  for (size_t i = 0; i < claims.size(); ++i) {
+    const Claim& c = claims[i];
+    const StudySection* s = nullptr;
+    for (const StudySection& sec : sections) {
+      if (sec.data.name == c.study) s = &sec;
+    }
+    Finding f = s ? JudgeClaim(c, i, &s->data, s->labels) : JudgeClaim(c, i, nullptr, {});
+    findings_json.push_back(FindingJson(c, f));
+    result.verdicts.push_back({c.id, c.text, f.verdict});
+    findings.push_back(std::move(f));
+  }
+  Json fj;
+  fj["format"] = "qpole-findings/1";
+  fj["bootstrap"] = {{"method", "stratified bootstrap percentile interval"},
+                     {"resamples", BootstrapOptions{}.resamples},
+                     {"confidence", BootstrapOptions{}.confidence},
+                     {"seed", kFindingsBootstrapSeed}};
+  fj["claims"] = findings_json;
+  result.findings = dir / "findings.json";
+  WriteFileAtomic(result.findings, fj.dump(2) + "\n");
+
+  // Run-level facts shown at the top.
+  const std::optional<Json> reproduce = ReadJsonIfExists(dir / "reproduce.json");
+  const std::optional<Json> reproduce_timing = ReadJsonIfExists(dir / "timing.json");
+  std::map<size_t, size_t> seed_counts;
+  bool quick = false;
+  for (const StudySection& s : sections) {
+    for (const PointData& p : s.data.points) ++seed_counts[p.run_ids.size()];
+    quick = quick || s.data.study.value("quick", false);
+  }
+  std::string seeds_text;
+  for (const auto& [n, count] : seed_counts) {
+    seeds_text += (seeds_text.empty() ? "" : ", ") + std::to_string(n);
+  }
+
+  std::string h;
+  h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+       "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+       "<title>qpole: reproduction of the CartPole Q-learning report</title>\n<style>";
+  h += kCss;
+  h += "</style>\n<script>";
+  h += kRenderCheck;
+  h += "</script>\n</head>\n<body>\n";
+  h += "<h1>Cart-Pole control using Q-learning: the findings, rechecked with many seeds</h1>\n";
+  h += "<p>Each experiment of the seed report (<i>AMS 691.04 project report, Cart-Pole control "
+       "using Q-Learning</i>) rerun by qpole " + Esc(QpoleVersion()) + " with " +
+       Esc(seeds_text) + " seed(s) per configuration" +
+       (quick ? " <b>in quick mode (shortened budgets, few seeds: a smoke test, not a "
+                "result)</b>"
+              : std::string()) +
+       ". " + std::to_string(sections.size()) + " studies, " + std::to_string(result.figures) +
+       " figures. <span id=\"render-check\" class=\"small\"></span></p>\n";
+  if (reproduce && reproduce->contains("command")) {
+    h += "<p>Produced by <code>" + Esc(reproduce->at("command").get<std::string>()) + "</code>";
+    if (reproduce_timing) {
+      h += " in " + Duration(reproduce_timing->value("wall_seconds", 0.0)) + " (wall time)";
+    }
+    h += ".</p>\n";
+  }
+
+  // Findings table.
+  h += "<h2 id=\"findings\">Findings</h2>\n";
+  size_t counts[4] = {0, 0, 0, 0};
+  for (const Finding& f : findings) ++counts[static_cast<int>(f.verdict)];
+  h += "<p>" + std::to_string(claims.size()) + " claims: " + std::to_string(counts[0]) +
+       " hold, " + std::to_string(counts[1]) + " do not hold, " + std::to_string(counts[2]) +
+       " inconclusive at this number of seeds" +
+       (counts[3] ? ", " + std::to_string(counts[3]) + " not measured" : std::string()) +
+       ".</p>\n";
+  h += "<table class=\"findings\"><tr><th>#</th><th>the report's claim</th><th>report's "
+       "figure</th><th>what qpole measured (95% intervals)</th><th>verdict</th></tr>\n";
+  for (size_t i = 0; i < claims.size(); ++i) {
+    const Claim& c = claims[i];
+    const Finding& f = findings[i];
+    h += "<tr><td>" + std::to_string(i + 1) + "</td><td>" + Esc(c.text);
+    if (!c.note.empty()) h += "<br><span class=\"small\">" + Esc(c.note) + "</span>";
+    h += "<br><span class=\"small\">study <a href=\"#" + Esc(Anchor(c.study)) + "\">" +
+         Esc(c.study) + "</a>, metric <code>" + Esc(c.metric) + "</code>, kind " +
+         Esc([&] {
+           switch (c.kind) {
+             case ClaimKind::kBest: return std::string("best");
+             case ClaimKind::kWorst: return std::string("worst");
+             case ClaimKind::kBetter: return std::string("better");
+             case ClaimKind::kRatio: return std::string("ratio");
+             case ClaimKind::kAbove: return std::string("above");
+           }
+           return std::string();
+         }()) +
+         "</span></td><td>" + (c.figure.empty() ? "beyond the report" : "Fig. " + Esc(c.figure)) +
+         "</td><td><ul class=\"measured\">";
+    for (const std::string& m : f.measured) h += "<li>" + Esc(m) + "</li>";
+    h += "</ul>";
+    if (!f.comparison_lines.empty()) {
+      h += "<details><summary class=\"small\">probabilities of improvement (" +
+           std::to_string(f.comparison_lines.size()) + ")</summary><ul class=\"measured\">";
+      for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
+      h += "</ul></details>";
+    }
+    h += "</td><td><span class=\"verdict " + VerdictClass(f.verdict) + "\">" +
+         Esc(VerdictName(f.verdict)) + "</span><br><span class=\"small\">" + Esc(f.reason) +
+         "</span></td></tr>\n";
+  }
+  h += "</table>\n<h3>How the verdicts are decided</h3>\n<ul>\n";
+  for (const std::string& r : VerdictRules()) h += "<li>" + Esc(r) + "</li>\n";
+  h += "</ul>\n<p class=\"small\">The same verdicts, with every interval, are in "
+       "<code>findings.json</code>.</p>\n";
+
+  // Contents.
+  h += "<h2>Studies</h2>\n<ul>\n";
+  for (const StudySection& s : sections) {
+    h += "<li><a href=\"#" + Esc(Anchor(s.data.name)) + "\">" +
+         Esc(s.spec->title.empty() ? s.data.name : s.spec->title) + "</a> <span class=\"small\">(" +
+         Esc(s.data.name) + ")</span></li>\n";
+  }
+  h += "</ul>\n";
+
+  // A section per study.
+  size_t figure_number = 0;
+  for (const StudySection& s : sections) {
+    const StudyData& d = s.data;
+    h += "<h2 id=\"" + Esc(Anchor(d.name)) + "\">" +
+         Esc(s.spec->title.empty() ? d.name : s.spec->title) + "</h2>\n";
+    h += "<p>" + Esc(d.description) + "</p>\n<p class=\"small\">Study <code>" + Esc(d.name) +
+         "</code>: " + std::to_string(d.points.size()) + " point(s), " +
+         std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
+         " runs finished. Curves: the rolling 100-episode average return, mean over seeds, "
+         "with a pointwise 95% Student-t band; error bars: 95% stratified bootstrap interval "
+         "of the mean over seeds.</p>\n";
+    if (d.runs_finished < d.runs_planned) {
+      h += "<p class=\"note\">Only " + std::to_string(d.runs_finished) + " of " +
+           std::to_string(d.runs_planned) + " runs have finished; the numbers below cover "
+           "those.</p>\n";
+    }
+    bool in_panels = false;
+    for (const DrawnFigure& f : s.figures) {
+      if (f.panel && !in_panels) {
+        h += "<div class=\"panels\">\n";
+        in_panels = true;
+      } else if (!f.panel && in_panels) {
+        h += "</div>\n";
+        in_panels = false;
+      }
+      h += FigureHtml(f, ++figure_number, dir, d.dir);
+    }
+    if (in_panels) h += "</div>\n";
+    h += "<h3>Summary over seeds</h3>\n" + SummaryTable(s);
+    h += "<h3>How it was produced</h3>\n<pre>" + Esc(SweepCommand(d)) + "</pre>\n";
+    const std::string file = d.study.value("file", "");
+    if (auto text = ReadTextIfExists(file)) {
+      h += "<details><summary>study file <code>" + Esc(file) + "</code></summary><pre>" +
+           Esc(*text) + "</pre></details>\n";
+    }
+    const std::string base = d.study.value("base", "");
+    if (auto text = ReadTextIfExists(base)) {
+      h += "<details><summary>base config <code>" + Esc(base) + "</code></summary><pre>" +
+           Esc(*text) + "</pre></details>\n";
+    }
+    const Json& points = d.study.at("points");
+    for (size_t p = 0; p < points.size(); ++p) {
+      h += "<details><summary>resolved config of " + Esc(s.labels[p]) + " (" +
+           Esc(points[p].at("id").get<std::string>()) + "; run.seed differs per run)</summary><pre>" +
+           Esc(points[p].at("config").get<std::string>()) + "</pre></details>\n";
+    }
+  }
+
+  // The machine, version and timings.
+  const Machine m = DescribeMachine();
+  h += "<h2 id=\"run\">This run</h2>\n<table>\n";
+  h += "<tr><th>qpole</th><td>" + Esc(QpoleVersion()) + "</td></tr>\n";
+  h += "<tr><th>machine</th><td><code>" + Esc(m.uname) + "</code></td></tr>\n";
+  h += "<tr><th>CPU</th><td>" + Esc(m.cpu) + ", " + std::to_string(m.cores) +
+       " hardware threads</td></tr>\n";
+  if (reproduce_timing) {
+    h += "<tr><th>reproduction wall time</th><td>" +
+         Duration(reproduce_timing->value("wall_seconds", 0.0)) + " (" +
+         std::to_string(reproduce_timing->value("jobs", 0)) +
+         " jobs requested; 0 = all cores)</td></tr>\n";
+  }
+  h += "</table>\n<table><tr><th>study</th><th>runs</th><th>wall time of the last sweep</th>"
+       "<th>sum of run wall times</th></tr>\n";
+  for (const StudySection& s : sections) {
+    h += "<tr><td>" + Esc(s.data.name) + "</td><td class=\"num\">" +
+         std::to_string(s.data.runs_finished) + "</td><td class=\"num\">" +
+         (s.timing ? Duration(s.timing->value("wall_seconds", 0.0)) +
+                         " (" + std::to_string(s.timing->value("runs_trained", 0)) + " trained)"
+                   : std::string("&mdash;")) +
+         "</td><td class=\"num\">" + Duration(s.run_seconds) + "</td></tr>\n";
+  }
+  h += "</table>\n<p class=\"small\">Wall times make this page differ between runs; "
+       "summary.json, summary.csv, findings.json and the figures' CSV files do not.</p>\n";
+  h += "</body>\n</html>\n";
+
+  result.html = dir / "report.html";
+  WriteFileAtomic(result.html, h);
+  return result;
+}
+
+}  // namespace qpole

@@ -1,0 +1,78 @@
+// The report of a study directory or of a reproduction directory
+// (experiment/reproduce.h): one self-contained HTML file.
+//
+// `dir` is either a study directory (holds study.json) or a directory whose
+// immediate subdirectories are study directories. For each study the report
+//   * re-aggregates it (experiment/aggregate.h; deterministic, so unchanged
+//     files are rewritten with the same bytes),
+//   * draws its figures (configs/report.toml; report/study_figures.h) into
+//     <study dir>/figures/ (emptied first: the directory is the report's),
+// then judges every claim (configs/claims.toml; report/findings.h) and writes
+//   dir/findings.json  per claim: id, text, figure, study, metric, kind,
+//                      verdict, reason, measured lines, comparisons (the
+//                      probability of improvement with its interval) and the
+//                      ratio interval; deterministic
+//   dir/report.html    the findings table, the verdict rules, a section per
+//                      study (description, figures inline as base64 PNG,
+//                      summary table, the command and configs that produced
+//                      it), and the machine, qpole version (git commit) and
+//                      wall times. Not deterministic (it shows timings).
+// Both are written atomically. report.html loads nothing from outside
+// itself: no network, no other file.
+#ifndef QPOLE_REPORT_STUDY_REPORT_H_
+#define QPOLE_REPORT_STUDY_REPORT_H_
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "report/figure.h"
+#include "report/findings.h"
+
+namespace qpole {
+
+struct ReportOptions {
+  std::filesystem::path report_config;  // configs/report.toml; REQUIRES: non-empty
+  std::filesystem::path claims;         // configs/claims.toml; REQUIRES: non-empty
+  FigureOptions figure;                 // gnuplot and figure size
+  bool progress = false;                // a line per study on stderr
+};
+
+struct ReportResult {
+  std::filesystem::path html;
+  std::filesystem::path findings;  // findings.json
+  size_t studies = 0;
+  size_t figures = 0;              // figures drawn (panels counted one by one)
+  struct Verdict {
+    std::string claim_id;
+    std::string text;
+    qpole::Verdict verdict;
+  };
+  std::vector<Verdict> verdicts;   // in claims file order
+};
+
+// The study directories of `dir`: `dir` itself when it is one, else its
+// immediate subdirectories that are, ordered as `order` lists their study
+// names and the rest by name. Throws Error when there is none.
+std::vector<std::filesystem::path> FindStudyDirectories(
+    const std::filesystem::path& dir, const std::vector<std::string>& order = {});
+
+// Writes the report of `dir` (see the file comment). Throws Error for a
+// directory without studies, an unreadable or malformed file (study,
+// summary, report config, claims), a gnuplot failure, or a write error.
+ReportResult WriteReport(const std::filesystem::path& dir, const ReportOptions& options);
+
+// The qpole version shown in reports: "0.1.0 (git abc1234)", the commit
+// taken at configure time ("unknown" outside a git checkout).
+std::string QpoleVersion();
+
+// Standard base64 (RFC 4648, with padding).
+std::string Base64(std::string_view data);
+
+// `text` with &, <, >, " and ' replaced by entities.
+std::string HtmlEscape(std::string_view text);
+
+}  // namespace qpole
+
+#endif  // QPOLE_REPORT_STUDY_REPORT_H_

@@ -1,0 +1,321 @@
+// The report of tiny real studies (a tabular one and a DQN one with logged
+// targets): report.html is written, is self-contained and holds every
+// figure; findings.json is deterministic; the shipped report.toml loads and
+// names shipped studies.
+#include "report/study_report.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "experiment/study.h"
+#include "experiment/sweep.h"
+#include "report/study_figures.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kRoot = QPOLE_SOURCE_DIR;
+
+size_t Count(const std::string& text, const std::string& needle) {
+  size_t n = 0;
+  for (size_t p = text.find(needle); p != std::string::npos; p = text.find(needle, p + 1)) ++n;
+  return n;
+}
+
+TEST(Base64Test, Rfc4648Vectors) {
+  EXPECT_EQ(Base64(""), "");
+  EXPECT_EQ(Base64("f"), "Zg==");
+  EXPECT_EQ(Base64("fo"), "Zm8=");
+  EXPECT_EQ(Base64("foo"), "Zm9v");
+  EXPECT_EQ(Base64("foob"), "Zm9vYg==");
+  EXPECT_EQ(Base64("fooba"), "Zm9vYmE=");
+  EXPECT_EQ(Base64("foobar"), "Zm9vYmFy");
+  EXPECT_EQ(Base64(std::string("\xff\x00\x80", 3)), "/wCA");
+}
+
+TEST(HtmlEscapeTest, EscapesMarkup) {
+  EXPECT_EQ(HtmlEscape("a<b>&\"c'"), "a&lt;b&gt;&amp;&quot;c&#39;");
+}
+
+TEST(ShippedReportConfigTest, LoadsAndNamesShippedStudies) {
+  const ReportConfig config = LoadReportConfig(kRoot / "configs/report.toml");
+  EXPECT_GE(config.studies.size(), 10u);
+  std::set<std::string> numbers;
+  for (const StudySpec& s : config.studies) {
+    SCOPED_TRACE(s.name);
+    const fs::path file = kRoot / "configs/studies" / (s.name + ".toml");
+    ASSERT_TRUE(fs::exists(file));
+    const Study study = Study::Load(file);
+    EXPECT_FALSE(s.figures.empty());
+    for (const FigureSpec& f : s.figures) {
+      numbers.insert(f.number);
+      if (f.kind == FigureKind::kMetric && !f.axis.empty()) {
+        bool found = false;
+        for (const StudyAxis& a : study.axes()) found = found || a.key == f.axis;
+        EXPECT_TRUE(found) << "axis " << f.axis;
+      }
+    }
+  }
+  // The seed report's Figures 2, 3, 4, 6, 7, 8 and 9 are all drawn.
+  for (const char* n : {"2", "3", "4", "6", "7", "8", "9"}) {
+    EXPECT_TRUE(numbers.count(n)) << "Fig. " << n;
+  }
+}
+
+TEST(LoadReportConfigTest, BadInputIsAnError) {
+  const fs::path f = fs::path(testing::TempDir()) / "bad_report.toml";
+  auto expect_error = [&](const std::string& body, const std::string& needle) {
+    std::ofstream(f) << body;
+    try {
+      LoadReportConfig(f);
+      ADD_FAILURE() << "no error for: " << body;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error("[[study]]\nname = \"a\"\n[[study.figure]]\nkind = \"pie\"\n", "\"pie\"");
+  expect_error("[[study]]\nname = \"a\"\nwidth = 3\n", "unknown key 'width'");
+  expect_error("[[study]]\ntitle = \"a\"\n", "missing 'name'");
+  expect_error("[[study]]\nname = \"a\"\n[[study]]\nname = \"a\"\n", "listed twice");
+  expect_error("[[study]]\nname = \"a\"\n[[study.figure]]\nkind = \"metric\"\n"
+               "metric = \"episodes_to_195\"\n",
+               "censored");
+}
+
+// Two tiny studies swept into one reproduction-style directory, built once.
+class StudyReportTest : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::path(testing::TempDir()) / "qpole_study_report_test");
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_ / "studies");
+    const fs::path tab = *dir_ / "studies" / "tiny_tab.toml";
+    std::ofstream(tab) << "[study]\nname = \"tiny_tab\"\ndescription = \"tiny tabular\"\n"
+                          "base = \"" << (kRoot / "configs/seed/tabular.toml").string()
+                       << "\"\nseeds = 3\nkeep_checkpoints = false\n"
+                          "[set]\n\"tabular.episodes\" = 150\n\"eval.episodes\" = 3\n"
+                          "[axes]\n\"tabular.alpha\" = [0.1, 0.5]\n";
+    const fs::path dqn = *dir_ / "studies" / "tiny_dqn.toml";
+    std::ofstream(dqn) << "[study]\nname = \"tiny_dqn\"\ndescription = \"tiny DQN\"\n"
+                          "base = \"" << (kRoot / "configs/seed/dqn.toml").string()
+                       << "\"\nseeds = 2\nkeep_checkpoints = false\n"
+                          "[set]\n\"dqn.episodes\" = 6\n\"eval.episodes\" = 2\n"
+                          "\"dqn.target\" = \"hard\"\n\"dqn.target_update_interval\" = 50\n"
+                          "\"dqn.log_targets\" = true\n"
+                          "[axes]\n\"dqn.double_q\" = [\"none\", \"target\"]\n";
+    for (const fs::path& f : {tab, dqn}) {
+      Study s = Study::Load(f);
+      SweepOptions o;
+      o.out_dir = *dir_ / "out" / s.name();
+      o.jobs = 2;
+      o.progress = false;
+      RunSweep(s, o);
+    }
+    std::ofstream(*dir_ / "report.toml") << R"(
+[[study]]
+name = "tiny_tab"
+title = "Tiny tabular"
+label = "α = {tabular.alpha}"
+[[study.figure]]
+kind = "metric"
+number = "3"
+metric = "final_avg_return"
+axis = "tabular.alpha"
+log_x = true
+title = "final vs alpha"
+[[study.figure]]
+kind = "curves"
+number = "3"
+per_point = true
+title = "curve"
+[[study.figure]]
+kind = "curves"
+number = "2"
+minmax = true
+title = "avg max min"
+
+[[study]]
+name = "tiny_dqn"
+label = "{dqn.double_q}"
+[study.names."dqn.double_q"]
+none = "DQN"
+target = "Double DQN"
+[[study.figure]]
+kind = "targets"
+number = "9"
+per_point = true
+title = "targets"
+[[study.figure]]
+kind = "targets"
+gap = true
+title = "gap"
+[[study.figure]]
+kind = "q_vs_return"
+title = "q vs return"
+[[study.figure]]
+kind = "curves"
+x = "env_steps"
+title = "curves by steps"
+[[study.figure]]
+kind = "metric"
+metric = "auc"
+title = "auc by agent"
+)";
+    std::ofstream(*dir_ / "claims.toml") << R"(
+[[claim]]
+id = "alpha"
+text = "alpha 0.5 is best"
+figure = "3"
+study = "tiny_tab"
+metric = "final_avg_return"
+kind = "best"
+point = { "tabular.alpha" = 0.5 }
+
+[[claim]]
+id = "gap"
+text = "DQN targets are higher"
+figure = "9"
+study = "tiny_dqn"
+metric = "target_gap"
+kind = "above"
+point = { "dqn.double_q" = "none" }
+
+[[claim]]
+id = "absent"
+text = "a study that was not run"
+study = "nowhere"
+metric = "auc"
+kind = "best"
+point = { x = 1 }
+)";
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+  }
+
+  static ReportOptions Options() {
+    ReportOptions o;
+    o.report_config = *dir_ / "report.toml";
+    o.claims = *dir_ / "claims.toml";
+    return o;
+  }
+
+  static fs::path* dir_;
+};
+fs::path* StudyReportTest::dir_ = nullptr;
+
+TEST_F(StudyReportTest, WritesASelfContainedReportWithEveryFigure) {
+  const fs::path out = *dir_ / "out";
+  ReportResult r = WriteReport(out, Options());
+  EXPECT_EQ(r.html, out / "report.html");
+  EXPECT_EQ(r.studies, 2u);
+  // tiny_tab: 1 metric + 2 panels + 1 curves; tiny_dqn: 2 target panels,
+  // the gap, Q vs return, curves, metric.
+  EXPECT_EQ(r.figures, 10u);
+  const std::string html = ReadFile(r.html);
+
+  // Every drawn figure is inline, once, as a PNG data URI, and its files
+  // exist beside the study.
+  EXPECT_EQ(Count(html, "<img class=\"figure\""), r.figures);
+  EXPECT_EQ(Count(html, "src=\"data:image/png;base64,iVBORw0KGgo"), r.figures);
+  EXPECT_EQ(Count(html, "not drawn"), 0u);
+  for (const char* f : {"tiny_tab/figures/01-metric.png", "tiny_tab/figures/02-curves-p00.png",
+                        "tiny_tab/figures/02-curves-p01.png", "tiny_tab/figures/03-curves.csv",
+                        "tiny_dqn/figures/01-targets-p00.csv", "tiny_dqn/figures/01-targets-p01.png",
+                        "tiny_dqn/figures/02-targets.csv", "tiny_dqn/figures/03-q-vs-return.svg",
+                        "tiny_dqn/figures/04-curves.gp", "tiny_dqn/figures/05-metric.png"}) {
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  }
+  // Self-contained: no external resource of any kind.
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("href=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("url("), std::string::npos);
+  std::regex src("src=\"([^\"]{0,12})");
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), src); it != std::sregex_iterator();
+       ++it) {
+    EXPECT_EQ((*it)[1].str().rfind("data:", 0), 0u) << (*it)[0].str();
+  }
+  // The findings table opens the page; a section per study follows, with its
+  // summary table, command and configs; the machine and version close it.
+  const size_t findings = html.find("id=\"findings\"");
+  ASSERT_NE(findings, std::string::npos);
+  EXPECT_LT(findings, html.find("id=\"study-tiny_tab\""));
+  EXPECT_LT(html.find("id=\"study-tiny_tab\""), html.find("id=\"study-tiny_dqn\""));
+  EXPECT_NE(html.find("alpha 0.5 is best"), std::string::npos);
+  EXPECT_NE(html.find("class=\"verdict not-measured\""), std::string::npos);  // "absent"
+  EXPECT_NE(html.find("qpole sweep"), std::string::npos);
+  EXPECT_NE(html.find("resolved config of α = 0.5"), std::string::npos);
+  EXPECT_NE(html.find("Double DQN"), std::string::npos);  // names from report.toml
+  EXPECT_NE(html.find("(the seed report's Fig. 9)"), std::string::npos);
+  EXPECT_NE(html.find(QpoleVersion()), std::string::npos);
+  EXPECT_NE(html.find("hardware threads"), std::string::npos);
+  EXPECT_NE(html.find("id=\"render-check\""), std::string::npos);
+
+  // findings.json: a verdict per claim.
+  nlohmann::json f = nlohmann::json::parse(ReadFile(r.findings));
+  ASSERT_EQ(f["claims"].size(), 3u);
+  for (const auto& c : f["claims"]) {
+    const std::string v = c["verdict"];
+    EXPECT_TRUE(v == "holds" || v == "does not hold" || v == "inconclusive" ||
+                v == "not measured")
+        << v;
+  }
+  EXPECT_NE(f["claims"][0]["verdict"], "not measured");  // measured from the runs
+  EXPECT_NE(f["claims"][1]["verdict"], "not measured");  // target_gap from log_targets
+  EXPECT_EQ(f["claims"][2]["verdict"], "not measured");
+  ASSERT_EQ(r.verdicts.size(), 3u);
+  EXPECT_EQ(r.verdicts[0].claim_id, "alpha");
+}
+
+TEST_F(StudyReportTest, DeterministicOutputsDoNotChange) {
+  const fs::path out = *dir_ / "out";
+  WriteReport(out, Options());
+  const std::string findings = ReadFile(out / "findings.json");
+  const std::string summary = ReadFile(out / "tiny_tab/summary.json");
+  const std::string csv = ReadFile(out / "tiny_dqn/figures/02-targets.csv");
+  WriteReport(out, Options());
+  EXPECT_EQ(ReadFile(out / "findings.json"), findings);
+  EXPECT_EQ(ReadFile(out / "tiny_tab/summary.json"), summary);
+  EXPECT_EQ(ReadFile(out / "tiny_dqn/figures/02-targets.csv"), csv);
+}
+
+TEST_F(StudyReportTest, ReportOfOneStudyDirectory) {
+  const fs::path one = *dir_ / "out" / "tiny_tab";
+  ReportResult r = WriteReport(one, Options());
+  EXPECT_EQ(r.studies, 1u);
+  EXPECT_EQ(r.html, one / "report.html");
+  const std::string html = ReadFile(r.html);
+  EXPECT_EQ(Count(html, "<img class=\"figure\""), 4u);
+  EXPECT_NE(html.find("id=\"study-tiny_tab\""), std::string::npos);
+  EXPECT_EQ(html.find("id=\"study-tiny_dqn\""), std::string::npos);
+}
+
+TEST_F(StudyReportTest, UnlistedStudyGetsItsCurves) {
+  const fs::path empty = *dir_ / "empty_report.toml";
+  std::ofstream(empty) << "# no studies listed\n";
+  ReportOptions o = Options();
+  o.report_config = empty;
+  ReportResult r = WriteReport(*dir_ / "out" / "tiny_dqn", o);
+  EXPECT_EQ(r.figures, 1u);
+}
+
+TEST_F(StudyReportTest, FindStudyDirectoriesOrdersByReportConfig) {
+  auto dirs = FindStudyDirectories(*dir_ / "out", {"tiny_tab"});
+  ASSERT_EQ(dirs.size(), 2u);
+  EXPECT_EQ(dirs[0].filename(), "tiny_tab");
+  dirs = FindStudyDirectories(*dir_ / "out", {"tiny_dqn", "tiny_tab"});
+  EXPECT_EQ(dirs[0].filename(), "tiny_dqn");
+  EXPECT_THROW(FindStudyDirectories(*dir_ / "studies"), Error);
+  EXPECT_THROW(WriteReport(*dir_ / "studies", Options()), Error);
+}
+
+}  // namespace
+}  // namespace qpole
