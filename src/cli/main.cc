@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/report_commands.h"
 #include "cli/sweep_commands.h"
 #include "core/error.h"
 #include "env/golden.h"
@@ -159,6 +160,7 @@ int Main(int argc, char** argv) {
       ->required();
 
   SweepCommands sweep_commands(app);
+  ReportCommands report_commands(app);
 
   try {
     app.parse(argc, argv);
@@ -176,6 +178,7 @@ int Main(int argc, char** argv) {
       return 0;
     }
     if (auto rc = sweep_commands.RunIfSelected()) return *rc;
+    if (auto rc = report_commands.RunIfSelected(argc, argv)) return *rc;
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "\nqpole: numerical fault: %s\n", e.what());
     return 3;
