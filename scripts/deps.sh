@@ -8,8 +8,11 @@ PACKAGES=(
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   gnuplot-nox
+  # Headless browser for tests/report_test.sh, which opens report.html and
+  # fails without it (Debian's chromium, about 100 MB).
+  chromium
 )
-# Extra packages can be requested, e.g. QPOLE_EXTRA_PACKAGES="chromium".
+# Extra packages can be requested, e.g. QPOLE_EXTRA_PACKAGES="graphviz".
 if [[ -n "${QPOLE_EXTRA_PACKAGES:-}" ]]; then
   read -r -a extra <<<"${QPOLE_EXTRA_PACKAGES}"
   PACKAGES+=("${extra[@]}")

@@ -11,3 +11,9 @@ if(QPOLE_BUILD_TESTS)
   add_test(NAME readme_test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
 endif()
+if(QPOLE_BUILD_TESTS)
+  add_test(NAME report_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR}
+                   ${CMAKE_BINARY_DIR}/test-artifacts)
+  set_tests_properties(report_test PROPERTIES TIMEOUT 300)
+endif()

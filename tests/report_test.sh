@@ -1,0 +1,133 @@
+#!/usr/bin/env bash
+# qpole reproduce --quick end to end into a temporary directory, then its
+# report.html in headless Chromium: every figure must decode with a non-zero
+# size and the page must log no console error. A screenshot is kept as a test
+# artifact. Chromium is required: without it the test fails (scripts/deps.sh
+# installs it).
+#
+# usage: report_test.sh QPOLE SOURCE_DIR [ARTIFACT_DIR]
+set -uo pipefail
+qpole="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
+root="$2"
+artifacts="${3:-$(pwd)/test-artifacts}"
+mkdir -p "$artifacts"
+
+failures=0
+ok() { :; }
+bad() { echo "FAIL: $*" >&2; failures=$((failures + 1)); }
+
+chromium_bin="$(command -v chromium || command -v chromium-browser || true)"
+if [[ -z "$chromium_bin" ]]; then
+  echo "FAIL: chromium is not installed, so report.html cannot be checked in a browser." >&2
+  echo "      Install it with: sudo bash $root/scripts/deps.sh (Debian package 'chromium')." >&2
+  exit 1
+fi
+
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+
+# Headless Chromium with nothing that reaches the network. Prints the DOM
+# after the page has loaded (virtual time), its log on stderr.
+browse() {
+  local profile
+  profile="$(mktemp -d "$work/profile.XXXXXX")"
+  timeout 120 "$chromium_bin" --headless --no-sandbox --disable-gpu --disable-quic \
+    --no-first-run --disable-background-networking --disable-component-update --disable-sync \
+    --user-data-dir="$profile" --enable-logging=stderr --v=1 \
+    --virtual-time-budget=10000 "$@"
+}
+
+# Reads data-figures and data-rendered from the render check in a dumped DOM.
+render_counts() {
+  local dom="$1"
+  local figures rendered
+  figures="$(grep -o 'data-figures="[0-9]*"' "$dom" | head -1 | grep -o '[0-9]*')"
+  rendered="$(grep -o 'data-rendered="[0-9]*"' "$dom" | head -1 | grep -o '[0-9]*')"
+  echo "${figures:-none} ${rendered:-none}"
+}
+
+console_errors() {
+  # Chromium logs every console message of the page, including failed
+  # resource loads ("Failed to load resource: net::ERR_..."), as
+  # "...:CONSOLE:line] ..." (older versions "CONSOLE(line)]"); its own
+  # background chatter is not the page's.
+  grep -E ':CONSOLE[:(][0-9]+\)?\]' "$1" || true
+}
+
+# 1. The checks can fail: a page with a broken image and a console error.
+cat >control.html <<'EOF'
+<!DOCTYPE html><html><head><meta charset="utf-8"><script>
+window.addEventListener('load', function () {
+  var imgs = document.querySelectorAll('img.figure'), ok = 0;
+  for (var i = 0; i < imgs.length; i++) if (imgs[i].naturalWidth > 0) ok++;
+  var el = document.getElementById('render-check');
+  el.setAttribute('data-figures', String(imgs.length));
+  el.setAttribute('data-rendered', String(ok));
+  console.error('control page error');
+});
+</script></head><body><span id="render-check"></span>
+<img class="figure" src="data:image/png;base64,bm90IGEgcG5n"></body></html>
+EOF
+browse --dump-dom "file://$work/control.html" >control.dom 2>control.log
+read -r cf cr <<<"$(render_counts control.dom)"
+[[ "$cf" == 1 && "$cr" == 0 ]] || bad "control page: figures=$cf rendered=$cr, want 1 and 0 (render check broken?)"
+[[ -n "$(console_errors control.log)" ]] || bad "control page: its console error was not seen in Chromium's log"
+
+# 2. The quick reproduction, from a directory without configs/ (so the
+#    source tree's studies are found).
+start=$(date +%s)
+if ! "$qpole" reproduce --quick --out "$work/r" --jobs 2 -q >reproduce.out 2>reproduce.err; then
+  cat reproduce.out reproduce.err >&2
+  bad "qpole reproduce --quick failed"
+  exit 1
+fi
+echo "report_test: qpole reproduce --quick took $(( $(date +%s) - start )) s"
+grep -q "report: $work/r/report.html" reproduce.out || bad "reproduce does not print where the report is"
+html="$work/r/report.html"
+[[ -s "$html" ]] || { bad "no report.html"; exit 1; }
+nstudies=$(ls "$root"/configs/studies/*.toml | wc -l)
+[[ $(ls -d "$work"/r/*/study.json | wc -l) -eq $nstudies ]] || bad "not every study of configs/studies was run"
+[[ -s "$work/r/findings.json" && -s "$work/r/reproduce.json" ]] || bad "findings.json or reproduce.json missing"
+
+# 3. The file: self-contained, every figure inline, every claim judged.
+grep -q 'src="http' "$html" && bad "report.html loads something over http (src)"
+grep -q 'href="http' "$html" && bad "report.html links over http (href)"
+grep -q '<link' "$html" && bad "report.html has a <link> element"
+nimg=$(grep -o '<img class="figure"' "$html" | wc -l)
+npng=$(ls "$work"/r/*/figures/*.png | wc -l)
+[[ $nimg -gt 0 && $nimg -eq $npng ]] || bad "report.html inlines $nimg figures, the study directories hold $npng PNGs"
+nclaims=$(grep -c '^\[\[claim\]\]' "$root/configs/claims.toml")
+nverdicts=$(grep -o '<span class="verdict ' "$html" | wc -l)
+[[ $nverdicts -eq $nclaims ]] || bad "findings table has $nverdicts verdicts, configs/claims.toml $nclaims claims"
+for n in 2 3 4 6 7 8 9; do
+  grep -q "the seed report's Fig. $n)" "$html" || bad "the seed report's Figure $n is missing"
+done
+
+# 4. Resumable: the same command again trains nothing.
+"$qpole" reproduce --quick --out "$work/r" --jobs 2 -q >again.out 2>&1 || bad "second reproduce failed"
+grep -q ", 0 run(s) trained" again.out || bad "second reproduce trained runs again: $(head -1 again.out)"
+
+# 5. In the browser: every figure decodes, nothing is logged as an error.
+browse --dump-dom "file://$html" >report.dom 2>report.log
+read -r figures rendered <<<"$(render_counts report.dom)"
+[[ "$figures" == "$nimg" ]] || bad "browser sees $figures figures, the file has $nimg"
+[[ "$rendered" == "$nimg" ]] || bad "only $rendered of $nimg figures rendered with a non-zero size"
+errors="$(console_errors report.log)"
+[[ -z "$errors" ]] || bad "the page logged errors: $errors"
+
+# 6. A screenshot of the top of the page, kept in the build tree.
+rm -f "$artifacts/report.png"
+browse --window-size=1280,2400 --screenshot="$artifacts/report.png" "file://$html" \
+  >screenshot.log 2>&1 || true
+if [[ "$(head -c 8 "$artifacts/report.png" 2>/dev/null | od -An -tx1 | tr -d ' \n')" != "89504e470d0a1a0a" ]]; then
+  bad "no screenshot written to $artifacts/report.png"
+  tail -5 screenshot.log >&2
+fi
+cp "$html" "$artifacts/report.html"
+
+if [[ $failures -ne 0 ]]; then
+  echo "report_test: $failures check(s) failed" >&2
+  exit 1
+fi
+echo "report_test: ok ($nimg figures rendered, $nclaims claims; screenshot $artifacts/report.png)"
