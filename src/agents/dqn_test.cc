@@ -1,6 +1,7 @@
 #include "agents/dqn.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <map>
@@ -17,7 +18,9 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("qpole_dqn_test_" + name);
+  // The process id keeps concurrent test processes apart.
+  fs::path p = fs::temp_directory_path() /
+               ("qpole_dqn_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
@@ -277,18 +280,22 @@ namespace {
 TEST(DqnTrainer, ResultsIndependentOfHeapLayout) {
   DqnConfig c = Small();
   c.episodes = 12;
-  std::vector<float> reference;
+  // Every trainer stays alive, with a differently sized block before it, so
+  // each one's buffers sit at new addresses.
   std::vector<std::unique_ptr<char[]>> junk;
+  std::vector<std::unique_ptr<DqnTrainer>> trainers;
+  std::set<uintptr_t> alignments;
   for (int shift = 0; shift < 16; ++shift) {
     junk.emplace_back(new char[16 * shift + 8]);
-    auto t = std::make_unique<DqnTrainer>(c, CartPoleConfig{}, 21);
-    while (!t->Finished()) t->RunEpisode();
-    if (shift == 0) {
-      reference = Params(*t);
-    } else {
-      ASSERT_EQ(Params(*t), reference) << "heap shift " << shift;
-    }
+    trainers.push_back(std::make_unique<DqnTrainer>(c, CartPoleConfig{}, 21));
+    DqnTrainer& t = *trainers.back();
+    alignments.insert(reinterpret_cast<uintptr_t>(t.online().parameters().data()) % 64);
+    while (!t.Finished()) t.RunEpisode();
+    ASSERT_EQ(Params(t), Params(*trainers.front())) << "heap shift " << shift;
   }
+  // The check means something only if the parameters really moved relative
+  // to a 64-byte boundary.
+  EXPECT_GT(alignments.size(), 1u);
 }
 
 }  // namespace

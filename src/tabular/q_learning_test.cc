@@ -1,6 +1,7 @@
 #include "tabular/q_learning.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,7 +14,9 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path TempDir(const std::string& name) {
-  fs::path p = fs::temp_directory_path() / ("qpole_tabular_test_" + name);
+  // The process id keeps concurrent test processes apart.
+  fs::path p = fs::temp_directory_path() /
+               ("qpole_tabular_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   fs::create_directories(p);
   return p;
