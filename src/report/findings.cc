@@ -53,7 +53,7 @@ std::string Describe(const PointSample& s, const BootstrapOptions& options) {
     return s.label + ": median " + (std::isfinite(median) ? Fmt(median) : "not reached") + ", " +
            std::to_string(reached) + "/" + std::to_string(n) + " runs reached";
   }
-  Estimate m = StratifiedBootstrapCi(s.values, Aggregate::kMean, options);
+  const Estimate m = s.mean ? *s.mean : StratifiedBootstrapCi(s.values, Aggregate::kMean, options);
   return s.label + ": mean " + Fmt(m.point) + " " + Interval(m) + ", n = " + std::to_string(n);
 }
 
@@ -91,7 +91,7 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
   }
   const bool oriented = best ? higher_is_better : !higher_is_better;
   const char* verb = best ? " beats " : " is beaten by ";
-  std::vector<std::string> beaten_by, unclear;
+  std::vector<std::string> beaten_by, unclear;  // labels with P's interval
   double min_lower = 1.0;
   for (size_t j = 0; j < samples.size(); ++j) {
     if (j == index) continue;
@@ -99,10 +99,12 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
     c.label = samples[index].label + (best ? " better than " : " worse than ") + samples[j].label;
     c.probability = Improvement(samples[index], samples[j], oriented, b);
     ++b.stream_index;
+    const std::string with_p = samples[j].label + " (P = " + Fmt(c.probability.point) + " " +
+                               Interval(c.probability) + ")";
     if (c.probability.upper < 0.5) {
-      beaten_by.push_back(samples[j].label);
+      beaten_by.push_back(with_p);
     } else if (!(c.probability.lower > 0.5)) {
-      unclear.push_back(samples[j].label);
+      unclear.push_back(with_p);
     }
     min_lower = std::min(min_lower, c.probability.lower);
     f.comparison_lines.push_back(PString(c));
@@ -305,15 +307,16 @@ Finding JudgeBetter(const PointSample& point, const PointSample& other, bool hig
   if (TooFewRuns({&point, &other}, f)) return f;
   if (c.probability.lower > 0.5) {
     f.verdict = Verdict::kHolds;
-    f.reason = point.label + " is significantly better than " + other.label +
-               " (interval above 1/2)";
+    f.reason = point.label + " is significantly better than " + other.label + " (P = " +
+               Fmt(c.probability.point) + " " + Interval(c.probability) + ", above 1/2)";
   } else if (c.probability.upper < 0.5) {
     f.verdict = Verdict::kDoesNotHold;
-    f.reason = other.label + " is significantly better than " + point.label +
-               " (interval below 1/2)";
+    f.reason = other.label + " is significantly better than " + point.label + " (P = " +
+               Fmt(c.probability.point) + " " + Interval(c.probability) + ", below 1/2)";
   } else {
     f.verdict = Verdict::kInconclusive;
-    f.reason = "the difference is not significant (interval contains 1/2)";
+    f.reason = "the difference is not significant (P = " + Fmt(c.probability.point) + " " +
+               Interval(c.probability) + " contains 1/2)";
   }
   return f;
 }
@@ -370,10 +373,9 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
   std::vector<std::string> below, unclear;
   for (const PointSample& s : samples) {
     QPOLE_CHECK(!s.values.empty() && AllFinite(s.values));
-    Estimate m = StratifiedBootstrapCi(s.values, Aggregate::kMean, b);
+    const Estimate m = s.mean ? *s.mean : StratifiedBootstrapCi(s.values, Aggregate::kMean, b);
+    f.measured.push_back(Describe(s, b));
     ++b.stream_index;
-    f.measured.push_back(s.label + ": mean " + Fmt(m.point) + " " + Interval(m) + ", n = " +
-                         std::to_string(s.values.size()));
     if (m.upper < threshold) {
       below.push_back(s.label);
     } else if (!(m.lower > threshold)) {
@@ -416,10 +418,24 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
     return p;
   };
   auto sample = [&](size_t p) -> std::optional<PointSample> {
-    PointSample s{point_labels[p], PointMetricValues(study->points[p], claim.metric)};
+    const PointData& point = study->points[p];
+    PointSample s{point_labels[p], PointMetricValues(point, claim.metric)};
     if (s.values.empty()) {
       f.reason = "no finished run of " + point_labels[p] + " has metric '" + claim.metric + "'";
       return std::nullopt;
+    }
+    // The summary's interval, when it summarises these very values.
+    const nlohmann::ordered_json& m = point.summary.contains("metrics")
+                                          ? point.summary.at("metrics")
+                                          : nlohmann::ordered_json();
+    if (m.is_object() && m.contains(claim.metric)) {
+      const nlohmann::ordered_json& e = m.at(claim.metric);
+      if (e.value("n", size_t{0}) == s.values.size() && e.contains("mean") &&
+          e.at("mean").is_number() && e.contains("mean_ci") && e.at("mean_ci").is_array() &&
+          e.at("mean_ci").size() == 2 && e.at("mean_ci")[0].is_number()) {
+        s.mean = Estimate{e.at("mean").get<double>(), e.at("mean_ci")[0].get<double>(),
+                          e.at("mean_ci")[1].get<double>()};
+      }
     }
     return s;
   };

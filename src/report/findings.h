@@ -34,6 +34,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,10 @@ std::string VerdictName(Verdict verdict);
 struct PointSample {
   std::string label;
   std::vector<double> values;
+  // The mean with its interval as the study's summary.json has it, shown
+  // instead of a fresh bootstrap so the report quotes one interval per point
+  // and metric; nullopt: bootstrapped here.
+  std::optional<Estimate> mean = std::nullopt;
 };
 
 // One pairwise comparison behind a verdict.
@@ -120,7 +125,8 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
 Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
                    const BootstrapOptions& bootstrap);
 
-// Judges `claim` on `study` (nullptr: the study was not run, kNotMeasured).
+// Judges `claim` on `study` (nullptr: the study was not run, kNotMeasured),
+// each point's values read from its runs' summary.json (PointMetricValues).
 // Also kNotMeasured, with the reason, when a point is not found, a point has
 // no finished run with the metric, or a ratio's denominator is not positive.
 // The bootstrap seed is fixed (kFindingsBootstrapSeed); `claim_index`

@@ -353,7 +353,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   QPOLE_CHECK(!options.report_config.empty());
   QPOLE_CHECK(!options.claims.empty());
   const ReportConfig config = LoadReportConfig(options.report_config);
-  const std::vector<Claim> claims = LoadClaims(options.claims);
+  std::vector<Claim> claims = LoadClaims(options.claims);
   std::vector<std::string> order;
   for (const StudySpec& s : config.studies) order.push_back(s.name);
   const std::vector<fs::path> dirs = FindStudyDirectories(dir, order);
@@ -391,6 +391,10 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
     sections.push_back(std::move(s));
   }
   result.studies = sections.size();
+  // The report of one study directory judges only that study's claims.
+  if (IsStudyDirectory(dir)) {
+    std::erase_if(claims, [&](const Claim& c) { return c.study != sections[0].data.name; });
+  }
 
   // Findings.
   std::vector<Finding> findings;
@@ -459,13 +463,15 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   h += "<h2 id=\"findings\">Findings</h2>\n";
   size_t counts[4] = {0, 0, 0, 0};
   for (const Finding& f : findings) ++counts[static_cast<int>(f.verdict)];
+  if (claims.empty()) h += "<p>No claim of the seed report concerns this study.</p>\n";
   h += "<p>" + std::to_string(claims.size()) + " claims: " + std::to_string(counts[0]) +
        " hold, " + std::to_string(counts[1]) + " do not hold, " + std::to_string(counts[2]) +
        " inconclusive at this number of seeds" +
        (counts[3] ? ", " + std::to_string(counts[3]) + " not measured" : std::string()) +
        ".</p>\n";
-  h += "<table class=\"findings\"><tr><th>#</th><th>the report's claim</th><th>report's "
-       "figure</th><th>what qpole measured (95% intervals)</th><th>verdict</th></tr>\n";
+  h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">the report's claim</th>"
+       "<th>report's figure</th><th style=\"width:38%\">what qpole measured (95% intervals)"
+       "</th><th style=\"width:24%\">verdict</th></tr>\n";
   for (size_t i = 0; i < claims.size(); ++i) {
     const Claim& c = claims[i];
     const Finding& f = findings[i];

@@ -7,7 +7,8 @@
 //     files are rewritten with the same bytes),
 //   * draws its figures (configs/report.toml; report/study_figures.h) into
 //     <study dir>/figures/ (emptied first: the directory is the report's),
-// then judges every claim (configs/claims.toml; report/findings.h) and writes
+// then judges every claim (configs/claims.toml; report/findings.h; for a
+// single study directory only the claims about that study) and writes
 //   dir/findings.json  per claim: id, text, figure, study, metric, kind,
 //                      verdict, reason, measured lines, comparisons (the
 //                      probability of improvement with its interval) and the

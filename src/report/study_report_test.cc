@@ -271,6 +271,15 @@ TEST_F(StudyReportTest, WritesASelfContainedReportWithEveryFigure) {
   EXPECT_NE(f["claims"][0]["verdict"], "not measured");  // measured from the runs
   EXPECT_NE(f["claims"][1]["verdict"], "not measured");  // target_gap from log_targets
   EXPECT_EQ(f["claims"][2]["verdict"], "not measured");
+  // The claim quotes the summary's interval of each point (one interval per
+  // point and metric in the whole report).
+  nlohmann::json summary = nlohmann::json::parse(ReadFile(out / "tiny_tab/summary.json"));
+  const auto& m = summary["points"][1]["metrics"]["final_avg_return"];
+  const std::string quoted = "mean " + FormatShort(m["mean"].get<double>()) + " [" +
+                             FormatShort(m["mean_ci"][0].get<double>()) + ", " +
+                             FormatShort(m["mean_ci"][1].get<double>()) + "]";
+  EXPECT_NE(f["claims"][0]["measured"][1].get<std::string>().find(quoted), std::string::npos)
+      << f["claims"][0]["measured"][1] << " lacks " << quoted;
   ASSERT_EQ(r.verdicts.size(), 3u);
   EXPECT_EQ(r.verdicts[0].claim_id, "alpha");
 }
@@ -294,6 +303,9 @@ TEST_F(StudyReportTest, ReportOfOneStudyDirectory) {
   EXPECT_EQ(r.html, one / "report.html");
   const std::string html = ReadFile(r.html);
   EXPECT_EQ(Count(html, "<img class=\"figure\""), 4u);
+  // Only the claim about this study is judged.
+  ASSERT_EQ(r.verdicts.size(), 1u);
+  EXPECT_EQ(r.verdicts[0].claim_id, "alpha");
   EXPECT_NE(html.find("id=\"study-tiny_tab\""), std::string::npos);
   EXPECT_EQ(html.find("id=\"study-tiny_dqn\""), std::string::npos);
 }
