@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -187,6 +188,26 @@ std::string MedianCell(const Json& metrics, const std::string& metric) {
   return FormatShort(m.at("median").get<double>());
 }
 
+// Whether `dir`'s summary.json is missing or covers other runs than those
+// finished now (so AggregateStudy must run before the report reads it).
+bool SummaryIsStale(const fs::path& dir) {
+  const std::optional<Json> summary = ReadJsonIfExists(dir / "summary.json");
+  const std::optional<Json> study = ReadJsonIfExists(dir / "study.json");
+  if (!summary || !study || !study->contains("runs") || !summary->contains("points")) return true;
+  std::set<std::string> finished, summarised;
+  std::error_code ec;
+  for (const Json& r : study->at("runs")) {
+    const std::string id = r.value("id", "");
+    if (fs::exists(dir / "runs" / id / "summary.json", ec)) finished.insert(id);
+  }
+  for (const Json& p : summary->at("points")) {
+    if (!p.contains("runs")) return true;
+    for (const Json& id : p.at("runs")) summarised.insert(id.get<std::string>());
+  }
+  return finished != summarised ||
+         summary->value("runs_planned", size_t{0}) != study->at("runs").size();
+}
+
 struct StudySection {
   StudyData data;
   const StudySpec* spec = nullptr;
@@ -365,7 +386,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   ReportResult result;
   for (const fs::path& d : dirs) {
     if (options.progress) std::fprintf(stderr, "report: %s\n", d.string().c_str());
-    AggregateStudy(d);
+    if (SummaryIsStale(d)) AggregateStudy(d);
     StudySection s;
     s.data = LoadStudyData(d);
     s.spec = config.Find(s.data.name);

@@ -3,8 +3,8 @@
 //
 // `dir` is either a study directory (holds study.json) or a directory whose
 // immediate subdirectories are study directories. For each study the report
-//   * re-aggregates it (experiment/aggregate.h; deterministic, so unchanged
-//     files are rewritten with the same bytes),
+//   * aggregates it (experiment/aggregate.h) when its summary.json is missing
+//     or covers other runs than those finished now,
 //   * draws its figures (configs/report.toml; report/study_figures.h) into
 //     <study dir>/figures/ (emptied first: the directory is the report's),
 // then judges every claim (configs/claims.toml; report/findings.h; for a

@@ -298,7 +298,11 @@ TEST_F(StudyReportTest, DeterministicOutputsDoNotChange) {
 
 TEST_F(StudyReportTest, ReportOfOneStudyDirectory) {
   const fs::path one = *dir_ / "out" / "tiny_tab";
+  // A missing summary is made first.
+  const std::string summary = ReadFile(one / "summary.json");
+  fs::remove(one / "summary.json");
   ReportResult r = WriteReport(one, Options());
+  EXPECT_EQ(ReadFile(one / "summary.json"), summary);
   EXPECT_EQ(r.studies, 1u);
   EXPECT_EQ(r.html, one / "report.html");
   const std::string html = ReadFile(r.html);
