@@ -137,11 +137,10 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
 }
 
 ClaimKind ParseKind(const std::string& s, const std::string& where) {
-  if (s == "best") return ClaimKind::kBest;
-  if (s == "worst") return ClaimKind::kWorst;
-  if (s == "better") return ClaimKind::kBetter;
-  if (s == "ratio") return ClaimKind::kRatio;
-  if (s == "above") return ClaimKind::kAbove;
+  for (ClaimKind k : {ClaimKind::kBest, ClaimKind::kWorst, ClaimKind::kBetter, ClaimKind::kRatio,
+                      ClaimKind::kAbove}) {
+    if (s == ClaimKindName(k)) return k;
+  }
   throw Error(where + ": kind = \"" + s +
               "\" is not one of \"best\", \"worst\", \"better\", \"ratio\", \"above\"");
 }
@@ -166,6 +165,17 @@ void FlattenSelector(const toml::table& t, const std::string& prefix, SettingVal
 }
 
 }  // namespace
+
+std::string ClaimKindName(ClaimKind kind) {
+  switch (kind) {
+    case ClaimKind::kBest: return "best";
+    case ClaimKind::kWorst: return "worst";
+    case ClaimKind::kBetter: return "better";
+    case ClaimKind::kRatio: return "ratio";
+    case ClaimKind::kAbove: return "above";
+  }
+  return "";
+}
 
 std::string VerdictName(Verdict verdict) {
   switch (verdict) {

@@ -45,6 +45,9 @@ namespace qpole {
 
 enum class ClaimKind { kBest, kWorst, kBetter, kRatio, kAbove };
 
+// "best", "worst", "better", "ratio", "above" (as in claims.toml).
+std::string ClaimKindName(ClaimKind kind);
+
 // One claim of the seed report (see configs/claims.toml for the fields).
 struct Claim {
   std::string id;

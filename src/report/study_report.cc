@@ -69,6 +69,10 @@ std::string ShellQuote(const std::string& s) {
   return out + "'";
 }
 
+std::string Plural(size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 struct Machine {
   std::string uname, cpu;
   unsigned cores = 0;
@@ -275,6 +279,7 @@ Json FindingJson(const Claim& c, const Finding& f) {
   j["figure"] = c.figure;
   j["study"] = c.study;
   j["metric"] = c.metric;
+  j["kind"] = ClaimKindName(c.kind);
   j["verdict"] = VerdictName(f.verdict);
   j["reason"] = f.reason;
   j["measured"] = f.measured;
@@ -443,7 +448,9 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
 
   // Run-level facts shown at the top.
   const std::optional<Json> reproduce = ReadJsonIfExists(dir / "reproduce.json");
-  const std::optional<Json> reproduce_timing = ReadJsonIfExists(dir / "timing.json");
+  // A reproduction's own timing.json (a study directory's is its sweep's).
+  const std::optional<Json> reproduce_timing =
+      reproduce ? ReadJsonIfExists(dir / "timing.json") : std::nullopt;
   std::map<size_t, size_t> seed_counts;
   bool quick = false;
   for (const StudySection& s : sections) {
@@ -470,8 +477,8 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
        (quick ? " <b>in quick mode (shortened budgets, few seeds: a smoke test, not a "
                 "result)</b>"
               : std::string()) +
-       ". " + std::to_string(sections.size()) + " studies, " + std::to_string(result.figures) +
-       " figures. <span id=\"render-check\" class=\"small\"></span></p>\n";
+       ". " + Plural(sections.size(), "study", "studies") + ", " +
+       Plural(result.figures, "figure", "figures") + ". <span id=\"render-check\" class=\"small\"></span></p>\n";
   if (reproduce && reproduce->contains("command")) {
     h += "<p>Produced by <code>" + Esc(reproduce->at("command").get<std::string>()) + "</code>";
     if (reproduce_timing) {
@@ -484,47 +491,42 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   h += "<h2 id=\"findings\">Findings</h2>\n";
   size_t counts[4] = {0, 0, 0, 0};
   for (const Finding& f : findings) ++counts[static_cast<int>(f.verdict)];
-  if (claims.empty()) h += "<p>No claim of the seed report concerns this study.</p>\n";
-  h += "<p>" + std::to_string(claims.size()) + " claims: " + std::to_string(counts[0]) +
-       " hold, " + std::to_string(counts[1]) + " do not hold, " + std::to_string(counts[2]) +
-       " inconclusive at this number of seeds" +
-       (counts[3] ? ", " + std::to_string(counts[3]) + " not measured" : std::string()) +
-       ".</p>\n";
-  h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">the report's claim</th>"
-       "<th>report's figure</th><th style=\"width:38%\">what qpole measured (95% intervals)"
-       "</th><th style=\"width:24%\">verdict</th></tr>\n";
-  for (size_t i = 0; i < claims.size(); ++i) {
-    const Claim& c = claims[i];
-    const Finding& f = findings[i];
-    h += "<tr><td>" + std::to_string(i + 1) + "</td><td>" + Esc(c.text);
-    if (!c.note.empty()) h += "<br><span class=\"small\">" + Esc(c.note) + "</span>";
-    h += "<br><span class=\"small\">study <a href=\"#" + Esc(Anchor(c.study)) + "\">" +
-         Esc(c.study) + "</a>, metric <code>" + Esc(c.metric) + "</code>, kind " +
-         Esc([&] {
-           switch (c.kind) {
-             case ClaimKind::kBest: return std::string("best");
-             case ClaimKind::kWorst: return std::string("worst");
-             case ClaimKind::kBetter: return std::string("better");
-             case ClaimKind::kRatio: return std::string("ratio");
-             case ClaimKind::kAbove: return std::string("above");
-           }
-           return std::string();
-         }()) +
-         "</span></td><td>" + (c.figure.empty() ? "beyond the report" : "Fig. " + Esc(c.figure)) +
-         "</td><td><ul class=\"measured\">";
-    for (const std::string& m : f.measured) h += "<li>" + Esc(m) + "</li>";
-    h += "</ul>";
-    if (!f.comparison_lines.empty()) {
-      h += "<details><summary class=\"small\">probabilities of improvement (" +
-           std::to_string(f.comparison_lines.size()) + ")</summary><ul class=\"measured\">";
-      for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
-      h += "</ul></details>";
+  if (claims.empty()) {
+    h += "<p>No claim of the seed report concerns this study.</p>\n";
+  } else {
+    h += "<p>" + std::to_string(claims.size()) + " claims: " + std::to_string(counts[0]) +
+         " hold, " + std::to_string(counts[1]) + " do not hold, " + std::to_string(counts[2]) +
+         " inconclusive at this number of seeds" +
+         (counts[3] ? ", " + std::to_string(counts[3]) + " not measured" : std::string()) +
+         ".</p>\n";
+    h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">the report's claim</th>"
+         "<th>report's figure</th><th style=\"width:38%\">what qpole measured (95% intervals)"
+         "</th><th style=\"width:24%\">verdict</th></tr>\n";
+    for (size_t i = 0; i < claims.size(); ++i) {
+      const Claim& c = claims[i];
+      const Finding& f = findings[i];
+      h += "<tr><td>" + std::to_string(i + 1) + "</td><td>" + Esc(c.text);
+      if (!c.note.empty()) h += "<br><span class=\"small\">" + Esc(c.note) + "</span>";
+      h += "<br><span class=\"small\">study <a href=\"#" + Esc(Anchor(c.study)) + "\">" +
+           Esc(c.study) + "</a>, metric <code>" + Esc(c.metric) + "</code>, kind " +
+           Esc(ClaimKindName(c.kind)) +
+           "</span></td><td>" + (c.figure.empty() ? "beyond the report" : "Fig. " + Esc(c.figure)) +
+           "</td><td><ul class=\"measured\">";
+      for (const std::string& m : f.measured) h += "<li>" + Esc(m) + "</li>";
+      h += "</ul>";
+      if (!f.comparison_lines.empty()) {
+        h += "<details><summary class=\"small\">probabilities of improvement (" +
+             std::to_string(f.comparison_lines.size()) + ")</summary><ul class=\"measured\">";
+        for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
+        h += "</ul></details>";
+      }
+      h += "</td><td><span class=\"verdict " + VerdictClass(f.verdict) + "\">" +
+           Esc(VerdictName(f.verdict)) + "</span><br><span class=\"small\">" + Esc(f.reason) +
+           "</span></td></tr>\n";
     }
-    h += "</td><td><span class=\"verdict " + VerdictClass(f.verdict) + "\">" +
-         Esc(VerdictName(f.verdict)) + "</span><br><span class=\"small\">" + Esc(f.reason) +
-         "</span></td></tr>\n";
+    h += "</table>\n";
   }
-  h += "</table>\n<h3>How the verdicts are decided</h3>\n<ul>\n";
+  h += "<h3>How the verdicts are decided</h3>\n<ul>\n";
   for (const std::string& r : VerdictRules()) h += "<li>" + Esc(r) + "</li>\n";
   h += "</ul>\n<p class=\"small\">The same verdicts, with every interval, are in "
        "<code>findings.json</code>.</p>\n";
