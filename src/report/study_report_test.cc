@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
@@ -92,7 +94,10 @@ TEST(LoadReportConfigTest, BadInputIsAnError) {
 class StudyReportTest : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new fs::path(fs::path(testing::TempDir()) / "qpole_study_report_test");
+    // One directory per process: CTest runs each test in its own process,
+    // several at a time.
+    dir_ = new fs::path(fs::path(testing::TempDir()) /
+                        ("qpole_study_report_test_" + std::to_string(getpid())));
     fs::remove_all(*dir_);
     fs::create_directories(*dir_ / "studies");
     const fs::path tab = *dir_ / "studies" / "tiny_tab.toml";
