@@ -7,7 +7,7 @@ PACKAGES=(
   cmake g++ make pkg-config
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  gnuplot-nox
+  gnuplot-nox fonts-liberation fonts-dejavu-core
   # Headless browser for tests/report_test.sh, which opens report.html and
   # fails without it (Debian's chromium, about 100 MB).
   chromium
