@@ -34,7 +34,7 @@ void BM_TabularReportPreset(benchmark::State& state) {
   }
   state.SetItemsProcessed(steps);
 }
-BENCHMARK(BM_TabularReportPreset)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(1);
+BENCHMARK(BM_TabularReportPreset)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void RunDqn(benchmark::State& state, const char* preset) {
   const RunConfig c = Preset(preset);
