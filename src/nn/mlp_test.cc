@@ -1,4 +1,5 @@
 #include "nn/mlp.h"
+#include "nn/dense_kernel.h"
 
 #include <gtest/gtest.h>
 
@@ -237,6 +238,17 @@ TEST(MlpTest, SingleStatePathEqualsBatchPath) {
 // Sizes cover row tails (33, 40 not multiples of 16), tiles taller than 64
 // rows (130), the narrow-output path (fan_out < 16) and a batch that is not
 // a multiple of the tile width.
+// Forward, Predict and PredictOne of a float network: with the AVX-512
+// kernel they compute every output the same way (same bits); Eigen's
+// fallback (builds without AVX-512) only promises equality up to rounding.
+void ExpectSameKernelValue(float a, float b) {
+#ifdef QPOLE_NN_HAVE_AVX512
+  EXPECT_EQ(a, b);
+#else
+  EXPECT_NEAR(a, b, 1e-5f * (1 + std::abs(b)));
+#endif
+}
+
 TEST(MlpTest, FloatKernelMatchesDoubleReference) {
   Pcg64 rng(11);
   for (const std::vector<int>& sizes :
@@ -258,12 +270,12 @@ TEST(MlpTest, FloatKernelMatchesDoubleReference) {
       f.Predict(xf, &pred_f);
       for (Eigen::Index i = 0; i < out_d.size(); ++i) {
         EXPECT_NEAR(out_f(i), out_d(i), 1e-5 * (1 + std::abs(out_d(i))));
-        EXPECT_EQ(pred_f(i), out_f(i));  // same kernel, same bits
+        ExpectSameKernelValue(pred_f(i), out_f(i));
       }
       for (int j = 0; j < batch; ++j) {
         std::span<const float> q = f.PredictOne(
             std::span<const float>(xf.col(j).data(), sizes.front()));
-        for (int i = 0; i < sizes.back(); ++i) EXPECT_EQ(q[i], out_f(i, j));
+        for (int i = 0; i < sizes.back(); ++i) ExpectSameKernelValue(q[i], out_f(i, j));
       }
       for (GradientMode mode : {GradientMode::kOverwrite, GradientMode::kAccumulate}) {
         d.Backward(gd, mode);
