@@ -107,6 +107,44 @@ double ComputeLoss(LossKind kind, std::span<const Scalar> predictions,
              : HuberLoss(predictions, targets, grad, denominator, 1.0);
 }
 
+// Importance-weighted loss (prioritised replay, Schaul et al. 2016,
+// Algorithm 1 line 12): returns sum_i w_i l(p_i - t_i) / denominator (summed
+// in double) and sets grad[i] = w_i * dl(p_i - t_i)/dp_i / denominator, with
+// l as in ComputeLoss (Huber with delta 1). With every w_i = 1 the value and
+// gradient equal ComputeLoss's up to rounding; agents without weights call
+// ComputeLoss, not this. REQUIRES: all four spans have the same size;
+// denominator > 0.
+template <typename Scalar>
+double ComputeWeightedLoss(LossKind kind, std::span<const Scalar> predictions,
+                           std::span<const Scalar> targets,
+                           std::span<const Scalar> weights,
+                           std::span<Scalar> grad, double denominator) {
+  QPOLE_CHECK_EQ(predictions.size(), targets.size());
+  QPOLE_CHECK_EQ(predictions.size(), weights.size());
+  QPOLE_CHECK_EQ(predictions.size(), grad.size());
+  QPOLE_CHECK(denominator > 0.0);
+  const Scalar scale = static_cast<Scalar>(1.0 / denominator);
+  double sum = 0.0;
+  for (size_t i = 0; i < predictions.size(); ++i) {
+    const Scalar d = predictions[i] - targets[i];
+    const double dd = d;
+    const double w = weights[i];
+    Scalar g;  // dl/dd
+    if (kind == LossKind::kMse) {
+      sum += w * dd * dd;
+      g = static_cast<Scalar>(2) * d;
+    } else if (std::abs(dd) <= 1.0) {
+      sum += w * 0.5 * dd * dd;
+      g = d;
+    } else {
+      sum += w * (std::abs(dd) - 0.5);
+      g = d > 0 ? Scalar(1) : Scalar(-1);
+    }
+    grad[i] = scale * weights[i] * g;
+  }
+  return sum / denominator;
+}
+
 // out[i] = outputs(actions[i], i): the output of the chosen action of each
 // column. REQUIRES: out.size() == actions.size() == outputs.cols();
 // 0 <= actions[i] < outputs.rows().

@@ -36,6 +36,32 @@ TEST(LossTest, HuberValueAndGradientByHand) {
   EXPECT_FLOAT_EQ(g[1], 2.0f);
 }
 
+// The weighted loss multiplies each term and its gradient by its weight:
+// against the unweighted losses evaluated one sample at a time, and with unit
+// weights equal to them.
+TEST(LossTest, WeightedLossScalesEachTermAndGradient) {
+  const std::vector<double> p = {0.5, 3.0, -2.0, 1.0};
+  const std::vector<double> t = {0.0, 0.0, 0.0, 0.25};
+  const std::vector<double> w = {1.0, 0.5, 0.25, 2.0};
+  for (LossKind kind : {LossKind::kMse, LossKind::kHuber}) {
+    std::vector<double> g(4), g1(1);
+    const double value = ComputeWeightedLoss<double>(kind, p, t, w, g, 4.0);
+    double expected = 0;
+    for (size_t i = 0; i < 4; ++i) {
+      const double li = ComputeLoss<double>(kind, std::span(&p[i], 1),
+                                            std::span(&t[i], 1), g1, 4.0);
+      expected += w[i] * li;
+      EXPECT_DOUBLE_EQ(g[i], w[i] * g1[0]) << LossKindName(kind) << " " << i;
+    }
+    EXPECT_DOUBLE_EQ(value, expected) << LossKindName(kind);
+    const std::vector<double> ones(4, 1.0);
+    std::vector<double> gu(4);
+    EXPECT_DOUBLE_EQ(ComputeWeightedLoss<double>(kind, p, t, ones, g, 4.0),
+                     ComputeLoss<double>(kind, p, t, gu, 4.0));
+    for (size_t i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(g[i], gu[i]);
+  }
+}
+
 // Gradients of both losses against central differences, in double, at
 // points on both sides of Huber's threshold (|d| = 1 itself is avoided: the
 // second derivative jumps there, the first does not).
