@@ -1,5 +1,7 @@
 #include "replay/replay_buffer.h"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "core/error.h"
@@ -8,9 +10,27 @@ namespace qpole {
 namespace {
 
 constexpr char kTag[] = "qpole.UniformReplay";
-constexpr uint32_t kFormatVersion = 1;
+// Version 2 added the per-transition discounts.
+constexpr uint32_t kFormatVersion = 2;
+constexpr char kPrioritizedTag[] = "qpole.PrioritizedReplay";
+constexpr uint32_t kPrioritizedFormatVersion = 1;
 constexpr size_t kMaxCapacity = size_t{1} << 31;
 constexpr int kMaxObsDim = 4096;
+
+// Reads and checks a buffer's tag and format version.
+void ExpectHeader(BinaryReader& in, const char* tag, uint32_t expected) {
+  const std::string& what = in.what();
+  const std::string got = in.GetString();
+  if (got != tag) {
+    throw Error(what + ": replay state is '" + got + "', expected '" + tag +
+                "'");
+  }
+  const uint32_t version = in.Get<uint32_t>();
+  if (version != expected) {
+    throw Error(what + ": replay format version " + std::to_string(version) +
+                ", expected " + std::to_string(expected));
+  }
+}
 
 }  // namespace
 
@@ -27,10 +47,11 @@ void ReplayBatch::Resize(int batch_size, int obs_dim) {
     rewards.resize(batch_size);
     terminated.resize(batch_size);
     weights.resize(batch_size);
+    discounts.resize(batch_size);
   }
 }
 
-UniformReplay::UniformReplay(size_t capacity, int obs_dim)
+TransitionRing::TransitionRing(size_t capacity, int obs_dim)
     : capacity_(capacity), obs_dim_(obs_dim) {
   if (capacity < 1 || capacity > kMaxCapacity) {
     throw Error("replay capacity = " + std::to_string(capacity) +
@@ -46,13 +67,16 @@ UniformReplay::UniformReplay(size_t capacity, int obs_dim)
   actions_.assign(capacity, 0);
   rewards_.assign(capacity, 0.0f);
   terminated_.assign(capacity, 0);
+  discounts_.assign(capacity, 0.0f);
 }
 
-void UniformReplay::Add(std::span<const float> obs, int action, float reward,
-                        std::span<const float> next_obs, bool terminated) {
+size_t TransitionRing::Add(std::span<const float> obs, int action,
+                           float reward, std::span<const float> next_obs,
+                           bool terminated, float discount) {
   QPOLE_CHECK_EQ(obs.size(), static_cast<size_t>(obs_dim_));
   QPOLE_CHECK_EQ(next_obs.size(), static_cast<size_t>(obs_dim_));
   QPOLE_CHECK_GE(action, 0);
+  const size_t written = pos_;
   const Eigen::Index slot = static_cast<Eigen::Index>(pos_);
   for (int k = 0; k < obs_dim_; ++k) {
     obs_(k, slot) = obs[k];
@@ -61,31 +85,25 @@ void UniformReplay::Add(std::span<const float> obs, int action, float reward,
   actions_[pos_] = action;
   rewards_[pos_] = reward;
   terminated_[pos_] = terminated ? 1 : 0;
+  discounts_[pos_] = discount;
   pos_ = (pos_ + 1 == capacity_) ? 0 : pos_ + 1;
   if (size_ < capacity_) ++size_;
+  return written;
 }
 
-void UniformReplay::Sample(int batch_size, Pcg64& rng,
-                           ReplayBatch* out) const {
-  QPOLE_CHECK_GE(size_, 1u);
-  QPOLE_CHECK_GE(batch_size, 1);
-  out->Resize(batch_size, obs_dim_);
-  for (int i = 0; i < batch_size; ++i) {
-    const uint64_t slot = rng.UniformInt(size_);
-    const Eigen::Index s = static_cast<Eigen::Index>(slot);
-    out->obs.col(i) = obs_.col(s);
-    out->next_obs.col(i) = next_obs_.col(s);
-    out->actions[i] = actions_[slot];
-    out->rewards[i] = rewards_[slot];
-    out->terminated[i] = terminated_[slot] ? 1.0f : 0.0f;
-    out->indices[i] = static_cast<int64_t>(slot);
-  }
-  out->weights.setOnes();
+void TransitionRing::CopyTo(size_t slot, int column, ReplayBatch* out) const {
+  QPOLE_CHECK_LT(slot, size_);
+  const Eigen::Index s = static_cast<Eigen::Index>(slot);
+  out->obs.col(column) = obs_.col(s);
+  out->next_obs.col(column) = next_obs_.col(s);
+  out->actions[column] = actions_[slot];
+  out->rewards[column] = rewards_[slot];
+  out->terminated[column] = terminated_[slot] ? 1.0f : 0.0f;
+  out->discounts[column] = discounts_[slot];
+  out->indices[column] = static_cast<int64_t>(slot);
 }
 
-void UniformReplay::Save(BinaryWriter& out) const {
-  out.PutString(kTag);
-  out.Put<uint32_t>(kFormatVersion);
+void TransitionRing::Save(BinaryWriter& out) const {
   out.Put<uint64_t>(capacity_);
   out.Put<int32_t>(obs_dim_);
   out.Put<uint64_t>(size_);
@@ -97,20 +115,11 @@ void UniformReplay::Save(BinaryWriter& out) const {
   out.PutArray(actions_.data(), size_);
   out.PutArray(rewards_.data(), size_);
   out.PutArray(terminated_.data(), size_);
+  out.PutArray(discounts_.data(), size_);
 }
 
-void UniformReplay::Load(BinaryReader& in) {
+void TransitionRing::Load(BinaryReader& in) {
   const std::string& what = in.what();
-  const std::string tag = in.GetString();
-  if (tag != kTag) {
-    throw Error(what + ": replay state is '" + tag + "', expected '" + kTag +
-                "'");
-  }
-  const uint32_t version = in.Get<uint32_t>();
-  if (version != kFormatVersion) {
-    throw Error(what + ": replay format version " + std::to_string(version) +
-                ", expected " + std::to_string(kFormatVersion));
-  }
   const uint64_t capacity = in.Get<uint64_t>();
   const int32_t obs_dim = in.Get<int32_t>();
   if (capacity != capacity_ || obs_dim != obs_dim_) {
@@ -128,21 +137,149 @@ void UniformReplay::Load(BinaryReader& in) {
                 std::to_string(capacity_) + ")");
   }
   // Read into fresh storage so that a failure leaves *this unchanged.
-  UniformReplay loaded(capacity_, obs_dim_);
+  TransitionRing loaded(capacity_, obs_dim_);
   const size_t n_floats = size * static_cast<size_t>(obs_dim_);
   in.GetArray(loaded.obs_.data(), n_floats);
   in.GetArray(loaded.next_obs_.data(), n_floats);
   in.GetArray(loaded.actions_.data(), size);
   in.GetArray(loaded.rewards_.data(), size);
   in.GetArray(loaded.terminated_.data(), size);
+  in.GetArray(loaded.discounts_.data(), size);
   for (size_t i = 0; i < size; ++i) {
-    if (loaded.actions_[i] < 0 || loaded.terminated_[i] > 1) {
+    if (loaded.actions_[i] < 0 || loaded.terminated_[i] > 1 ||
+        !std::isfinite(loaded.discounts_[i])) {
       throw Error(what + ": corrupt replay buffer (transition " +
                   std::to_string(i) + ")");
     }
   }
   loaded.size_ = size;
   loaded.pos_ = pos;
+  *this = std::move(loaded);
+}
+
+UniformReplay::UniformReplay(size_t capacity, int obs_dim)
+    : ring_(capacity, obs_dim) {}
+
+void UniformReplay::Add(std::span<const float> obs, int action, float reward,
+                        std::span<const float> next_obs, bool terminated,
+                        float discount) {
+  ring_.Add(obs, action, reward, next_obs, terminated, discount);
+}
+
+void UniformReplay::Sample(int batch_size, Pcg64& rng,
+                           ReplayBatch* out) const {
+  QPOLE_CHECK_GE(ring_.size(), 1u);
+  QPOLE_CHECK_GE(batch_size, 1);
+  out->Resize(batch_size, ring_.obs_dim());
+  for (int i = 0; i < batch_size; ++i) {
+    ring_.CopyTo(rng.UniformInt(ring_.size()), i, out);
+  }
+  out->weights.setOnes();
+}
+
+void UniformReplay::Save(BinaryWriter& out) const {
+  out.PutString(kTag);
+  out.Put<uint32_t>(kFormatVersion);
+  ring_.Save(out);
+}
+
+void UniformReplay::Load(BinaryReader& in) {
+  ExpectHeader(in, kTag, kFormatVersion);
+  ring_.Load(in);
+}
+
+PrioritizedReplay::PrioritizedReplay(size_t capacity, int obs_dim,
+                                     double alpha, double epsilon)
+    : ring_(capacity, obs_dim),
+      tree_(capacity),
+      alpha_(alpha),
+      epsilon_(epsilon) {
+  if (!(alpha >= 0.0 && alpha <= 1.0)) {
+    throw Error("prioritized replay alpha = " + std::to_string(alpha) +
+                ": must be in [0, 1]");
+  }
+  if (!(epsilon > 0.0 && std::isfinite(epsilon))) {
+    throw Error("prioritized replay epsilon = " + std::to_string(epsilon) +
+                ": must be > 0");
+  }
+}
+
+void PrioritizedReplay::Add(std::span<const float> obs, int action,
+                            float reward, std::span<const float> next_obs,
+                            bool terminated, float discount) {
+  const size_t slot =
+      ring_.Add(obs, action, reward, next_obs, terminated, discount);
+  tree_.Set(slot, max_priority_);
+}
+
+void PrioritizedReplay::Sample(int batch_size, Pcg64& rng,
+                               ReplayBatch* out) const {
+  QPOLE_CHECK_GE(ring_.size(), 1u);
+  QPOLE_CHECK_GE(batch_size, 1);
+  out->Resize(batch_size, ring_.obs_dim());
+  const double total = tree_.Total();
+  const double segment = total / batch_size;
+  const double p_min = tree_.Min();
+  for (int i = 0; i < batch_size; ++i) {
+    const double mass = segment * (i + rng.NextDouble());
+    const size_t slot = tree_.Find(mass);
+    ring_.CopyTo(slot, i, out);
+    // (N P(i))^-beta / (N P_min)^-beta = (p_i / p_min)^-beta.
+    out->weights[i] =
+        static_cast<float>(std::pow(tree_.Get(slot) / p_min, -beta_));
+  }
+}
+
+void PrioritizedReplay::UpdatePriorities(std::span<const int64_t> indices,
+                                         std::span<const float> td_errors) {
+  QPOLE_CHECK_EQ(indices.size(), td_errors.size());
+  for (size_t k = 0; k < indices.size(); ++k) {
+    QPOLE_CHECK(indices[k] >= 0 &&
+                static_cast<size_t>(indices[k]) < ring_.size());
+    QPOLE_CHECK(std::isfinite(td_errors[k]));
+    const double p = std::pow(
+        std::abs(static_cast<double>(td_errors[k])) + epsilon_, alpha_);
+    tree_.Set(static_cast<size_t>(indices[k]), p);
+    max_priority_ = std::max(max_priority_, p);
+  }
+}
+
+void PrioritizedReplay::set_beta(double beta) {
+  QPOLE_CHECK(beta >= 0.0 && beta <= 1.0);
+  beta_ = beta;
+}
+
+void PrioritizedReplay::Save(BinaryWriter& out) const {
+  out.PutString(kPrioritizedTag);
+  out.Put<uint32_t>(kPrioritizedFormatVersion);
+  ring_.Save(out);
+  std::vector<double> leaves(ring_.size());
+  for (size_t i = 0; i < leaves.size(); ++i) leaves[i] = tree_.Get(i);
+  out.PutVector(leaves);
+  out.Put<double>(max_priority_);
+}
+
+void PrioritizedReplay::Load(BinaryReader& in) {
+  const std::string& what = in.what();
+  ExpectHeader(in, kPrioritizedTag, kPrioritizedFormatVersion);
+  PrioritizedReplay loaded(ring_.capacity(), ring_.obs_dim(), alpha_,
+                           epsilon_);
+  loaded.ring_.Load(in);
+  const std::vector<double> leaves = in.GetVector<double>();
+  const double max_priority = in.Get<double>();
+  if (leaves.size() != loaded.ring_.size() || !std::isfinite(max_priority) ||
+      !(max_priority > 0.0)) {
+    throw Error(what + ": corrupt prioritized replay (priorities)");
+  }
+  for (size_t i = 0; i < leaves.size(); ++i) {
+    if (!(leaves[i] > 0.0 && leaves[i] <= max_priority)) {
+      throw Error(what + ": corrupt prioritized replay (priority of slot " +
+                  std::to_string(i) + ")");
+    }
+    loaded.tree_.Set(i, leaves[i]);
+  }
+  loaded.max_priority_ = max_priority;
+  loaded.beta_ = beta_;
   *this = std::move(loaded);
 }
 

@@ -1,0 +1,91 @@
+// A sum tree (and min tree) over n non-negative priorities, the data
+// structure of proportional prioritised replay (Schaul et al. 2016, Sec. 3.3
+// and Appendix B.2.1): O(log n) update of one priority, O(1) total and
+// minimum, O(log n) search of the slot whose prefix-sum interval contains a
+// given mass.
+//
+// Every internal node is recomputed as left + right (never adjusted by a
+// difference), so the tree is a pure function of its leaves: rebuilding it
+// from saved leaves reproduces every node bit for bit.
+#ifndef QPOLE_REPLAY_SUM_TREE_H_
+#define QPOLE_REPLAY_SUM_TREE_H_
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "core/error.h"
+
+namespace qpole {
+
+class SumTree {
+ public:
+  // n leaves, all 0. REQUIRES: n >= 1.
+  explicit SumTree(size_t n) : n_(n) {
+    QPOLE_CHECK_GE(n, 1u);
+    while (leaves_ < n) leaves_ *= 2;
+    sum_.assign(2 * leaves_, 0.0);
+    min_.assign(2 * leaves_, kInf);
+  }
+
+  size_t size() const { return n_; }
+
+  // Sets leaf i to p. A leaf set to 0 counts as empty: it is left out of
+  // Min() and never found by Find. REQUIRES: i < size(); p >= 0, finite.
+  void Set(size_t i, double p) {
+    QPOLE_CHECK_LT(i, n_);
+    QPOLE_CHECK(p >= 0.0 && std::isfinite(p));
+    size_t j = leaves_ + i;
+    sum_[j] = p;
+    min_[j] = p > 0.0 ? p : kInf;
+    for (j /= 2; j >= 1; j /= 2) {
+      sum_[j] = sum_[2 * j] + sum_[2 * j + 1];
+      min_[j] = std::min(min_[2 * j], min_[2 * j + 1]);
+    }
+  }
+
+  // Leaf i's value. REQUIRES: i < size().
+  double Get(size_t i) const {
+    QPOLE_CHECK_LT(i, n_);
+    return sum_[leaves_ + i];
+  }
+
+  // Sum of all leaves.
+  double Total() const { return sum_[1]; }
+  // Smallest positive leaf; +infinity when every leaf is 0.
+  double Min() const { return min_[1]; }
+
+  // The leaf i with prefix(i) <= mass < prefix(i) + leaf(i), where
+  // prefix(i) is the sum of leaves before i; rounding can only move the
+  // answer to a neighbouring positive leaf, never to a zero one (a mass at
+  // or past Total() gives the last positive leaf).
+  // REQUIRES: Total() > 0; mass >= 0.
+  size_t Find(double mass) const {
+    QPOLE_CHECK(sum_[1] > 0.0);
+    QPOLE_CHECK(mass >= 0.0);
+    size_t j = 1;
+    while (j < leaves_) {
+      const size_t left = 2 * j;
+      if (mass < sum_[left] || sum_[left + 1] <= 0.0) {
+        j = left;
+      } else {
+        mass -= sum_[left];
+        j = left + 1;
+      }
+    }
+    return j - leaves_;
+  }
+
+ private:
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  size_t n_;
+  size_t leaves_ = 1;  // n rounded up to a power of two
+  std::vector<double> sum_;  // 1-based heap layout; leaves at [leaves_, 2 leaves_)
+  std::vector<double> min_;  // same layout; empty leaves are +inf
+};
+
+}  // namespace qpole
+
+#endif  // QPOLE_REPLAY_SUM_TREE_H_
