@@ -12,7 +12,9 @@ namespace qpole {
 
 namespace {
 constexpr char kMagic[] = "QPOLEDQN";
-constexpr uint32_t kVersion = 1;
+// Version 2: the replay buffer stores per-transition discounts (n-step
+// returns) and may be a prioritised one.
+constexpr uint32_t kVersion = 2;
 
 std::string Num(double v) {
   char buf[64];
@@ -51,6 +53,19 @@ void Describe(DqnConfig& c, Schema& s) {
               "clip the global gradient norm to this (0: no clipping)");
   s.AddInt("dqn.buffer_size", &c.buffer_size, Range::Closed(1, 1 << 30),
            "replay capacity (transitions)");
+  s.AddString("dqn.replay", &c.replay, {"uniform", "prioritized"},
+              "uniform: sampled uniformly (SB3); prioritized: proportional "
+              "prioritised replay with importance weights (Schaul et al. 2016)");
+  s.AddDouble("dqn.per_alpha", &c.per_alpha, Range::Closed(0, 1),
+              "prioritized replay: priority = (|TD error| + per_epsilon)^per_alpha");
+  s.AddDouble("dqn.per_beta_start", &c.per_beta_start, Range::Closed(0, 1),
+              "prioritized replay: importance-weight exponent at the start, "
+              "annealed linearly to 1 over total_steps (else over episodes)");
+  s.AddDouble("dqn.per_epsilon", &c.per_epsilon, Range::Above(0),
+              "prioritized replay: added to |TD error| so no priority is 0");
+  s.AddInt("dqn.n_step", &c.n_step, Range::Closed(1, 100),
+           "steps per bootstrapped return (1: one-step TD; n: n-step returns, "
+           "Rainbow)");
   s.AddInt("dqn.batch_size", &c.batch_size, Range::Closed(1, 1 << 20),
            "transitions per update");
   s.AddInt("dqn.learning_starts", &c.learning_starts, Range::AtLeast(0),
@@ -148,7 +163,81 @@ void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& don
   }
 }
 
+void DqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& done,
+                const Eigen::MatrixXf& next_eval, const Eigen::VectorXf& discounts,
+                Eigen::VectorXf* y) {
+  const Eigen::Index n = rewards.size();
+  QPOLE_CHECK_EQ(discounts.size(), n);
+  y->resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    (*y)(i) = rewards(i) + discounts(i) * (1.0f - done(i)) * next_eval.col(i).maxCoeff();
+  }
+}
+
+void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& done,
+                      const Eigen::MatrixXf& next_select,
+                      const Eigen::MatrixXf& next_eval,
+                      const Eigen::VectorXf& discounts, Eigen::VectorXf* y) {
+  const Eigen::Index n = rewards.size();
+  QPOLE_CHECK_EQ(discounts.size(), n);
+  y->resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    Eigen::Index best = 0;
+    for (Eigen::Index a = 1; a < next_select.rows(); ++a) {
+      if (next_select(a, i) > next_select(best, i)) best = a;
+    }
+    (*y)(i) = rewards(i) + discounts(i) * (1.0f - done(i)) * next_eval(best, i);
+  }
+}
+
+NStepWindow::NStepWindow(int n, double gamma) : n_(n), gamma_(gamma) {
+  QPOLE_CHECK_GE(n, 1);
+  QPOLE_CHECK(gamma >= 0.0 && gamma <= 1.0);
+  steps_.reserve(static_cast<size_t>(n));
+}
+
+void NStepWindow::Emit(size_t first, const Observation& next_obs, bool done,
+                       std::vector<NStepTransition>* out) const {
+  NStepTransition t;
+  t.obs = steps_[first].obs;
+  t.action = steps_[first].action;
+  t.next_obs = next_obs;
+  double g = 1.0;
+  for (size_t k = first; k < steps_.size(); ++k) {
+    t.ret += g * steps_[k].reward;
+    g *= gamma_;
+  }
+  t.steps = static_cast<int>(steps_.size() - first);
+  t.done = done;
+  t.discount = done ? 0.0f : static_cast<float>(g);
+  out->push_back(t);
+}
+
+void NStepWindow::Push(const Observation& obs, int action, double reward,
+                       const Observation& next_obs, bool last, bool done,
+                       std::vector<NStepTransition>* out) {
+  steps_.push_back({obs, action, reward});
+  if (last) {
+    for (size_t first = 0; first < steps_.size(); ++first) {
+      Emit(first, next_obs, done, out);
+    }
+    steps_.clear();
+  } else if (steps_.size() == static_cast<size_t>(n_)) {
+    // Not the last step, so bootstrapping continues past it.
+    Emit(0, next_obs, /*done=*/false, out);
+    steps_.erase(steps_.begin());
+  }
+}
+
 namespace {
+std::unique_ptr<ReplayBuffer> MakeReplay(const DqnConfig& c) {
+  const size_t capacity = static_cast<size_t>(c.buffer_size);
+  if (c.replay == "prioritized") {
+    return std::make_unique<PrioritizedReplay>(capacity, 4, c.per_alpha, c.per_epsilon);
+  }
+  return std::make_unique<UniformReplay>(capacity);
+}
+
 std::unique_ptr<Optimizer<float>> MakeOptimizer(const DqnConfig& c, size_t n) {
   if (c.optimizer == "adam") {
     AdamConfig a;
@@ -197,7 +286,8 @@ DqnTrainer::DqnTrainer(const DqnConfig& config, const CartPoleConfig& env_config
     : config_(config),
       env_config_(env_config),
       env_(env_config),
-      replay_(std::make_unique<UniformReplay>(static_cast<size_t>(config.buffer_size))),
+      replay_(MakeReplay(config)),
+      nstep_(static_cast<int>(config.n_step), config.gamma),
       explore_(MakeStream(seed, Stream::kExploration)),
       replay_rng_(MakeStream(seed, Stream::kReplay)),
       agent_rng_(MakeStream(seed, Stream::kAgent)),
@@ -222,6 +312,7 @@ DqnTrainer::DqnTrainer(const DqnConfig& config, const CartPoleConfig& env_config
   for (size_t i = 0; i < trained; ++i) {
     optimizers_.push_back(MakeOptimizer(config, nets_[i].num_parameters()));
   }
+  prioritized_ = dynamic_cast<PrioritizedReplay*>(replay_.get());
   batch_.Resize(static_cast<int>(config.batch_size), 4);
   if (config.log_targets) targets_csv_ = "update,env_steps,dqn_target,double_dqn_target\n";
 }
@@ -314,8 +405,12 @@ int DqnTrainer::BestGreedyAction(const Observation& obs) {
 
 void DqnTrainer::Update() {
   const DqnConfig& c = config_;
+  if (prioritized_) prioritized_->set_beta(PerBeta());
   replay_->Sample(static_cast<int>(c.batch_size), replay_rng_, &batch_);
   const float gamma = static_cast<float>(c.gamma);
+  // n_step = 1 keeps the scalar-gamma targets (the stored discounts are all
+  // gamma then); n-step transitions carry their own gamma^m.
+  const bool per_discount = c.n_step > 1;
   size_t x = 0;
   if (Symmetric(c)) x = agent_rng_.NextDouble() < 0.5 ? 0 : 1;
   Mlp<float>& net = nets_[x];
@@ -326,16 +421,31 @@ void DqnTrainer::Update() {
   const bool other_eval = nets_.size() == 2;
   if (other_eval) nets_[Symmetric(c) ? 1 - x : 1].Predict(batch_.next_obs, &next_b_);
   const Eigen::MatrixXf& eval = other_eval ? next_b_ : next_a_;
+  const Eigen::VectorXf& r = batch_.rewards;
+  const Eigen::VectorXf& done = batch_.terminated;
+  const Eigen::VectorXf& disc = batch_.discounts;
   if (c.double_q == "none") {
-    DqnTargets(batch_.rewards, batch_.terminated, eval, gamma, &y_);
+    if (per_discount) {
+      DqnTargets(r, done, eval, disc, &y_);
+    } else {
+      DqnTargets(r, done, eval, gamma, &y_);
+    }
+  } else if (per_discount) {
+    DoubleDqnTargets(r, done, next_a_, eval, disc, &y_);
   } else {
-    DoubleDqnTargets(batch_.rewards, batch_.terminated, next_a_, eval, gamma, &y_);
+    DoubleDqnTargets(r, done, next_a_, eval, gamma, &y_);
   }
   if (c.log_targets) {
     if (c.double_q == "none") {
-      DoubleDqnTargets(batch_.rewards, batch_.terminated, next_a_, eval, gamma, &y_alt_);
+      if (per_discount) {
+        DoubleDqnTargets(r, done, next_a_, eval, disc, &y_alt_);
+      } else {
+        DoubleDqnTargets(r, done, next_a_, eval, gamma, &y_alt_);
+      }
+    } else if (per_discount) {
+      DqnTargets(r, done, eval, disc, &y_alt_);
     } else {
-      DqnTargets(batch_.rewards, batch_.terminated, eval, gamma, &y_alt_);
+      DqnTargets(r, done, eval, gamma, &y_alt_);
     }
     const Eigen::VectorXf& dqn = c.double_q == "none" ? y_ : y_alt_;
     const Eigen::VectorXf& ddqn = c.double_q == "none" ? y_alt_ : y_;
@@ -350,10 +460,16 @@ void DqnTrainer::Update() {
   chosen_.resize(static_cast<Eigen::Index>(b));
   grad_chosen_.resize(static_cast<Eigen::Index>(b));
   GatherChosen<float>(q, batch_.actions, std::span<float>(chosen_.data(), b));
-  const double loss = ComputeLoss<float>(
-      loss_kind_, std::span<const float>(chosen_.data(), b),
-      std::span<const float>(y_.data(), b), std::span<float>(grad_chosen_.data(), b),
-      loss_denominator_);
+  const std::span<const float> chosen(chosen_.data(), b), y(y_.data(), b);
+  const std::span<float> grad(grad_chosen_.data(), b);
+  // Prioritised replay: importance-weighted loss (Schaul et al. 2016,
+  // Algorithm 1 line 12); uniform replay: the plain loss.
+  const double loss =
+      prioritized_ ? ComputeWeightedLoss<float>(
+                         loss_kind_, chosen, y,
+                         std::span<const float>(batch_.weights.data(), b), grad,
+                         loss_denominator_)
+                   : ComputeLoss<float>(loss_kind_, chosen, y, grad, loss_denominator_);
   if (!std::isfinite(loss)) {
     throw NumericalError("env step " + std::to_string(total_steps_) + ", update " +
                          std::to_string(updates_ + 1) + ": the loss is " + Num(loss) +
@@ -361,6 +477,13 @@ void DqnTrainer::Update() {
   }
   ScatterChosen<float>(std::span<const float>(grad_chosen_.data(), b), batch_.actions, 2,
                        &grad_out_);
+  if (prioritized_) {
+    // New priorities from the TD errors of the batch, before the step
+    // (Algorithm 1 lines 11-12).
+    td_ = y_ - chosen_;
+    prioritized_->UpdatePriorities(batch_.indices,
+                                   std::span<const float>(td_.data(), b));
+  }
   net.Backward(grad_out_);
   if (c.max_grad_norm > 0) ClipGradientNorm<float>(net.gradients(), c.max_grad_norm);
   optimizers_[x]->Step(net.parameters(), net.gradients());
@@ -386,6 +509,31 @@ void DqnTrainer::Evaluate() {
   if (config_.stop_at_eval_return > 0 && r.mean >= config_.stop_at_eval_return) {
     stop_ = true;
   }
+}
+
+void DqnTrainer::Store(const Observation& obs, int action, const StepResult& step,
+                       bool done) {
+  if (config_.n_step == 1) {
+    replay_->Add(obs, action, static_cast<float>(step.reward), step.obs, done,
+                 static_cast<float>(config_.gamma));
+    return;
+  }
+  completed_.clear();
+  nstep_.Push(obs, action, step.reward, step.obs, step.terminated || step.truncated,
+              done, &completed_);
+  for (const NStepTransition& t : completed_) {
+    replay_->Add(t.obs, t.action, static_cast<float>(t.ret), t.next_obs, t.done,
+                 t.discount);
+  }
+}
+
+double DqnTrainer::PerBeta() const {
+  const DqnConfig& c = config_;
+  const double f =
+      c.total_steps > 0
+          ? static_cast<double>(total_steps_) / static_cast<double>(c.total_steps)
+          : static_cast<double>(episodes_done_) / static_cast<double>(c.episodes);
+  return c.per_beta_start + std::min(1.0, f) * (1.0 - c.per_beta_start);
 }
 
 void DqnTrainer::UpdateEpsilonAfterRound() {
@@ -415,7 +563,7 @@ EpisodeStats DqnTrainer::RunEpisode() {
     ++st.length;
     st.ret += step.reward;
     const bool done = StopsBootstrap(step, c.truncation_as_terminal);
-    replay_->Add(obs, action, static_cast<float>(step.reward), step.obs, done);
+    Store(obs, action, step, done);
     if (total_steps_ >= c.learning_starts &&
         replay_->size() >= static_cast<size_t>(c.batch_size) &&
         total_steps_ % c.train_freq == 0) {
@@ -454,6 +602,8 @@ std::string DqnTrainer::Describe() const {
       : config_.double_q == "target" ? "Double DQN with a " + config_.target + " target network"
       : config_.target == "online" ? "DQN, targets from the online network"
                                    : "DQN with a " + config_.target + " target network";
+  if (prioritized_) variant += ", prioritized replay (Schaul et al. 2016)";
+  if (config_.n_step > 1) variant += ", " + std::to_string(config_.n_step) + "-step returns";
   return variant + "\n" + nets_[0].KerasSummary();
 }
 
@@ -472,6 +622,9 @@ std::vector<std::pair<std::string, std::string>> DqnTrainer::LogFiles() const {
 }
 
 void DqnTrainer::SaveCheckpoint(const std::filesystem::path& path) const {
+  // Checkpoints fall between episodes, where the n-step window has been
+  // flushed: it holds no state to save.
+  QPOLE_CHECK(nstep_.empty());
   BinaryWriter w;
   w.Put<uint32_t>(Symmetric(config_) ? 2 : 1);  // acting networks
   w.Put<uint32_t>(static_cast<uint32_t>(nets_.size()));

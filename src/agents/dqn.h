@@ -22,6 +22,26 @@
 // Bootstrapping never crosses a termination; a truncated transition
 // bootstraps from its next state (Gymnasium's convention) unless
 // truncation_as_terminal is set, so the difference can be measured.
+//
+// Two options from the seed report's future work, both off by default:
+//   replay = "prioritized": proportional prioritised replay (Schaul, Quan,
+//       Antonoglou & Silver 2016, Algorithm 1): transitions drawn with
+//       probability proportional to (|delta| + per_epsilon)^per_alpha, each
+//       sample's loss term and gradient multiplied by its importance weight
+//       (N P(i))^-beta / max_k w_k, beta annealed linearly from
+//       per_beta_start to 1 over the training budget (the fraction of
+//       total_steps done when total_steps > 0, else of episodes), and the
+//       batch's priorities updated from its TD errors y - Q(s, a).
+//   n_step = n > 1: n-step returns (Sutton 1988; Hessel et al. 2018,
+//       Rainbow, eq. 2): the stored transition from s_t is
+//       (s_t, a_t, R = sum_{k<m} gamma^k r_{t+k}, s_{t+m}, done, gamma^m)
+//       with m = n, or m < n for the windows cut by the episode's end; the
+//       target is y = R + gamma^m (1 - done) * (bootstrap value of s_{t+m}).
+//       `done` is StopsBootstrap of the episode's last step for the windows
+//       that reach it (a truncated episode's windows bootstrap unless
+//       truncation_as_terminal), false otherwise.
+// With replay = "uniform" and n_step = 1 the code path and arithmetic are
+// those of plain (Double) DQN.
 #ifndef QPOLE_AGENTS_DQN_H_
 #define QPOLE_AGENTS_DQN_H_
 
@@ -67,6 +87,11 @@ struct DqnConfig {
   double max_grad_norm = 0.0;              // global-norm clipping (0: off)
 
   int64_t buffer_size = 5000;
+  std::string replay = "uniform";          // uniform | prioritized
+  double per_alpha = 0.6;                  // priority exponent (Schaul: 0.6)
+  double per_beta_start = 0.4;             // initial IS exponent, annealed to 1
+  double per_epsilon = 1e-6;               // added to |delta| in priorities
+  int64_t n_step = 1;                      // steps per return (1: one-step TD)
   int64_t batch_size = 64;
   int64_t learning_starts = 64;            // env steps stored before updates begin
   int64_t train_freq = 1;                  // env steps between update rounds
@@ -116,6 +141,57 @@ void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& don
                       const Eigen::MatrixXf& next_select,
                       const Eigen::MatrixXf& next_eval, float gamma,
                       Eigen::VectorXf* y);
+// The same with a per-transition discount instead of gamma (n-step returns):
+// y_i = r_i + discounts_i * (1 - done_i) * (bootstrap value). REQUIRES:
+// discounts has the batch's size.
+void DqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& done,
+                const Eigen::MatrixXf& next_eval, const Eigen::VectorXf& discounts,
+                Eigen::VectorXf* y);
+void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& done,
+                      const Eigen::MatrixXf& next_select,
+                      const Eigen::MatrixXf& next_eval,
+                      const Eigen::VectorXf& discounts, Eigen::VectorXf* y);
+
+// One stored n-step transition (see the top of the file).
+struct NStepTransition {
+  Observation obs{}, next_obs{};
+  int action = 0;
+  double ret = 0;      // sum_{k<m} gamma^k r_{t+k}
+  int steps = 0;       // m
+  bool done = false;   // no bootstrapping from next_obs
+  float discount = 0;  // gamma^m as float (0 when done)
+};
+
+// The window of the last n steps from which n-step transitions are cut
+// (Sutton 1988; Hessel et al. 2018). Push one step at a time; it returns
+// the transitions that became complete: the window starting n - 1 steps ago
+// once n steps are held, or, at the episode's last step (terminal or
+// truncated), every window still open, each ending at that step's next
+// state. Empty again after an episode's last step.
+class NStepWindow {
+ public:
+  // REQUIRES: n >= 1; 0 <= gamma <= 1.
+  NStepWindow(int n, double gamma);
+  // `last` marks the episode's last step and `done` whether bootstrapping
+  // stops after it (StopsBootstrap). Appends the completed transitions to
+  // *out (which it does not clear).
+  void Push(const Observation& obs, int action, double reward,
+            const Observation& next_obs, bool last, bool done,
+            std::vector<NStepTransition>* out);
+  bool empty() const { return steps_.empty(); }
+
+ private:
+  struct Step {
+    Observation obs;
+    int action;
+    double reward;
+  };
+  void Emit(size_t first, const Observation& next_obs, bool done,
+            std::vector<NStepTransition>* out) const;
+  int n_;
+  double gamma_;
+  std::vector<Step> steps_;  // oldest first; at most n
+};
 
 // Whether bootstrapping stops after this step: on termination always, on
 // truncation only when truncation_as_terminal (Gymnasium's convention is to
@@ -183,6 +259,11 @@ class DqnTrainer : public Trainer {
   void Evaluate();
   int Act(const Observation& obs, bool greedy, double* max_q);
   void UpdateEpsilonAfterRound();
+  // Stores one env step in the replay buffer: directly for n_step = 1, else
+  // through the n-step window.
+  void Store(const Observation& obs, int action, const StepResult& step, bool done);
+  // Importance-sampling exponent of the next update (prioritised replay).
+  double PerBeta() const;
 
   DqnConfig config_;
   CartPoleConfig env_config_;
@@ -192,6 +273,9 @@ class DqnTrainer : public Trainer {
   std::vector<Mlp<float>> nets_;
   std::vector<std::unique_ptr<Optimizer<float>>> optimizers_;
   std::unique_ptr<ReplayBuffer> replay_;
+  PrioritizedReplay* prioritized_ = nullptr;  // replay_, when prioritised
+  NStepWindow nstep_;
+  std::vector<NStepTransition> completed_;
   Pcg64 explore_, replay_rng_, agent_rng_;
   uint64_t env_seed_;
   LossKind loss_kind_;
@@ -213,7 +297,7 @@ class DqnTrainer : public Trainer {
   int64_t ep_updates_ = 0;
   ReplayBatch batch_;
   Eigen::MatrixXf next_a_, next_b_, grad_out_;
-  Eigen::VectorXf y_, y_alt_, chosen_, grad_chosen_, done_;
+  Eigen::VectorXf y_, y_alt_, chosen_, grad_chosen_, done_, td_;
 };
 
 // The greedy policy of a DQN checkpoint (best = the best evaluated networks

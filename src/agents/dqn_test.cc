@@ -7,6 +7,8 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <cmath>
+#include <iostream>
 #include <sstream>
 
 #include "core/io.h"
@@ -319,6 +321,197 @@ TEST(DqnTrainer, SummaryMetricsCompareEstimatesWithRollouts) {
   EXPECT_LT(m["true_return"], 1.0 / (1.0 - c.gamma));
   EXPECT_GE(m["return_start"], m["true_return"] - 1e-9);  // the start has the longest future
   EXPECT_EQ(m["updates"], static_cast<double>(t.updates()));
+}
+
+}  // namespace
+}  // namespace qpole
+
+namespace qpole {
+namespace {
+
+// ---- Prioritised replay and n-step returns ----
+
+Observation Obs(int k) {
+  const float f = static_cast<float>(k);
+  return {f, f + 0.5f, -f, 2 * f};
+}
+
+// A hand-made 5-step episode (obs o0..o5, actions k % 2, rewards 1..5),
+// n = 3, gamma = 0.5. Windows: [0,3) at step 3 and [1,4) at step 4, then
+// the last step flushes [2,5), [3,5) and [4,5), all ending at o5.
+// Returns: 1 + 0.5*2 + 0.25*3 = 2.75; 2 + 1.5 + 1 = 4.5; 3 + 2 + 1.25 =
+// 6.25; 4 + 2.5 = 6.5; 5.
+std::vector<NStepTransition> HandEpisode(bool done) {
+  NStepWindow w(3, 0.5);
+  std::vector<NStepTransition> out;
+  for (int k = 0; k < 5; ++k) {
+    const bool last = k == 4;
+    w.Push(Obs(k), k % 2, k + 1.0, Obs(k + 1), last, last && done, &out);
+    if (k < 2) EXPECT_TRUE(out.empty()) << k;
+    if (k == 2 || k == 3) EXPECT_EQ(out.size(), static_cast<size_t>(k - 1)) << k;
+  }
+  EXPECT_TRUE(w.empty());
+  return out;
+}
+
+void ExpectHandEpisode(const std::vector<NStepTransition>& t, bool done) {
+  ASSERT_EQ(t.size(), 5u);
+  const double ret[5] = {2.75, 4.5, 6.25, 6.5, 5.0};
+  const int steps[5] = {3, 3, 3, 2, 1};
+  const int next[5] = {3, 4, 5, 5, 5};
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(t[i].obs, Obs(i)) << i;
+    EXPECT_EQ(t[i].action, i % 2) << i;
+    EXPECT_EQ(t[i].ret, ret[i]) << i;
+    EXPECT_EQ(t[i].steps, steps[i]) << i;
+    EXPECT_EQ(t[i].next_obs, Obs(next[i])) << i;
+    // The two full windows cut before the end always bootstrap.
+    const bool d = i >= 2 && done;
+    EXPECT_EQ(t[i].done, d) << i;
+    EXPECT_EQ(t[i].discount, d ? 0.0f : std::pow(0.5f, steps[i])) << i;
+  }
+}
+
+TEST(NStepWindow, HandEpisodeEndingInTermination) { ExpectHandEpisode(HandEpisode(true), true); }
+
+// Truncation (not treated as terminal): the flushed windows bootstrap from
+// the final next state with gamma^m. (With truncation_as_terminal the
+// trainer passes done = true, which is the termination case above.)
+TEST(NStepWindow, HandEpisodeEndingInTruncation) {
+  ExpectHandEpisode(HandEpisode(false), false);
+}
+
+TEST(NStepWindow, OneStepIsTheTransitionItself) {
+  NStepWindow w(1, 0.9);
+  std::vector<NStepTransition> out;
+  w.Push(Obs(0), 1, 1.0, Obs(1), false, false, &out);
+  w.Push(Obs(1), 0, 1.0, Obs(2), true, true, &out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].next_obs, Obs(1));
+  EXPECT_EQ(out[0].discount, 0.9f);
+  EXPECT_EQ(out[1].ret, 1.0);
+  EXPECT_TRUE(out[1].done);
+}
+
+TEST(DqnTargets, PerTransitionDiscounts) {
+  HandBatch b;
+  Eigen::VectorXf disc{{0.25f, 0.5f, 0.125f}};
+  Eigen::VectorXf y;
+  DqnTargets(b.rewards, b.done, b.eval, disc, &y);
+  EXPECT_EQ(y(0), 1.0f + 0.25f * 4.0f);
+  EXPECT_EQ(y(1), 1.0f);
+  EXPECT_EQ(y(2), 1.0f + 0.125f * 3.0f);
+  DoubleDqnTargets(b.rewards, b.done, b.select, b.eval, disc, &y);
+  EXPECT_EQ(y(0), 1.0f + 0.25f * 2.0f);
+  // With every discount gamma both equal the scalar-gamma targets.
+  Eigen::VectorXf g = Eigen::VectorXf::Constant(3, 0.5f), y1, y2;
+  DqnTargets(b.rewards, b.done, b.eval, g, &y1);
+  DqnTargets(b.rewards, b.done, b.eval, 0.5f, &y2);
+  EXPECT_EQ(y1, y2);
+}
+
+DqnConfig PerNStep(DqnConfig c) {
+  c.replay = "prioritized";
+  c.n_step = 3;
+  return c;
+}
+
+TEST(DqnTrainer, PrioritizedNStepSameSeedSameRun) {
+  DqnConfig c = PerNStep(Small());
+  ExpectSameRun(c);
+  c.double_q = "target";
+  c.target = "hard";
+  c.target_update_interval = 50;
+  c.loss = "huber";
+  ExpectSameRun(c);
+  // Each option changes the run.
+  DqnTrainer a(Small(), {}, 5), b(PerNStep(Small()), {}, 5);
+  DqnConfig n_only = Small();
+  n_only.n_step = 3;
+  DqnTrainer d(n_only, {}, 5);
+  while (!a.Finished()) {
+    a.RunEpisode();
+    b.RunEpisode();
+    d.RunEpisode();
+  }
+  EXPECT_NE(Params(a), Params(b));
+  EXPECT_NE(Params(a), Params(d));
+  EXPECT_NE(Params(b), Params(d));
+}
+
+TEST(DqnTrainer, PrioritizedNStepResumeEqualsUninterrupted) {
+  DqnConfig c = PerNStep(Small());
+  ExpectResumeExact(c);
+  c.double_q = "target";
+  c.target = "hard";
+  c.target_update_interval = 40;
+  c.total_steps = 600;  // beta annealed over the step budget
+  c.episodes = 0;
+  ExpectResumeExact(c);
+  // A prioritised checkpoint does not resume a uniform run.
+  fs::path dir = TempDir("per_kind");
+  DqnTrainer t(PerNStep(Small()), {}, 1);
+  t.RunEpisode();
+  t.SaveCheckpoint(dir / "ckpt.bin");
+  DqnConfig uniform = Small();
+  uniform.n_step = 3;
+  EXPECT_THROW(DqnTrainer::Resume(uniform, {}, 1, dir / "ckpt.bin"), Error);
+}
+
+// Learning smoke check: the tuned Double DQN preset (configs/tuned/ddqn.toml)
+// with --set dqn.replay=prioritized --set dqn.n_step=3 still solves
+// CartPole-v1 on fixed seeds 0 and 1: greedy mean over 100 evaluation
+// episodes (seed 1000003, 500-step limit) of the best evaluated network.
+// Measured when written: 500.0 and 490.69 (seeds 2-4: 495.47, 487.99,
+// 482.61); the threshold is 475 (CartPole-v1's "solved"). No retries.
+TEST(DqnTrainer, TunedPresetWithPrioritizedNStepStillLearns) {
+  const std::string toml = ReadFile(fs::path(QPOLE_SOURCE_DIR) / "configs/tuned/ddqn.toml");
+  const size_t begin = toml.find("[dqn]");
+  ASSERT_NE(begin, std::string::npos);
+  const size_t end = toml.find("\n[", begin);
+  DqnConfig c;
+  Schema s;
+  Describe(c, s);
+  s.ApplyToml(toml.substr(begin, end - begin), "configs/tuned/ddqn.toml");
+  s.SetAssignment("dqn.replay=prioritized");
+  s.SetAssignment("dqn.n_step=3");
+  s.Validate();
+  ASSERT_EQ(c.total_steps, 50000);
+  std::string results;
+  for (uint64_t seed : {0, 1}) {
+    DqnTrainer t(c, {}, seed);
+    while (!t.Finished()) t.RunEpisode();
+    CartPoleConfig ec;
+    ec.max_episode_steps = 500;
+    EvalResult r = EvaluatePolicy([&](const Observation& o) { return t.BestGreedyAction(o); },
+                                  ec, 100, 1000003);
+    EXPECT_GE(r.mean, 475.0) << "seed " << seed;
+    results += " " + std::to_string(r.mean);
+  }
+  std::cout << "greedy means over 100 episodes:" << results << "\n";
+}
+
+TEST(DqnConfig, ValidationOfPrioritizedAndNStepKeys) {
+  auto message = [](const std::string& set) {
+    DqnConfig d;
+    Schema t;
+    Describe(d, t);
+    try {
+      t.SetAssignment(set);
+      t.Validate();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(message("dqn.per_alpha=1.5").find("'dqn.per_alpha' = 1.5"), std::string::npos);
+  EXPECT_NE(message("dqn.per_beta_start=-0.1").find("'dqn.per_beta_start'"), std::string::npos);
+  EXPECT_NE(message("dqn.per_epsilon=0").find("'dqn.per_epsilon'"), std::string::npos);
+  EXPECT_NE(message("dqn.n_step=0").find("'dqn.n_step' = 0"), std::string::npos);
+  EXPECT_NE(message("dqn.n_step=101").find("[1, 100]"), std::string::npos);
+  EXPECT_NE(message("dqn.replay=ranked").find("'dqn.replay'"), std::string::npos);
+  EXPECT_EQ(message("dqn.replay=prioritized"), "");
+  EXPECT_EQ(message("dqn.n_step=100"), "");
 }
 
 }  // namespace
