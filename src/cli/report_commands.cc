@@ -8,6 +8,7 @@
 #include "core/error.h"
 #include "experiment/progress.h"
 #include "experiment/reproduce.h"
+#include "experiment/sweep.h"
 #include "report/study_report.h"
 
 namespace qpole {
@@ -18,15 +19,6 @@ std::atomic<bool> reproduce_interrupted{false};
 void OnReproduceSignal(int) { reproduce_interrupted = true; }
 bool ReproduceKeepGoing() { return !reproduce_interrupted; }
 
-std::string Quote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-./=:,+@") == std::string::npos) {
-    return s;
-  }
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 ReportOptions MakeReportOptions(const std::string& report_config, const std::string& claims) {
   ReportOptions o;
@@ -109,7 +101,7 @@ int ReportCommands::Reproduce(int argc, char** argv) {
   o.only = only_;
   o.progress = !quiet_;
   o.command = "qpole";
-  for (int i = 1; i < argc; ++i) o.command += " " + Quote(argv[i]);
+  for (int i = 1; i < argc; ++i) o.command += " " + ShellQuote(argv[i]);
   // Resolve the report's configs before hours of runs, so a missing file
   // fails now.
   ReportOptions ro = MakeReportOptions("", "");

@@ -118,18 +118,6 @@ std::string Difference(const Json& have, const Json& want) {
   return "its identity differs";
 }
 
-std::string ShellQuote(const std::string& s) {
-  bool plain = !s.empty();
-  for (char c : s) {
-    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-              std::string("_./-=:+,@%").find(c) != std::string::npos;
-    plain &= ok;
-  }
-  if (plain) return s;
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 Json AxisValues(const Study& s, const StudyPoint& p) {
   Json axes = Json::object();
@@ -155,6 +143,19 @@ bool EmptyButForStudyTemp(const fs::path& dir) {
 }
 
 }  // namespace
+
+std::string ShellQuote(const std::string& s) {
+  bool plain = !s.empty();
+  for (char c : s) {
+    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              std::string("_./-=:+,@%").find(c) != std::string::npos;
+    plain &= ok;
+  }
+  if (plain) return s;
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
 
 fs::path DefaultStudyDir(const Study& study) {
   return fs::path("runs") / (study.name() + (study.quick() ? "-quick" : ""));

@@ -75,6 +75,10 @@ std::string StudyJson(const Study& study);
 // and has no study.json.
 void PrepareStudyDirectory(const Study& study, const std::filesystem::path& dir);
 
+// `s` as one word for a POSIX shell: unchanged when it has only letters,
+// digits and _./-=:+,@%, else in single quotes (embedded ' as '\'').
+std::string ShellQuote(const std::string& s);
+
 // One JSON object per run (for --list): index, id, point, the point's axis
 // values as {key: value}, seed_index, seed, and the command that runs only
 // it: "<program> sweep <study file> --out <out_dir> [--quick] --seeds N

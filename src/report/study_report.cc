@@ -14,6 +14,8 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
+#include "experiment/progress.h"
+#include "experiment/sweep.h"
 #include "report/study_data.h"
 #include "report/study_figures.h"
 
@@ -48,26 +50,7 @@ std::optional<std::string> ReadTextIfExists(const fs::path& file) {
   return ReadFile(file);
 }
 
-std::string Duration(double seconds) {
-  char buf[64];
-  if (seconds < 60) {
-    std::snprintf(buf, sizeof buf, "%.1f s", seconds);
-  } else {
-    const long s = std::lround(seconds);
-    std::snprintf(buf, sizeof buf, "%ld min %02ld s", s / 60, s % 60);
-  }
-  return buf;
-}
 
-std::string ShellQuote(const std::string& s) {
-  if (!s.empty() && s.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
-                                        "0123456789_-./=:,+@") == std::string::npos) {
-    return s;
-  }
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
 
 std::string Plural(size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
@@ -482,7 +465,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   if (reproduce && reproduce->contains("command")) {
     h += "<p>Produced by <code>" + Esc(reproduce->at("command").get<std::string>()) + "</code>";
     if (reproduce_timing) {
-      h += " in " + Duration(reproduce_timing->value("wall_seconds", 0.0)) + " (wall time)";
+      h += " in " + FormatDuration(reproduce_timing->value("wall_seconds", 0.0)) + " (wall time)";
     }
     h += ".</p>\n";
   }
@@ -598,7 +581,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
        " hardware threads</td></tr>\n";
   if (reproduce_timing) {
     h += "<tr><th>reproduction wall time</th><td>" +
-         Duration(reproduce_timing->value("wall_seconds", 0.0)) + " (" +
+         FormatDuration(reproduce_timing->value("wall_seconds", 0.0)) + " (" +
          std::to_string(reproduce_timing->value("jobs", 0)) +
          " jobs requested; 0 = all cores)</td></tr>\n";
   }
@@ -607,10 +590,10 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   for (const StudySection& s : sections) {
     h += "<tr><td>" + Esc(s.data.name) + "</td><td class=\"num\">" +
          std::to_string(s.data.runs_finished) + "</td><td class=\"num\">" +
-         (s.timing ? Duration(s.timing->value("wall_seconds", 0.0)) +
+         (s.timing ? FormatDuration(s.timing->value("wall_seconds", 0.0)) +
                          " (" + std::to_string(s.timing->value("runs_trained", 0)) + " trained)"
                    : std::string("&mdash;")) +
-         "</td><td class=\"num\">" + Duration(s.run_seconds) + "</td></tr>\n";
+         "</td><td class=\"num\">" + FormatDuration(s.run_seconds) + "</td></tr>\n";
   }
   h += "</table>\n<p class=\"small\">Wall times make this page differ between runs; "
        "summary.json, summary.csv, findings.json and the figures' CSV files do not.</p>\n";
