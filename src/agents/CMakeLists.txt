@@ -1,7 +1,3 @@
-add_library(qpole_trainer evaluate.cc)
-target_link_libraries(qpole_trainer PUBLIC qpole_env)
-target_link_libraries(qpole_all INTERFACE qpole_trainer)
-
 add_library(qpole_agents dqn.cc)
 target_link_libraries(qpole_agents PUBLIC qpole_trainer qpole_nn qpole_replay qpole_config qpole_env)
 target_link_libraries(qpole_all INTERFACE qpole_agents)

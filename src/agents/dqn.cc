@@ -681,18 +681,51 @@ PolicyNets ReadPolicy(BinaryReader& r) {
 }
 }  // namespace
 
-std::function<int(const Observation&)> LoadDqnPolicy(
-    const std::filesystem::path& checkpoint, bool best) {
+namespace {
+// The acting networks of a checkpoint: Q is the mean over the acting
+// networks, as during training.
+class DqnPolicy : public Policy {
+ public:
+  DqnPolicy(std::vector<Mlp<float>> nets, size_t acting, std::string which)
+      : nets_(std::move(nets)), acting_(acting), which_(std::move(which)) {}
+  int num_actions() const override { return 2; }
+  int Act(const Observation& obs) override {
+    return ActingArgmax(nets_, acting_, obs, nullptr);
+  }
+  void QValues(const Observation& obs, double* q) override {
+    std::span<const float> s(obs.data(), 4);
+    float q0, q1;
+    {
+      auto out = nets_[0].PredictOne(s);
+      q0 = out[0];
+      q1 = out[1];
+    }
+    if (acting_ == 2) {
+      auto out = nets_[1].PredictOne(s);
+      q0 = 0.5f * (q0 + out[0]);
+      q1 = 0.5f * (q1 + out[1]);
+    }
+    q[0] = q0;
+    q[1] = q1;
+  }
+  std::string which() const override { return which_; }
+
+ private:
+  std::vector<Mlp<float>> nets_;
+  size_t acting_;
+  std::string which_;
+};
+}  // namespace
+
+std::unique_ptr<Policy> LoadDqnPolicy(const std::filesystem::path& checkpoint,
+                                      PolicyChoice choice) {
   std::string payload =
       ReadChecksummedFile(checkpoint, std::string_view(kMagic, 8), kVersion);
   BinaryReader r(payload, "checkpoint '" + checkpoint.string() + "'");
   PolicyNets p = ReadPolicy(r);
-  auto nets = std::make_shared<std::vector<Mlp<float>>>(
-      best && p.best ? std::move(*p.best) : std::move(p.nets));
-  const size_t acting = p.acting;
-  return [nets, acting](const Observation& obs) {
-    return ActingArgmax(*nets, acting, obs, nullptr);
-  };
+  const bool best = choice == PolicyChoice::kKept && p.best.has_value();
+  return std::make_unique<DqnPolicy>(best ? std::move(*p.best) : std::move(p.nets),
+                                     p.acting, best ? "best" : "final");
 }
 
 std::unique_ptr<DqnTrainer> DqnTrainer::Resume(const DqnConfig& config,

@@ -52,7 +52,8 @@
 #include <string>
 #include <vector>
 
-#include "agents/trainer.h"
+#include "rl/policy.h"
+#include "rl/trainer.h"
 #include "config/schema.h"
 #include "core/random.h"
 #include "env/cartpole.h"
@@ -300,11 +301,11 @@ class DqnTrainer : public Trainer {
   Eigen::VectorXf y_, y_alt_, chosen_, grad_chosen_, done_, td_;
 };
 
-// The greedy policy of a DQN checkpoint (best = the best evaluated networks
-// when the run kept them). Throws Error when the file is missing, truncated
-// or corrupt.
-std::function<int(const Observation&)> LoadDqnPolicy(
-    const std::filesystem::path& checkpoint, bool best);
+// The greedy policy of a DQN checkpoint: the best-evaluated networks when the
+// run kept them and `choice` is kKept, else the final ones. Throws Error when
+// the file is missing, truncated or corrupt.
+std::unique_ptr<Policy> LoadDqnPolicy(const std::filesystem::path& checkpoint,
+                                      PolicyChoice choice);
 
 }  // namespace qpole
 

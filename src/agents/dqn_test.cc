@@ -172,7 +172,7 @@ TEST(DqnTrainer, CorruptCheckpointRejected) {
   std::string data = ReadFile(dir / "ckpt.bin");
   data[data.size() / 3] ^= 1;
   WriteFileAtomic(dir / "bad.bin", data);
-  EXPECT_THROW(LoadDqnPolicy(dir / "bad.bin", false), Error);
+  EXPECT_THROW(LoadDqnPolicy(dir / "bad.bin", PolicyChoice::kFinal), Error);
   EXPECT_THROW(DqnTrainer::Resume(c, {}, 1, dir / "bad.bin"), Error);
   // A checkpoint of another architecture is refused by Resume.
   DqnConfig other = c;

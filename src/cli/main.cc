@@ -94,13 +94,15 @@ int Eval(const EvalArgs& a) {
   BoundRunConfig bound;
   LoadRunConfig(a.run_dir, bound);
   const RunConfig& c = bound.config();
-  auto policy = LoadPolicy(c, fs::path(a.run_dir) / "checkpoint.bin", a.best);
+  std::unique_ptr<Policy> policy =
+      LoadPolicy(c, fs::path(a.run_dir) / "checkpoint.bin",
+                 a.best ? PolicyChoice::kKept : PolicyChoice::kFinal);
   CartPoleConfig env = c.env;
   env.max_episode_steps = c.eval.max_episode_steps;
   int64_t episodes = a.episodes >= 0 ? a.episodes : std::max<int64_t>(c.eval.episodes, 1);
   if (episodes < 1) throw Error("--episodes = " + std::to_string(episodes) + ": must be >= 1");
   int64_t seed = a.seed >= 0 ? a.seed : c.eval.seed;
-  EvalResult r = EvaluatePolicy(policy, env, episodes, static_cast<uint64_t>(seed));
+  EvalResult r = EvaluatePolicy([&](const Observation& o) { return policy->Act(o); }, env, episodes, static_cast<uint64_t>(seed));
   if (a.json) {
     nlohmann::ordered_json j = {{"run", a.run_dir}, {"episodes", r.episodes},
                                 {"seed", seed},     {"mean", r.mean},

@@ -8,7 +8,7 @@
 #include "core/io.h"
 #include "experiment/progress.h"
 #include "experiment/stats.h"
-#include "report/figure.h"
+#include "plot/figure.h"
 #include "tabular/q_learning.h"
 
 namespace qpole {
@@ -86,13 +86,10 @@ std::unique_ptr<Trainer> ResumeTrainer(const RunConfig& c, const fs::path& ckpt)
   throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
 }
 
-std::function<int(const Observation&)> LoadPolicy(const RunConfig& c,
-                                                  const fs::path& ckpt, bool best) {
-  if (c.algo == "dqn") return LoadDqnPolicy(ckpt, best);
-  if (c.algo == "tabular") {
-    auto table = std::make_shared<QTable>(LoadTabularPolicy(ckpt));
-    return [table](const Observation& obs) { return table->Greedy(table->Cell(obs)); };
-  }
+std::unique_ptr<Policy> LoadPolicy(const RunConfig& c, const fs::path& ckpt,
+                                   PolicyChoice choice) {
+  if (c.algo == "dqn") return LoadDqnPolicy(ckpt, choice);
+  if (c.algo == "tabular") return LoadTabularGreedyPolicy(ckpt);
   throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
 }
 

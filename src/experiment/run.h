@@ -18,7 +18,8 @@
 #include <memory>
 #include <string>
 
-#include "agents/trainer.h"
+#include "rl/policy.h"
+#include "rl/trainer.h"
 #include "experiment/run_config.h"
 
 namespace qpole {
@@ -48,11 +49,12 @@ std::unique_ptr<Trainer> MakeTrainer(const RunConfig& config);
 // Recreates the learner of an unfinished run from its checkpoint.
 std::unique_ptr<Trainer> ResumeTrainer(const RunConfig& config,
                                        const std::filesystem::path& checkpoint);
-// The greedy policy saved in a run directory's checkpoint; `best` picks the
-// best-evaluated networks where the run kept them (DQN with dqn.eval_every).
-std::function<int(const Observation&)> LoadPolicy(
-    const RunConfig& config, const std::filesystem::path& checkpoint,
-    bool best = false);
+// The greedy policy saved in a run directory's checkpoint: by default the
+// run's result (the best-evaluated networks where the run kept them, DQN with
+// dqn.eval_every), or the final one.
+std::unique_ptr<Policy> LoadPolicy(const RunConfig& config,
+                                   const std::filesystem::path& checkpoint,
+                                   PolicyChoice choice = PolicyChoice::kKept);
 
 // Trains and writes the run directory. `bound` must be finalized. Throws
 // Error when out_dir already holds a run (unless resuming it) or cannot be

@@ -1,9 +1,3 @@
-# report
-add_library(qpole_figure figure.cc)
-target_link_libraries(qpole_figure PUBLIC qpole_core)
-target_link_libraries(qpole_all INTERFACE qpole_figure)
-qpole_test(figure_test SOURCES figure_test.cc LIBS qpole_figure)
-
 # The study report: figures per study, the seed report's findings, report.html.
 add_library(qpole_study_report study_data.cc findings.cc study_figures.cc study_report.cc)
 target_link_libraries(qpole_study_report PUBLIC qpole_sweep qpole_stats qpole_figure qpole_core

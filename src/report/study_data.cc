@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
-#include "report/figure.h"
+#include "plot/figure.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "report/figure.h"
+#include "plot/figure.h"
 #include "report/study_data.h"
 
 namespace qpole {

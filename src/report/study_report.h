@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "report/figure.h"
+#include "plot/figure.h"
 #include "report/findings.h"
 
 namespace qpole {

@@ -215,6 +215,28 @@ QTable LoadTabularPolicy(const std::filesystem::path& checkpoint) {
   return table;
 }
 
+namespace {
+class TabularPolicy : public Policy {
+ public:
+  explicit TabularPolicy(QTable table) : table_(std::move(table)) {}
+  int num_actions() const override { return 2; }
+  int Act(const Observation& obs) override { return table_.Greedy(table_.Cell(obs)); }
+  void QValues(const Observation& obs, double* q) override {
+    const int64_t cell = table_.Cell(obs);
+    q[0] = table_.row(cell)[0];
+    q[1] = table_.row(cell)[1];
+  }
+  std::string which() const override { return "final"; }
+
+ private:
+  QTable table_;
+};
+}  // namespace
+
+std::unique_ptr<Policy> LoadTabularGreedyPolicy(const std::filesystem::path& checkpoint) {
+  return std::make_unique<TabularPolicy>(LoadTabularPolicy(checkpoint));
+}
+
 std::unique_ptr<TabularTrainer> TabularTrainer::Resume(
     const TabularConfig& config, const CartPoleConfig& env_config, uint64_t seed,
     const std::filesystem::path& checkpoint) {

@@ -11,7 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "agents/trainer.h"
+#include "rl/policy.h"
+#include "rl/trainer.h"
 #include "config/schema.h"
 #include "core/random.h"
 #include "env/cartpole.h"
@@ -119,6 +120,8 @@ class TabularTrainer : public Trainer {
 // Loads the greedy policy of a tabular checkpoint. Throws Error when the file
 // is missing, truncated or corrupt.
 QTable LoadTabularPolicy(const std::filesystem::path& checkpoint);
+// The same as a Policy (a tabular run keeps its final table).
+std::unique_ptr<Policy> LoadTabularGreedyPolicy(const std::filesystem::path& checkpoint);
 
 }  // namespace qpole
 

@@ -5,8 +5,8 @@
 // 900x560 pixels, 12-point font, a light grid, the Okabe-Ito colour-blind-safe
 // palette with a distinct dash type and point type per series, and
 // translucent confidence bands.
-#ifndef QPOLE_REPORT_FIGURE_H_
-#define QPOLE_REPORT_FIGURE_H_
+#ifndef QPOLE_PLOT_FIGURE_H_
+#define QPOLE_PLOT_FIGURE_H_
 
 #include <filesystem>
 #include <optional>
@@ -124,4 +124,4 @@ std::string FormatNumber(double value);
 
 }  // namespace qpole
 
-#endif  // QPOLE_REPORT_FIGURE_H_
+#endif  // QPOLE_PLOT_FIGURE_H_

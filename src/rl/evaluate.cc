@@ -1,7 +1,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "agents/trainer.h"
+#include "rl/trainer.h"
 #include "core/error.h"
 
 namespace qpole {

@@ -1,8 +1,8 @@
 // What every learning algorithm offers the run loop (experiment/run.h):
 // episodes one at a time, a greedy policy, and a checkpoint. Algorithms see
 // only CartPole's interface; the run loop sees only this one.
-#ifndef QPOLE_AGENTS_TRAINER_H_
-#define QPOLE_AGENTS_TRAINER_H_
+#ifndef QPOLE_RL_TRAINER_H_
+#define QPOLE_RL_TRAINER_H_
 
 #include <cstdint>
 #include <filesystem>
@@ -79,4 +79,4 @@ EvalResult EvaluatePolicy(const std::function<int(const Observation&)>& policy,
 
 }  // namespace qpole
 
-#endif  // QPOLE_AGENTS_TRAINER_H_
+#endif  // QPOLE_RL_TRAINER_H_

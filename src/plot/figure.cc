@@ -1,4 +1,4 @@
-#include "report/figure.h"
+#include "plot/figure.h"
 
 #include <fcntl.h>
 #include <sys/wait.h>
