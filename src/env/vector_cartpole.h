@@ -1,0 +1,88 @@
+// A batch of independent CartPoles stepped together, with Gymnasium 1.x
+// VectorEnv semantics (SyncVectorEnv, autoreset_mode NEXT_STEP): the step
+// after a sub-environment terminated or was truncated resets it instead
+// (its action is ignored; reward 0, terminated and truncated false), and
+// Reset(seed) seeds sub-environment i with seed + i. Each sub-environment is
+// a CartPole (env/cartpole.h), so its trajectory equals the scalar env's bit
+// for bit. Large batches are split over worker threads; the results do not
+// depend on the thread count (sub-environments share nothing).
+#ifndef QPOLE_ENV_VECTOR_CARTPOLE_H_
+#define QPOLE_ENV_VECTOR_CARTPOLE_H_
+
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "env/cartpole.h"
+
+namespace qpole {
+
+class VectorCartPole {
+ public:
+  // Throws Error when num_envs < 1 or threads < 0, or when `config` is
+  // invalid (Validate). threads: worker threads for large batches (0: one per
+  // hardware core); batches under kMinEnvsPerThread per thread run inline.
+  VectorCartPole(int64_t num_envs, const CartPoleConfig& config,
+                 int threads = 0);
+  ~VectorCartPole();
+  VectorCartPole(const VectorCartPole&) = delete;
+  VectorCartPole& operator=(const VectorCartPole&) = delete;
+
+  int64_t num_envs() const { return static_cast<int64_t>(envs_.size()); }
+  const CartPoleConfig& config() const { return envs_[0].config(); }
+
+  // Resets every sub-environment: env i with seed + i (wrapping modulo 2^64)
+  // when `seed` is given, else continuing its own generator. Writes
+  // num_envs * 4 observations (row-major) to obs.
+  void Reset(std::optional<uint64_t> seed, float* obs);
+  // Resets env i with seeds[i], or continuing its generator where that is
+  // nullopt (Gymnasium's reset(seed=[...])). REQUIRES: seeds.size() ==
+  // num_envs().
+  void Reset(const std::vector<std::optional<uint64_t>>& seeds, float* obs);
+
+  // One step of every sub-environment. actions: num_envs values in {0, 1}
+  // (ignored for sub-environments being autoreset). Writes num_envs rows of
+  // 4 observations, num_envs rewards and flags. Throws Error naming the
+  // first bad index and value, before stepping anything. REQUIRES: Reset()
+  // was called.
+  void Step(const int64_t* actions, float* obs, double* reward,
+            bool* terminated, bool* truncated);
+
+  // True for sub-environments whose next Step() resets them.
+  bool autoreset_pending(int64_t i) const { return prev_done_[i] != 0; }
+  CartPole& env(int64_t i) { return envs_[i]; }
+  bool was_reset() const { return was_reset_; }
+
+  // Per-thread share below which a batch is not split.
+  static constexpr int64_t kMinEnvsPerThread = 512;
+
+ private:
+  void StepRange(int64_t begin, int64_t end, const int64_t* actions,
+                 float* obs, double* reward, bool* terminated,
+                 bool* truncated);
+  // Runs fn(begin, end) over [0, num_envs) split into contiguous chunks, one
+  // per worker plus the calling thread.
+  void ParallelFor(const std::function<void(int64_t, int64_t)>& fn);
+  void WorkerLoop(int worker);
+
+  std::vector<CartPole> envs_;
+  std::vector<uint8_t> prev_done_;
+  bool was_reset_ = false;
+
+  // Worker pool (empty when the batch is too small to split).
+  std::vector<std::thread> workers_;
+  std::mutex mu_;
+  std::condition_variable start_cv_, done_cv_;
+  const std::function<void(int64_t, int64_t)>* job_ = nullptr;
+  uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+};
+
+}  // namespace qpole
+
+#endif  // QPOLE_ENV_VECTOR_CARTPOLE_H_
