@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/render_commands.h"
 #include "cli/report_commands.h"
 #include "cli/sweep_commands.h"
 #include "core/error.h"
@@ -163,6 +164,7 @@ int Main(int argc, char** argv) {
 
   SweepCommands sweep_commands(app);
   ReportCommands report_commands(app);
+  RenderCommands render_commands(app);
 
   try {
     app.parse(argc, argv);
@@ -181,6 +183,7 @@ int Main(int argc, char** argv) {
     }
     if (auto rc = sweep_commands.RunIfSelected()) return *rc;
     if (auto rc = report_commands.RunIfSelected(argc, argv)) return *rc;
+    if (auto rc = render_commands.RunIfSelected()) return *rc;
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "\nqpole: numerical fault: %s\n", e.what());
     return 3;
