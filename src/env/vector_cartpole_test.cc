@@ -1,0 +1,103 @@
+#include "env/vector_cartpole.h"
+
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "core/error.h"
+
+namespace qpole {
+namespace {
+
+// A deterministic action pattern that ends episodes at different times.
+int64_t PatternAction(int64_t env, int64_t t) { return ((env * 7 + t * 3) / 5) % 2; }
+
+// Steps a batch and, next to it, one scalar CartPole per sub-environment
+// driven with Gymnasium's next-step autoreset by hand; every number must be
+// equal bit for bit.
+void ExpectVectorEqualsScalar(int64_t n, int threads, int64_t steps) {
+  CartPoleConfig config;
+  config.max_episode_steps = 40;  // exercise truncation too
+  VectorCartPole vec(n, config, threads);
+  std::vector<CartPole> scalar(n, CartPole(config));
+  std::vector<float> obs(4 * n);
+  std::vector<double> reward(n);
+  std::unique_ptr<bool[]> term(new bool[n]), trunc(new bool[n]);
+  vec.Reset(uint64_t{123}, obs.data());
+  std::vector<bool> done(n, false);
+  for (int64_t i = 0; i < n; ++i) {
+    Observation o = scalar[i].Reset(123 + i);
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(obs[4 * i + k], o[k]);
+  }
+  std::vector<int64_t> actions(n);
+  int64_t resets = 0;
+  for (int64_t t = 0; t < steps; ++t) {
+    for (int64_t i = 0; i < n; ++i) actions[i] = PatternAction(i, t);
+    vec.Step(actions.data(), obs.data(), reward.data(), term.get(), trunc.get());
+    for (int64_t i = 0; i < n; ++i) {
+      Observation o;
+      double r = 0;
+      bool te = false, tr = false;
+      if (done[i]) {
+        o = scalar[i].Reset();
+        done[i] = false;
+        ++resets;
+      } else {
+        StepResult s = scalar[i].Step(static_cast<int>(actions[i]));
+        o = s.obs;
+        r = s.reward;
+        te = s.terminated;
+        tr = s.truncated;
+        done[i] = te || tr;
+      }
+      for (int k = 0; k < 4; ++k) ASSERT_EQ(obs[4 * i + k], o[k]) << "env " << i << " t " << t;
+      ASSERT_EQ(reward[i], r);
+      ASSERT_EQ(term[i], te);
+      ASSERT_EQ(trunc[i], tr);
+      ASSERT_EQ(vec.autoreset_pending(i), done[i]);
+    }
+  }
+  EXPECT_GT(resets, 0);  // the test saw autoresets
+}
+
+TEST(VectorCartPoleTest, EqualsScalarEnvsWithNextStepAutoreset) {
+  ExpectVectorEqualsScalar(5, 1, 200);
+}
+
+TEST(VectorCartPoleTest, ThreadCountDoesNotChangeResults) {
+  // 2048 envs with 4 threads splits the batch into 4 chunks.
+  ExpectVectorEqualsScalar(2048, 4, 60);
+}
+
+TEST(VectorCartPoleTest, UnseededResetContinuesEachGenerator) {
+  VectorCartPole vec(3, CartPoleConfig{}, 1);
+  std::vector<float> a(12), b(12);
+  vec.Reset(uint64_t{7}, a.data());
+  vec.Reset(std::nullopt, b.data());
+  CartPole env;
+  env.Reset(8);
+  Observation second = env.Reset();
+  for (int k = 0; k < 4; ++k) EXPECT_EQ(b[4 + k], second[k]);
+  EXPECT_NE(a, b);
+}
+
+TEST(VectorCartPoleTest, RejectsBadActionsAndStepBeforeReset) {
+  VectorCartPole vec(2, CartPoleConfig{}, 1);
+  std::vector<float> obs(8);
+  std::vector<double> r(2);
+  bool te[2], tr[2];
+  int64_t actions[2] = {0, 1};
+  EXPECT_THROW(vec.Step(actions, obs.data(), r.data(), te, tr), Error);
+  vec.Reset(uint64_t{0}, obs.data());
+  int64_t bad[2] = {1, 2};
+  try {
+    vec.Step(bad, obs.data(), r.data(), te, tr);
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("actions[1] = 2"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(VectorCartPole(0, CartPoleConfig{}), Error);
+}
+
+}  // namespace
+}  // namespace qpole
