@@ -11,6 +11,10 @@ PACKAGES=(
   # Headless browser for tests/report_test.sh, which opens report.html and
   # fails without it (Debian's chromium, about 100 MB).
   chromium
+  # The Python module (python/, tests/python/): Debian's Python 3, numpy,
+  # pybind11 and pytest; ffmpeg encodes `qpole render` GIF/MP4 animations.
+  python3-dev python3-numpy pybind11-dev python3-pybind11 python3-pytest
+  ffmpeg
 )
 # Extra packages can be requested, e.g. QPOLE_EXTRA_PACKAGES="graphviz".
 if [[ -n "${QPOLE_EXTRA_PACKAGES:-}" ]]; then

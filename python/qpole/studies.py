@@ -1,0 +1,108 @@
+"""Studies from Python: ``sweep`` (``qpole sweep``), ``aggregate``,
+``reproduce`` (``qpole reproduce``) and ``load_study``."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from . import _qpole
+from ._tables import read_csv
+from .runs import Run, _forward_stderr
+
+
+def sweep(
+    study: str | os.PathLike,
+    out: str | os.PathLike | None = None,
+    jobs: int = 0,
+    *,
+    seeds: int = 0,
+    quick: bool = False,
+    index: int | None = None,
+    quiet: bool = False,
+) -> "Study":
+    """Runs a study file as ``qpole sweep STUDY --out OUT --jobs N`` does
+    (resumable; the same bytes for any ``jobs``); returns the ``Study``."""
+    r = _qpole.sweep(os.fspath(study), "" if out is None else os.fspath(out), int(jobs), int(seeds), bool(quick), index, quiet, _forward_stderr())
+    return Study(r["dir"])
+
+
+def aggregate(study_dir: str | os.PathLike) -> dict:
+    """``qpole aggregate DIR``: summary.csv/json and curves/ of finished runs."""
+    return _qpole.aggregate(Path(study_dir))
+
+
+def reproduce(
+    out: str | os.PathLike | None = None,
+    seeds: int = 0,
+    jobs: int = 0,
+    *,
+    quick: bool = False,
+    only: list[str] | None = None,
+    studies: str | os.PathLike | None = None,
+    report: bool = True,
+    quiet: bool = False,
+) -> dict:
+    """``qpole reproduce``: every study of configs/studies/ into ``out`` and,
+    unless ``report=False``, report.html. Returns what ran (dict)."""
+    command = "qpole.reproduce(" + ", ".join(
+        f"{k}={v!r}" for k, v in dict(out=out, seeds=seeds, jobs=jobs, quick=quick, only=only).items() if v
+    ) + ")"
+    return _qpole.reproduce(
+        "" if out is None else os.fspath(out), int(seeds), int(jobs), bool(quick), list(only or []),
+        "" if studies is None else os.fspath(studies), bool(report), quiet, _forward_stderr(), command,
+    )
+
+
+def load_study(study_dir: str | os.PathLike) -> "Study":
+    """Opens a study directory written by ``qpole sweep``."""
+    return Study(study_dir)
+
+
+class Study:
+    """A study directory: ``info`` (study.json), ``summary`` (summary.csv as a
+    DataFrame or structured array), ``curves`` ({point id: curve table}),
+    ``runs()`` (finished ``Run`` objects)."""
+
+    def __init__(self, study_dir: str | os.PathLike):
+        self.dir = Path(study_dir)
+        if not (self.dir / "study.json").is_file():
+            raise _qpole.Error(f"{self.dir}: not a study directory (no study.json)")
+
+    @property
+    def info(self) -> dict:
+        with open(self.dir / "study.json") as f:
+            return json.load(f)
+
+    @property
+    def name(self) -> str:
+        return self.info["name"]
+
+    @property
+    def summary(self):
+        path = self.dir / "summary.csv"
+        if not path.is_file():
+            raise _qpole.Error(f"{path} does not exist: run qpole.aggregate({str(self.dir)!r})")
+        return read_csv(path)
+
+    @property
+    def summary_json(self) -> dict:
+        with open(self.dir / "summary.json") as f:
+            return json.load(f)
+
+    @property
+    def curves(self) -> dict:
+        """{point id: numpy structured array of curves/<point>.csv}."""
+        out = {}
+        for p in sorted((self.dir / "curves").glob("*.csv")):
+            out[p.stem] = read_csv(p, as_frame=False)
+        return out
+
+    def runs(self) -> list[Run]:
+        return [Run(p) for p in sorted((self.dir / "runs").glob("*")) if (p / "summary.json").is_file()]
+
+    def __repr__(self):
+        return f"<qpole.Study {self.dir}>"

@@ -1,0 +1,320 @@
+// Training runs, trained policies and studies for Python: the same library
+// calls as `qpole train`, `eval`, `render`, `sweep`, `aggregate` and
+// `reproduce`, so the same arguments give the same files, byte for byte.
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <cstring>
+#include <memory>
+
+#include "bindings.h"
+#include "core/error.h"
+#include "experiment/aggregate.h"
+#include "experiment/reproduce.h"
+#include "experiment/run.h"
+#include "experiment/study.h"
+#include "experiment/sweep.h"
+#include "render/animation.h"
+#include "render/recording.h"
+#include "report/study_report.h"
+
+namespace qpole::python {
+namespace {
+namespace fs = std::filesystem;
+
+py::dict TrainImpl(const std::string& config, const std::vector<std::string>& sets,
+                   std::optional<int64_t> seed, const std::string& out, const std::string& resume,
+                   bool quiet, bool forward_stderr) {
+  // As cli/main.cc Train(): the same options give the same run directory.
+  BoundRunConfig bound;
+  RunOptions opt;
+  if (!resume.empty()) {
+    if (!config.empty() || !sets.empty() || seed) {
+      throw Error("resume takes the run directory's own config.toml; do not give config, set "
+                  "or seed with it");
+    }
+    opt.out_dir = resume;
+    opt.resume = true;
+    LoadRunConfig(opt.out_dir, bound);
+  } else {
+    if (config.empty()) throw Error("train needs a config file (or resume=RUN_DIR)");
+    if (seed && *seed < 0) throw Error("seed = " + std::to_string(*seed) + ", must be >= 0");
+    std::vector<std::string> all = sets;
+    if (seed) all.push_back("run.seed=" + std::to_string(*seed));
+    bound.Load(config, all);
+    opt.out_dir = out.empty() ? fs::path("runs") / (fs::path(config).stem().string() + "-seed" +
+                                                   std::to_string(bound.config().seed))
+                              : fs::path(out);
+  }
+  opt.progress = !quiet;
+  opt.keep_going = InterruptKeepGoing;
+  RunResult r;
+  RunInterruptible([&] { r = TrainRun(bound, opt); }, forward_stderr);
+  py::dict d;
+  d["dir"] = r.dir.string();
+  d["episodes"] = r.episodes;
+  d["total_steps"] = r.total_steps;
+  d["finished"] = r.finished;
+  d["wall_seconds"] = r.wall_seconds;
+  return d;
+}
+
+class PyPolicy {
+ public:
+  PyPolicy(const fs::path& run_dir, bool final) : bound_(std::make_unique<BoundRunConfig>()) {
+    LoadRunConfig(run_dir, *bound_);
+    const fs::path checkpoint = run_dir / "checkpoint.bin";
+    if (!fs::exists(checkpoint)) {
+      throw Error(checkpoint.string() +
+                  " does not exist (sweeps delete checkpoints unless the study keeps them)");
+    }
+    policy_ = LoadPolicy(bound_->config(), checkpoint,
+                         final ? PolicyChoice::kFinal : PolicyChoice::kKept);
+  }
+
+  using ObsArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
+
+  static Observation Row(const float* p) { return {p[0], p[1], p[2], p[3]}; }
+
+  // One observation (4,) -> int; a batch (N, 4) -> int64 array (N,).
+  py::object Act(ObsArray obs) {
+    if (obs.ndim() == 1 && obs.shape(0) == 4) return py::int_(policy_->Act(Row(obs.data())));
+    CheckBatch(obs);
+    const int64_t n = obs.shape(0);
+    py::array_t<int64_t> out(n);
+    int64_t* o = out.mutable_data();
+    const float* p = obs.data();
+    {
+      py::gil_scoped_release release;
+      for (int64_t i = 0; i < n; ++i) o[i] = policy_->Act(Row(p + 4 * i));
+    }
+    return out;
+  }
+
+  // (4,) -> (num_actions,); (N, 4) -> (N, num_actions), float64.
+  py::array_t<double> QValues(ObsArray obs) {
+    const int a = policy_->num_actions();
+    if (obs.ndim() == 1 && obs.shape(0) == 4) {
+      py::array_t<double> out(a);
+      policy_->QValues(Row(obs.data()), out.mutable_data());
+      return out;
+    }
+    CheckBatch(obs);
+    const int64_t n = obs.shape(0);
+    py::array_t<double> out({n, static_cast<int64_t>(a)});
+    double* o = out.mutable_data();
+    const float* p = obs.data();
+    {
+      py::gil_scoped_release release;
+      for (int64_t i = 0; i < n; ++i) policy_->QValues(Row(p + 4 * i), o + a * i);
+    }
+    return out;
+  }
+
+  // Greedy evaluation as `qpole eval`: the run's eval settings unless given.
+  py::dict Evaluate(std::optional<int64_t> episodes, std::optional<int64_t> seed) {
+    const RunConfig& c = bound_->config();
+    CartPoleConfig env = c.env;
+    env.max_episode_steps = c.eval.max_episode_steps;
+    const int64_t n = episodes ? *episodes : std::max<int64_t>(c.eval.episodes, 1);
+    if (n < 1) throw Error("episodes = " + std::to_string(n) + ", must be >= 1");
+    const int64_t s = seed ? *seed : c.eval.seed;
+    if (s < 0) throw Error("seed = " + std::to_string(s) + ", must be >= 0");
+    EvalResult r;
+    {
+      py::gil_scoped_release release;
+      r = EvaluatePolicy([&](const Observation& o) { return policy_->Act(o); }, env, n,
+                         static_cast<uint64_t>(s));
+    }
+    py::dict d;
+    d["episodes"] = r.episodes;
+    d["seed"] = s;
+    d["mean"] = r.mean;
+    d["std"] = r.std;
+    d["min"] = r.min;
+    d["max"] = r.max;
+    d["returns"] = r.returns;
+    return d;
+  }
+
+  // Records greedy episodes; writes an animation when `out` is not empty.
+  // Returns a list of dicts with states (T+1, 4), actions (T,), returns (T,).
+  py::list Record(int episodes, std::optional<int64_t> seed, const std::string& out, int fps) {
+    const RunConfig& c = bound_->config();
+    CartPoleConfig env = c.env;
+    env.max_episode_steps = c.eval.max_episode_steps;
+    if (episodes < 1) throw Error("episodes = " + std::to_string(episodes) + ", must be >= 1");
+    if (env.max_episode_steps <= 0) throw Error("eval.max_episode_steps must be > 0 to record");
+    const int64_t s = seed ? *seed : c.eval.seed;
+    if (s < 0) throw Error("seed = " + std::to_string(s) + ", must be >= 0");
+    std::vector<RecordedEpisode> eps;
+    {
+      py::gil_scoped_release release;
+      eps = RecordGreedyEpisodes(*policy_, env, episodes, static_cast<uint64_t>(s));
+      if (!out.empty()) {
+        AnimationOptions o;
+        o.fps = fps;
+        WriteAnimation(eps, env, out, o);
+      }
+    }
+    py::list result;
+    for (const RecordedEpisode& ep : eps) {
+      py::array_t<double> states({static_cast<int64_t>(ep.states.size()), int64_t{4}});
+      std::memcpy(states.mutable_data(), ep.states.data(), ep.states.size() * sizeof(State));
+      py::dict d;
+      d["states"] = states;
+      d["actions"] = py::array_t<int64_t>(py::cast(std::vector<int64_t>(ep.actions.begin(), ep.actions.end())));
+      d["returns"] = py::array_t<double>(py::cast(ep.returns));
+      d["terminated"] = ep.terminated;
+      result.append(d);
+    }
+    return result;
+  }
+
+  std::unique_ptr<BoundRunConfig> bound_;
+  std::unique_ptr<Policy> policy_;
+
+ private:
+  static void CheckBatch(const ObsArray& obs) {
+    if (obs.ndim() != 2 || obs.shape(1) != 4) {
+      throw Error("observations have shape " +
+                  std::string(py::str(py::object(obs.attr("shape")))) +
+                  ", must be (4,) or (N, 4)");
+    }
+  }
+};
+
+py::dict SweepResultDict(const SweepResult& r) {
+  py::dict d;
+  d["selected"] = r.selected;
+  d["skipped"] = r.skipped;
+  d["trained"] = r.trained;
+  d["failed"] = r.failed;
+  d["stopped"] = r.stopped;
+  d["aggregated"] = r.aggregated;
+  d["wall_seconds"] = r.wall_seconds;
+  return d;
+}
+
+void ThrowIfFailed(const std::vector<std::string>& failed) {
+  if (failed.empty()) return;
+  std::string list;
+  for (const std::string& f : failed) list += "\n  " + f;
+  throw NumericalError(std::to_string(failed.size()) +
+                       " run(s) stopped on a numerical fault (their directories are left "
+                       "unfinished):" + list);
+}
+
+}  // namespace
+
+void BindRuns(py::module_& m) {
+  m.def("train", &TrainImpl, py::arg("config"), py::arg("sets"), py::arg("seed"), py::arg("out"),
+        py::arg("resume"), py::arg("quiet"), py::arg("forward_stderr"));
+  m.def("config_keys", [] {
+    BoundRunConfig bound;
+    return bound.schema().HelpText();
+  });
+  m.def("resolved_config", [](const std::string& config, const std::vector<std::string>& sets) {
+    BoundRunConfig bound;
+    bound.Load(config, sets);
+    return bound.ResolvedToml();
+  });
+  py::class_<PyPolicy>(m, "Policy")
+      .def(py::init<const fs::path&, bool>(), py::arg("run_dir"), py::arg("final") = false)
+      .def("act", &PyPolicy::Act, py::arg("obs"))
+      .def("q_values", &PyPolicy::QValues, py::arg("obs"))
+      .def("evaluate", &PyPolicy::Evaluate, py::arg("episodes") = py::none(),
+           py::arg("seed") = py::none())
+      .def("record", &PyPolicy::Record, py::arg("episodes"), py::arg("seed"), py::arg("out"),
+           py::arg("fps"))
+      .def_property_readonly("num_actions", [](const PyPolicy& p) { return p.policy_->num_actions(); })
+      .def_property_readonly("which", [](const PyPolicy& p) { return p.policy_->which(); });
+  m.def(
+      "sweep",
+      [](const std::string& study_file, const std::string& out, int jobs, int64_t seeds,
+         bool quick, std::optional<size_t> index, bool quiet, bool forward_stderr) {
+        StudyOptions so;
+        so.quick = quick;
+        so.seeds = seeds;
+        Study study = Study::Load(study_file, so);
+        SweepOptions opt;
+        opt.out_dir = out.empty() ? DefaultStudyDir(study) : fs::path(out);
+        opt.jobs = jobs;
+        opt.index = index;
+        opt.progress = !quiet;
+        opt.keep_going = InterruptKeepGoing;
+        SweepResult r;
+        RunInterruptible([&] { r = RunSweep(study, opt); }, forward_stderr);
+        ThrowIfFailed(r.failed);
+        py::dict d = SweepResultDict(r);
+        d["dir"] = opt.out_dir.string();
+        return d;
+      },
+      py::arg("study"), py::arg("out"), py::arg("jobs"), py::arg("seeds"), py::arg("quick"),
+      py::arg("index"), py::arg("quiet"), py::arg("forward_stderr"));
+  m.def("aggregate", [](const fs::path& dir) {
+    AggregateResult r;
+    {
+      py::gil_scoped_release release;
+      r = AggregateStudy(dir);
+    }
+    py::dict d;
+    d["points"] = r.points;
+    d["runs_planned"] = r.runs_planned;
+    d["runs_finished"] = r.runs_finished;
+    return d;
+  });
+  m.def(
+      "reproduce",
+      [](const std::string& out, int64_t seeds, int jobs, bool quick,
+         const std::vector<std::string>& only, const std::string& studies, bool report,
+         bool quiet, bool forward_stderr, const std::string& command) {
+        // As cli/report_commands.cc Reproduce().
+        ReproduceOptions o;
+        o.studies_dir = studies.empty() ? ResolveProjectPath("configs/studies") : fs::path(studies);
+        o.out_dir = out.empty() ? fs::path(quick ? "runs/reproduce-quick" : "runs/reproduce")
+                                : fs::path(out);
+        o.quick = quick;
+        o.seeds = seeds > 0 ? seeds : (quick ? 0 : 10);
+        o.jobs = jobs;
+        o.only = only;
+        o.progress = !quiet;
+        o.command = command;
+        o.keep_going = InterruptKeepGoing;
+        ReportOptions ro;
+        if (report) {
+          ro.report_config = ResolveProjectPath("configs/report.toml");
+          ro.claims = ResolveProjectPath("configs/claims.toml");
+          ro.progress = !quiet;
+        }
+        ReproduceResult r;
+        std::string html;
+        RunInterruptible(
+            [&] {
+              r = RunReproduction(o);
+              if (!r.stopped && report) html = WriteReport(o.out_dir, ro).html.string();
+            },
+            forward_stderr);
+        ThrowIfFailed(r.failed);
+        py::dict d;
+        d["dir"] = o.out_dir.string();
+        d["stopped"] = r.stopped;
+        d["wall_seconds"] = r.wall_seconds;
+        d["report"] = html;
+        py::list studies_out;
+        for (const StudyOutcome& s : r.studies) {
+          py::dict sd = SweepResultDict(s.sweep);
+          sd["name"] = s.name;
+          sd["dir"] = s.dir.string();
+          studies_out.append(sd);
+        }
+        d["studies"] = studies_out;
+        return d;
+      },
+      py::arg("out"), py::arg("seeds"), py::arg("jobs"), py::arg("quick"), py::arg("only"),
+      py::arg("studies"), py::arg("report"), py::arg("quiet"), py::arg("forward_stderr"),
+      py::arg("command"));
+}
+
+}  // namespace qpole::python
