@@ -126,6 +126,43 @@ if [[ "$(head -c 8 "$artifacts/report.png" 2>/dev/null | od -An -tx1 | tr -d ' \
 fi
 cp "$html" "$artifacts/report.html"
 
+# 7. The animation of the best DQN-family run: it is there, and it plays.
+#    Its fragment alone on a page, screenshotted after 0.1 s and after 3 s of
+#    virtual time: the pole's region of the canvas must differ between the two
+#    and show the pole's colour.
+nanim=$(grep -o '<div class="qpole-animation"' "$html" | wc -l)
+[[ $nanim -gt 0 ]] || bad "report.html has no animation of a trained agent"
+python3 - "$html" "$work/anim.html" <<'PY'
+import re, sys
+html = open(sys.argv[1]).read()
+m = re.search(r'<div class="qpole-animation".*?</script>\n</div>', html, re.S)
+open(sys.argv[2], "w").write(
+    '<!DOCTYPE html><html><head><meta charset="utf-8"><style>body{margin:0}</style></head><body>'
+    + (m.group(0) if m else "") + "</body></html>")
+PY
+pole_region() {  # the canvas rows 120..295, columns 150..450, as raw RGB
+  ffmpeg -loglevel error -i "$1" -vf crop=300:175:151:121 -f rawvideo -pix_fmt rgb24 - 2>/dev/null
+}
+for t in 100 3000; do
+  profile="$(mktemp -d "$work/profile.XXXXXX")"
+  timeout 120 "$chromium_bin" --headless --no-sandbox --disable-gpu --no-first-run \
+    --disable-background-networking --user-data-dir="$profile" --window-size=700,500 \
+    --virtual-time-budget=$t --screenshot="$work/anim-$t.png" "file://$work/anim.html" >/dev/null 2>&1 || true
+  pole_region "$work/anim-$t.png" >"$work/anim-$t.rgb"
+  cp "$work/anim-$t.png" "$artifacts/animation-$t.png" 2>/dev/null || true
+done
+if [[ ! -s "$work/anim-100.rgb" || ! -s "$work/anim-3000.rgb" ]]; then
+  bad "no screenshots of the animation (chromium or ffmpeg failed)"
+elif cmp -s "$work/anim-100.rgb" "$work/anim-3000.rgb"; then
+  bad "the animation does not advance: the pole's region is the same after 0.1 s and 3 s"
+else
+  python3 -c "
+import sys
+d = open('$work/anim-3000.rgb', 'rb').read()
+n = sum(1 for i in range(0, len(d) - 2, 3) if abs(d[i]-202) < 8 and abs(d[i+1]-152) < 8 and abs(d[i+2]-101) < 8)
+sys.exit(0 if n > 200 else 1)" || bad "the animation's screenshot shows no pole in the pole's region"
+fi
+
 if [[ $failures -ne 0 ]]; then
   echo "report_test: $failures check(s) failed" >&2
   exit 1

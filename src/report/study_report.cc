@@ -17,6 +17,7 @@
 #include "experiment/progress.h"
 #include "experiment/sweep.h"
 #include "report/study_data.h"
+#include "report/animation.h"
 #include "report/study_figures.h"
 
 #ifndef QPOLE_GIT_COMMIT
@@ -552,6 +553,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
       h += FigureHtml(f, ++figure_number, dir, d.dir);
     }
     if (in_panels) h += "</div>\n";
+    h += BestRunAnimationHtml(d, "animation-" + d.name);
     h += "<h3>Summary over seeds</h3>\n" + SummaryTable(s);
     h += "<h3>How it was produced</h3>\n<pre>" + Esc(SweepCommand(d)) + "</pre>\n";
     const std::string file = d.study.value("file", "");
