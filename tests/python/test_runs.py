@@ -148,3 +148,18 @@ except KeyboardInterrupt:
     cli("train", DQN, "--set", "dqn.episodes=1000", "--set", "output.figures=false",
         "--set", "eval.episodes=2", "--seed", "1", "--out", str(tmp_path / "cli"), "-q")
     assert_same_bytes(tmp_path / "py", tmp_path / "cli")
+
+
+def test_progress_reaches_a_python_stderr_that_is_not_fd_2(tmp_path):
+    # As in a notebook: sys.stderr is a Python object, not the process's fd 2.
+    code = f"""
+import io, sys, qpole
+buf = io.StringIO()
+real, sys.stderr = sys.stderr, buf
+qpole.train({DQN!r}, set={SMALL_DQN!r}, out={str(tmp_path / 'run')!r})
+sys.stderr = real
+print("captured:", buf.getvalue().strip().splitlines()[-1])
+"""
+    r = run_python(code)
+    assert r.returncode == 0, r.stderr
+    assert "captured:" in r.stdout and "episode" in r.stdout, r.stdout
