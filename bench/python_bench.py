@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Side-by-side throughput of qpole's Python envs and Gymnasium 1.4.0's.
+
+The same loop drives both: the scalar env through a Python loop of
+step() calls (resetting on terminated/truncated), and the vector envs with a
+fixed pre-drawn action batch per step (their autoreset is internal). Prints one
+line per measurement and a Markdown table. Not a test: timings are only
+reported.
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--quick]
+
+Gymnasium is taken from ../shared/peers/gymnasium-1.4.0 beside the source
+tree (or anywhere importable); without it only qpole is measured.
+"""
+
+import argparse
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+PEER = ROOT.parent / "shared" / "peers" / "gymnasium-1.4.0"
+if PEER.is_dir():
+    sys.path.insert(0, str(PEER))
+
+import qpole  # noqa: E402
+
+try:
+    import gymnasium  # noqa: E402
+    from gymnasium.envs.classic_control.cartpole import CartPoleEnv, CartPoleVectorEnv  # noqa: E402
+except ImportError:
+    gymnasium = None
+
+
+def best_of(fn, repeats):
+    """The best of `repeats` timings (seconds) of fn()."""
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return min(times)
+
+
+def scalar_loop(env, steps):
+    actions = np.random.default_rng(0).integers(0, 2, size=steps).tolist()
+
+    def run():
+        env.reset(seed=0)
+        step = env.step
+        reset = env.reset
+        for a in actions:
+            _, _, terminated, truncated, _ = step(a)
+            if terminated or truncated:
+                reset()
+
+    return run
+
+
+def vector_loop(env, n, steps):
+    actions = np.random.default_rng(0).integers(0, 2, size=(steps, n))
+
+    def run():
+        env.reset(seed=0)
+        step = env.step
+        for a in actions:
+            step(a)
+
+    return run
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--quick", action="store_true", help="fewer steps (a smoke run)")
+    ap.add_argument("--repeats", type=int, default=5)
+    args = ap.parse_args()
+    scale = 0.05 if args.quick else 1.0
+    rows = []
+
+    def report(name, impl, work, seconds, unit):
+        rate = work / seconds
+        rows.append((name, impl, rate, unit))
+        print(f"{name:28s} {impl:10s} {rate / 1e6:10.3f} M {unit}/s", flush=True)
+
+    steps = int(200_000 * scale)
+    # qpole's own time limit and Gymnasium's TimeLimit (as gymnasium.make adds it).
+    report("scalar (Python loop)", "qpole", steps, best_of(scalar_loop(qpole.CartPole(), steps), args.repeats), "steps")
+    if gymnasium:
+        g = gymnasium.wrappers.TimeLimit(CartPoleEnv(), 500)
+        report("scalar (Python loop)", "gymnasium", steps, best_of(scalar_loop(g, steps), args.repeats), "steps")
+        report("scalar, bare CartPoleEnv", "gymnasium", steps, best_of(scalar_loop(CartPoleEnv(), steps), args.repeats), "steps")
+    for n, vsteps in ((8, 100_000), (256, 10_000), (4096, 2_000)):
+        vsteps = max(int(vsteps * scale), 10)
+        report(f"vector, {n} envs", "qpole", n * vsteps,
+               best_of(vector_loop(qpole.vector.CartPole(n), n, vsteps), args.repeats), "env-steps")
+        if gymnasium:
+            report(f"vector, {n} envs", "gymnasium", n * vsteps,
+                   best_of(vector_loop(CartPoleVectorEnv(num_envs=n), n, vsteps), args.repeats), "env-steps")
+
+    print("\n| loop | qpole | Gymnasium 1.4.0 | ratio |\n|---|---|---|---|")
+    by = {}
+    for name, impl, rate, unit in rows:
+        by.setdefault(name, {})[impl] = (rate, unit)
+    for name, d in by.items():
+        q = d.get("qpole")
+        g = d.get("gymnasium")
+        if q is None:
+            continue
+        unit = q[1]
+        gtxt = f"{g[0] / 1e6:.3f} M {unit}/s" if g else "-"
+        ratio = f"{q[0] / g[0]:.1f}x" if g else "-"
+        print(f"| {name} | {q[0] / 1e6:.3f} M {unit}/s | {gtxt} | {ratio} |")
+    print(f"\n(load average at the end: {os.getloadavg()[0]:.2f}, {os.cpu_count()} CPUs)")
+
+
+if __name__ == "__main__":
+    main()
