@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <initializer_list>
 #include <sstream>
 #include <vector>
 
@@ -74,6 +75,25 @@ class Parser {
   bool Bool(const json& v, const std::string& where) const {
     if (!v.is_boolean()) Fail(where, "expected true or false, got " + v.dump());
     return v.get<bool>();
+  }
+
+  // Fails on a key of `obj` not in `allowed`: a misspelt key would otherwise
+  // leave what it names unchecked.
+  void OnlyKeys(const json& obj, std::initializer_list<const char*> allowed,
+                const std::string& where) const {
+    if (!obj.is_object()) Fail(where, "expected a JSON object");
+    for (auto it = obj.begin(); it != obj.end(); ++it) {
+      bool known = false;
+      std::string list;
+      for (const char* a : allowed) {
+        known = known || it.key() == a;
+        list += (list.empty() ? "" : ", ") + std::string(a);
+      }
+      if (!known) {
+        Fail(where, "unknown field \"" + it.key() + "\" (allowed: " + list +
+                        ")");
+      }
+    }
   }
 
   const json& Array(const json& v, const std::string& where) const {
@@ -174,33 +194,43 @@ void CheckConstants(const Parser& p, const json& constants,
       {"reset_high", def.reset_high},
       {"max_episode_steps_v1", static_cast<double>(def.max_episode_steps)},
   };
+  // Recorded for reference, not compared: v0's time limit and the float32
+  // observation-space bounds.
+  p.OnlyKeys(constants,
+             {"gravity", "masscart", "masspole", "total_mass", "length",
+              "polemass_length", "force_mag", "tau", "theta_threshold_radians",
+              "x_threshold", "reset_low", "reset_high", "max_episode_steps_v1",
+              "kinematics_integrator_default", "max_episode_steps_v0",
+              "observation_space_high_float32",
+              "observation_space_low_float32"},
+             "constants");
   for (const auto& e : expected) {
-    auto it = constants.find(e.key);
-    if (it == constants.end()) continue;
     const std::string where = std::string("constants.") + e.key;
+    const json& value = p.Field(constants, e.key, "constants");
     ItemCheck check;
-    check.Double("CartPoleConfig value", p.Number(*it, where), e.value);
+    check.Double("CartPoleConfig value", p.Number(value, where), e.value);
     Record(report, check, where, -1, -1);
     ++report.constants;
   }
-  auto it = constants.find("kinematics_integrator_default");
-  if (it != constants.end()) {
-    ItemCheck check;
-    if (*it != "euler") {
-      check.Add("expected CartPoleConfig's default \"euler\", file says " +
-                it->dump());
-    }
-    Record(report, check, "constants.kinematics_integrator_default", -1, -1);
-    ++report.constants;
+  const json& integrator =
+      p.Field(constants, "kinematics_integrator_default", "constants");
+  ItemCheck check;
+  if (integrator != "euler") {
+    check.Add("expected CartPoleConfig's default \"euler\", file says " +
+              integrator.dump());
   }
+  Record(report, check, "constants.kinematics_integrator_default", -1, -1);
+  ++report.constants;
 }
 
 void CheckResetExamples(const Parser& p, const json& examples,
                         GoldenReport& report) {
   p.Array(examples, "reset_examples");
+  if (examples.empty()) p.Fail("reset_examples", "empty: nothing to check");
   for (size_t i = 0; i < examples.size(); ++i) {
     const std::string where = "reset_examples[" + std::to_string(i) + "]";
     const json& e = examples[i];
+    p.OnlyKeys(e, {"seed", "state", "obs"}, where);
     const uint64_t seed =
         p.Unsigned(p.Field(e, "seed", where), where + ".seed");
     const State state = p.Four(p.Field(e, "state", where), where + ".state");
@@ -220,6 +250,10 @@ void ReplayCase(const Parser& p, const json& c, const std::string& where,
                 GoldenReport& report) {
   const uint64_t id = p.Unsigned(p.Field(c, "id", where), where + ".id");
   const std::string cwhere = where + " (id " + std::to_string(id) + ")";
+  p.OnlyKeys(c,
+             {"id", "integrator", "policy", "init_range", "sutton_barto_reward",
+              "initial_state", "num_steps", "steps"},
+             cwhere);
 
   CartPoleConfig config;
   config.max_episode_steps = kGoldenTimeLimit;
@@ -249,6 +283,7 @@ void ReplayCase(const Parser& p, const json& c, const std::string& where,
   const State initial =
       p.Four(p.Field(c, "initial_state", cwhere), cwhere + ".initial_state");
   const json& steps = p.Array(p.Field(c, "steps", cwhere), cwhere + ".steps");
+  if (steps.empty()) p.Fail(cwhere + ".steps", "empty: nothing to check");
   const uint64_t num_steps =
       p.Unsigned(p.Field(c, "num_steps", cwhere), cwhere + ".num_steps");
   if (num_steps != steps.size()) {
@@ -262,6 +297,8 @@ void ReplayCase(const Parser& p, const json& c, const std::string& where,
   for (size_t i = 0; i < steps.size(); ++i) {
     const std::string swhere = cwhere + ".steps[" + std::to_string(i) + "]";
     const json& s = steps[i];
+    p.OnlyKeys(s, {"action", "state", "obs", "reward", "terminated", "truncated"},
+               swhere);
     const uint64_t action =
         p.Unsigned(p.Field(s, "action", swhere), swhere + ".action");
     if (action > 1) p.Fail(swhere + ".action", "expected 0 or 1");
@@ -307,14 +344,18 @@ GoldenReport VerifyGoldenJson(std::string_view json_text,
     p.Fail("not valid JSON", e.what());
   }
   if (!doc.is_object()) p.Fail("top level", "expected a JSON object");
+  // Provenance fields are free text, kept for the reader.
+  p.OnlyKeys(doc,
+             {"source", "commit", "env", "numpy", "numpy_cpu_dispatch_enabled",
+              "trig", "notes", "constants", "reset_examples", "cases"},
+             "top level");
 
   GoldenReport report;
   report.source = source;
-  if (auto it = doc.find("constants"); it != doc.end()) {
-    CheckConstants(p, *it, report);
-  }
+  CheckConstants(p, p.Field(doc, "constants", "top level"), report);
   CheckResetExamples(p, p.Field(doc, "reset_examples", "top level"), report);
   const json& cases = p.Array(p.Field(doc, "cases", "top level"), "cases");
+  if (cases.empty()) p.Fail("cases", "empty: nothing to check");
   for (size_t i = 0; i < cases.size(); ++i) {
     ReplayCase(p, cases[i], "cases[" + std::to_string(i) + "]", report);
   }

@@ -2,12 +2,17 @@
 // whether qpole's CartPole reproduces them bit for bit.
 //
 // The format is that of tests/data/cartpole_golden_public.json: a JSON object
-// with optional "constants" (Gymnasium's constants, compared with
+// with "constants" (Gymnasium's constants, every one compared with
 // CartPoleConfig{}), "reset_examples" ([{seed, state[4], obs[4]}]: what
-// reset(seed) gives) and "cases" ([{id, integrator ("euler" or
+// reset(seed) gives), "cases" ([{id, integrator ("euler" or
 // "semi-implicit euler"), init_range [low, high], sutton_barto_reward,
-// initial_state[4], num_steps, steps: [{action, state[4], obs[4], reward,
-// terminated, truncated}]}]). A case is replayed as it was recorded: a
+// initial_state[4], num_steps, policy (free text), steps: [{action, state[4],
+// obs[4], reward, terminated, truncated}]}]) and free-text provenance
+// (source, commit, env, numpy, numpy_cpu_dispatch_enabled, trig, notes).
+// A verification that would check nothing is an error: constants must all be
+// present, reset_examples and cases non-empty, every case must have a step,
+// and a field of any other name is rejected (a misspelt key would otherwise
+// go unchecked). A case is replayed as it was recorded: a
 // CartPole-v1 config (time limit 500) with the case's integrator, init_range
 // and sutton_barto_reward, Reset(id), initial_state written into the state,
 // then the recorded actions. Used by `qpole verify-env FILE`.

@@ -205,7 +205,7 @@ TEST_F(GoldenModifiedTest, DetectsWrongIntegratorAndReward) {
 TEST_F(GoldenModifiedTest, MalformedFilesNameTheProblem) {
   ExpectParseError("{\"cases\": [", "not valid JSON");
   ExpectParseError("[]", "expected a JSON object");
-  ExpectParseError("{\"cases\": []}", "reset_examples");
+  ExpectParseError("{\"cases\": []}", "missing field \"constants\"");
 
   json g = golden_;
   g["cases"][2].erase("initial_state");
@@ -235,6 +235,51 @@ TEST_F(GoldenModifiedTest, MalformedFilesNameTheProblem) {
   g = golden_;
   g["cases"][0]["init_range"] = json::array({0.05, -0.05});
   ExpectParseError(g.dump(), "reset_low");
+}
+
+// A verification that checked nothing is a failure, and a misspelt field
+// (which would leave what it names unchecked) is an error.
+TEST_F(GoldenModifiedTest, RefusesToCheckNothingAndUnknownFields) {
+  json g = golden_;
+  g["cases"] = json::array();
+  ExpectParseError(g.dump(), "cases: empty");
+
+  g = golden_;
+  g["reset_examples"] = json::array();
+  ExpectParseError(g.dump(), "reset_examples: empty");
+
+  g = golden_;
+  g["cases"][4]["steps"] = json::array();
+  g["cases"][4]["num_steps"] = 0;
+  ExpectParseError(g.dump(), "cases[4] (id 4).steps: empty");
+
+  g = golden_;
+  g.erase("constants");
+  ExpectParseError(g.dump(), "missing field \"constants\"");
+
+  g = golden_;
+  g["constants"].erase("tau");
+  ExpectParseError(g.dump(), "constants: missing field \"tau\"");
+
+  g = golden_;
+  g["constants"]["gravty"] = 9.8;
+  ExpectParseError(g.dump(), "unknown field \"gravty\"");
+
+  g = golden_;
+  g["kases"] = g["cases"];
+  ExpectParseError(g.dump(), "top level: unknown field \"kases\"");
+
+  g = golden_;
+  g["cases"][1]["sutton_barto_rewards"] = true;
+  ExpectParseError(g.dump(), "cases[1] (id 1): unknown field");
+
+  g = golden_;
+  g["cases"][0]["steps"][2]["truncate"] = true;
+  ExpectParseError(g.dump(), "cases[0] (id 0).steps[2]: unknown field");
+
+  g = golden_;
+  g["reset_examples"][0]["sead"] = 3;
+  ExpectParseError(g.dump(), "reset_examples[0]: unknown field \"sead\"");
 }
 
 TEST(GoldenVerifierTest, MissingFileNamesIt) {
