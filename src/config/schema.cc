@@ -74,7 +74,9 @@ std::string DescribeNode(const toml::node& node) {
 }  // namespace
 
 bool Range::Contains(double v) const {
-  if (std::isnan(v)) return false;
+  // No key takes inf or nan: a non-finite learning rate, Q-table bound or
+  // initial value would only poison the run later.
+  if (!std::isfinite(v)) return false;
   if (low_open ? !(v > low) : !(v >= low)) return false;
   if (high_open ? !(v < high) : !(v <= high)) return false;
   return true;
@@ -105,6 +107,7 @@ struct Schema::Entry {
   size_t min_size = 0, max_size = 0;
   std::string doc;
   std::string default_text;
+  bool resume_safe = false;
 };
 
 Schema::Schema() = default;
@@ -148,6 +151,13 @@ void Schema::AddDoubleList(const std::string& key, std::vector<double>* field,
                            const std::string& doc) {
   Add({key, Kind::kDoubleList, field, range, {}, min_size, max_size, doc, ""});
 }
+void Schema::MarkResumeSafe(const std::string& key) {
+  Find(key, "").resume_safe = true;
+}
+bool Schema::IsResumeSafe(const std::string& key) const {
+  const Entry* e = FindOrNull(key);
+  return e != nullptr && e->resume_safe;
+}
 void Schema::AddCheck(std::function<void()> check) {
   checks_.push_back(std::move(check));
 }
@@ -175,7 +185,7 @@ Schema::Entry& Schema::Find(const std::string& key, const std::string& origin) {
   if (!origin.empty()) msg += " (in " + origin + ")";
   std::string near = NearestKey(key, Keys());
   if (!near.empty()) msg += "; did you mean '" + near + "'?";
-  msg += " 'qpole train --help' lists every key";
+  msg += " 'qpole keys' lists every key";
   throw Error(msg);
 }
 
@@ -192,8 +202,13 @@ namespace {
 void CheckRange(const std::string& key, double v, const Range& r,
                 const std::string& text, const std::string& origin) {
   if (!r.Contains(v)) {
-    std::string msg = "config key '" + key + "' = " + text +
-                      " is out of range: must be " + r.Describe();
+    const std::string allowed = r.Describe();
+    std::string msg =
+        "config key '" + key + "' = " + text +
+        (std::isfinite(v) ? " is out of range: must be " + allowed
+         : allowed == "any finite number"
+             ? " is not finite: must be any finite number"
+             : " is not finite: must be a finite number " + allowed);
     if (!origin.empty()) msg += " (in " + origin + ")";
     throw Error(msg);
   }
@@ -429,6 +444,7 @@ std::string Schema::HelpText() const {
       default:
         break;
     }
+    if (e.resume_safe) out += ", may change on --resume";
     out += ")\n      " + e.doc + "\n";
   }
   return out;

@@ -19,7 +19,8 @@
 
 namespace qpole {
 
-// Allowed interval of a number. Open or closed at each end.
+// Allowed interval of a number. Open or closed at each end. inf and nan are
+// never contained, whatever the bounds: every numeric key is finite.
 struct Range {
   double low = -std::numeric_limits<double>::infinity();
   double high = std::numeric_limits<double>::infinity();
@@ -60,6 +61,10 @@ class Schema {
   void AddDoubleList(const std::string& key, std::vector<double>* field,
                      Range range, size_t min_size, size_t max_size,
                      const std::string& doc);
+  // Marks `key` as one a resumed run may change (a budget or output key):
+  // see BoundRunConfig's resume check. Help text says so.
+  void MarkResumeSafe(const std::string& key);
+  bool IsResumeSafe(const std::string& key) const;
   // A cross-field check run by Validate() after all keys are set; it throws
   // qpole::Error naming the keys involved.
   void AddCheck(std::function<void()> check);

@@ -102,8 +102,43 @@ TEST(Schema, OutOfRangeNamesKeyValueAndRange) {
   msg = ErrorOf([&] { s.SetAssignment("algo.lows=[1.0]"); });
   EXPECT_NE(msg.find("exactly 2"), std::string::npos) << msg;
   msg = ErrorOf([&] { s.SetAssignment("algo.alpha=nan"); });
-  EXPECT_NE(msg.find("out of range"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'algo.alpha' = nan is not finite"), std::string::npos)
+      << msg;
   EXPECT_EQ(e.alpha, 0.1);  // unchanged by every failed assignment
+}
+
+// "Any finite number" means finite, and so does a range with an infinite
+// end: inf and nan are refused from --set and from a file, in lists too.
+TEST(Schema, NonFiniteNumbersRefusedForEveryRange) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  double low_inf = 0;
+  s.AddDouble("algo.any", &low_inf, Range::Any(), "any");
+  double at_least = 1;
+  s.AddDouble("algo.at_least", &at_least, Range::AtLeast(0), "at least 0");
+  for (const char* text : {"inf", "-inf", "nan", "+inf", "-nan"}) {
+    std::string msg = ErrorOf([&] { s.SetFromText("algo.any", text); });
+    EXPECT_NE(msg.find("is not finite: must be any finite number"),
+              std::string::npos)
+        << text << ": " << msg;
+    msg = ErrorOf([&] { s.SetFromText("algo.at_least", text); });
+    EXPECT_NE(msg.find("is not finite"), std::string::npos) << text << ": " << msg;
+    msg = ErrorOf([&] { s.SetFromText("algo.lows", std::string("[0.0, ") + text + "]"); });
+    EXPECT_NE(msg.find("'algo.lows[1]'"), std::string::npos) << text << ": " << msg;
+    EXPECT_NE(msg.find("is not finite"), std::string::npos) << text << ": " << msg;
+  }
+  std::string msg =
+      ErrorOf([&] { s.ApplyToml("[algo]\nat_least = inf\n", "f.toml"); });
+  EXPECT_NE(msg.find("'algo.at_least' = inf is not finite: must be a finite "
+                     "number >= 0 (in f.toml)"),
+            std::string::npos)
+      << msg;
+  EXPECT_EQ(low_inf, 0);
+  EXPECT_EQ(at_least, 1);
+  EXPECT_EQ(e.lows, (std::vector<double>{-1.0, -2.0}));
+  EXPECT_FALSE(Range::Any().Contains(std::numeric_limits<double>::infinity()));
+  EXPECT_TRUE(Range::Any().Contains(-1e308));
 }
 
 TEST(Schema, WrongTypeNamesKey) {
