@@ -45,8 +45,8 @@ void Describe(TabularConfig& c, Schema& s) {
               "reward replacing the last one when an episode terminates early");
   s.AddDouble("tabular.penalty_threshold", &c.penalty_threshold,
               Range::AtLeast(0),
-              "an episode terminating with a return below this is penalised "
-              "(0 disables the penalty)");
+              "an episode terminating after fewer steps than this is penalised "
+              "(0 disables the penalty, in both reward schemes)");
   s.AddCheck([&c] {
     for (int d = 0; d < 4; ++d) {
       if (!(c.lows[d] < c.highs[d])) {
@@ -75,6 +75,12 @@ void Describe(TabularConfig& c, Schema& s) {
                   FormatDouble(c.q_init_low) +
                   " must not exceed 'tabular.q_init_high' = " +
                   FormatDouble(c.q_init_high));
+    }
+    if (!std::isfinite(c.q_init_high - c.q_init_low)) {
+      throw Error("config keys 'tabular.q_init_low' = " +
+                  FormatDouble(c.q_init_low) + " and 'tabular.q_init_high' = " +
+                  FormatDouble(c.q_init_high) +
+                  ": their difference must be a finite number");
     }
   });
 }
@@ -124,7 +130,8 @@ EpisodeStats TabularTrainer::RunEpisode() {
     StepResult step = env_.Step(action);
     st.ret += step.reward;
     ++st.length;
-    const double reward = ShapedReward(config_, step.reward, step.terminated, st.ret);
+    const double reward =
+        ShapedReward(config_, step.reward, step.terminated, st.length);
     shaped += reward;
     const int64_t next = table_.Cell(step.obs);
     const double* qn = table_.row(next);
@@ -133,6 +140,15 @@ EpisodeStats TabularTrainer::RunEpisode() {
     double& q = table_.row(cell)[action];
     const double td = target - q;
     q += alpha * td;
+    if (!std::isfinite(q)) {
+      // As DQN does: stop with the last good checkpoint rather than go on
+      // learning from inf or NaN.
+      throw NumericalError("env step " + std::to_string(total_steps_ + st.length) +
+                           " (episode " + std::to_string(episodes_done_ + 1) +
+                           "): Q(cell " + std::to_string(cell) + ", action " +
+                           std::to_string(action) + ") became " + FormatDouble(q) +
+                           " (TD target " + FormatDouble(target) + ")");
+    }
     abs_td += std::fabs(td);
     if (step.terminated || step.truncated) {
       st.terminated = step.terminated;
@@ -187,16 +203,28 @@ Loaded Load(const std::filesystem::path& path) {
   if (l.shape.bins.size() != 4 || l.shape.lows.size() != 4 || l.shape.highs.size() != 4) {
     throw Error(r.what() + ": corrupt (discretiser shape)");
   }
+  // The limits tabular.bins has as a config key: at most 2^31 cells.
   int64_t cells = 1;
   for (int d = 0; d < 4; ++d) {
-    if (l.shape.bins[d] < 1 || !(l.shape.lows[d] < l.shape.highs[d])) {
+    const int64_t b = l.shape.bins[d];
+    if (b < 1 || b > 100000 || cells > (int64_t{1} << 31) / b) {
+      throw Error(r.what() + ": corrupt (discretiser bins)");
+    }
+    if (!std::isfinite(l.shape.lows[d]) || !std::isfinite(l.shape.highs[d]) ||
+        !(l.shape.lows[d] < l.shape.highs[d])) {
       throw Error(r.what() + ": corrupt (discretiser bounds)");
     }
-    cells *= l.shape.bins[d];
+    cells *= b;
   }
-  l.q = r.GetVector<double>();
+  l.q = r.GetVector<double>(static_cast<uint64_t>(cells) * 2);
   if (static_cast<int64_t>(l.q.size()) != cells * 2) {
     throw Error(r.what() + ": corrupt (table size)");
+  }
+  for (size_t i = 0; i < l.q.size(); ++i) {
+    if (!std::isfinite(l.q[i])) {
+      throw Error(r.what() + ": corrupt (Q-value " + std::to_string(i) +
+                  " is not finite)");
+    }
   }
   l.episodes_done = r.Get<int64_t>();
   l.total_steps = r.Get<int64_t>();

@@ -35,8 +35,12 @@ struct TabularConfig {
   std::vector<double> highs = {4.800000190734863, 10.0, 0.41887903213500977, 10.0};
   double q_init_low = 0.0;       // Q-table initialised uniform in
   double q_init_high = 1.0;      //   [q_init_low, q_init_high)
-  // When an episode terminates (not truncates) with a return below
-  // penalty_threshold, the reward of its last step is replaced by `penalty`.
+  // When an episode terminates (not truncates) after fewer than
+  // penalty_threshold steps, the reward of its last step is replaced by
+  // `penalty`; 0 disables the penalty. With Gymnasium's default reward (1 per
+  // step) the length is the report's "return below 200"; counting steps makes
+  // it mean the same with sutton_barto_reward, whose returns are never
+  // positive.
   double penalty = -300.0;
   double penalty_threshold = 200.0;
 };
@@ -56,11 +60,16 @@ inline double TabularTarget(double reward, double gamma, double max_next_q,
 }
 
 // The reward the agent learns from: `penalty` replaces the reward of a step
-// that terminated the episode while `episode_return` (including that step's
-// reward) is below the threshold.
+// that terminated the episode when `episode_length` (steps, including that
+// one) is below penalty_threshold. penalty_threshold = 0 disables it, in both
+// reward schemes.
 inline double ShapedReward(const TabularConfig& c, double reward,
-                           bool terminated, double episode_return) {
-  return terminated && episode_return < c.penalty_threshold ? c.penalty : reward;
+                           bool terminated, int64_t episode_length) {
+  const bool enabled = c.penalty_threshold > 0;
+  return enabled && terminated &&
+                 static_cast<double>(episode_length) < c.penalty_threshold
+             ? c.penalty
+             : reward;
 }
 
 // A Q-table with its discretiser: the learned greedy policy.

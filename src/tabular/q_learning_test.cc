@@ -38,11 +38,52 @@ TEST(TabularTarget, TerminalNotBootstrappedTruncatedIs) {
 
 TEST(ShapedReward, PenaltyOnlyForEarlyTermination) {
   TabularConfig c;
-  EXPECT_EQ(ShapedReward(c, 1.0, true, 199.0), -300.0);
-  EXPECT_EQ(ShapedReward(c, 1.0, true, 200.0), 1.0);
-  EXPECT_EQ(ShapedReward(c, 1.0, false, 10.0), 1.0);  // truncation or mid-episode
+  EXPECT_EQ(ShapedReward(c, 1.0, true, 199), -300.0);
+  EXPECT_EQ(ShapedReward(c, 1.0, true, 200), 1.0);
+  EXPECT_EQ(ShapedReward(c, 1.0, false, 10), 1.0);  // truncation or mid-episode
   c.penalty_threshold = 0;
-  EXPECT_EQ(ShapedReward(c, 1.0, true, 5.0), 1.0);
+  EXPECT_EQ(ShapedReward(c, 1.0, true, 5), 1.0);
+}
+
+// Sutton & Barto's reward is 0 per step and -1 on termination, so a return
+// is never positive: the penalty must follow the episode's length, and
+// penalty_threshold = 0 must disable it there too.
+TEST(ShapedReward, SuttonBartoRewardPenalisedByLengthAndDisabledByZero) {
+  TabularConfig c;
+  EXPECT_EQ(ShapedReward(c, -1.0, true, 150), -300.0);
+  EXPECT_EQ(ShapedReward(c, -1.0, true, 250), -1.0);
+  c.penalty_threshold = 0;
+  EXPECT_EQ(ShapedReward(c, -1.0, true, 1), -1.0);
+
+  // Through training: shaped return equals the env's return when disabled.
+  c.episodes = 20;
+  CartPoleConfig ec;
+  ec.sutton_barto_reward = true;
+  TabularTrainer t(c, ec, 5);
+  int terminated = 0;
+  while (!t.Finished()) {
+    const EpisodeStats st = t.RunEpisode();
+    terminated += st.terminated;
+    EXPECT_EQ(st.extra[0], st.ret) << "episode " << st.episode;
+  }
+  EXPECT_GT(terminated, 0);
+}
+
+// A Q-table driven to inf stops training with a numerical fault (the CLI's
+// exit 3), like DQN, instead of learning on from inf/NaN.
+TEST(TabularTrainer, NonFiniteQValueIsANumericalFault) {
+  TabularConfig c;
+  c.episodes = 10;
+  c.q_init_low = c.q_init_high = 1e308;
+  c.penalty = -1e308;  // penalty - q overflows to -inf
+  TabularTrainer t(c, {}, 1);
+  try {
+    while (!t.Finished()) t.RunEpisode();
+    ADD_FAILURE() << "no numerical fault";
+  } catch (const NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("became -inf"), std::string::npos)
+        << e.what();
+  }
 }
 
 // Replays the first steps of a training run by hand: the same streams, the
@@ -79,7 +120,8 @@ TEST(TabularTrainer, FirstUpdateMatchesHandComputation) {
   // Replay the whole episode by hand to check every update.
   int64_t cell = s;
   double ret = 1.0;
-  double reward = ShapedReward(c, step.reward, step.terminated, ret);
+  int64_t len = 1;
+  double reward = ShapedReward(c, step.reward, step.terminated, len);
   ref.row(cell)[a] += 0.1 * (TabularTarget(reward, 0.95,
       std::max(ref.row(s2)[0], ref.row(s2)[1]), step.terminated) - ref.row(cell)[a]);
   EXPECT_EQ(ref.row(s)[a], expected);
@@ -89,8 +131,9 @@ TEST(TabularTrainer, FirstUpdateMatchesHandComputation) {
     a = static_cast<int>(explore.UniformInt(2));
     step = env.Step(a);
     ret += step.reward;
+    ++len;
     int64_t n = ref.Cell(step.obs);
-    reward = ShapedReward(c, step.reward, step.terminated, ret);
+    reward = ShapedReward(c, step.reward, step.terminated, len);
     double* row = ref.row(cell);
     row[a] += 0.1 * (TabularTarget(reward, 0.95,
         std::max(ref.row(n)[0], ref.row(n)[1]), step.terminated) - row[a]);
