@@ -547,7 +547,7 @@ void Mlp<Scalar>::Save(BinaryWriter& out) const {
 }
 
 template <typename Scalar>
-Mlp<Scalar> Mlp<Scalar>::Load(BinaryReader& in) {
+Mlp<Scalar> Mlp<Scalar>::Load(BinaryReader& in, int inputs, int outputs) {
   const std::string& what = in.what();
   if (in.GetString() != kTag) throw Error(what + ": not a network (bad tag)");
   const uint32_t version = in.Get<uint32_t>();
@@ -567,12 +567,38 @@ Mlp<Scalar> Mlp<Scalar>::Load(BinaryReader& in) {
   } catch (const Error& e) {
     throw Error(what + ": corrupt network (" + e.what() + ")");
   }
+  if ((inputs > 0 && sizes.front() != inputs) ||
+      (outputs > 0 && sizes.back() != outputs)) {
+    throw Error(what + ": network has " + std::to_string(sizes.front()) +
+                " inputs and " + std::to_string(sizes.back()) +
+                " outputs, expected " +
+                (inputs > 0 ? std::to_string(inputs) : std::string("any")) +
+                " and " +
+                (outputs > 0 ? std::to_string(outputs) : std::string("any")));
+  }
+  // Bound the allocation by the bytes the file holds before making the
+  // network: hostile sizes could ask for terabytes.
+  uint64_t needed = 0;
+  for (size_t l = 0; l + 1 < sizes.size(); ++l) {
+    needed += static_cast<uint64_t>(sizes[l]) * static_cast<uint64_t>(sizes[l + 1]) +
+              static_cast<uint64_t>(sizes[l + 1]);
+  }
+  if (needed > in.remaining() / sizeof(Scalar)) {
+    throw Error(what + ": corrupt network (layer sizes need " +
+                std::to_string(needed) + " parameters, the file holds fewer)");
+  }
   Mlp net(std::move(sizes));
-  std::vector<Scalar> params = in.GetVector<Scalar>();
+  std::vector<Scalar> params = in.GetVector<Scalar>(needed);
   if (params.size() != net.params_.size()) {
     throw Error(what + ": corrupt network (" + std::to_string(params.size()) +
                 " parameters for layer sizes needing " +
                 std::to_string(net.params_.size()) + ")");
+  }
+  for (size_t i = 0; i < params.size(); ++i) {
+    if (!std::isfinite(params[i])) {
+      throw Error(what + ": corrupt network (parameter " + std::to_string(i) +
+                  " is not finite)");
+    }
   }
   net.params_ = std::move(params);
   return net;

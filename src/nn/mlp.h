@@ -164,9 +164,11 @@ class Mlp {
   void Save(BinaryWriter& out) const;
   // Reads what Save wrote. The result has zero gradients and equals the
   // saved network bit for bit. Throws Error if the data is truncated, of
-  // another kind, version or scalar type, has impossible sizes, or a
-  // parameter count that does not match the sizes.
-  static Mlp Load(BinaryReader& in);
+  // another kind, version or scalar type, has impossible sizes, a parameter
+  // count that does not match the sizes, or a non-finite parameter; and,
+  // where `inputs` / `outputs` are positive, when the first / last layer
+  // size differs from them. Nothing is allocated beyond what the data holds.
+  static Mlp Load(BinaryReader& in, int inputs = 0, int outputs = 0);
 
   // A table like Keras' model.summary() for the equivalent Sequential of
   // Dense layers (TF 2.x layout, line length 65): layer names dense,

@@ -146,7 +146,9 @@ void TransitionRing::Load(BinaryReader& in) {
   in.GetArray(loaded.terminated_.data(), size);
   in.GetArray(loaded.discounts_.data(), size);
   for (size_t i = 0; i < size; ++i) {
-    if (loaded.actions_[i] < 0 || loaded.terminated_[i] > 1 ||
+    // An action indexes the network's outputs: CartPole has two.
+    if (loaded.actions_[i] < 0 || loaded.actions_[i] > 1 ||
+        loaded.terminated_[i] > 1 || !std::isfinite(loaded.rewards_[i]) ||
         !std::isfinite(loaded.discounts_[i])) {
       throw Error(what + ": corrupt replay buffer (transition " +
                   std::to_string(i) + ")");
