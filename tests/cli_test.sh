@@ -52,13 +52,21 @@ cmp -s run1/episodes.csv run3/episodes.csv && bad "seed 5 gave seed 0's episodes
 # (progress display, figures), and --best evaluates the kept network.
 dcfg="$src/configs/seed/dqn.toml"
 dqn=(--set dqn.episodes=30 --set eval.episodes=3 --set dqn.eval_every=300)
-"$qpole" train "$dcfg" "${dqn[@]}" --out dqn1 >/dev/null 2>&1
+"$qpole" train "$dcfg" "${dqn[@]}" --out dqn1 >"$work/train.out" 2>&1
 "$qpole" train "$dcfg" "${dqn[@]}" -q --set output.figures=false --out dqn2 >/dev/null 2>&1
 for f in episodes.csv checkpoint.bin eval.csv summary.json; do
   cmp -s dqn1/$f dqn2/$f && ok || bad "dqn $f differs between runs"
 done
-grep -q '"eval_best"' dqn1/summary.json && ok || bad "dqn summary lacks eval_best"
-"$qpole" eval dqn1 --best --episodes 2 --json | grep -q '"mean"' && ok || bad "eval --best"
+# The run's result is the kept (best-evaluated) network: the summary, eval
+# and train's last lines use it and say so; --final evaluates the last one.
+grep -q '"network": "best"' dqn1/summary.json && grep -q '"eval_final"' dqn1/summary.json && ok || bad "dqn summary: eval not of the kept network"
+grep -qE "greedy evaluation \(best network\): mean [0-9.]+  std [0-9.]+ over 3 episodes" "$work/train.out" && ok || { bad "train does not print the kept network's evaluation"; cat "$work/train.out"; }
+"$qpole" eval dqn1 --episodes 2 --json | grep -q '"network":"best"' && ok || bad "eval default is not the kept network"
+"$qpole" eval dqn1 --best --episodes 2 --json | grep -q '"network":"best"' && ok || bad "eval --best"
+"$qpole" eval dqn1 --final --episodes 2 --json | grep -q '"network":"final"' && ok || bad "eval --final"
+"$qpole" eval dqn1 --final --episodes 2 | grep -q "(final network)" && ok || bad "eval text names the network"
+expect_error "eval --best --final" "excludes" "$qpole" eval dqn1 --best --final
+grep -q '^"greedy evaluation' dqn1/learning_curve.csv && ok || bad "learning curve lacks the greedy evaluations"
 expect_error "dqn batch" "'dqn.batch_size' = 6000 exceeds 'dqn.buffer_size' = 5000" \
   "$qpole" train "$dcfg" --set dqn.batch_size=6000 --out badrun
 expect_error "dqn hidden" "'dqn.hidden\[0\]' = 0 is out of range" \
@@ -69,6 +77,19 @@ expect_error "dqn hidden" "'dqn.hidden\[0\]' = 0 is out of range" \
 rc=$?
 [[ $rc -eq 3 ]] && grep -q "numerical fault: env step" "$work/err" && ok || { bad "divergence: rc $rc"; cat "$work/err"; }
 [[ -s diverge/episodes.csv && -s diverge/checkpoint.bin && ! -e diverge/summary.json ]] && ok || bad "divergence lost its logs"
+# Tabular training stops the same way when its Q-table stops being finite.
+"$qpole" train "$cfg" "${short[@]}" --set tabular.q_init_low=1e308 --set tabular.q_init_high=1e308 --set tabular.penalty=-1e308 --out tabdiverge >/dev/null 2>"$work/err"
+rc=$?
+[[ $rc -eq 3 ]] && grep -q "numerical fault: env step .* became -inf" "$work/err" && ok || { bad "tabular divergence: rc $rc"; cat "$work/err"; }
+
+# Resume refuses a change to anything that alters learning, by --set or by
+# editing config.toml, naming the key and both values; budgets may change.
+expect_error "resume changes gamma" "cannot resume run 'diverge': config key 'dqn.gamma' = 0.5, but the run was trained with 0.95" \
+  "$qpole" train --resume diverge --set dqn.gamma=0.5
+sed -i 's/^n_step = 1$/n_step = 3/' diverge/config.toml
+expect_error "resume edited n_step" "'dqn.n_step' = 3, but the run was trained with 1" \
+  "$qpole" train --resume diverge
+expect_error "resume with CONFIG" "do not give CONFIG" "$qpole" train "$dcfg" --resume diverge
 
 # Ctrl-C writes a checkpoint and exits 130; --resume then finishes the run
 # with the same bytes as an uninterrupted one.
@@ -126,6 +147,14 @@ expect_error "wrong type" "'tabular.episodes' must be an integer" \
   "$qpole" train "$cfg" --set tabular.episodes=ten --out badrun
 expect_error "env mass" "'env.masspole' = -0.1 is out of range: must be > 0" \
   "$qpole" train "$cfg" --set env.masspole=-0.1 --out badrun
+expect_error "no time limit" "'env.max_episode_steps' = 0 is out of range: must be >= 1" \
+  "$qpole" train "$cfg" --set env.max_episode_steps=0 --out badrun
+expect_error "inf initial value" "'tabular.q_init_high' = inf is not finite: must be any finite number" \
+  "$qpole" train "$cfg" --set tabular.q_init_high=inf --out badrun
+expect_error "nan bound" "'tabular.highs\[0\]' = nan is not finite" \
+  "$qpole" train "$cfg" --set 'tabular.highs=[nan,10,0.4,10]' --out badrun
+expect_error "inf learning rate" "'dqn.learning_rate' = inf is not finite: must be a finite number > 0" \
+  "$qpole" train "$dcfg" --set dqn.learning_rate=inf --out badrun
 expect_error "enum" "'env.integrator' = \"rk4\" is not allowed" \
   "$qpole" train "$cfg" --set env.integrator=rk4 --out badrun
 expect_error "missing file" "config file 'nope.toml' does not exist" \
@@ -160,10 +189,22 @@ sed '0,/"reward":1.0/s//"reward":2.0/' "$src/tests/data/cartpole_golden_public.j
 rc=$?
 [[ $rc -eq 1 ]] && grep -q "mismatch" "$work/v" && ok || { bad "verify-env modified: rc $rc"; cat "$work/v"; }
 expect_error "verify-env missing" "cannot read|does not exist|no such" "$qpole" verify-env missing.json
+printf '{"constants": {}, "reset_examples": [], "cases": []}\n' >nothing.json
+expect_error "verify-env checks nothing" "constants: missing field" "$qpole" verify-env nothing.json
 
-# Help lists the config keys with defaults.
-"$qpole" train --help >"$work/help" 2>&1
-grep -q "tabular.alpha (number, default 0.1, in (0, 1\])" "$work/help" && ok || { bad "train --help lacks keys"; head -50 "$work/help"; }
+# Each --help shows its own options and points to 'qpole keys', which lists
+# every key with its default and range.
+for cmd in "" train eval sweep report reproduce verify-env; do
+  "$qpole" $cmd --help >"$work/help" 2>&1
+  if grep -qE "tabular.alpha \(|dqn.gamma \(" "$work/help" || ! grep -q "'qpole keys'" "$work/help"; then
+    bad "qpole $cmd --help: lists keys or lacks the pointer to 'qpole keys'"; head -30 "$work/help"
+  else ok; fi
+done
+"$qpole" train --help | grep -q -- "--resume" && ok || bad "train --help lacks its options"
+"$qpole" eval --help | grep -q -- "--final" && ok || bad "eval --help lacks --final"
+"$qpole" keys >"$work/keys" 2>&1
+grep -q "tabular.alpha (number, default 0.1, in (0, 1\])" "$work/keys" && ok || { bad "keys lacks tabular.alpha"; head -20 "$work/keys"; }
+grep -q "dqn.total_steps (integer, default 0, >= 0, may change on --resume)" "$work/keys" && ok || bad "keys does not mark resume-safe keys"
 
 echo "cli: $pass passed, $fail failed"
 [[ $fail -eq 0 ]]

@@ -28,11 +28,10 @@ std::atomic<bool> interrupted{false};
 void OnSignal(int) { interrupted = true; }
 bool KeepGoing() { return !interrupted; }
 
-std::string KeyHelp() {
-  BoundRunConfig bound;
-  return "\nConfig keys (set in CONFIG or with --set key=value):\n" +
-         bound.schema().HelpText();
-}
+// Every --help ends with this pointer rather than all the keys.
+constexpr char kKeysPointer[] =
+    "\nConfig keys (set in a CONFIG file or with --set key=value): 'qpole keys' "
+    "lists every key with its type, default, range and meaning.";
 
 struct TrainArgs {
   std::string config;
@@ -47,13 +46,16 @@ int Train(const TrainArgs& a) {
   BoundRunConfig bound;
   RunOptions opt;
   if (!a.resume.empty()) {
-    if (!a.config.empty() || !a.sets.empty() || a.seed >= 0) {
+    if (!a.config.empty() || !a.out.empty()) {
       throw Error("--resume takes the run directory's own config.toml; do not "
-                  "give CONFIG, --set or --seed with it");
+                  "give CONFIG or --out with it (--set may change its budget and "
+                  "output keys, see 'qpole keys')");
     }
+    std::vector<std::string> sets = a.sets;
+    if (a.seed >= 0) sets.push_back("run.seed=" + std::to_string(a.seed));
     opt.out_dir = a.resume;
     opt.resume = true;
-    LoadRunConfig(opt.out_dir, bound);
+    LoadRunConfig(opt.out_dir, bound, sets);
   } else {
     if (a.config.empty()) throw Error("train needs a CONFIG file (or --resume RUN_DIR)");
     std::vector<std::string> sets = a.sets;
@@ -74,6 +76,11 @@ int Train(const TrainArgs& a) {
                  static_cast<long long>(r.episodes), r.dir.c_str());
     return 130;
   }
+  if (r.eval) {
+    std::printf("greedy evaluation (%s network): mean %.2f  std %.2f over %lld episodes\n",
+                r.eval_network.c_str(), r.eval->mean, r.eval->std,
+                static_cast<long long>(r.eval->episodes));
+  }
   std::printf("run directory: %s\n", r.dir.c_str());
   std::printf("  summary:  %s\n", (r.dir / "summary.json").c_str());
   if (bound.config().output.figures) {
@@ -87,7 +94,8 @@ struct EvalArgs {
   int64_t episodes = -1;
   int64_t seed = -1;
   bool json = false;
-  bool best = false;
+  bool final_network = false;
+  bool best = false;  // the default, accepted as before
 };
 
 int Eval(const EvalArgs& a) {
@@ -96,7 +104,7 @@ int Eval(const EvalArgs& a) {
   const RunConfig& c = bound.config();
   std::unique_ptr<Policy> policy =
       LoadPolicy(c, fs::path(a.run_dir) / "checkpoint.bin",
-                 a.best ? PolicyChoice::kKept : PolicyChoice::kFinal);
+                 a.final_network ? PolicyChoice::kFinal : PolicyChoice::kKept);
   CartPoleConfig env = c.env;
   env.max_episode_steps = c.eval.max_episode_steps;
   int64_t episodes = a.episodes >= 0 ? a.episodes : std::max<int64_t>(c.eval.episodes, 1);
@@ -104,15 +112,15 @@ int Eval(const EvalArgs& a) {
   int64_t seed = a.seed >= 0 ? a.seed : c.eval.seed;
   EvalResult r = EvaluatePolicy([&](const Observation& o) { return policy->Act(o); }, env, episodes, static_cast<uint64_t>(seed));
   if (a.json) {
-    nlohmann::ordered_json j = {{"run", a.run_dir}, {"episodes", r.episodes},
-                                {"seed", seed},     {"mean", r.mean},
-                                {"std", r.std},     {"min", r.min},
-                                {"max", r.max}};
+    nlohmann::ordered_json j = {{"run", a.run_dir}, {"network", policy->which()},
+                                {"episodes", r.episodes}, {"seed", seed},
+                                {"mean", r.mean},         {"std", r.std},
+                                {"min", r.min},           {"max", r.max}};
     std::printf("%s\n", j.dump().c_str());
   } else {
-    std::printf("greedy evaluation of %s: %lld episodes (seed %lld, limit %lld steps)\n",
-                a.run_dir.c_str(), static_cast<long long>(r.episodes),
-                static_cast<long long>(seed),
+    std::printf("greedy evaluation of %s (%s network): %lld episodes (seed %lld, limit %lld steps)\n",
+                a.run_dir.c_str(), policy->which().c_str(),
+                static_cast<long long>(r.episodes), static_cast<long long>(seed),
                 static_cast<long long>(env.max_episode_steps));
     std::printf("  mean %.2f  std %.2f  min %.0f  max %.0f\n", r.mean, r.std, r.min, r.max);
   }
@@ -130,7 +138,7 @@ int Main(int argc, char** argv) {
                "(tabular Q-learning, DQN, Double DQN)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "qpole 0.1.0");
-  app.footer(KeyHelp());
+  app.footer(kKeysPointer);
 
   TrainArgs ta;
   CLI::App* train = app.add_subcommand("train", "train an agent and write a run directory");
@@ -139,9 +147,11 @@ int Main(int argc, char** argv) {
   train->add_option("--seed", ta.seed, "the run's seed (same as --set run.seed=N)")
       ->check(CLI::NonNegativeNumber);
   train->add_option("--out", ta.out, "run directory to create (default runs/<config>-seed<N>)");
-  train->add_option("--resume", ta.resume, "continue the unfinished run in this directory");
+  train->add_option("--resume", ta.resume,
+                    "continue the unfinished run in this directory; with --set, change "
+                    "a budget or output key (any other change is refused)");
   train->add_flag("--quiet,-q", ta.quiet, "no progress display");
-  train->footer(KeyHelp());
+  train->footer(kKeysPointer);
 
   EvalArgs ea;
   CLI::App* eval = app.add_subcommand("eval", "evaluate a run's greedy policy on CartPole-v1");
@@ -150,8 +160,12 @@ int Main(int argc, char** argv) {
   eval->add_option("--seed", ea.seed, "seed of the first reset (default: the run's eval.seed)")
       ->check(CLI::NonNegativeNumber);
   eval->add_flag("--json", ea.json, "print one JSON object");
-  eval->add_flag("--best", ea.best,
-                 "evaluate the best network kept by periodic evaluation (DQN) instead of the final one");
+  CLI::Option* final_flag = eval->add_flag(
+      "--final", ea.final_network,
+      "evaluate the last network instead of the run's result (the best one kept "
+      "by periodic evaluation, DQN with dqn.eval_every > 0)");
+  eval->add_flag("--best", ea.best, "the run's result (the default; kept for older scripts)")
+      ->excludes(final_flag);
 
   CLI::App* keys = app.add_subcommand("keys", "list every config key with its type, default, range and meaning");
 
@@ -163,6 +177,14 @@ int Main(int argc, char** argv) {
 
   SweepCommands sweep_commands(app);
   ReportCommands report_commands(app);
+  // Every subcommand's --help ends by pointing to 'qpole keys', after its
+  // own footer where it has one.
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    const std::string footer = sub->get_footer();
+    if (footer.find("'qpole keys'") == std::string::npos) {
+      sub->footer(footer.empty() ? std::string(kKeysPointer) : footer + "\n" + kKeysPointer);
+    }
+  }
 
   try {
     app.parse(argc, argv);

@@ -1,7 +1,9 @@
 #include "experiment/run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 #include <sstream>
 
 #include "core/error.h"
@@ -19,6 +21,7 @@ namespace {
 constexpr char kCheckpoint[] = "checkpoint.bin";
 constexpr char kEpisodes[] = "episodes.csv";
 constexpr char kSummary[] = "summary.json";
+constexpr char kStartConfig[] = "config.start.toml";
 
 std::string CsvHeader(const Trainer& t) {
   std::string h = "episode,return,length,epsilon,terminated,truncated,total_steps";
@@ -93,17 +96,66 @@ std::unique_ptr<Policy> LoadPolicy(const RunConfig& c, const fs::path& ckpt,
   throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
 }
 
-void LoadRunConfig(const fs::path& run_dir, BoundRunConfig& bound) {
+void LoadRunConfig(const fs::path& run_dir, BoundRunConfig& bound,
+                   const std::vector<std::string>& overrides) {
   fs::path file = run_dir / "config.toml";
   std::error_code ec;
   if (!fs::exists(file, ec)) {
     throw Error("'" + run_dir.string() + "' is not a qpole run directory (no config.toml)");
   }
-  bound.Load(file, {});
+  bound.Load(file, overrides);
+}
+
+std::vector<GreedyEvalPoint> ParseEvalCsv(const std::string& csv) {
+  std::stringstream in(csv);
+  std::string line;
+  auto split = [](const std::string& row) {
+    std::vector<std::string> f;
+    std::stringstream ss(row);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) f.push_back(cell);
+    return f;
+  };
+  if (!std::getline(in, line)) return {};
+  const std::vector<std::string> header = split(line);
+  auto column = [&](const char* name) {
+    auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      throw Error(std::string("eval.csv: no '") + name + "' column in '" + line + "'");
+    }
+    return static_cast<size_t>(it - header.begin());
+  };
+  const size_t ep = column("episodes"), mean = column("eval_mean"),
+               sd = column("eval_std");
+  std::vector<GreedyEvalPoint> points;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    const std::vector<std::string> f = split(line);
+    GreedyEvalPoint p;
+    try {
+      if (f.size() != header.size()) throw std::invalid_argument("fields");
+      size_t used = 0;
+      p.episodes = std::stod(f[ep], &used);
+      if (used != f[ep].size()) throw std::invalid_argument("episodes");
+      p.mean = std::stod(f[mean], &used);
+      if (used != f[mean].size()) throw std::invalid_argument("mean");
+      p.std = std::stod(f[sd], &used);
+      if (used != f[sd].size()) throw std::invalid_argument("std");
+    } catch (const std::exception&) {
+      throw Error("eval.csv: malformed row " + std::to_string(row) + " '" + line + "'");
+    }
+    if (!std::isfinite(p.episodes) || !std::isfinite(p.mean) || !std::isfinite(p.std)) {
+      throw Error("eval.csv: non-finite value in row " + std::to_string(row));
+    }
+    points.push_back(p);
+  }
+  return points;
 }
 
 void WriteLearningCurve(const std::vector<double>& returns, int64_t window,
-                        const std::string& title, const fs::path& dir) {
+                        const std::string& title, const fs::path& dir,
+                        const std::vector<GreedyEvalPoint>& evals) {
   Figure f;
   f.title = title;
   f.x_label = "episode";
@@ -121,6 +173,21 @@ void WriteLearningCurve(const std::vector<double>& returns, int64_t window,
   add("average", RollingMean(returns, window));
   add("max", RollingMax(returns, window));
   add("min", RollingMin(returns, window));
+  if (!evals.empty()) {
+    // Training returns are epsilon-greedy; these are what the greedy policy
+    // scored, the numbers the run's kept network was chosen by.
+    Series e;
+    e.name = "greedy evaluation (mean, +-1 std)";
+    for (const GreedyEvalPoint& p : evals) {
+      e.x.push_back(p.episodes);
+      e.y.push_back(p.mean);
+      e.lower.push_back(p.mean - p.std);
+      e.upper.push_back(p.mean + p.std);
+    }
+    e.style = SeriesStyle::kLinesPoints;
+    e.interval = IntervalStyle::kErrorBars;
+    f.series.push_back(std::move(e));
+  }
   WriteFigure(f, dir, "learning_curve");
 }
 
@@ -132,10 +199,28 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   std::vector<int64_t> steps;
   std::unique_ptr<Trainer> trainer;
 
+  // Training needs every episode to end (see run.h); the schema's range says
+  // so for configs, this for callers that fill a RunConfig themselves.
+  if (c.env.max_episode_steps < 1) {
+    throw Error("config key 'env.max_episode_steps' = " +
+                std::to_string(c.env.max_episode_steps) +
+                " is out of range: must be >= 1 (training needs a time limit)");
+  }
   if (opt.resume) {
     std::error_code ec;
     if (fs::exists(dir / kSummary, ec)) {
       throw Error("run '" + dir.string() + "' is already finished (summary.json exists)");
+    }
+    // Compare with the config the run started with (runs made before
+    // config.start.toml existed: with their config.toml).
+    BoundRunConfig trained;
+    trained.Load(fs::exists(dir / kStartConfig, ec) ? dir / kStartConfig
+                                                     : dir / "config.toml",
+                 {});
+    CheckResumable(trained, bound, dir.string());
+    const std::string resolved = bound.ResolvedToml();
+    if (ReadFile(dir / "config.toml") != resolved) {
+      WriteFileAtomic(dir / "config.toml", resolved);
     }
     trainer = fs::exists(dir / kCheckpoint, ec) ? ResumeTrainer(c, dir / kCheckpoint)
                                                 : MakeTrainer(c);
@@ -163,6 +248,7 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
                   "continue it with --resume");
     }
     EnsureWritableDirectory(dir);
+    WriteFileAtomic(dir / kStartConfig, bound.ResolvedToml());
     WriteFileAtomic(dir / "config.toml", bound.ResolvedToml());
     trainer = MakeTrainer(c);
   }
@@ -263,25 +349,37 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   if (c.eval.episodes > 0) {
     CartPoleConfig eval_env = c.env;
     eval_env.max_episode_steps = c.eval.max_episode_steps;
-    EvalResult e = EvaluatePolicy([&](const Observation& o) { return trainer->GreedyAction(o); },
-                                  eval_env, c.eval.episodes,
-                                  static_cast<uint64_t>(c.eval.seed));
-    j["eval"] = {{"episodes", e.episodes}, {"seed", c.eval.seed},
-                 {"mean", e.mean}, {"std", e.std}, {"min", e.min}, {"max", e.max}};
-    if (trainer->HasBestPolicy()) {
-      EvalResult b = EvaluatePolicy(
-          [&](const Observation& o) { return trainer->BestGreedyAction(o); }, eval_env,
-          c.eval.episodes, static_cast<uint64_t>(c.eval.seed));
-      j["eval_best"] = {{"episodes", b.episodes}, {"seed", c.eval.seed},
-                        {"mean", b.mean}, {"std", b.std}, {"min", b.min}, {"max", b.max}};
-    }
+    auto evaluate = [&](bool kept) {
+      return EvaluatePolicy(
+          [&](const Observation& o) {
+            return kept ? trainer->BestGreedyAction(o) : trainer->GreedyAction(o);
+          },
+          eval_env, c.eval.episodes, static_cast<uint64_t>(c.eval.seed));
+    };
+    auto to_json = [&](const EvalResult& e, const char* network) {
+      return nlohmann::ordered_json{{"network", network}, {"episodes", e.episodes},
+                                    {"seed", c.eval.seed}, {"mean", e.mean},
+                                    {"std", e.std},       {"min", e.min},
+                                    {"max", e.max}};
+    };
+    // The run's result is the network it keeps (PolicyChoice::kKept): the
+    // best-evaluated one where it kept one, else the final one.
+    const bool best = trainer->HasBestPolicy();
+    result.eval = evaluate(best);
+    result.eval_network = best ? "best" : "final";
+    j["eval"] = to_json(*result.eval, best ? "best" : "final");
+    if (best) j["eval_final"] = to_json(evaluate(false), "final");
   }
   for (const auto& [name, value] : trainer->SummaryMetrics()) j[name] = value;
   if (c.output.figures) {
+    std::vector<GreedyEvalPoint> evals;
+    for (const auto& [name, contents] : trainer->LogFiles()) {
+      if (name == "eval.csv") evals = ParseEvalCsv(contents);
+    }
     WriteLearningCurve(returns, c.output.window,
                        c.algo + " seed " + std::to_string(c.seed) + ": return over " +
                            std::to_string(window) + " episodes",
-                       dir);
+                       dir, evals);
   }
   nlohmann::ordered_json timing;
   timing["wall_seconds"] = result.wall_seconds;

@@ -1,22 +1,36 @@
 // One training run from config to run directory.
 //
 // A run directory holds:
-//   config.toml         the fully resolved config (written first)
+//   config.toml         the fully resolved config (written first; a resume
+//                       that changes a budget or output key rewrites it)
+//   config.start.toml   the resolved config as the run started: what a
+//                       resume compares against, so that an edited
+//                       config.toml cannot change what is being learned
 //   episodes.csv        one row per training episode
 //   checkpoint.bin      everything needed to evaluate and to resume
 //   eval.csv, targets.csv  the algorithm's own logs, when it keeps them
-//   learning_curve.*    the report's Figure 2 (rolling mean/max/min), PNG,
-//                       SVG, its gnuplot script and the CSV behind it
+//   learning_curve.*    the report's Figure 2 (rolling mean/max/min, and the
+//                       periodic greedy evaluations of eval.csv when there
+//                       are any), PNG, SVG, its gnuplot script and its CSV
 //   summary.json        final metrics; written last, so a directory without
-//                       it holds an unfinished run
+//                       it holds an unfinished run. "eval" is the greedy
+//                       evaluation of the run's result (PolicyChoice::kKept,
+//                       its "network" says "best" or "final"); "eval_final"
+//                       that of the last network when the result is another
 // Every file is written atomically. A config error is found before the
 // directory is created.
+//
+// A training run refuses env.max_episode_steps = 0 (range >= 1): budgets,
+// checkpoints and Ctrl-C are looked at between episodes, so every episode
+// must end. A run stopped by Ctrl-C therefore records whole episodes only.
 #ifndef QPOLE_EXPERIMENT_RUN_H_
 #define QPOLE_EXPERIMENT_RUN_H_
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "rl/policy.h"
 #include "rl/trainer.h"
@@ -42,6 +56,10 @@ struct RunResult {
   int64_t total_steps = 0;
   bool finished = false;  // false when stopped early (checkpoint written)
   double wall_seconds = 0;
+  // The final greedy evaluation of the run's result, when eval.episodes > 0
+  // and the run finished, and which network that was ("best" or "final").
+  std::optional<EvalResult> eval;
+  std::string eval_network;
 };
 
 // Creates the learner that `config.algo` names, for a fresh run.
@@ -58,17 +76,33 @@ std::unique_ptr<Policy> LoadPolicy(const RunConfig& config,
 
 // Trains and writes the run directory. `bound` must be finalized. Throws
 // Error when out_dir already holds a run (unless resuming it) or cannot be
-// written.
+// written, and when resuming with a config that differs from the run's in a
+// key that is not resume-safe (CheckResumable; config.toml is then rewritten
+// with the new budget and output keys).
 RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& options);
 
-// Reads a run directory's config.toml into `bound` (finalized).
-void LoadRunConfig(const std::filesystem::path& run_dir, BoundRunConfig& bound);
+// Reads a run directory's config.toml into `bound`, applies each "key=value"
+// of `overrides`, and finalizes it.
+void LoadRunConfig(const std::filesystem::path& run_dir, BoundRunConfig& bound,
+                   const std::vector<std::string>& overrides = {});
+
+// A periodic greedy evaluation during training (a row of eval.csv).
+struct GreedyEvalPoint {
+  double episodes = 0;  // training episodes done when it ran
+  double mean = 0, std = 0;
+};
+
+// Parses eval.csv (header with "episodes", "eval_mean" and "eval_std"
+// columns). Throws Error naming the file and row when malformed.
+std::vector<GreedyEvalPoint> ParseEvalCsv(const std::string& csv);
 
 // The report's Figure 2 for one run: rolling mean, max and min of the return
-// over `window` episodes.
+// over `window` episodes, and the periodic greedy evaluations (mean, with
+// error bars of one std) at the episode each ran after, when there are any.
 void WriteLearningCurve(const std::vector<double>& returns, int64_t window,
                         const std::string& title,
-                        const std::filesystem::path& dir);
+                        const std::filesystem::path& dir,
+                        const std::vector<GreedyEvalPoint>& evals = {});
 
 }  // namespace qpole
 

@@ -27,8 +27,11 @@ void DescribeEnv(RunConfig& c, Schema& s) {
               Range::Above(0), "pole angle beyond which the episode terminates");
   s.AddDouble("env.x_threshold", &e.x_threshold, Range::Above(0),
               "cart position beyond which the episode terminates (m)");
-  s.AddInt("env.max_episode_steps", &e.max_episode_steps, Range::AtLeast(0),
-           "time limit: episodes are truncated after this many steps (0: none)");
+  // Training needs a time limit: budgets, checkpoints and Ctrl-C take effect
+  // at episode ends, so an agent that balances forever would never stop.
+  s.AddInt("env.max_episode_steps", &e.max_episode_steps, Range::AtLeast(1),
+           "time limit: episodes are truncated after this many steps (Ctrl-C, "
+           "budgets and checkpoints take effect at the next episode end)");
   s.AddDouble("env.reset_low", &e.reset_low, Range::Any(),
               "reset draws each state variable uniform in [reset_low, reset_high)");
   s.AddDouble("env.reset_high", &e.reset_high, Range::Any(), "see reset_low");
@@ -62,6 +65,7 @@ BoundRunConfig::BoundRunConfig() {
   schema_.AddInt("output.checkpoint_every_steps", &c.output.checkpoint_every_steps,
                  Range::AtLeast(0),
                  "env steps between checkpoints, written at the next episode end (0: off)");
+  for (const std::string& key : ResumeSafeKeys()) schema_.MarkResumeSafe(key);
   schema_.AddCheck([&c] {
     if (!(c.env.reset_low < c.env.reset_high)) {
       throw Error("config keys 'env.reset_low' = " + FormatDouble(c.env.reset_low) +
@@ -106,6 +110,38 @@ std::string BoundRunConfig::ResolvedToml() const {
     pos = end + 1;
   }
   return out;
+}
+
+const std::vector<std::string>& BoundRunConfig::ResumeSafeKeys() {
+  static const std::vector<std::string> keys = {
+      "tabular.episodes",      "dqn.episodes",
+      "dqn.total_steps",       "eval.episodes",
+      "eval.seed",             "eval.max_episode_steps",
+      "output.window",         "output.figures",
+      "output.checkpoint_every", "output.checkpoint_every_steps"};
+  return keys;
+}
+
+void CheckResumable(const BoundRunConfig& trained, const BoundRunConfig& now,
+                    const std::string& run) {
+  std::string changes;
+  int n = 0;
+  for (const std::string& key : now.schema().Keys()) {
+    if (now.schema().IsResumeSafe(key)) continue;
+    const std::string was = trained.schema().ValueText(key);
+    const std::string is = now.schema().ValueText(key);
+    if (was == is) continue;
+    changes += std::string(n++ ? "; " : "") + "config key '" + key + "' = " + is +
+               ", but the run was trained with " + was;
+  }
+  if (n == 0) return;
+  std::string safe;
+  for (const std::string& key : BoundRunConfig::ResumeSafeKeys()) {
+    safe += (safe.empty() ? "" : ", ") + key;
+  }
+  throw Error("cannot resume run '" + run + "': " + changes +
+              ". A resumed run may change only its budget and output keys (" +
+              safe + "); start a new run to change anything else");
 }
 
 }  // namespace qpole

@@ -65,11 +65,21 @@ class BoundRunConfig {
   // The resolved config as TOML: the run, env, eval and output sections and
   // the section of the chosen algorithm.
   std::string ResolvedToml() const;
+  // The keys a resumed run may change: the budgets (tabular.episodes,
+  // dqn.episodes, dqn.total_steps), the final evaluation (eval.*) and the
+  // outputs (output.*). Every other key alters what is learned.
+  static const std::vector<std::string>& ResumeSafeKeys();
 
  private:
   RunConfig config_;
   Schema schema_;
 };
+
+// Throws Error when `now` differs from `trained` (the config a run was
+// started with) in any key that is not resume-safe, naming every such key
+// with both values; `run` names the run directory in the message.
+void CheckResumable(const BoundRunConfig& trained, const BoundRunConfig& now,
+                    const std::string& run);
 
 }  // namespace qpole
 

@@ -112,7 +112,7 @@ void CheckConfigKey(const Schema& schema, const std::string& key,
     std::string msg = where + ": unknown config key '" + key + "' in [" + table + "]";
     std::string near = NearestKey(key, schema.Keys());
     if (!near.empty()) msg += "; did you mean '" + near + "'?";
-    msg += " ('qpole train --help' lists every key)";
+    msg += " ('qpole keys' lists every key)";
     throw Error(msg);
   }
   if (key == "run.seed") {
