@@ -8,9 +8,14 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
-# Optimise for the building machine. Results stay deterministic for a given
-# binary; the CartPole physics is kept bit-exact by -ffp-contract=off below.
-option(QPOLE_NATIVE "Compile with -march=native" ON)
+# Portable by default: everything is compiled for baseline x86-64 (or the
+# target's baseline), so every CPU runs the same machine code, except the NN
+# kernels (src/nn/kernels/), which are built for AVX-512, AVX2+FMA and
+# baseline and chosen at run time; all of them give the same bits
+# (src/nn/dense_kernel.h). QPOLE_NATIVE=ON compiles everything for the
+# building CPU instead: Eigen and the compiler then vectorise by that CPU's
+# width, and outputs may differ from the portable build's.
+option(QPOLE_NATIVE "Compile with -march=native (not portable; see above)" OFF)
 option(QPOLE_BUILD_TESTS "Build the test suite" ON)
 option(QPOLE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 

@@ -1,5 +1,13 @@
 # nn: the multilayer perceptron, losses and optimisers of the DQN agents.
-add_library(qpole_nn mlp.cc optimizer.cc)
+# Everything is compiled for baseline x86-64 except the kernels in kernels/,
+# one translation unit per instruction set, chosen at run time (kernel.h).
+add_library(qpole_nn mlp.cc optimizer.cc kernel.cc kernels/gemm_generic.cc)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  target_sources(qpole_nn PRIVATE kernels/gemm_avx2.cc kernels/gemm_avx512.cc)
+  set_source_files_properties(kernels/gemm_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(kernels/gemm_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+  target_compile_definitions(qpole_nn PRIVATE QPOLE_NN_X86_KERNELS=1)
+endif()
 target_link_libraries(qpole_nn PUBLIC qpole_core Eigen3::Eigen)
 target_link_libraries(qpole_all INTERFACE qpole_nn)
 # Lets std::sqrt in the Adam loop vectorise; changes no value (errno only; no fast-math flags).

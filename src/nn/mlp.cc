@@ -52,17 +52,12 @@ void DenseForward(const W& w, const B& b, const A& a, bool relu,
   }
 }
 
-// Float networks run on the AVX-512 kernel of nn/dense_kernel.h; double
-// networks (gradient checks) and builds without AVX-512 on Eigen.
+// Float networks run on the kernel of nn/dense_kernel.h (the same bits on
+// every CPU, see nn/kernel.h); double networks (the gradient checks'
+// reference, never an output) on Eigen.
 template <typename Scalar>
-constexpr bool kUseKernel =
-#ifdef QPOLE_NN_HAVE_AVX512
-    std::is_same_v<Scalar, float>;
-#else
-    false;
-#endif
+constexpr bool kUseKernel = std::is_same_v<Scalar, float>;
 
-#ifdef QPOLE_NN_HAVE_AVX512
 // out (fan_out x batch, leading dimension fan_out) = W * in + b, then ReLU
 // if relu; in(k, j) = in[k + j * ld_in].
 void KernelDense(const float* w, const float* b, int fan_out, int fan_in,
@@ -84,60 +79,6 @@ void KernelDense(const float* w, const float* b, int fan_out, int fan_in,
   internal::Gemm(g);
 }
 
-// t[0..15] (stride ldt) = transpose of the 16 x 16 block a (stride lda).
-inline void Transpose16x16(const float* a, std::ptrdiff_t lda, float* t,
-                           std::ptrdiff_t ldt) {
-  __m512 r[16], u[16];
-  for (int i = 0; i < 16; ++i) r[i] = _mm512_loadu_ps(a + i * lda);
-  for (int i = 0; i < 16; i += 2) {
-    u[i] = _mm512_unpacklo_ps(r[i], r[i + 1]);
-    u[i + 1] = _mm512_unpackhi_ps(r[i], r[i + 1]);
-  }
-  for (int i = 0; i < 16; i += 4) {
-    const __m512d a0 = _mm512_castps_pd(u[i]), a1 = _mm512_castps_pd(u[i + 1]);
-    const __m512d a2 = _mm512_castps_pd(u[i + 2]), a3 = _mm512_castps_pd(u[i + 3]);
-    r[i] = _mm512_castpd_ps(_mm512_unpacklo_pd(a0, a2));
-    r[i + 1] = _mm512_castpd_ps(_mm512_unpackhi_pd(a0, a2));
-    r[i + 2] = _mm512_castpd_ps(_mm512_unpacklo_pd(a1, a3));
-    r[i + 3] = _mm512_castpd_ps(_mm512_unpackhi_pd(a1, a3));
-  }
-  // r[4q + c] holds, in each 128-bit lane L, column 4L' + c... of rows
-  // 4q..4q+3; gather the lanes across the four groups.
-  for (int c = 0; c < 4; ++c) {
-    const __m512 x0 = _mm512_shuffle_f32x4(r[c], r[4 + c], 0x88);
-    const __m512 x1 = _mm512_shuffle_f32x4(r[c], r[4 + c], 0xdd);
-    const __m512 x2 = _mm512_shuffle_f32x4(r[8 + c], r[12 + c], 0x88);
-    const __m512 x3 = _mm512_shuffle_f32x4(r[8 + c], r[12 + c], 0xdd);
-    u[c] = _mm512_shuffle_f32x4(x0, x2, 0x88);
-    u[c + 8] = _mm512_shuffle_f32x4(x0, x2, 0xdd);
-    u[c + 4] = _mm512_shuffle_f32x4(x1, x3, 0x88);
-    u[c + 12] = _mm512_shuffle_f32x4(x1, x3, 0xdd);
-  }
-  for (int i = 0; i < 16; ++i) _mm512_storeu_ps(t + i * ldt, u[i]);
-}
-
-// t (cols x rows, column-major) = transpose of a (rows x cols, column-major).
-void Transpose(const float* a, int rows, int cols, float* t) {
-  const int rows16 = rows & ~15, cols16 = cols & ~15;
-  for (int j0 = 0; j0 < cols16; j0 += 16) {
-    for (int i0 = 0; i0 < rows16; i0 += 16) {
-      // Columns j0.. of a are rows of the block; they become columns of t.
-      Transpose16x16(a + i0 + static_cast<std::ptrdiff_t>(j0) * rows, rows,
-                     t + j0 + static_cast<std::ptrdiff_t>(i0) * cols, cols);
-    }
-  }
-  auto scalar = [&](int i_begin, int i_end, int j_begin, int j_end) {
-    for (int j = j_begin; j < j_end; ++j) {
-      for (int i = i_begin; i < i_end; ++i) {
-        t[j + static_cast<std::ptrdiff_t>(i) * cols] =
-            a[i + static_cast<std::ptrdiff_t>(j) * rows];
-      }
-    }
-  };
-  scalar(rows16, rows, 0, cols);
-  scalar(0, rows16, cols16, cols);
-}
-#endif
 
 }  // namespace
 
@@ -349,7 +290,6 @@ void Mlp<Scalar>::Backward(const ConstMatrixRef& grad_outputs,
 
 template <typename Scalar>
 void Mlp<Scalar>::BackwardKernel(const ConstMatrixRef& grad_outputs, bool add) {
-#ifdef QPOLE_NN_HAVE_AVX512
   if constexpr (kUseKernel<Scalar>) {
     const int n = num_layers();
     const int batch = static_cast<int>(activations_[0].cols());
@@ -410,7 +350,7 @@ void Mlp<Scalar>::BackwardKernel(const ConstMatrixRef& grad_outputs, bool add) {
       for (int o = 0; o < fan_out; ++o) db[o] = add ? db[o] + sum[o] : sum[o];
       if (l > 0) {
         // delta_prev = (W^T delta) masked by ReLU'(z_prev) = [a_prev > 0].
-        Transpose(params_.data() + WeightOffset(l), fan_out, fan_in, scratch);
+        internal::Transpose(params_.data() + WeightOffset(l), fan_out, fan_in, scratch);
         internal::GemmArgs d;
         d.m = fan_in;
         d.n = batch;
@@ -429,10 +369,8 @@ void Mlp<Scalar>::BackwardKernel(const ConstMatrixRef& grad_outputs, bool add) {
       }
     }
   }
-#else
   (void)grad_outputs;
   (void)add;
-#endif
 }
 
 template <typename Scalar>

@@ -1,5 +1,6 @@
 #include "nn/mlp.h"
 #include "nn/dense_kernel.h"
+#include "nn/kernel.h"
 
 #include <gtest/gtest.h>
 
@@ -238,16 +239,9 @@ TEST(MlpTest, SingleStatePathEqualsBatchPath) {
 // Sizes cover row tails (33, 40 not multiples of 16), tiles taller than 64
 // rows (130), the narrow-output path (fan_out < 16) and a batch that is not
 // a multiple of the tile width.
-// Forward, Predict and PredictOne of a float network: with the AVX-512
-// kernel they compute every output the same way (same bits); Eigen's
-// fallback (builds without AVX-512) only promises equality up to rounding.
-void ExpectSameKernelValue(float a, float b) {
-#ifdef QPOLE_NN_HAVE_AVX512
-  EXPECT_EQ(a, b);
-#else
-  EXPECT_NEAR(a, b, 1e-5f * (1 + std::abs(b)));
-#endif
-}
+// Forward, Predict and PredictOne of a float network compute every output
+// the same way (same bits), on every kernel.
+void ExpectSameKernelValue(float a, float b) { EXPECT_EQ(a, b); }
 
 TEST(MlpTest, FloatKernelMatchesDoubleReference) {
   Pcg64 rng(11);
@@ -287,6 +281,75 @@ TEST(MlpTest, FloatKernelMatchesDoubleReference) {
         }
       }
     }
+  }
+}
+
+// Bit patterns of every float a network computes for one batch: Forward,
+// Predict, PredictOne and the gradients of both modes.
+std::vector<uint32_t> KernelFingerprint(const std::vector<int>& sizes, int batch) {
+  Pcg64 rng(23);
+  MlpF f(sizes, InitScheme::kTorchDefault, rng);
+  const MlpF::Matrix x = RandomMatrix<float>(sizes.front(), batch, 2.0, rng);
+  const MlpF::Matrix g = RandomMatrix<float>(sizes.back(), batch, 1.0, rng);
+  std::vector<float> values;
+  const MlpF::Matrix out = f.Forward(x);
+  values.insert(values.end(), out.data(), out.data() + out.size());
+  MlpF::Matrix pred;
+  f.Predict(x, &pred);
+  values.insert(values.end(), pred.data(), pred.data() + pred.size());
+  for (int j = 0; j < batch; ++j) {
+    std::span<const float> q =
+        f.PredictOne(std::span<const float>(x.col(j).data(), sizes.front()));
+    values.insert(values.end(), q.begin(), q.end());
+  }
+  for (GradientMode mode : {GradientMode::kOverwrite, GradientMode::kAccumulate}) {
+    f.Backward(g, mode);
+    values.insert(values.end(), f.gradients().begin(), f.gradients().end());
+  }
+  std::vector<uint32_t> bits(values.size());
+  std::memcpy(bits.data(), values.data(), values.size() * sizeof(float));
+  return bits;
+}
+
+// The claim of nn/kernel.h: every kernel this CPU can run gives the generic
+// kernel's bits, for shapes that exercise row tails of 8 and 16 lanes,
+// every tile height, tiles taller than 4 vectors, the narrow-output path and
+// batches that are not multiples of the tile width. (On a CPU without AVX2
+// only the generic kernel runs, and the recorded checksums of
+// tests/checksums_test.sh carry the comparison across machines.)
+TEST(MlpTest, EveryKernelGivesTheSameBits) {
+  const NnKernel before = ActiveNnKernel();
+  const std::vector<std::vector<int>> shapes = {
+      {4, 24, 24, 2}, {4, 33, 40, 3}, {5, 130, 17, 1}, {3, 2},
+      {7, 9, 65, 8}, {4, 64, 64, 2}, {2, 300, 5}};
+  for (const std::vector<int>& sizes : shapes) {
+    for (int batch : {1, 7, 13, 64, 100}) {
+      SetNnKernel(NnKernel::kGeneric);
+      const std::vector<uint32_t> want = KernelFingerprint(sizes, batch);
+      for (NnKernel k : {NnKernel::kAvx2, NnKernel::kAvx512}) {
+        if (!NnKernelSupported(k)) continue;
+        SetNnKernel(k);
+        const std::vector<uint32_t> got = KernelFingerprint(sizes, batch);
+        ASSERT_EQ(got.size(), want.size());
+        size_t differing = 0;
+        for (size_t i = 0; i < got.size(); ++i) differing += got[i] != want[i];
+        EXPECT_EQ(differing, 0u) << NnKernelName(k) << " batch " << batch
+                                 << " first layer " << sizes[1];
+      }
+    }
+  }
+  SetNnKernel(before);
+}
+
+TEST(MlpTest, KernelNamesAndSupport) {
+  EXPECT_EQ(NnKernelName(NnKernel::kGeneric), "generic");
+  EXPECT_EQ(NnKernelName(NnKernel::kAvx2), "avx2");
+  EXPECT_EQ(NnKernelName(NnKernel::kAvx512), "avx512");
+  EXPECT_TRUE(NnKernelSupported(NnKernel::kGeneric));
+  EXPECT_TRUE(NnKernelSupported(BestNnKernel()));
+  // AVX-512F implies AVX2 and FMA on every CPU that has shipped it.
+  if (NnKernelSupported(NnKernel::kAvx512)) {
+    EXPECT_TRUE(NnKernelSupported(NnKernel::kAvx2));
   }
 }
 
