@@ -1,20 +1,32 @@
 // Transcendental functions for every result that reaches an output (the
 // softmax and log-softmax of distributional heads, Gaussian noise). All code
 // outside the CartPole physics calls these, never std::exp or std::log
-// directly, so that making them CPU-independent is done in one place.
+// directly.
+//
+// The same bits on every CPU. glibc chooses its exp/log code by CPU at run
+// time (FMA and non-FMA variants) and neither is correctly rounded, so
+// std::exp / std::log may return different bits on different machines.
+// These are qpole's own: range reduction and polynomials written with
+// + - * / and bit operations only, in binary64, in a fixed order, in
+// portable_math.cc (compiled like the rest of qpole with -ffp-contract=off,
+// never -ffast-math), so every IEEE-754 machine computes the same bits.
+// Accuracy, checked against glibc on 10^7 inputs in portable_math_test.cc:
+// never more than 1 ulp from std::exp / std::log in double (glibc's are
+// within 0.52 ulp of the exact value); they differ on about 8-10 % of
+// inputs. The float overloads round the double result once.
 #ifndef QPOLE_CORE_PORTABLE_MATH_H_
 #define QPOLE_CORE_PORTABLE_MATH_H_
 
-#include <cmath>
-
 namespace qpole {
 
-// e^x.
-inline double Exp(double x) { return std::exp(x); }
-inline float Exp(float x) { return std::exp(x); }
-// Natural logarithm. REQUIRES: x > 0 (0 gives -inf).
-inline double Log(double x) { return std::log(x); }
-inline float Log(float x) { return std::log(x); }
+// e^x. +inf for x > 709.78..., +0 for x < -745.13..., NaN for NaN;
+// subnormal results are rounded twice (deterministic, not correctly rounded).
+double Exp(double x);
+inline float Exp(float x) { return static_cast<float>(Exp(static_cast<double>(x))); }
+
+// Natural logarithm: -inf for +-0, NaN for x < 0 or NaN, +inf for +inf.
+double Log(double x);
+inline float Log(float x) { return static_cast<float>(Log(static_cast<double>(x))); }
 
 }  // namespace qpole
 

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/portable_math.h"
 
 namespace qpole {
 namespace {
@@ -184,7 +185,7 @@ double Pcg64::Normal() {
     v = 2.0 * NextDouble() - 1.0;
     s = u * u + v * v;
   } while (s >= 1.0 || s == 0.0);
-  double f = std::sqrt(-2.0 * std::log(s) / s);
+  double f = std::sqrt(-2.0 * Log(s) / s);
   has_normal_ = true;
   normal_ = v * f;
   return u * f;

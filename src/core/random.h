@@ -62,7 +62,8 @@ class Pcg64 {
   // Uniform integer in [0, n), n >= 1, unbiased (Lemire's multiply-and-reject
   // on 64-bit outputs). Not numpy-compatible, but portable and deterministic.
   uint64_t UniformInt(uint64_t n);
-  // Standard normal via the Marsaglia polar method on NextDouble(); portable.
+  // Standard normal via the Marsaglia polar method on NextDouble(); portable
+  // (its log is qpole::Log, the same bits on every CPU).
   double Normal();
   // True with probability p (NextDouble() < p).
   bool Bernoulli(double p) { return NextDouble() < p; }

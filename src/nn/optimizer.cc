@@ -4,8 +4,6 @@
 #include <cstring>
 #include <limits>
 
-#include <Eigen/Core>
-
 #include "core/error.h"
 #include "nn/flush_denormals.h"
 
@@ -118,6 +116,21 @@ void AdamKernel(Scalar* __restrict p, const Scalar* __restrict g,
   }
 }
 
+// base^n by binary exponentiation (multiplications only, in a fixed order),
+// instead of std::pow: glibc picks pow's code by CPU (an FMA variant), and
+// its results are not correctly rounded, so they could differ between CPUs.
+// REQUIRES: n >= 0.
+double PowInt(double base, int64_t n) {
+  double result = 1.0;
+  double square = base;
+  while (n > 0) {
+    if (n & 1) result *= square;
+    n >>= 1;
+    if (n > 0) square *= square;
+  }
+  return result;
+}
+
 }  // namespace
 
 void AdamConfig::Validate() const {
@@ -150,9 +163,8 @@ void Adam<Scalar>::Step(std::span<Scalar> params,
   QPOLE_CHECK_EQ(grads.size(), m_.size());
   internal::ScopedFlushDenormals flush;
   ++t_;
-  const double t = static_cast<double>(t_);
-  const double bc1 = 1.0 - std::pow(config_.beta1, t);
-  const double bc2 = 1.0 - std::pow(config_.beta2, t);
+  const double bc1 = 1.0 - PowInt(config_.beta1, t_);
+  const double bc2 = 1.0 - PowInt(config_.beta2, t_);
   const Scalar one_minus_b1 = static_cast<Scalar>(1.0 - config_.beta1);
   const Scalar one_minus_b2 = static_cast<Scalar>(1.0 - config_.beta2);
   const Scalar eps = static_cast<Scalar>(config_.epsilon);
@@ -259,12 +271,27 @@ void Sgd<Scalar>::Load(BinaryReader& in) {
 template <typename Scalar>
 double ClipGradientNorm(std::span<Scalar> grads, double max_norm) {
   QPOLE_CHECK(!std::isnan(max_norm));
-  // Eigen's vectorised reduction (a fixed summation order for a given
-  // binary); a plain loop would be one serial dependency chain.
-  const Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>> g(
-      grads.data(), static_cast<Eigen::Index>(grads.size()));
-  const double norm =
-      grads.empty() ? 0.0 : std::sqrt(g.template cast<double>().square().sum());
+  // A fixed summation order, whatever the CPU or vector width: element i
+  // goes to partial sum i % 8 (in index order), then the partial sums are
+  // added pairwise ((0+1)+(2+3))+((4+5)+(6+7)). Eight independent chains
+  // keep the loop fast without letting the compiler reorder anything.
+  constexpr size_t kParts = 8;
+  double part[kParts] = {};
+  const size_t n = grads.size();
+  const size_t whole = n - n % kParts;
+  for (size_t i = 0; i < whole; i += kParts) {
+    for (size_t q = 0; q < kParts; ++q) {
+      const double x = grads[i + q];
+      part[q] += x * x;
+    }
+  }
+  for (size_t i = whole; i < n; ++i) {
+    const double x = grads[i];
+    part[i % kParts] += x * x;
+  }
+  const double sum = ((part[0] + part[1]) + (part[2] + part[3])) +
+                     ((part[4] + part[5]) + (part[6] + part[7]));
+  const double norm = std::sqrt(sum);
   if (max_norm > 0.0 && !std::isinf(max_norm)) {
     const double coef = max_norm / (norm + 1e-6);
     if (coef < 1.0) {

@@ -80,7 +80,8 @@ struct AdamConfig {
 //   m = m + (g - m) * (1 - beta1)        (Keras' form of beta1 m + (1-beta1) g)
 //   v = v + (g*g - v) * (1 - beta2)
 // then the update of `epsilon_mode`. m and v are Scalar; the bias
-// corrections beta^t are computed in double (std::pow) and the resulting
+// corrections beta^t are computed in double (binary exponentiation: only
+// multiplications, the same bits on every CPU, unlike std::pow) and the resulting
 // step sizes rounded to Scalar once per step.
 template <typename Scalar>
 class Adam final : public Optimizer<Scalar> {
@@ -142,7 +143,8 @@ class Sgd final : public Optimizer<Scalar> {
 };
 
 // Global gradient-norm clipping, as torch.nn.utils.clip_grad_norm_: computes
-// the L2 norm of all of `grads` (in double), c = max_norm / (norm + 1e-6),
+// the L2 norm of all of `grads` (in double, in a fixed summation order that
+// does not depend on the CPU, see optimizer.cc), c = max_norm / (norm + 1e-6),
 // and if c < 1 multiplies every gradient by c (rounded to Scalar). Returns
 // the norm before clipping. max_norm <= 0 or +infinity disables clipping (the norm is
 // still returned). REQUIRES: max_norm is not NaN.
