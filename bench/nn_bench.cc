@@ -7,9 +7,11 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "core/random.h"
+#include "nn/kernel.h"
 #include "nn/loss.h"
 #include "nn/mlp.h"
 #include "nn/optimizer.h"
@@ -157,6 +159,28 @@ void BM_PredictOneColumnBatch(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PredictOneColumnBatch)->ComputeStatistics("min", Min);
+
+// Issue 10: the DQN update on each kernel forced (nn/kernel.h), all of which
+// give the same bits. Arguments: kernel (0 generic, 1 avx2, 2 avx512),
+// hidden width. Kernels this CPU cannot run are skipped.
+void BM_DqnUpdateOnKernel(benchmark::State& state) {
+  const NnKernel kernel = static_cast<NnKernel>(state.range(0));
+  if (!NnKernelSupported(kernel)) {
+    state.SkipWithError("kernel not supported by this CPU");
+    return;
+  }
+  const NnKernel before = ActiveNnKernel();
+  SetNnKernel(kernel);
+  const int width = static_cast<int>(state.range(1));
+  UpdateFixture f({4, width, width, 2});
+  for (auto _ : state) benchmark::DoNotOptimize(f.Update());
+  state.SetLabel(std::string(NnKernelName(kernel)));
+  state.SetItemsProcessed(state.iterations());
+  SetNnKernel(before);
+}
+BENCHMARK(BM_DqnUpdateOnKernel)
+    ->ArgsProduct({{2, 1, 0}, {24, 64, 256}})
+    ->ComputeStatistics("min", Min);
 
 }  // namespace
 }  // namespace qpole

@@ -17,3 +17,10 @@ if(QPOLE_BUILD_TESTS)
                    ${CMAKE_BINARY_DIR}/test-artifacts)
   set_tests_properties(report_test PROPERTIES TIMEOUT 300)
 endif()
+if(QPOLE_BUILD_TESTS)
+  # Issue 10: every NN kernel this CPU runs writes the same bytes, and they
+  # equal tests/data/run_checksums.txt (recorded on the development machine).
+  add_test(NAME checksums_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/checksums.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(checksums_test PROPERTIES TIMEOUT 600)
+endif()

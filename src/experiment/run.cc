@@ -8,6 +8,7 @@
 #include "core/io.h"
 #include "experiment/progress.h"
 #include "experiment/stats.h"
+#include "nn/kernel.h"
 #include "plot/figure.h"
 #include "tabular/q_learning.h"
 
@@ -131,6 +132,9 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   std::vector<double> returns;
   std::vector<int64_t> steps;
   std::unique_ptr<Trainer> trainer;
+  // Validates QPOLE_KERNEL before anything is written (nn/kernel.h).
+  const bool uses_nn = c.algo == "dqn";
+  const NnKernel kernel = uses_nn ? ActiveNnKernel() : NnKernel::kGeneric;
 
   if (opt.resume) {
     std::error_code ec;
@@ -186,6 +190,10 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
 
   Progress progress(opt.progress);
   std::string description = trainer->Describe();
+  if (uses_nn) {
+    description += (description.empty() ? "" : "\n") + std::string("nn kernel: ") +
+                   std::string(NnKernelName(kernel)) + " (QPOLE_KERNEL=avx512|avx2|generic forces one; all give the same bits)";
+  }
   if (opt.progress && !description.empty()) std::fprintf(stderr, "%s\n", description.c_str());
   const int64_t start_steps = trainer->total_steps();
   RunResult result;

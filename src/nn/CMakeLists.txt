@@ -8,6 +8,12 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   set_source_files_properties(kernels/gemm_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
   target_compile_definitions(qpole_nn PRIVATE QPOLE_NN_X86_KERNELS=1)
 endif()
+# Measurement only: every kernel multiplies and adds separately instead of
+# fusing (the design choice of dense_kernel.h, measured in the README).
+option(QPOLE_NN_UNFUSED "NN kernels: separate multiply and add (benchmark comparison only)" OFF)
+if(QPOLE_NN_UNFUSED)
+  target_compile_definitions(qpole_nn PRIVATE QPOLE_NN_UNFUSED=1)
+endif()
 target_link_libraries(qpole_nn PUBLIC qpole_core Eigen3::Eigen)
 target_link_libraries(qpole_all INTERFACE qpole_nn)
 # Lets std::sqrt in the Adam loop vectorise; changes no value (errno only; no fast-math flags).

@@ -25,7 +25,11 @@ struct V256 {
   static Reg LoadMasked(Mask m, const float* p) { return _mm256_maskload_ps(p, m); }
   static Reg Zero() { return _mm256_setzero_ps(); }
   static Reg Broadcast(float x) { return _mm256_set1_ps(x); }
+#ifdef QPOLE_NN_UNFUSED  // measurement only (CMake QPOLE_NN_UNFUSED)
+  static Reg Fma(Reg a, Reg b, Reg c) { return _mm256_add_ps(_mm256_mul_ps(a, b), c); }
+#else
   static Reg Fma(Reg a, Reg b, Reg c) { return _mm256_fmadd_ps(a, b, c); }
+#endif
   static Reg Relu(Reg x) { return _mm256_max_ps(_mm256_setzero_ps(), x); }
   static Reg KeepIfPositive(Reg m, Reg x) {
     return _mm256_and_ps(_mm256_cmp_ps(m, _mm256_setzero_ps(), _CMP_GT_OQ), x);

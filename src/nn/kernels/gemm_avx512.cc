@@ -29,7 +29,11 @@ struct V512 {
   static Reg LoadMasked(Mask m, const float* p) { return _mm512_maskz_loadu_ps(m, p); }
   static Reg Zero() { return _mm512_setzero_ps(); }
   static Reg Broadcast(float x) { return _mm512_set1_ps(x); }
+#ifdef QPOLE_NN_UNFUSED  // measurement only (CMake QPOLE_NN_UNFUSED)
+  static Reg Fma(Reg a, Reg b, Reg c) { return _mm512_add_ps(_mm512_mul_ps(a, b), c); }
+#else
   static Reg Fma(Reg a, Reg b, Reg c) { return _mm512_fmadd_ps(a, b, c); }
+#endif
   static Reg Relu(Reg x) { return _mm512_max_ps(_mm512_setzero_ps(), x); }
   static Reg KeepIfPositive(Reg m, Reg x) {
     return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(m, _mm512_setzero_ps(), _CMP_GT_OQ), x);

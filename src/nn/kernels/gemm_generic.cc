@@ -21,7 +21,11 @@ void GemmGeneric(const GemmArgs& a) {
       const float* lp = a.l + i0;
       for (int k = 0; k < a.p; ++k) {
         const float x = rcol[k * a.rk];
+#ifdef QPOLE_NN_UNFUSED  // measurement only (CMake QPOLE_NN_UNFUSED)
+        for (int i = 0; i < rows; ++i) acc[i] = lp[i] * x + acc[i];
+#else
         for (int i = 0; i < rows; ++i) acc[i] = std::fma(lp[i], x, acc[i]);
+#endif
         lp += a.ldl;
       }
       for (int i = 0; i < rows; ++i) {
