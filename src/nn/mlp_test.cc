@@ -341,6 +341,72 @@ TEST(MlpTest, EveryKernelGivesTheSameBits) {
   SetNnKernel(before);
 }
 
+// The generic kernel's fused multiply-add (binary64 emulation) equals the
+// correctly rounded fma (std::fma) bit for bit, on random triples and on the
+// hard cases: c cancelling most of a * b, and a * b + c at or near a tie.
+// With p = 1 the kernel computes exactly C(i) = fma(L(i), R, bias(i)).
+TEST(MlpTest, GenericKernelFmaIsCorrectlyRounded) {
+  Pcg64 rng(77);
+  constexpr int kRows = 4096;
+  std::vector<float> l(kRows), bias(kRows), out(kRows);
+  size_t wrong = 0;
+  for (int round = 0; round < 200; ++round) {
+    const float r = static_cast<float>(rng.Uniform(-4.0, 4.0));
+    for (int i = 0; i < kRows; ++i) {
+      l[i] = static_cast<float>(rng.Uniform(-4.0, 4.0));
+      const double p = static_cast<double>(l[i]) * r;
+      switch (i % 4) {
+        case 0: bias[i] = static_cast<float>(rng.Uniform(-16.0, 16.0)); break;
+        case 1: bias[i] = -static_cast<float>(p); break;  // cancellation
+        case 2:  // a tie of p + c between two floats, or next to one
+          bias[i] = static_cast<float>(std::ldexp(1.0, static_cast<int>(rng.UniformInt(8))));
+          break;
+        default: bias[i] = static_cast<float>(p * 1e-7); break;
+      }
+    }
+    internal::GemmArgs g;
+    g.m = kRows;
+    g.n = 1;
+    g.p = 1;
+    g.l = l.data();
+    g.ldl = kRows;
+    g.r = &r;
+    g.rk = 1;
+    g.rn = 1;
+    g.c = out.data();
+    g.ldc = kRows;
+    g.bias = bias.data();
+    internal::GemmGeneric(g);
+    for (int i = 0; i < kRows; ++i) {
+      const float want = std::fma(l[i], r, bias[i]);
+      wrong += std::memcmp(&want, &out[i], sizeof(float)) != 0;
+    }
+  }
+  EXPECT_EQ(wrong, 0u);
+  // (1 + 2^-12)^2 = 1 + 2^-11 + 2^-24 is a tie between two floats; c = +-2^-70
+  // decides it, though binary64 rounding of p + c would absorb c (a naive
+  // double emulation rounds both to even).
+  const float a = 1.0f + std::ldexp(1.0f, -12);
+  const float ties[3] = {a, a, a};
+  const float cs[3] = {std::ldexp(1.0f, -70), -std::ldexp(1.0f, -70), 0.0f};
+  float got[3];
+  internal::GemmArgs t;
+  t.m = 3;
+  t.n = 1;
+  t.p = 1;
+  t.l = ties;
+  t.ldl = 3;
+  t.r = &a;
+  t.rk = 1;
+  t.rn = 1;
+  t.c = got;
+  t.ldc = 3;
+  t.bias = cs;
+  internal::GemmGeneric(t);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(got[i], std::fma(a, a, cs[i])) << i;
+  EXPECT_NE(got[0], got[1]);
+}
+
 TEST(MlpTest, KernelNamesAndSupport) {
   EXPECT_EQ(NnKernelName(NnKernel::kGeneric), "generic");
   EXPECT_EQ(NnKernelName(NnKernel::kAvx2), "avx2");

@@ -22,7 +22,12 @@ struct V256 {
                               _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
   }
   static Reg Load(const float* p) { return _mm256_loadu_ps(p); }
-  static Reg LoadMasked(Mask m, const float* p) { return _mm256_maskload_ps(p, m); }
+  // vmaskmovps is slow on some CPUs (a store takes tens of cycles on AMD
+  // Zen), so full vectors take the plain instructions; same values.
+  static bool IsFull(Mask m) { return _mm256_movemask_ps(_mm256_castsi256_ps(m)) == 0xFF; }
+  static Reg LoadMasked(Mask m, const float* p) {
+    return IsFull(m) ? _mm256_loadu_ps(p) : _mm256_maskload_ps(p, m);
+  }
   static Reg Zero() { return _mm256_setzero_ps(); }
   static Reg Broadcast(float x) { return _mm256_set1_ps(x); }
 #ifdef QPOLE_NN_UNFUSED  // measurement only (CMake QPOLE_NN_UNFUSED)
@@ -35,11 +40,23 @@ struct V256 {
     return _mm256_and_ps(_mm256_cmp_ps(m, _mm256_setzero_ps(), _CMP_GT_OQ), x);
   }
   static Reg Add(Reg a, Reg b) { return _mm256_add_ps(a, b); }
-  static void StoreMasked(Mask m, float* p, Reg x) { _mm256_maskstore_ps(p, m, x); }
+  static void StoreMasked(Mask m, float* p, Reg x) {
+    if (IsFull(m)) {
+      _mm256_storeu_ps(p, x);
+    } else {
+      _mm256_maskstore_ps(p, m, x);
+    }
+  }
 };
 
 }  // namespace
 
-void GemmAvx2(const GemmArgs& a) { gemm_tiles::Gemm<V256>(a); }
+void GemmAvx2(const GemmArgs& a) {
+  gemm_tiles::Gemm<V256>(a);
+  // Clean upper register halves before returning to baseline (SSE) code:
+  // GCC did not emit vzeroupper in the tiles, and the dirty state made the
+  // SSE code that follows (Adam, the losses) about 5x slower (measured).
+  _mm256_zeroupper();
+}
 
 }  // namespace qpole::internal

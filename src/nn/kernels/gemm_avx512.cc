@@ -75,7 +75,10 @@ void Transpose16x16(const float* a, std::ptrdiff_t lda, float* t, std::ptrdiff_t
 
 }  // namespace
 
-void GemmAvx512(const GemmArgs& a) { gemm_tiles::Gemm<V512>(a); }
+void GemmAvx512(const GemmArgs& a) {
+  gemm_tiles::Gemm<V512>(a);
+  _mm256_zeroupper();  // as in gemm_avx2.cc: baseline SSE code follows
+}
 
 void TransposeAvx512(const float* a, int rows, int cols, float* t) {
   const int rows16 = rows & ~15, cols16 = cols & ~15;
@@ -96,6 +99,7 @@ void TransposeAvx512(const float* a, int rows, int cols, float* t) {
   };
   scalar(rows16, rows, 0, cols);
   scalar(0, rows16, cols16, cols);
+  _mm256_zeroupper();
 }
 
 }  // namespace qpole::internal
