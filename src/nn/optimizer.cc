@@ -3,9 +3,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "core/error.h"
 #include "nn/flush_denormals.h"
+#include "nn/kernel.h"
 
 namespace qpole {
 namespace {
@@ -99,7 +101,7 @@ void GetExactVector(BinaryReader& in, std::vector<Scalar>* v) {
 // decay into subnormals and stay there, which made a 4-256-256-2 update
 // twice as slow.
 template <typename Scalar, bool kTorch>
-void AdamKernel(Scalar* __restrict p, const Scalar* __restrict g,
+[[gnu::always_inline]] inline void AdamKernel(Scalar* __restrict p, const Scalar* __restrict g,
                 Scalar* __restrict m, Scalar* __restrict v, size_t n,
                 Scalar one_minus_b1, Scalar one_minus_b2, Scalar step,
                 Scalar c, Scalar eps) {
@@ -113,6 +115,61 @@ void AdamKernel(Scalar* __restrict p, const Scalar* __restrict g,
     } else {
       p[i] -= step * mi / (std::sqrt(vi) + eps);
     }
+  }
+}
+
+// The float Adam loop compiled for each instruction set of nn/kernel.h and
+// run on the one in use. The loop is element-wise (no reduction), written
+// without contraction (-ffp-contract=off) and its operations (+ - * / and
+// sqrt) are correctly rounded in every vector width, so each compiles to
+// the same IEEE-754 operations per element: the same bits (checked by
+// tests/checksums.sh with each kernel forced). Baseline SSE code made the
+// 4-64-64-2 update ~10 % slower than the -march=native build before.
+template <bool kTorch>
+void AdamFloat(float* __restrict p, const float* __restrict g,
+               float* __restrict m, float* __restrict v, size_t n,
+               float one_minus_b1, float one_minus_b2, float step, float c,
+               float eps) {
+  AdamKernel<float, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+}
+#ifdef QPOLE_NN_X86_KERNELS
+template <bool kTorch>
+[[gnu::target("avx2")]] void AdamFloatAvx2(float* __restrict p, const float* __restrict g,
+                                           float* __restrict m, float* __restrict v, size_t n,
+                                           float one_minus_b1, float one_minus_b2, float step,
+                                           float c, float eps) {
+  AdamKernel<float, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+  __builtin_ia32_vzeroupper();
+}
+template <bool kTorch>
+[[gnu::target("avx512f")]] void AdamFloatAvx512(float* __restrict p, const float* __restrict g,
+                                                float* __restrict m, float* __restrict v,
+                                                size_t n, float one_minus_b1,
+                                                float one_minus_b2, float step, float c,
+                                                float eps) {
+  AdamKernel<float, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+  __builtin_ia32_vzeroupper();
+}
+#endif
+
+template <typename Scalar, bool kTorch>
+void AdamDispatch(Scalar* p, const Scalar* g, Scalar* m, Scalar* v, size_t n,
+                  Scalar one_minus_b1, Scalar one_minus_b2, Scalar step, Scalar c,
+                  Scalar eps) {
+  if constexpr (std::is_same_v<Scalar, float>) {
+#ifdef QPOLE_NN_X86_KERNELS
+    switch (ActiveNnKernel()) {
+      case NnKernel::kAvx512:
+        return AdamFloatAvx512<kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+      case NnKernel::kAvx2:
+        return AdamFloatAvx2<kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+      case NnKernel::kGeneric:
+        break;
+    }
+#endif
+    AdamFloat<kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+  } else {
+    AdamKernel<Scalar, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
   }
 }
 
@@ -172,13 +229,13 @@ void Adam<Scalar>::Step(std::span<Scalar> params,
   if (keras) {
     const Scalar lr_t = static_cast<Scalar>(config_.learning_rate *
                                             std::sqrt(bc2) / bc1);
-    AdamKernel<Scalar, false>(params.data(), grads.data(), m_.data(),
+    AdamDispatch<Scalar, false>(params.data(), grads.data(), m_.data(),
                               v_.data(), m_.size(), one_minus_b1, one_minus_b2,
                               lr_t, Scalar(1), eps);
   } else {
     const Scalar step_size = static_cast<Scalar>(config_.learning_rate / bc1);
     const Scalar bc2_sqrt = static_cast<Scalar>(std::sqrt(bc2));
-    AdamKernel<Scalar, true>(params.data(), grads.data(), m_.data(), v_.data(),
+    AdamDispatch<Scalar, true>(params.data(), grads.data(), m_.data(), v_.data(),
                              m_.size(), one_minus_b1, one_minus_b2, step_size,
                              bc2_sqrt, eps);
   }
