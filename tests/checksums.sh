@@ -14,10 +14,13 @@
 #   --record rewrites tests/data/run_checksums.txt from this machine's runs
 #   (after an intended change of results; say so in the commit).
 set -euo pipefail
-q=$1
+q=$(realpath "$1")
 src=$2
 mode=${3:-check}
-table=$src/tests/data/run_checksums.txt
+# Configs are named relative to the source root: study.json records the study
+# file's path as given, and the bytes must not depend on where the checkout is.
+cd "$src"
+table=tests/data/run_checksums.txt
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
@@ -41,7 +44,7 @@ kernels=()
 for k in avx512 avx2 generic; do
   out=$work/$k
   mkdir -p "$out"
-  if ! QPOLE_KERNEL=$k "$q" train "$src/configs/seed/dqn.toml" --set dqn.episodes=1 \
+  if ! QPOLE_KERNEL=$k "$q" train configs/seed/dqn.toml --set dqn.episodes=1 \
         --set eval.episodes=0 --set output.figures=false --out "$work/probe-$k" -q \
         2> "$work/probe-$k.err" > /dev/null; then
     if grep -q "cannot run that kernel" "$work/probe-$k.err"; then
@@ -55,10 +58,10 @@ for k in avx512 avx2 generic; do
   for r in "${runs[@]}"; do
     IFS='|' read -r name config extra <<< "$r"
     # shellcheck disable=SC2086
-    QPOLE_KERNEL=$k "$q" train "$src/$config" $extra "${short_eval[@]}" \
+    QPOLE_KERNEL=$k "$q" train "$config" $extra "${short_eval[@]}" \
       --out "$out/$name" -q > /dev/null
   done
-  QPOLE_KERNEL=$k "$q" sweep "$src/configs/studies/dqn_vs_ddqn.toml" --quick \
+  QPOLE_KERNEL=$k "$q" sweep configs/studies/dqn_vs_ddqn.toml --quick \
     --out "$out/study" --jobs 2 -q > /dev/null
   manifest "$out" > "$work/$k.sums"
   echo "checksums: kernel $k: $(wc -l < "$work/$k.sums") files"
