@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-
-#include <Eigen/Core>
+#include <type_traits>
 
 #include "core/error.h"
 #include "nn/flush_denormals.h"
+#include "nn/kernel.h"
 
 namespace qpole {
 namespace {
@@ -101,7 +101,7 @@ void GetExactVector(BinaryReader& in, std::vector<Scalar>* v) {
 // decay into subnormals and stay there, which made a 4-256-256-2 update
 // twice as slow.
 template <typename Scalar, bool kTorch>
-void AdamKernel(Scalar* __restrict p, const Scalar* __restrict g,
+[[gnu::always_inline]] inline void AdamKernel(Scalar* __restrict p, const Scalar* __restrict g,
                 Scalar* __restrict m, Scalar* __restrict v, size_t n,
                 Scalar one_minus_b1, Scalar one_minus_b2, Scalar step,
                 Scalar c, Scalar eps) {
@@ -116,6 +116,76 @@ void AdamKernel(Scalar* __restrict p, const Scalar* __restrict g,
       p[i] -= step * mi / (std::sqrt(vi) + eps);
     }
   }
+}
+
+// The float Adam loop compiled for each instruction set of nn/kernel.h and
+// run on the one in use. The loop is element-wise (no reduction), written
+// without contraction (-ffp-contract=off) and its operations (+ - * / and
+// sqrt) are correctly rounded in every vector width, so each compiles to
+// the same IEEE-754 operations per element: the same bits (checked by
+// tests/checksums.sh with each kernel forced). Baseline SSE code made the
+// 4-64-64-2 update ~10 % slower than the -march=native build before.
+template <bool kTorch>
+void AdamFloat(float* __restrict p, const float* __restrict g,
+               float* __restrict m, float* __restrict v, size_t n,
+               float one_minus_b1, float one_minus_b2, float step, float c,
+               float eps) {
+  AdamKernel<float, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+}
+#ifdef QPOLE_NN_X86_KERNELS
+template <bool kTorch>
+[[gnu::target("avx2")]] void AdamFloatAvx2(float* __restrict p, const float* __restrict g,
+                                           float* __restrict m, float* __restrict v, size_t n,
+                                           float one_minus_b1, float one_minus_b2, float step,
+                                           float c, float eps) {
+  AdamKernel<float, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+  __builtin_ia32_vzeroupper();
+}
+template <bool kTorch>
+[[gnu::target("avx512f")]] void AdamFloatAvx512(float* __restrict p, const float* __restrict g,
+                                                float* __restrict m, float* __restrict v,
+                                                size_t n, float one_minus_b1,
+                                                float one_minus_b2, float step, float c,
+                                                float eps) {
+  AdamKernel<float, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+  __builtin_ia32_vzeroupper();
+}
+#endif
+
+template <typename Scalar, bool kTorch>
+void AdamDispatch(Scalar* p, const Scalar* g, Scalar* m, Scalar* v, size_t n,
+                  Scalar one_minus_b1, Scalar one_minus_b2, Scalar step, Scalar c,
+                  Scalar eps) {
+  if constexpr (std::is_same_v<Scalar, float>) {
+#ifdef QPOLE_NN_X86_KERNELS
+    switch (ActiveNnKernel()) {
+      case NnKernel::kAvx512:
+        return AdamFloatAvx512<kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+      case NnKernel::kAvx2:
+        return AdamFloatAvx2<kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+      case NnKernel::kGeneric:
+        break;
+    }
+#endif
+    AdamFloat<kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+  } else {
+    AdamKernel<Scalar, kTorch>(p, g, m, v, n, one_minus_b1, one_minus_b2, step, c, eps);
+  }
+}
+
+// base^n by binary exponentiation (multiplications only, in a fixed order),
+// instead of std::pow: glibc picks pow's code by CPU (an FMA variant), and
+// its results are not correctly rounded, so they could differ between CPUs.
+// REQUIRES: n >= 0.
+double PowInt(double base, int64_t n) {
+  double result = 1.0;
+  double square = base;
+  while (n > 0) {
+    if (n & 1) result *= square;
+    n >>= 1;
+    if (n > 0) square *= square;
+  }
+  return result;
 }
 
 }  // namespace
@@ -150,9 +220,8 @@ void Adam<Scalar>::Step(std::span<Scalar> params,
   QPOLE_CHECK_EQ(grads.size(), m_.size());
   internal::ScopedFlushDenormals flush;
   ++t_;
-  const double t = static_cast<double>(t_);
-  const double bc1 = 1.0 - std::pow(config_.beta1, t);
-  const double bc2 = 1.0 - std::pow(config_.beta2, t);
+  const double bc1 = 1.0 - PowInt(config_.beta1, t_);
+  const double bc2 = 1.0 - PowInt(config_.beta2, t_);
   const Scalar one_minus_b1 = static_cast<Scalar>(1.0 - config_.beta1);
   const Scalar one_minus_b2 = static_cast<Scalar>(1.0 - config_.beta2);
   const Scalar eps = static_cast<Scalar>(config_.epsilon);
@@ -160,13 +229,13 @@ void Adam<Scalar>::Step(std::span<Scalar> params,
   if (keras) {
     const Scalar lr_t = static_cast<Scalar>(config_.learning_rate *
                                             std::sqrt(bc2) / bc1);
-    AdamKernel<Scalar, false>(params.data(), grads.data(), m_.data(),
+    AdamDispatch<Scalar, false>(params.data(), grads.data(), m_.data(),
                               v_.data(), m_.size(), one_minus_b1, one_minus_b2,
                               lr_t, Scalar(1), eps);
   } else {
     const Scalar step_size = static_cast<Scalar>(config_.learning_rate / bc1);
     const Scalar bc2_sqrt = static_cast<Scalar>(std::sqrt(bc2));
-    AdamKernel<Scalar, true>(params.data(), grads.data(), m_.data(), v_.data(),
+    AdamDispatch<Scalar, true>(params.data(), grads.data(), m_.data(), v_.data(),
                              m_.size(), one_minus_b1, one_minus_b2, step_size,
                              bc2_sqrt, eps);
   }
@@ -259,12 +328,27 @@ void Sgd<Scalar>::Load(BinaryReader& in) {
 template <typename Scalar>
 double ClipGradientNorm(std::span<Scalar> grads, double max_norm) {
   QPOLE_CHECK(!std::isnan(max_norm));
-  // Eigen's vectorised reduction (a fixed summation order for a given
-  // binary); a plain loop would be one serial dependency chain.
-  const Eigen::Map<const Eigen::Array<Scalar, Eigen::Dynamic, 1>> g(
-      grads.data(), static_cast<Eigen::Index>(grads.size()));
-  const double norm =
-      grads.empty() ? 0.0 : std::sqrt(g.template cast<double>().square().sum());
+  // A fixed summation order, whatever the CPU or vector width: element i
+  // goes to partial sum i % 8 (in index order), then the partial sums are
+  // added pairwise ((0+1)+(2+3))+((4+5)+(6+7)). Eight independent chains
+  // keep the loop fast without letting the compiler reorder anything.
+  constexpr size_t kParts = 8;
+  double part[kParts] = {};
+  const size_t n = grads.size();
+  const size_t whole = n - n % kParts;
+  for (size_t i = 0; i < whole; i += kParts) {
+    for (size_t q = 0; q < kParts; ++q) {
+      const double x = grads[i + q];
+      part[q] += x * x;
+    }
+  }
+  for (size_t i = whole; i < n; ++i) {
+    const double x = grads[i];
+    part[i % kParts] += x * x;
+  }
+  const double sum = ((part[0] + part[1]) + (part[2] + part[3])) +
+                     ((part[4] + part[5]) + (part[6] + part[7]));
+  const double norm = std::sqrt(sum);
   if (max_norm > 0.0 && !std::isinf(max_norm)) {
     const double coef = max_norm / (norm + 1e-6);
     if (coef < 1.0) {
