@@ -87,7 +87,7 @@ MetricSummary SummarizeMetric(const std::vector<RunMetric>& values, bool censore
                               const BootstrapOptions& bootstrap);
 
 struct AggregateOptions {
-  int resamples = 2000;     // bootstrap resamples per interval
+  int resamples = kDefaultBootstrapResamples;  // bootstrap resamples per interval
   double confidence = 0.95; // interval coverage (bootstrap and curve band)
 };
 

@@ -290,11 +290,11 @@ double ProbabilityOfImprovement(const ScoreMatrix& x, const ScoreMatrix& y) {
                       x.tasks());
 }
 
-Estimate ProbabilityOfImprovementCi(const ScoreMatrix& x, const ScoreMatrix& y,
-                                    const BootstrapOptions& options) {
+std::vector<double> ProbabilityOfImprovementResamples(const ScoreMatrix& x,
+                                                      const ScoreMatrix& y,
+                                                      const BootstrapOptions& options) {
   QPOLE_CHECK_EQ(x.tasks(), y.tasks());
   CheckOptions(options);
-  const double point = ProbabilityOfImprovement(x, y);
   Pcg64 rng = MakeStream(options.seed, Stream::kBootstrap, options.stream_index);
   std::vector<double> statistics(static_cast<size_t>(options.resamples));
   std::vector<double> bx, by;
@@ -303,7 +303,67 @@ Estimate ProbabilityOfImprovementCi(const ScoreMatrix& x, const ScoreMatrix& y,
     StratifiedResample(y, rng, by);
     statistic = PoiOfBuffers(bx, x.runs(), by, y.runs(), x.tasks());
   }
-  return PercentileInterval(point, statistics, options.confidence);
+  return statistics;
+}
+
+Estimate ProbabilityOfImprovementCi(const ScoreMatrix& x, const ScoreMatrix& y,
+                                    const BootstrapOptions& options) {
+  std::vector<double> statistics = ProbabilityOfImprovementResamples(x, y, options);
+  return PercentileInterval(ProbabilityOfImprovement(x, y), statistics, options.confidence);
+}
+
+Estimate PercentileIntervalOf(double point, std::span<const double> statistics,
+                              double confidence) {
+  QPOLE_CHECK(!statistics.empty());
+  QPOLE_CHECK(confidence > 0.0 && confidence < 1.0);
+  std::vector<double> sorted(statistics.begin(), statistics.end());
+  return PercentileInterval(point, sorted, confidence);
+}
+
+double BootstrapPValue(std::span<const double> statistics, double null_value) {
+  QPOLE_CHECK(!statistics.empty());
+  uint64_t twice_below = 0, twice_above = 0;  // in half counts
+  for (double v : statistics) {
+    if (v < null_value) {
+      twice_below += 2;
+    } else if (v > null_value) {
+      twice_above += 2;
+    } else {
+      ++twice_below;
+      ++twice_above;
+    }
+  }
+  const double tail = static_cast<double>(std::min(twice_below, twice_above)) /
+                      (2.0 * static_cast<double>(statistics.size()));
+  return std::min(1.0, 2.0 * tail);
+}
+
+std::vector<HolmStep> HolmLevels(std::span<const double> p_values, double alpha) {
+  QPOLE_CHECK(alpha > 0.0 && alpha < 1.0);
+  const size_t m = p_values.size();
+  std::vector<size_t> order(m);
+  for (size_t i = 0; i < m; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](size_t a, size_t b) { return p_values[a] < p_values[b]; });
+  std::vector<HolmStep> steps(m);
+  for (size_t r = 0; r < m; ++r) {
+    steps[order[r]] = HolmStep{r, alpha / static_cast<double>(m - r)};
+  }
+  return steps;
+}
+
+std::vector<bool> HolmReject(std::span<const double> p_values, double alpha) {
+  const std::vector<HolmStep> steps = HolmLevels(p_values, alpha);
+  const size_t m = p_values.size();
+  std::vector<size_t> by_rank(m);
+  for (size_t i = 0; i < m; ++i) by_rank[steps[i].rank] = i;
+  std::vector<bool> reject(m, false);
+  for (size_t r = 0; r < m; ++r) {
+    const size_t i = by_rank[r];
+    if (!(p_values[i] <= steps[i].level)) break;
+    reject[i] = true;
+  }
+  return reject;
 }
 
 // --- Learning curves ---------------------------------------------------------

@@ -90,10 +90,15 @@ class ScoreMatrix {
   std::vector<double> values_;  // task-major: values_[task * runs_ + run]
 };
 
+// Resamples of every interval qpole reports (aggregate, findings).
+inline constexpr int kDefaultBootstrapResamples = 10000;
+
 // How a bootstrap interval is computed.
 struct BootstrapOptions {
   // Number of bootstrap resamples (rliable's `reps`; it defaults to 50000).
-  int resamples = 2000;
+  // With 2,000, interval ends moved by 1-5 % of their width between bootstrap
+  // seeds, enough to flip a verdict whose interval touches a threshold.
+  int resamples = kDefaultBootstrapResamples;
   // Coverage of the two-sided percentile interval, in (0, 1).
   double confidence = 0.95;
   // Seed of the resampling stream: MakeStream(seed, Stream::kBootstrap,
@@ -139,6 +144,42 @@ double ProbabilityOfImprovement(const ScoreMatrix& x, const ScoreMatrix& y);
 // REQUIRES: x.tasks() == y.tasks(); options as for StratifiedBootstrapCi.
 Estimate ProbabilityOfImprovementCi(const ScoreMatrix& x, const ScoreMatrix& y,
                                     const BootstrapOptions& options = {});
+
+// The options.resamples bootstrap statistics behind
+// ProbabilityOfImprovementCi (the same draws, in draw order), so that one set
+// of resamples can give intervals at several confidence levels.
+// REQUIRES: as for ProbabilityOfImprovementCi.
+std::vector<double> ProbabilityOfImprovementResamples(const ScoreMatrix& x,
+                                                      const ScoreMatrix& y,
+                                                      const BootstrapOptions& options = {});
+
+// The percentile interval of bootstrap `statistics` at `confidence`:
+// [Quantile((1 - c) / 2), Quantile((1 + c) / 2)], with `point` as given.
+// REQUIRES: !statistics.empty(), 0 < confidence < 1.
+Estimate PercentileIntervalOf(double point, std::span<const double> statistics,
+                              double confidence);
+
+// Two-sided bootstrap p-value of "the statistic equals null_value": twice the
+// smaller of the fractions of `statistics` below and above null_value (one
+// equal to it counts half to each), at most 1. The percentile interval at
+// confidence 1 - a excludes null_value about when this is below a.
+// REQUIRES: !statistics.empty().
+double BootstrapPValue(std::span<const double> statistics, double null_value);
+
+// Holm's step-down procedure (Holm 1979, "A simple sequentially rejective
+// multiple test procedure", Scand. J. Statist. 6: 65-70), which keeps the
+// family-wise error rate of m tests at alpha: sort the p-values ascending
+// (ties by index); the test of rank r (0-based) is made at level
+// alpha / (m - r), and rejects only if every test of lower rank rejected.
+struct HolmStep {
+  size_t rank = 0;     // 0 = smallest p-value
+  double level = 0.0;  // alpha / (m - rank)
+};
+// One step per p-value, in the order given. REQUIRES: 0 < alpha < 1.
+std::vector<HolmStep> HolmLevels(std::span<const double> p_values, double alpha);
+// Whether each hypothesis is rejected: p <= its level, and so for every test
+// of lower rank. REQUIRES: 0 < alpha < 1.
+std::vector<bool> HolmReject(std::span<const double> p_values, double alpha);
 
 // ---------------------------------------------------------------------------
 // Learning curves. A curve is one run's sequence of episode returns.

@@ -287,5 +287,66 @@ TEST(StatsTest, MeanBandCoversTrueMeanPointwise) {
   EXPECT_LE(coverage, 0.98);
 }
 
+// Holm 1979 on a worked example: alpha = 0.05, m = 4, p sorted 0.01, 0.02,
+// 0.03, 0.04 against levels 0.0125, 0.0167, 0.025, 0.05: the first rejects,
+// the second (0.02 > 0.0167) stops the procedure, so the last two do not
+// reject although 0.04 < 0.05. Bonferroni alone would reject only the first;
+// uncorrected tests would reject all four.
+TEST(StatsTest, HolmStepsDownAndStopsAtTheFirstAcceptance) {
+  const std::vector<double> p = {0.03, 0.01, 0.04, 0.02};  // not in order
+  const std::vector<HolmStep> steps = HolmLevels(p, 0.05);
+  EXPECT_EQ(steps[1].rank, 0u);
+  EXPECT_EQ(steps[3].rank, 1u);
+  EXPECT_EQ(steps[0].rank, 2u);
+  EXPECT_EQ(steps[2].rank, 3u);
+  EXPECT_DOUBLE_EQ(steps[1].level, 0.05 / 4);
+  EXPECT_DOUBLE_EQ(steps[3].level, 0.05 / 3);
+  EXPECT_DOUBLE_EQ(steps[0].level, 0.05 / 2);
+  EXPECT_DOUBLE_EQ(steps[2].level, 0.05);
+  EXPECT_EQ(HolmReject(p, 0.05), (std::vector<bool>{false, true, false, false}));
+  // All below their levels: all rejected; equal p-values rank by index.
+  EXPECT_EQ(HolmReject(std::vector<double>{0.001, 0.02, 0.001}, 0.05),
+            (std::vector<bool>{true, true, true}));
+  const std::vector<HolmStep> tied = HolmLevels(std::vector<double>{0.5, 0.5}, 0.05);
+  EXPECT_EQ(tied[0].rank, 0u);
+  EXPECT_EQ(tied[1].rank, 1u);
+  EXPECT_TRUE(HolmReject(std::vector<double>{}, 0.05).empty());
+}
+
+TEST(StatsTest, BootstrapPValueCountsTheSmallerTailTwice) {
+  const std::vector<double> s = {0.1, 0.2, 0.5, 0.6, 0.7, 0.8, 0.9, 0.95};
+  // Below 0.5: 2, equal: 1 (half each side), above: 5 -> 2 * 2.5 / 8.
+  EXPECT_DOUBLE_EQ(BootstrapPValue(s, 0.5), 2 * 2.5 / 8);
+  EXPECT_DOUBLE_EQ(BootstrapPValue(s, 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(BootstrapPValue(s, 0.65), 1.0);  // 4 and 4: capped at 1
+  EXPECT_DOUBLE_EQ(BootstrapPValue(std::vector<double>{0.5, 0.5}, 0.5), 1.0);
+}
+
+// The resamples are the very draws behind the interval, so a level chosen
+// after the fact (Holm) uses the same bootstrap as the 95% interval.
+TEST(StatsTest, ProbabilityOfImprovementResamplesGiveItsInterval) {
+  const std::vector<double> x = {3, 5, 6, 8, 9, 4};
+  const std::vector<double> y = {1, 4, 2, 5, 3};
+  BootstrapOptions o;
+  o.resamples = 3000;
+  o.seed = 5;
+  o.stream_index = 2;
+  const ScoreMatrix mx = ScoreMatrix::SingleTask(x), my = ScoreMatrix::SingleTask(y);
+  const std::vector<double> r = ProbabilityOfImprovementResamples(mx, my, o);
+  ASSERT_EQ(r.size(), 3000u);
+  const Estimate ci = ProbabilityOfImprovementCi(mx, my, o);
+  const Estimate same = PercentileIntervalOf(ci.point, r, 0.95);
+  EXPECT_EQ(same.lower, ci.lower);
+  EXPECT_EQ(same.upper, ci.upper);
+  const Estimate wider = PercentileIntervalOf(ci.point, r, 0.99);
+  EXPECT_LE(wider.lower, ci.lower);
+  EXPECT_GE(wider.upper, ci.upper);
+  EXPECT_LT(wider.upper - wider.lower, 1.0);
+}
+
+TEST(StatsTest, DefaultResamplesAreAtLeastTenThousand) {
+  EXPECT_GE(BootstrapOptions{}.resamples, 10000);
+}
+
 }  // namespace
 }  // namespace qpole

@@ -21,6 +21,13 @@ std::string Fmt(double v) { return FormatShort(v); }
 
 std::string Interval(const Estimate& e) { return "[" + Fmt(e.lower) + ", " + Fmt(e.upper) + "]"; }
 
+// "98.3%": a confidence level to one decimal.
+std::string Percent(double confidence) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * confidence);
+  return buf;
+}
+
 // Values with "better" meaning larger.
 std::vector<double> Oriented(const std::vector<double>& values, bool higher_is_better) {
   std::vector<double> out = values;
@@ -77,7 +84,9 @@ std::string PString(const Comparison& c) {
 }
 
 // best: samples[index] against all others (higher_is_better as given); worst
-// is best with the orientation flipped.
+// is best with the orientation flipped. The k - 1 comparisons are one family:
+// Holm's step-down procedure at kFamilyAlpha, each comparison judged by its
+// percentile interval at 1 - (its Holm level), from one set of resamples.
 Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
                      bool higher_is_better, const BootstrapOptions& bootstrap, bool best) {
   QPOLE_CHECK_LT(index, samples.size());
@@ -91,23 +100,59 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
   }
   const bool oriented = best ? higher_is_better : !higher_is_better;
   const char* verb = best ? " beats " : " is beaten by ";
-  std::vector<std::string> beaten_by, unclear;  // labels with P's interval
-  double min_lower = 1.0;
+  // Resample every comparison first: Holm needs all p-values before any level.
+  std::vector<size_t> others;
+  std::vector<double> points, p_values;
+  std::vector<std::vector<double>> resamples;
   for (size_t j = 0; j < samples.size(); ++j) {
     if (j == index) continue;
+    const std::vector<double> xs = Oriented(samples[index].values, oriented);
+    const std::vector<double> ys = Oriented(samples[j].values, oriented);
+    const ScoreMatrix mx = ScoreMatrix::SingleTask(xs), my = ScoreMatrix::SingleTask(ys);
+    others.push_back(j);
+    points.push_back(ProbabilityOfImprovement(mx, my));
+    resamples.push_back(ProbabilityOfImprovementResamples(mx, my, b));
+    p_values.push_back(BootstrapPValue(resamples.back(), 0.5));
+    ++b.stream_index;
+  }
+  const std::vector<HolmStep> steps = HolmLevels(p_values, kFamilyAlpha);
+  const size_t m = others.size();
+  // Step down in rank order; once a comparison is not significant, none of
+  // higher rank is.
+  std::vector<size_t> by_rank(m);
+  for (size_t i = 0; i < m; ++i) by_rank[steps[i].rank] = i;
+  std::vector<int> decided(m, 0);  // +1: point significantly better, -1: worse
+  for (size_t r = 0; r < m; ++r) {
+    const size_t i = by_rank[r];
+    const Estimate e = PercentileIntervalOf(points[i], resamples[i], 1.0 - steps[i].level);
+    if (e.lower > 0.5) {
+      decided[i] = 1;
+    } else if (e.upper < 0.5) {
+      decided[i] = -1;
+    } else {
+      break;
+    }
+  }
+  std::vector<std::string> beaten_by, unclear;  // labels with P's interval
+  double min_lower = 1.0;
+  for (size_t i = 0; i < m; ++i) {
+    const size_t j = others[i];
     Comparison c;
     c.label = samples[index].label + (best ? " better than " : " worse than ") + samples[j].label;
-    c.probability = Improvement(samples[index], samples[j], oriented, b);
-    ++b.stream_index;
+    c.confidence = 1.0 - steps[i].level;
+    c.p_value = p_values[i];
+    c.probability = PercentileIntervalOf(points[i], resamples[i], c.confidence);
     const std::string with_p = samples[j].label + " (P = " + Fmt(c.probability.point) + " " +
                                Interval(c.probability) + ")";
-    if (c.probability.upper < 0.5) {
+    if (decided[i] < 0) {
       beaten_by.push_back(with_p);
-    } else if (!(c.probability.lower > 0.5)) {
+    } else if (decided[i] == 0) {
       unclear.push_back(with_p);
     }
     min_lower = std::min(min_lower, c.probability.lower);
-    f.comparison_lines.push_back(PString(c));
+    f.comparison_lines.push_back(PString(c) + " (" + Percent(c.confidence) +
+                                 " interval: Holm step " + std::to_string(steps[i].rank + 1) +
+                                 " of " + std::to_string(m) + ")");
     f.comparisons.push_back(c);
   }
   auto join = [](const std::vector<std::string>& v) {
@@ -127,11 +172,13 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
     f.verdict = Verdict::kInconclusive;
     f.reason = "no other point is significantly " + std::string(best ? "better" : "worse") +
                " than " + me + ", but its difference from " + join(unclear) +
-               " is not significant (interval contains 1/2)";
+               " is not significant (Holm-adjusted interval contains 1/2, or an earlier step "
+               "was not significant)";
   } else {
     f.verdict = Verdict::kHolds;
-    f.reason = me + std::string(verb) + "each of the " + std::to_string(samples.size() - 1) +
-               " other points significantly (lowest lower end " + Fmt(min_lower) + " > 1/2)";
+    f.reason = me + std::string(verb) + "each of the " + std::to_string(m) +
+               " other points significantly (Holm-adjusted intervals; lowest lower end " +
+               Fmt(min_lower) + " > 1/2)";
   }
   return f;
 }
@@ -360,17 +407,18 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
   f.measured.push_back("ratio of means " + Fmt(f.ratio.point) + " " + Interval(f.ratio));
   const std::string band = "[" + Fmt(ratio_low) + ", " + Fmt(ratio_high) + "]";
   const bool meets = f.ratio.lower <= ratio_high && f.ratio.upper >= ratio_low;
+  const bool inside = f.ratio.lower >= ratio_low && f.ratio.upper <= ratio_high;
   if (TooFewRuns({&point, &other}, f)) return f;
   if (!meets) {
     f.verdict = Verdict::kDoesNotHold;
     f.reason = "the ratio's interval " + Interval(f.ratio) + " lies outside " + band;
-  } else if (f.ratio.lower > 1) {
+  } else if (inside) {
     f.verdict = Verdict::kHolds;
-    f.reason = "the ratio's interval " + Interval(f.ratio) + " excludes 1 and meets " + band;
+    f.reason = "the ratio's interval " + Interval(f.ratio) + " lies inside " + band;
   } else {
     f.verdict = Verdict::kInconclusive;
-    f.reason = "the ratio's interval " + Interval(f.ratio) + " meets " + band +
-               " but also contains 1 (no significant improvement)";
+    f.reason = "the ratio's interval " + Interval(f.ratio) + " overlaps " + band +
+               " but does not lie inside it";
   }
   return f;
 }
@@ -519,23 +567,29 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
 }
 
 std::vector<std::string> VerdictRules() {
+  const std::string resamples = std::to_string(BootstrapOptions{}.resamples);
   return {
-      "Every interval is a 95% stratified bootstrap percentile interval (Agarwal et al. 2021), "
-      "2000 resamples, with a fixed seed, so the verdicts are reproducible.",
+      "Every interval is a stratified bootstrap percentile interval (Agarwal et al. 2021) of " +
+          resamples + " resamples, 95% unless stated, with a fixed seed, so the verdicts are "
+          "reproducible. A point's mean interval is the one in its study's summary.json.",
       "\"X beats Y\" is judged by the probability of improvement P(X > Y): the chance that a "
       "random run of X scores better than a random run of Y (ties count 1/2). X significantly "
       "beats Y when the interval of P(X > Y) lies above 1/2; Y significantly beats X when it "
       "lies below 1/2.",
-      "best: holds when the point significantly beats every other point; does not hold when "
-      "some other point significantly beats it; inconclusive otherwise. worst: the same with "
-      "the roles swapped.",
+      "best: the point is compared with each of the k - 1 other points at once, so the "
+      "family-wise error is controlled by Holm-Bonferroni (Holm 1979) at 5%: comparisons are "
+      "ranked by bootstrap p-value, the r-th (from 1) is judged by its interval at confidence "
+      "1 - 0.05 / (k - r), and once one is not significant none after it is. Holds when the "
+      "point significantly beats every other point; does not hold when some other point "
+      "significantly beats it; inconclusive otherwise. worst: the same with the roles swapped.",
       "better: holds when the first point significantly beats the second; does not hold when "
       "the second significantly beats the first; inconclusive otherwise.",
       "ratio: from the interval of mean(first) / mean(second) (independent resamples): holds "
-      "when it excludes 1 and meets the claimed range; does not hold when it misses the range; "
-      "inconclusive otherwise.",
-      "above: holds when the interval of the mean lies above the threshold; does not hold when "
-      "it lies below; inconclusive otherwise.",
+      "only when the interval lies inside the claimed range; does not hold when it lies "
+      "outside it; inconclusive when it overlaps the range without lying inside.",
+      "above: holds when the interval of the mean lies above the threshold (at every point "
+      "the claim names); does not hold when it lies below at some point; inconclusive "
+      "otherwise.",
       "Episodes to reach a 100-episode average (episodes_to_195/475) count a run that never "
       "reached it as infinitely slow.",
       "Every verdict needs at least " + std::to_string(kMinRunsForVerdict) +

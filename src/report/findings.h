@@ -10,13 +10,17 @@
 //     Y significantly beats X        when hi < 1/2
 //   best   holds when the point significantly beats every other point; does
 //          not hold when some other point significantly beats it; otherwise
-//          inconclusive.
+//          inconclusive. Its k - 1 comparisons are one family (Holm 1979,
+//          family-wise error kFamilyAlpha): ranked by bootstrap p-value, the
+//          r-th (0-based) is judged by its interval at confidence
+//          1 - kFamilyAlpha / (k - 1 - r), and once one is not significant
+//          none after it is.
 //   worst  the same with the roles swapped.
 //   better holds when `point` significantly beats `other`; does not hold when
 //          `other` significantly beats `point`; otherwise inconclusive.
 //   ratio  from the bootstrap interval [lo, hi] of mean(point) / mean(other)
-//          (both resampled independently): holds when lo > 1 and [lo, hi]
-//          meets [ratio_low, ratio_high]; does not hold when [lo, hi] misses
+//          (both resampled independently): holds only when [lo, hi] lies
+//          inside [ratio_low, ratio_high]; does not hold when it misses
 //          [ratio_low, ratio_high]; otherwise inconclusive.
 //   above  from the bootstrap interval [lo, hi] of the mean at the point (at
 //          every point when none is given): holds when lo > threshold (at
@@ -90,8 +94,13 @@ struct PointSample {
 // One pairwise comparison behind a verdict.
 struct Comparison {
   std::string label;     // "α = 0.5 vs α = 0.1"
-  Estimate probability;  // P(first beats second) with its interval
+  Estimate probability;  // P(first beats second) with the interval judged
+  double confidence = 0.95;  // that interval's level (Holm-adjusted for best/worst)
+  double p_value = 1.0;      // two-sided bootstrap p-value of P = 1/2 (best/worst)
 };
+
+// Family-wise error rate of the comparisons behind one best/worst verdict.
+inline constexpr double kFamilyAlpha = 0.05;
 
 // Fewer runs than this at a compared point make any verdict inconclusive.
 inline constexpr size_t kMinRunsForVerdict = 5;

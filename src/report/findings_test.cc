@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -144,6 +146,46 @@ TEST(JudgeRatioTest, ThreeOutcomes) {
   EXPECT_EQ(g.verdict, Verdict::kInconclusive) << g.reason;
   EXPECT_LT(g.ratio.lower, 1.0);
   EXPECT_GT(g.ratio.upper, 1.5);
+}
+
+// A ratio holds only when its interval lies inside the claimed range: here it
+// excludes 1 and meets [1.5, 2.5] but reaches beyond 2.5.
+TEST(JudgeRatioTest, IntervalReachingOutsideTheRangeIsInconclusive) {
+  PointSample base{"two", Range(100, 1, 10)};
+  std::vector<double> v = {210, 310, 230, 290, 250, 270, 220, 300, 240, 280};
+  Finding f = JudgeRatio({"x", v}, base, 1.5, 2.5, Boot());
+  EXPECT_GT(f.ratio.lower, 1.0);
+  EXPECT_LT(f.ratio.lower, 2.5);
+  EXPECT_GT(f.ratio.upper, 2.5);
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive) << f.reason;
+}
+
+// A best claim's k - 1 comparisons are corrected with Holm: the levels are
+// 0.05 / 4, 0.05 / 3, 0.05 / 2, 0.05 in rank order, and there are samples
+// whose every pairwise comparison is significant on its own (JudgeBetter
+// holds against each) while the best claim, corrected, is not decided.
+TEST(JudgeBestTest, HolmCorrectsTheFamilyOfComparisons) {
+  std::vector<PointSample> s = {{"a", Range(0, 1, 10)}};
+  for (int k = 0; k < 4; ++k) s.push_back({"o" + std::to_string(k), Range(0, 1, 10)});
+  bool found = false;
+  for (double shift = 1.0; shift <= 8.0 && !found; shift += 0.25) {
+    s[0].values = Range(shift, 1, 10);
+    bool each_holds = true;
+    for (size_t j = 1; j < s.size(); ++j) {
+      each_holds = each_holds && JudgeBetter(s[0], s[j], true, Boot()).verdict == Verdict::kHolds;
+    }
+    const Finding f = JudgeBest(s, 0, true, Boot());
+    std::vector<double> levels;
+    for (const Comparison& c : f.comparisons) levels.push_back(1.0 - c.confidence);
+    std::sort(levels.begin(), levels.end());
+    ASSERT_EQ(levels.size(), 4u);
+    EXPECT_NEAR(levels[0], 0.05 / 4, 1e-12);
+    EXPECT_NEAR(levels[1], 0.05 / 3, 1e-12);
+    EXPECT_NEAR(levels[2], 0.05 / 2, 1e-12);
+    EXPECT_NEAR(levels[3], 0.05, 1e-12);
+    if (each_holds && f.verdict == Verdict::kInconclusive) found = true;
+  }
+  EXPECT_TRUE(found) << "no shift where uncorrected tests all pass but Holm does not";
 }
 
 TEST(JudgeAboveTest, ThreeOutcomes) {

@@ -270,7 +270,9 @@ Json FindingJson(const Claim& c, const Finding& f) {
   for (const Comparison& cmp : f.comparisons) {
     comps.push_back({{"label", cmp.label},
                      {"probability_of_improvement", cmp.probability.point},
-                     {"ci", Json::array({cmp.probability.lower, cmp.probability.upper})}});
+                     {"ci", Json::array({cmp.probability.lower, cmp.probability.upper})},
+                     {"confidence", cmp.confidence},
+                     {"p_value", cmp.p_value}});
   }
   j["comparisons"] = comps;
   if (c.kind == ClaimKind::kRatio && f.verdict != Verdict::kNotMeasured) {
@@ -421,10 +423,18 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   }
   Json fj;
   fj["format"] = "qpole-findings/1";
+  // The seed and resamples of every interval computed here (comparisons,
+  // ratios, and a point's mean when its summary has none); a point's mean
+  // interval otherwise comes from its study's summary.json, whose
+  // "bootstrap" names that seed.
   fj["bootstrap"] = {{"method", "stratified bootstrap percentile interval"},
                      {"resamples", BootstrapOptions{}.resamples},
                      {"confidence", BootstrapOptions{}.confidence},
-                     {"seed", kFindingsBootstrapSeed}};
+                     {"seed", kFindingsBootstrapSeed},
+                     {"point_means", "from each study's summary.json (its bootstrap seed)"},
+                     {"best_worst", "Holm-Bonferroni over the k - 1 comparisons, family-wise "
+                                    "alpha = " + FormatShort(kFamilyAlpha) +
+                                    "; each comparison's confidence is stated"}};
   fj["claims"] = findings_json;
   result.findings = dir / "findings.json";
   WriteFileAtomic(result.findings, fj.dump(2) + "\n");
