@@ -47,6 +47,7 @@ class BinaryWriter {
   template <typename T>
   void PutArray(const T* data, size_t n) {
     static_assert(std::is_trivially_copyable_v<T>);
+    if (n == 0) return;  // data may be null for an empty array
     buffer_.append(reinterpret_cast<const char*>(data), n * sizeof(T));
   }
   void PutString(std::string_view s) {
@@ -87,6 +88,7 @@ class BinaryReader {
   template <typename T>
   void GetArray(T* out, size_t n) {
     Need(n * sizeof(T));
+    if (n == 0) return;  // out may be null (an empty vector's data()); memcpy forbids it
     std::memcpy(out, data_.data() + pos_, n * sizeof(T));
     pos_ += n * sizeof(T);
   }

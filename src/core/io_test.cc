@@ -178,5 +178,21 @@ TEST(BinaryReaderTest, CorruptVectorLengthRejected) {
   }
 }
 
+// An empty vector's data() may be null, and memcpy with a null pointer is
+// undefined even for zero bytes: UBSan (scripts/sanitize.sh) reports it. An
+// empty evaluation log on resume took this path.
+TEST(BinaryReaderTest, EmptyVectorsRoundTrip) {
+  BinaryWriter w;
+  w.PutVector(std::vector<double>{});
+  w.PutArray(static_cast<const float*>(nullptr), 0);
+  w.Put<uint32_t>(7);
+  BinaryReader r(w.buffer(), "blob");
+  EXPECT_TRUE(r.GetVector<double>().empty());
+  std::vector<float> none;
+  r.GetArray(none.data(), 0);
+  EXPECT_EQ(r.Get<uint32_t>(), 7u);
+  EXPECT_TRUE(r.AtEnd());
+}
+
 }  // namespace
 }  // namespace qpole
