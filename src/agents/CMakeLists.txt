@@ -2,4 +2,5 @@ add_library(qpole_agents dqn.cc)
 target_link_libraries(qpole_agents PUBLIC qpole_trainer qpole_nn qpole_replay qpole_config qpole_env)
 target_link_libraries(qpole_all INTERFACE qpole_agents)
 
-qpole_test(dqn_test SOURCES dqn_test.cc LIBS qpole_agents)
+# heap_shift.cc replaces operator new in this binary only (see its header).
+qpole_test(dqn_test SOURCES dqn_test.cc ${PROJECT_SOURCE_DIR}/src/core/heap_shift.cc LIBS qpole_agents)

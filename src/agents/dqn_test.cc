@@ -11,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "core/heap_shift.h"
 #include "core/io.h"
 
 #include "core/error.h"
@@ -282,13 +283,13 @@ namespace {
 TEST(DqnTrainer, ResultsIndependentOfHeapLayout) {
   DqnConfig c = Small();
   c.episodes = 12;
-  // Every trainer stays alive, with a differently sized block before it, so
-  // each one's buffers sit at new addresses.
-  std::vector<std::unique_ptr<char[]>> junk;
+  // Every trainer stays alive and is built and trained under a different heap
+  // shift (core/heap_shift.h), so each one's buffers sit at new addresses
+  // modulo 64 under any allocator, a sanitizer's included.
   std::vector<std::unique_ptr<DqnTrainer>> trainers;
   std::set<uintptr_t> alignments;
   for (int shift = 0; shift < 16; ++shift) {
-    junk.emplace_back(new char[16 * shift + 8]);
+    ScopedHeapShift moved(shift);
     trainers.push_back(std::make_unique<DqnTrainer>(c, CartPoleConfig{}, 21));
     DqnTrainer& t = *trainers.back();
     alignments.insert(reinterpret_cast<uintptr_t>(t.online().parameters().data()) % 64);
