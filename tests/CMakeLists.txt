@@ -17,3 +17,13 @@ if(QPOLE_BUILD_TESTS)
                    ${CMAKE_BINARY_DIR}/test-artifacts)
   set_tests_properties(report_test PROPERTIES TIMEOUT 300)
 endif()
+# The README's SLURM job-array and GNU parallel recipes, for real (skipped,
+# with the reason, where the daemons cannot run).
+if(QPOLE_BUILD_TESTS)
+  foreach(mode slurm parallel)
+    add_test(NAME cluster_${mode}_test
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster_test.sh ${mode} $<TARGET_FILE:qpole>
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties(cluster_${mode}_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+  endforeach()
+endif()
