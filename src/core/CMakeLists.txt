@@ -1,8 +1,8 @@
-add_library(qpole_core error.cc random.cc io.cc)
+add_library(qpole_core error.cc random.cc io.cc csv.cc)
 target_link_libraries(qpole_all INTERFACE qpole_core)
 target_link_libraries(qpole_core PUBLIC Threads::Threads)
 # Pcg64::Uniform (low + (high - low) * u) must round as numpy does: CartPole's
 # reset states depend on it. Keep it unfused whatever the global flags say.
 target_compile_options(qpole_core PRIVATE -ffp-contract=off -fno-fast-math)
 
-qpole_test(core_test SOURCES random_test.cc io_test.cc LIBS qpole_core nlohmann_json::nlohmann_json)
+qpole_test(core_test SOURCES random_test.cc io_test.cc csv_test.cc LIBS qpole_core nlohmann_json::nlohmann_json)

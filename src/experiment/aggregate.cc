@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "core/random.h"
@@ -87,58 +88,9 @@ struct Curve {
 
 // The return and total_steps columns of a run's episodes.csv.
 Curve ReadEpisodes(const fs::path& file) {
-  const std::string text = ReadFile(file);
-  Curve c;
-  size_t pos = text.find('\n');
-  if (pos == std::string::npos) throw Error("'" + file.string() + "' has no header");
-  std::vector<std::string> header;
-  {
-    std::string h = text.substr(0, pos), cell;
-    size_t s = 0;
-    while (s <= h.size()) {
-      size_t e = h.find(',', s);
-      if (e == std::string::npos) e = h.size();
-      header.push_back(h.substr(s, e - s));
-      s = e + 1;
-    }
-  }
-  auto column = [&](const char* name) {
-    auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) {
-      throw Error("'" + file.string() + "' has no '" + name + "' column");
-    }
-    return static_cast<size_t>(it - header.begin());
-  };
-  const size_t ret_col = column("return"), steps_col = column("total_steps");
-  ++pos;
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    size_t col = 0, s = pos;
-    double ret = NAN, steps = NAN;
-    while (s <= end) {
-      size_t e = text.find(',', s);
-      if (e == std::string::npos || e > end) e = end;
-      if (col == ret_col || col == steps_col) {
-        double v;
-        auto r = std::from_chars(text.data() + s, text.data() + e, v);
-        if (r.ec != std::errc() || r.ptr != text.data() + e) {
-          throw Error("'" + file.string() + "': malformed row " +
-                      std::to_string(c.returns.size() + 1));
-        }
-        (col == ret_col ? ret : steps) = v;
-      }
-      ++col;
-      s = e + 1;
-    }
-    if (std::isnan(ret) || std::isnan(steps)) {
-      throw Error("'" + file.string() + "': short row " + std::to_string(c.returns.size() + 1));
-    }
-    c.returns.push_back(ret);
-    c.total_steps.push_back(steps);
-    pos = end + 1;
-  }
-  return c;
+  auto cols = ReadCsvColumns(ReadFile(file), {"return", "total_steps"},
+                             "'" + file.string() + "'", CsvCells::kStrict);
+  return Curve{std::move(cols[0]), std::move(cols[1])};
 }
 
 Json Interval(const Estimate& e) { return Json::array({JNum(e.lower), JNum(e.upper)}); }

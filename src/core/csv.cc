@@ -1,0 +1,71 @@
+#include "core/csv.h"
+
+#include <algorithm>
+#include <charconv>
+#include <limits>
+
+#include "core/error.h"
+
+namespace qpole {
+namespace {
+
+std::vector<std::string_view> SplitCells(std::string_view line) {
+  std::vector<std::string_view> cells;
+  size_t s = 0;
+  while (true) {
+    const size_t e = line.find(',', s);
+    if (e == std::string_view::npos) {
+      cells.push_back(line.substr(s));
+      return cells;
+    }
+    cells.push_back(line.substr(s, e - s));
+    s = e + 1;
+  }
+}
+
+}  // namespace
+
+std::vector<std::vector<double>> ReadCsvColumns(std::string_view text,
+                                                const std::vector<std::string>& names,
+                                                const std::string& what, CsvCells cells) {
+  size_t pos = text.find('\n');
+  if (pos == std::string_view::npos) throw Error(what + ": no header row");
+  const std::vector<std::string_view> header = SplitCells(text.substr(0, pos));
+  std::vector<size_t> cols;
+  for (const std::string& n : names) {
+    auto it = std::find(header.begin(), header.end(), n);
+    if (it == header.end()) throw Error(what + ": no '" + n + "' column");
+    cols.push_back(static_cast<size_t>(it - header.begin()));
+  }
+  std::vector<std::vector<double>> out(names.size());
+  size_t row = 0;
+  ++pos;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    const std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (line.empty()) continue;
+    ++row;
+    const std::vector<std::string_view> row_cells = SplitCells(line);
+    for (size_t i = 0; i < cols.size(); ++i) {
+      double v = std::numeric_limits<double>::quiet_NaN();
+      bool ok = false;
+      if (cols[i] < row_cells.size()) {
+        const std::string_view c = row_cells[cols[i]];
+        double parsed;
+        auto r = std::from_chars(c.data(), c.data() + c.size(), parsed);
+        ok = r.ec == std::errc() && r.ptr == c.data() + c.size();
+        if (ok) v = parsed;
+      }
+      if (!ok && cells == CsvCells::kStrict) {
+        throw Error(what + ": row " + std::to_string(row) + ", column '" + names[i] +
+                    "': not a number");
+      }
+      out[i].push_back(v);
+    }
+  }
+  return out;
+}
+
+}  // namespace qpole
