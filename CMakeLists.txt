@@ -13,6 +13,8 @@ endif()
 option(QPOLE_NATIVE "Compile with -march=native" ON)
 option(QPOLE_BUILD_TESTS "Build the test suite" ON)
 option(QPOLE_BUILD_BENCH "Build the Google Benchmark programs" ON)
+# libFuzzer binaries instead of the test suite (clang; scripts/fuzz.sh).
+option(QPOLE_FUZZ "Build the fuzz targets with libFuzzer" OFF)
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 reports a false -Wrestrict in std::string concatenation (GCC bug 105329).
@@ -76,3 +78,4 @@ if(QPOLE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
 add_subdirectory(tests)
+add_subdirectory(fuzz)

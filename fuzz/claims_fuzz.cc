@@ -1,0 +1,11 @@
+// Fuzzes claims files (configs/claims.toml) through LoadClaims.
+#include "fuzz_support.h"
+#include "report/findings.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace qpole;
+  const auto file =
+      fuzz::WriteScratch("claims.toml", {reinterpret_cast<const char*>(data), size});
+  fuzz::AcceptsOrRejects([&] { LoadClaims(file); });
+  return 0;
+}

@@ -1,0 +1,30 @@
+// Fuzzes the readers of files a run or a sweep wrote: CSV columns
+// (core/csv.h, both cell modes) and a run's summary.json (ReadMetric, every
+// standard metric).
+#include <cmath>
+
+#include "core/csv.h"
+#include "experiment/aggregate.h"
+#include "experiment/study.h"
+#include "fuzz_support.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace qpole;
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  for (CsvCells cells : {CsvCells::kNanIfMissing, CsvCells::kStrict}) {
+    fuzz::AcceptsOrRejects([&] {
+      const auto cols = ReadCsvColumns(text, {"return", "total_steps"}, "fuzz.csv", cells);
+      fuzz::Require(cols.size() == 2 && cols[0].size() == cols[1].size(),
+                    "one value per row in every column");
+      if (cells == CsvCells::kStrict) {
+        for (double v : cols[0]) fuzz::Require(!std::isnan(v) || text.find("nan") != std::string::npos,
+                                                "strict cells are numbers");
+      }
+    });
+  }
+  for (const std::string& metric : StandardMetrics()) {
+    fuzz::AcceptsOrRejects([&] { ReadMetric(text, metric); });
+  }
+  fuzz::AcceptsOrRejects([&] { ReadMetric(text, "eval.std"); });
+  return 0;
+}

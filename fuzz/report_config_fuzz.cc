@@ -1,0 +1,11 @@
+// Fuzzes report configs (configs/report.toml) through LoadReportConfig.
+#include "fuzz_support.h"
+#include "report/study_figures.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  using namespace qpole;
+  const auto file =
+      fuzz::WriteScratch("report.toml", {reinterpret_cast<const char*>(data), size});
+  fuzz::AcceptsOrRejects([&] { LoadReportConfig(file); });
+  return 0;
+}
