@@ -11,6 +11,10 @@ PACKAGES=(
   # Headless browser for tests/report_test.sh, which opens report.html and
   # fails without it (Debian's chromium, about 100 MB).
   chromium
+  # CI's standing checks (.ci/run): libFuzzer targets built with clang 14
+  # (scripts/fuzz.sh), and the real cluster test (tests/cluster_test.sh):
+  # a single-node SLURM with munge, and GNU parallel.
+  clang-14 libfuzzer-14-dev slurm-wlm munge parallel
 )
 # Extra packages can be requested, e.g. QPOLE_EXTRA_PACKAGES="graphviz".
 if [[ -n "${QPOLE_EXTRA_PACKAGES:-}" ]]; then
