@@ -8,9 +8,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace qpole;
-  const auto [toml, overrides] =
-      fuzz::SplitAtSeparator({reinterpret_cast<const char*>(data), size});
-  const auto file = fuzz::WriteScratch("config.toml", toml);
+  // Not a structured binding: clang 14 cannot capture one in a lambda.
+  const auto parts = fuzz::SplitAtSeparator({reinterpret_cast<const char*>(data), size});
+  const std::vector<std::string>& overrides = parts.second;
+  const auto file = fuzz::WriteScratch("config.toml", parts.first);
   std::string resolved;
   const bool loaded = fuzz::AcceptsOrRejects([&] {
     BoundRunConfig bound;

@@ -53,9 +53,13 @@ RunMetric ReadMetricFrom(const Json& j, const std::string& metric) {
     m.present = true;
     m.reached = it->at("reached").is_boolean() && it->at("reached").get<bool>();
     if (m.reached) {
-      const Json& v = it->at(episodes ? "episode" : "env_steps");
-      if (!v.is_number()) throw Error("summary.json: 'avg_" + ts + "' is malformed");
-      m.value = v.get<double>() + (episodes ? 1.0 : 0.0);
+      // A reached crossing without its field (found by fuzz/csv_fuzz.cc) is
+      // malformed, not an uncaught json exception.
+      const auto v = it->find(episodes ? "episode" : "env_steps");
+      if (v == it->end() || !v->is_number()) {
+        throw Error("summary.json: 'avg_" + ts + "' is malformed");
+      }
+      m.value = v->get<double>() + (episodes ? 1.0 : 0.0);
     }
     return m;
   }
