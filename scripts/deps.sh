@@ -15,6 +15,10 @@ PACKAGES=(
   # pybind11 and pytest; ffmpeg encodes `qpole render` GIF/MP4 animations.
   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-pytest
   ffmpeg
+  # CI's standing checks (.ci/run): libFuzzer targets built with clang 14
+  # (scripts/fuzz.sh), and the real cluster test (tests/cluster_test.sh):
+  # a single-node SLURM with munge, and GNU parallel.
+  clang-14 libfuzzer-14-dev slurm-wlm munge parallel
 )
 # Extra packages can be requested, e.g. QPOLE_EXTRA_PACKAGES="graphviz".
 if [[ -n "${QPOLE_EXTRA_PACKAGES:-}" ]]; then
