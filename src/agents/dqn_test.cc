@@ -341,9 +341,9 @@ Observation Obs(int k) {
 // the last step flushes [2,5), [3,5) and [4,5), all ending at o5.
 // Returns: 1 + 0.5*2 + 0.25*3 = 2.75; 2 + 1.5 + 1 = 4.5; 3 + 2 + 1.25 =
 // 6.25; 4 + 2.5 = 6.5; 5.
-std::vector<NStepTransition> HandEpisode(bool done) {
-  NStepWindow w(3, 0.5);
-  std::vector<NStepTransition> out;
+std::vector<NStepTransition<Observation>> HandEpisode(bool done) {
+  NStepWindow<Observation> w(3, 0.5);
+  std::vector<NStepTransition<Observation>> out;
   for (int k = 0; k < 5; ++k) {
     const bool last = k == 4;
     w.Push(Obs(k), k % 2, k + 1.0, Obs(k + 1), last, last && done, &out);
@@ -354,7 +354,7 @@ std::vector<NStepTransition> HandEpisode(bool done) {
   return out;
 }
 
-void ExpectHandEpisode(const std::vector<NStepTransition>& t, bool done) {
+void ExpectHandEpisode(const std::vector<NStepTransition<Observation>>& t, bool done) {
   ASSERT_EQ(t.size(), 5u);
   const double ret[5] = {2.75, 4.5, 6.25, 6.5, 5.0};
   const int steps[5] = {3, 3, 3, 2, 1};
@@ -382,8 +382,8 @@ TEST(NStepWindow, HandEpisodeEndingInTruncation) {
 }
 
 TEST(NStepWindow, OneStepIsTheTransitionItself) {
-  NStepWindow w(1, 0.9);
-  std::vector<NStepTransition> out;
+  NStepWindow<Observation> w(1, 0.9);
+  std::vector<NStepTransition<Observation>> out;
   w.Push(Obs(0), 1, 1.0, Obs(1), false, false, &out);
   w.Push(Obs(1), 0, 1.0, Obs(2), true, true, &out);
   ASSERT_EQ(out.size(), 2u);

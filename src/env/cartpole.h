@@ -50,6 +50,19 @@ void Validate(const CartPoleConfig& config);
 using State = std::array<double, 4>;       // x, x_dot, theta, theta_dot
 using Observation = std::array<float, 4>;  // float32 cast of State
 
+// The sizes of an environment's spaces, for agents that must not hard-code
+// them (EnvPool's spec): a Box observation of obs_dim floats and a Discrete
+// action space of num_actions actions.
+struct EnvSpec {
+  int obs_dim = 0;
+  int num_actions = 0;
+};
+// CartPole's: 4 observations (x, x_dot, theta, theta_dot), 2 actions (push
+// left, push right).
+inline EnvSpec CartPoleSpec() {
+  return {static_cast<int>(std::tuple_size_v<Observation>), 2};
+}
+
 struct StepResult {
   Observation obs;
   double reward = 0.0;

@@ -65,32 +65,59 @@ bool IsEmptyDir(const fs::path& p) {
 
 }  // namespace
 
+namespace {
+// The algorithms, one row each: run.algo's name, its config section, and how
+// to make a trainer, resume one from a checkpoint and load its policy.
+struct Algorithm {
+  const char* name;
+  const char* section;
+  std::unique_ptr<Trainer> (*make)(const RunConfig&);
+  std::unique_ptr<Trainer> (*resume)(const RunConfig&, const fs::path&);
+  std::unique_ptr<Policy> (*load_policy)(const fs::path&, PolicyChoice);
+};
+
+const Algorithm kAlgorithms[] = {
+    {"tabular", "tabular",
+     [](const RunConfig& c) -> std::unique_ptr<Trainer> {
+       return std::make_unique<TabularTrainer>(c.tabular, c.env,
+                                               static_cast<uint64_t>(c.seed));
+     },
+     [](const RunConfig& c, const fs::path& ckpt) -> std::unique_ptr<Trainer> {
+       return TabularTrainer::Resume(c.tabular, c.env, static_cast<uint64_t>(c.seed), ckpt);
+     },
+     // A Q-table has no best-evaluated copy: kept and final are the same.
+     [](const fs::path& ckpt, PolicyChoice) { return LoadTabularGreedyPolicy(ckpt); }},
+    // The whole DQN family (DQN, Double DQN, Rainbow's components) is one
+    // algorithm whose variants are dqn.* keys.
+    {"dqn", "dqn",
+     [](const RunConfig& c) -> std::unique_ptr<Trainer> {
+       return std::make_unique<DqnTrainer>(c.dqn, c.env, static_cast<uint64_t>(c.seed));
+     },
+     [](const RunConfig& c, const fs::path& ckpt) -> std::unique_ptr<Trainer> {
+       return DqnTrainer::Resume(c.dqn, c.env, static_cast<uint64_t>(c.seed), ckpt);
+     },
+     [](const fs::path& ckpt, PolicyChoice choice) { return LoadDqnPolicy(ckpt, choice); }},
+};
+
+const Algorithm& FindAlgorithm(const std::string& name) {
+  for (const Algorithm& a : kAlgorithms) {
+    if (name == a.name) return a;
+  }
+  throw Error("config key 'run.algo' = \"" + name + "\" is not implemented");
+}
+}  // namespace
+
 std::unique_ptr<Trainer> MakeTrainer(const RunConfig& c) {
-  if (c.algo == "tabular") {
-    return std::make_unique<TabularTrainer>(c.tabular, c.env,
-                                            static_cast<uint64_t>(c.seed));
-  }
-  if (c.algo == "dqn") {
-    return std::make_unique<DqnTrainer>(c.dqn, c.env, static_cast<uint64_t>(c.seed));
-  }
-  throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
+  return FindAlgorithm(c.algo).make(c);
 }
 
 std::unique_ptr<Trainer> ResumeTrainer(const RunConfig& c, const fs::path& ckpt) {
-  if (c.algo == "tabular") {
-    return TabularTrainer::Resume(c.tabular, c.env, static_cast<uint64_t>(c.seed), ckpt);
-  }
-  if (c.algo == "dqn") {
-    return DqnTrainer::Resume(c.dqn, c.env, static_cast<uint64_t>(c.seed), ckpt);
-  }
-  throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
+  return FindAlgorithm(c.algo).resume(c, ckpt);
 }
 
 std::unique_ptr<Policy> LoadPolicy(const RunConfig& c, const fs::path& ckpt,
                                    PolicyChoice choice) {
-  if (c.algo == "dqn") return LoadDqnPolicy(ckpt, choice);
-  if (c.algo == "tabular") return LoadTabularGreedyPolicy(ckpt);
-  throw Error("config key 'run.algo' = \"" + c.algo + "\" is not implemented");
+  return FindAlgorithm(c.algo).load_policy(ckpt, choice);
 }
 
 void LoadRunConfig(const fs::path& run_dir, BoundRunConfig& bound) {

@@ -1,5 +1,5 @@
 # nn: the multilayer perceptron, losses and optimisers of the DQN agents.
-add_library(qpole_nn mlp.cc optimizer.cc)
+add_library(qpole_nn mlp.cc optimizer.cc noisy_mlp.cc q_head.cc categorical.cc)
 target_link_libraries(qpole_nn PUBLIC qpole_core Eigen3::Eigen)
 target_link_libraries(qpole_all INTERFACE qpole_nn)
 # Lets std::sqrt in the Adam loop vectorise; changes no value (errno only; no fast-math flags).

@@ -82,6 +82,11 @@ class ReplayBuffer {
     (void)td_errors;
   }
 
+  // Sets the importance-sampling exponent of later Sample calls.
+  // Prioritised buffers use it; uniform replay's weights are always 1, so
+  // agents may call this unconditionally. REQUIRES: 0 <= beta <= 1.
+  virtual void set_beta(double beta) { (void)beta; }
+
   // Writes the complete contents and ring position.
   virtual void Save(BinaryWriter& out) const = 0;
   // Replaces the contents with what Save wrote, so that later Add and Sample
@@ -203,7 +208,7 @@ class PrioritizedReplay final : public ReplayBuffer {
 
   // The importance-sampling exponent used by later Sample calls.
   // REQUIRES: 0 <= beta <= 1.
-  void set_beta(double beta);
+  void set_beta(double beta) override;
   double beta() const { return beta_; }
   // Stored priority of `slot` (0 for an empty slot). REQUIRES: slot < capacity.
   double priority(size_t slot) const { return tree_.Get(slot); }

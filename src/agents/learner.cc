@@ -1,0 +1,95 @@
+#include "agents/learner.h"
+
+#include <span>
+
+#include "agents/td_target.h"
+#include "nn/categorical.h"
+
+namespace qpole {
+
+double ExpectedTdLoss(const ReplayBatch& batch, const UpdateNets& nets,
+                      LossKind kind, double denominator, bool log_alt,
+                      LearnerScratch* s) {
+  QNetwork& learner = *nets.learner;
+  const size_t b = static_cast<size_t>(batch.batch_size());
+  // 1. Bootstrap values of the next states: the learner's (which selects
+  //    under double Q) and the evaluator's, when it is another network.
+  learner.Predict(batch.next_obs, &s->next_select);
+  const bool other = nets.evaluator != nets.learner;
+  if (other) nets.evaluator->Predict(batch.next_obs, &s->next_eval);
+  const Eigen::MatrixXf& eval = other ? s->next_eval : s->next_select;
+  // 2. Targets y = r + discount (1 - done) Q_E(s', a*).
+  const auto& r = batch.rewards;
+  const auto& done = batch.terminated;
+  const auto& disc = batch.discounts;
+  if (nets.double_q) {
+    DoubleDqnTargets(r, done, s->next_select, eval, disc, &s->y);
+    if (log_alt) DqnTargets(r, done, eval, disc, &s->y_alt);
+  } else {
+    DqnTargets(r, done, eval, disc, &s->y);
+    if (log_alt) DoubleDqnTargets(r, done, s->next_select, eval, disc, &s->y_alt);
+  }
+  // 3. Importance-weighted loss of Q_L(s, a) (Schaul et al. 2016, Algorithm
+  //    1 line 12) and its gradient on the chosen actions.
+  const Eigen::MatrixXf& q = learner.Forward(batch.obs);
+  s->chosen.resize(static_cast<Eigen::Index>(b));
+  s->grad_chosen.resize(static_cast<Eigen::Index>(b));
+  GatherChosen<float>(q, batch.actions, std::span<float>(s->chosen.data(), b));
+  const double loss = ComputeWeightedLoss<float>(
+      kind, std::span<const float>(s->chosen.data(), b),
+      std::span<const float>(s->y.data(), b),
+      std::span<const float>(batch.weights.data(), b),
+      std::span<float>(s->grad_chosen.data(), b), denominator);
+  ScatterChosen<float>(std::span<const float>(s->grad_chosen.data(), b), batch.actions,
+                       static_cast<int>(q.rows()), &s->grad_out);
+  // 4. Priorities: the TD errors, before the step (Algorithm 1 line 11).
+  s->priority = s->y - s->chosen;
+  return loss;
+}
+
+double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
+                       LearnerScratch* s) {
+  QNetwork& learner = *nets.learner;
+  const QNetworkSpec& spec = learner.spec();
+  const int na = spec.head.num_actions, nz = spec.head.num_atoms;
+  const Eigen::Index b = batch.batch_size();
+  // 1. The evaluator's next-state distributions and expected values; under
+  //    double Q the learner's expected values pick a*.
+  nets.evaluator->QValues(batch.next_obs, &s->next_eval, &s->next_probs);
+  if (nets.double_q) learner.QValues(batch.next_obs, &s->next_select);
+  const Eigen::MatrixXf& select = nets.double_q ? s->next_select : s->next_eval;
+  // 2. Target distributions: Phi(r + discount z) of the evaluator's a*
+  //    (terminal: discount 0, all mass at r).
+  s->target_dist.resize(nz, b);
+  s->y.resize(b);
+  for (Eigen::Index i = 0; i < b; ++i) {
+    int best = 0;
+    for (int a = 1; a < na; ++a) {
+      if (select(a, i) > select(best, i)) best = a;
+    }
+    const float discount = (1.0f - batch.terminated(i)) * batch.discounts(i);
+    float* m = s->target_dist.col(i).data();
+    ProjectDistribution<float>(spec.support, batch.rewards(i), discount,
+                               s->next_probs.col(i).data() + best * nz, m);
+    s->y(i) = ExpectedValue<float>(spec.support, m);
+  }
+  // 3. Weighted cross-entropy of the learner's distribution of (s, a),
+  //    averaged over the batch; per-sample loss as the priority.
+  const Eigen::MatrixXf& logits = learner.Forward(batch.obs);
+  s->grad_out.setZero(logits.rows(), b);
+  s->priority.resize(b);
+  const float inv_b = 1.0f / static_cast<float>(b);
+  double loss = 0;
+  for (Eigen::Index i = 0; i < b; ++i) {
+    const int a = batch.actions[static_cast<size_t>(i)];
+    const float w = batch.weights(i);
+    const double li = CategoricalCrossEntropy<float>(
+        logits.col(i).data() + a * nz, s->target_dist.col(i).data(), nz, w * inv_b,
+        s->grad_out.col(i).data() + a * nz);
+    s->priority(i) = static_cast<float>(li);
+    loss += static_cast<double>(w) * li;
+  }
+  return loss / static_cast<double>(b);
+}
+
+}  // namespace qpole

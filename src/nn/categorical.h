@@ -1,0 +1,58 @@
+// Categorical (distributional) value functions, C51 (Bellemare, Dabney &
+// Munos 2017): a return distribution on a fixed support of num_atoms atoms
+// z_j = v_min + j * (v_max - v_min) / (num_atoms - 1), j = 0..num_atoms-1.
+//
+// Every function here is pure and sums in one fixed, sequential order (atom 0
+// first), so that its results do not depend on vector width; exp and log are
+// qpole::Exp / qpole::Log (core/portable_math.h).
+#ifndef QPOLE_NN_CATEGORICAL_H_
+#define QPOLE_NN_CATEGORICAL_H_
+
+namespace qpole {
+
+struct CategoricalSupport {
+  int num_atoms = 51;
+  double v_min = 0.0;
+  double v_max = 100.0;
+
+  double delta() const { return (v_max - v_min) / (num_atoms - 1); }
+  // z_j, computed in double.
+  double atom(int j) const { return v_min + j * delta(); }
+  bool operator==(const CategoricalSupport&) const = default;
+};
+
+// Bellemare et al. 2017, Algorithm 1: projects the distribution of
+// reward + discount * Z, Z with probabilities probs[j] on the atoms, onto the
+// support and writes it to m[0..num_atoms): each T z_j = clamp(reward +
+// discount * z_j, v_min, v_max) at b_j = (T z_j - v_min) / delta gives mass
+// probs[j] * (u - b_j) to atom l = floor(b_j) and probs[j] * (b_j - l) to
+// u = ceil(b_j), all of probs[j] to l when b_j falls exactly on an atom
+// (l == u). A terminal transition passes discount = 0: all mass at reward.
+// For n-step returns discount = gamma^n. The mass is kept: sum m = sum probs.
+// REQUIRES: support.num_atoms >= 2; v_min < v_max; discount >= 0.
+template <typename Scalar>
+void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
+                         Scalar discount, const Scalar* probs, Scalar* m);
+
+// Numerically stable softmax of x[0..n): exp(x - max) / sum exp(x - max).
+template <typename Scalar>
+void Softmax(const Scalar* x, int n, Scalar* p);
+// log_softmax: x - max - log(sum exp(x - max)).
+template <typename Scalar>
+void LogSoftmax(const Scalar* x, int n, Scalar* out);
+
+// Cross-entropy of a target distribution m against softmax(logits):
+// returns -sum_j m_j log p_j (in double) and sets
+// grad[j] = scale * (p_j - m_j), the gradient of scale * loss with respect
+// to the logits (for a target that sums to 1). REQUIRES: n >= 1.
+template <typename Scalar>
+double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
+                               Scalar scale, Scalar* grad);
+
+// Expected value sum_j p_j z_j of softmax(logits) on `support`.
+template <typename Scalar>
+Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs);
+
+}  // namespace qpole
+
+#endif  // QPOLE_NN_CATEGORICAL_H_
