@@ -5,3 +5,4 @@ target_link_libraries(qpole_agents PUBLIC qpole_trainer qpole_nn qpole_replay qp
 target_link_libraries(qpole_all INTERFACE qpole_agents)
 
 qpole_test(dqn_test SOURCES dqn_test.cc LIBS qpole_agents)
+qpole_test(rainbow_test SOURCES rainbow_test.cc LIBS qpole_agents)

@@ -98,16 +98,35 @@ void QNetwork::QValues(const Eigen::MatrixXf& obs, Eigen::MatrixXf* q,
 }
 
 void QNetwork::QValuesOne(std::span<const float> obs, float* q) {
-  const int na = spec_.head.num_actions;
+  const int na = spec_.head.num_actions, nz = spec_.head.num_atoms;
+  std::span<const float> out = dense_ ? dense_->PredictOne(obs) : noisy_->PredictOne(obs);
   if (!spec_.head.dueling && !spec_.distributional()) {
-    std::span<const float> out = dense_ ? dense_->PredictOne(obs) : noisy_->PredictOne(obs);
     for (int a = 0; a < na; ++a) q[a] = out[a];
     return;
   }
-  one_in_.resize(static_cast<Eigen::Index>(obs.size()), 1);
-  for (size_t k = 0; k < obs.size(); ++k) one_in_(static_cast<Eigen::Index>(k), 0) = obs[k];
-  QValues(one_in_, &one_out_);
-  for (int a = 0; a < na; ++a) q[a] = one_out_(a, 0);
+  // The head on one column: the same arithmetic as DuelingForward and
+  // QValues, without a batch matrix.
+  one_out_.resize(spec_.head.output_size(), 1);
+  float* y = one_out_.data();
+  if (spec_.head.dueling) {
+    const float inv = 1.0f / static_cast<float>(na);
+    for (int z = 0; z < nz; ++z) {
+      float sum = 0;
+      for (int a = 0; a < na; ++a) sum += out[nz + a * nz + z];
+      for (int a = 0; a < na; ++a) y[a * nz + z] = (out[z] - sum * inv) + out[nz + a * nz + z];
+    }
+  } else {
+    for (int k = 0; k < spec_.head.output_size(); ++k) y[k] = out[k];
+  }
+  if (!spec_.distributional()) {
+    for (int a = 0; a < na; ++a) q[a] = y[a];
+    return;
+  }
+  for (int a = 0; a < na; ++a) {
+    float* col = y + a * nz;
+    Softmax(col, nz, col);
+    q[a] = ExpectedValue(spec_.support, static_cast<const float*>(col));
+  }
 }
 
 void QNetwork::ResampleNoise(Pcg64& rng) {

@@ -8,3 +8,6 @@ set_source_files_properties(optimizer.cc PROPERTIES COMPILE_OPTIONS -fno-math-er
 qpole_test(mlp_test SOURCES mlp_test.cc LIBS qpole_nn)
 qpole_test(loss_test SOURCES loss_test.cc LIBS qpole_nn)
 qpole_test(optimizer_test SOURCES optimizer_test.cc LIBS qpole_nn)
+qpole_test(noisy_mlp_test SOURCES noisy_mlp_test.cc LIBS qpole_nn)
+qpole_test(q_head_test SOURCES q_head_test.cc LIBS qpole_nn)
+qpole_test(categorical_test SOURCES categorical_test.cc LIBS qpole_nn)

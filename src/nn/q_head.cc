@@ -1,5 +1,7 @@
 #include "nn/q_head.h"
 
+#include <vector>
+
 #include "core/error.h"
 
 namespace qpole {
@@ -14,14 +16,18 @@ void DuelingForward(const QHeadSpec& spec,
   const Eigen::Index b = in.cols();
   out->resize(spec.output_size(), b);
   const Scalar inv = Scalar(1) / static_cast<Scalar>(na);
+  std::vector<Scalar> sum(static_cast<size_t>(nz));
   for (Eigen::Index i = 0; i < b; ++i) {
     const Scalar* x = in.col(i).data();
     Scalar* y = out->col(i).data();
-    for (int z = 0; z < nz; ++z) {
-      Scalar sum = 0;
-      for (int a = 0; a < na; ++a) sum += x[nz + a * nz + z];
-      const Scalar base = x[z] - sum * inv;
-      for (int a = 0; a < na; ++a) y[a * nz + z] = base + x[nz + a * nz + z];
+    // Per atom z, sum_a A(a, z) in action order; z innermost (independent
+    // outputs) so the loops vectorise without reordering any sum.
+    for (int z = 0; z < nz; ++z) sum[z] = 0;
+    for (int a = 0; a < na; ++a) {
+      for (int z = 0; z < nz; ++z) sum[z] += x[nz + a * nz + z];
+    }
+    for (int a = 0; a < na; ++a) {
+      for (int z = 0; z < nz; ++z) y[a * nz + z] = (x[z] - sum[z] * inv) + x[nz + a * nz + z];
     }
   }
 }
@@ -39,12 +45,12 @@ void DuelingBackward(const QHeadSpec& spec,
   for (Eigen::Index i = 0; i < b; ++i) {
     const Scalar* g = grad_out.col(i).data();
     Scalar* d = grad_in->col(i).data();
-    for (int z = 0; z < nz; ++z) {
-      Scalar sum = 0;
-      for (int a = 0; a < na; ++a) sum += g[a * nz + z];
-      d[z] = sum;
-      const Scalar mean = sum * inv;
-      for (int a = 0; a < na; ++a) d[nz + a * nz + z] = g[a * nz + z] - mean;
+    for (int z = 0; z < nz; ++z) d[z] = 0;
+    for (int a = 0; a < na; ++a) {
+      for (int z = 0; z < nz; ++z) d[z] += g[a * nz + z];
+    }
+    for (int a = 0; a < na; ++a) {
+      for (int z = 0; z < nz; ++z) d[nz + a * nz + z] = g[a * nz + z] - d[z] * inv;
     }
   }
 }
