@@ -7,12 +7,18 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <memory>
+#include <optional>
+#include <span>
 #include <vector>
 
+#include "agents/learner.h"
+#include "agents/q_network.h"
 #include "core/random.h"
 #include "nn/loss.h"
 #include "nn/mlp.h"
 #include "nn/optimizer.h"
+#include "replay/replay_buffer.h"
 
 namespace qpole {
 namespace {
@@ -131,6 +137,80 @@ void BM_AdamStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_AdamStep)->Arg(24)->Arg(64)->Arg(256)->ComputeStatistics("min", Min);
+
+// One update of the DQN family as DqnTrainer::Update runs it, batch 64,
+// 4-64-64 trunk, a hard target network: sample (uniform or prioritised),
+// fresh noise for noisy networks, the loss family's loss, priorities,
+// backward, Adam. Variants: 0 DQN (MSE), 1 dueling, 2 noisy, 3 C51 (51
+// atoms), 4 Rainbow (double Q, prioritised, dueling, noisy, C51; 3-step
+// discounts are stored per transition, so n adds nothing to an update).
+struct FamilyFixture {
+  explicit FamilyFixture(int variant) : rng(7), noise(8), sample_rng(9) {
+    QNetworkSpec spec;
+    spec.trunk = {4, 64, 64};
+    spec.head.num_actions = 2;
+    spec.head.dueling = variant == 1 || variant == 4;
+    spec.noisy = variant == 2 || variant == 4;
+    if (variant >= 3) {
+      spec.head.num_atoms = 51;
+      spec.support = {51, 0.0, 100.0};
+    }
+    online.emplace(spec, InitScheme::kGlorotUniform, rng);
+    target.emplace(*online);
+    adam.emplace(online->num_parameters(), AdamConfig{});
+    if (variant == 4) {
+      replay = std::make_unique<PrioritizedReplay>(10000, 4, 0.5, 1e-6);
+      replay->set_beta(0.4);
+    } else {
+      replay = std::make_unique<UniformReplay>(10000, 4);
+    }
+    std::vector<float> s(4), s2(4);
+    for (int i = 0; i < 10000; ++i) {
+      for (int k = 0; k < 4; ++k) {
+        s[k] = static_cast<float>(rng.Uniform(-2, 2));
+        s2[k] = static_cast<float>(rng.Uniform(-2, 2));
+      }
+      replay->Add(s, static_cast<int>(rng.UniformInt(2)), 1.0f, s2, rng.Bernoulli(0.05),
+                  0.99f);
+    }
+    nets = {&*online, &*target, variant == 4};
+    distributional = variant >= 3;
+    batch.Resize(kBatch, 4);
+  }
+
+  double Update() {
+    replay->Sample(kBatch, sample_rng, &batch);
+    online->ResampleNoise(noise);
+    target->ResampleNoise(noise);
+    const double loss = distributional
+                            ? CategoricalLoss(batch, nets, &scratch)
+                            : ExpectedTdLoss(batch, nets, LossKind::kMse, kBatch, false,
+                                             &scratch);
+    replay->UpdatePriorities(batch.indices,
+                             std::span<const float>(scratch.priority.data(), kBatch));
+    online->Backward(scratch.grad_out);
+    adam->Step(online->parameters(), online->gradients());
+    return loss;
+  }
+
+  Pcg64 rng, noise, sample_rng;
+  std::optional<QNetwork> online, target;
+  std::optional<Adam<float>> adam;
+  std::unique_ptr<ReplayBuffer> replay;
+  UpdateNets nets;
+  bool distributional = false;
+  ReplayBatch batch;
+  LearnerScratch scratch;
+};
+
+void BM_FamilyUpdate(benchmark::State& state) {
+  FamilyFixture f(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(f.Update());
+  state.SetItemsProcessed(state.iterations());
+  static const char* kNames[] = {"DQN", "dueling", "noisy", "C51", "Rainbow"};
+  state.SetLabel(kNames[state.range(0)]);
+}
+BENCHMARK(BM_FamilyUpdate)->DenseRange(0, 4)->ComputeStatistics("min", Min);
 
 void BM_GreedyAction(benchmark::State& state) {
   Pcg64 rng(3);

@@ -64,6 +64,16 @@ BENCHMARK(BM_DdqnReportPreset)->Arg(0)->Unit(benchmark::kMillisecond)->Iteration
 void BM_TunedDdqnToSolve(benchmark::State& state) { RunDqn(state, "tuned/ddqn.toml"); }
 BENCHMARK(BM_TunedDdqnToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
 
+// The Rainbow family's presets until their periodic evaluation scores 500
+// (or the step budget ends), seeds 0-4; wall time includes the periodic
+// evaluations.
+void BM_TunedRainbowToSolve(benchmark::State& state) { RunDqn(state, "tuned/rainbow.toml"); }
+BENCHMARK(BM_TunedRainbowToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+void BM_TunedC51ToSolve(benchmark::State& state) { RunDqn(state, "tuned/c51.toml"); }
+BENCHMARK(BM_TunedC51ToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+void BM_TunedDuelingToSolve(benchmark::State& state) { RunDqn(state, "tuned/dueling.toml"); }
+BENCHMARK(BM_TunedDuelingToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
+
 }  // namespace
 }  // namespace qpole
 

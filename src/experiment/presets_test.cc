@@ -49,12 +49,14 @@ TEST(Presets, SeedPresetsHoldTheReportsValues) {
 // evaluation mean of at least 475 over 100 episodes (CartPole-v1, the run's
 // eval seed) in at least 4 of the 5 fixed seeds 0-4, using the network kept
 // by periodic evaluation. No retries.
-TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
+// How many of the fixed seeds 0-4 a tuned preset solves: greedy mean >= 475
+// over 100 episodes (CartPole-v1, the run's eval seed) of the network kept
+// by periodic evaluation. No retries.
+int SolvedOfFiveSeeds(const std::string& preset, std::string* results) {
   BoundRunConfig bound;
-  bound.Load(kConfigs / "tuned" / "ddqn.toml", {});
+  bound.Load(kConfigs / "tuned" / preset, {});
   const RunConfig& rc = bound.config();
   int solved = 0;
-  std::string results;
   for (uint64_t seed = 0; seed < 5; ++seed) {
     DqnTrainer t(rc.dqn, rc.env, seed);
     while (!t.Finished()) t.RunEpisode();
@@ -63,10 +65,17 @@ TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
     EvalResult r = EvaluatePolicy(
         [&](const Observation& o) { return t.BestGreedyAction(o); }, eval_env, 100,
         static_cast<uint64_t>(rc.eval.seed));
-    results += " " + std::to_string(r.mean);
+    *results += " " + std::to_string(r.mean);
     if (r.mean >= 475.0) ++solved;
   }
-  EXPECT_GE(solved, 4) << "greedy means over 100 episodes:" << results;
+  return solved;
+}
+
+// Issue 3's learning test: the tuned Double DQN preset.
+TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
+  std::string results;
+  EXPECT_GE(SolvedOfFiveSeeds("ddqn.toml", &results), 4)
+      << "greedy means over 100 episodes:" << results;
 }
 
 }  // namespace
