@@ -55,8 +55,14 @@ double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
   const Eigen::Index b = batch.batch_size();
   // 1. The evaluator's next-state distributions and expected values; under
   //    double Q the learner's expected values pick a*.
-  nets.evaluator->QValues(batch.next_obs, &s->next_eval, &s->next_probs);
-  if (nets.double_q) learner.QValues(batch.next_obs, &s->next_select);
+  //    Under double Q only a*'s distribution of the evaluator is needed: its
+  //    logits are turned into probabilities below, one action per sample.
+  if (nets.double_q) {
+    learner.QValues(batch.next_obs, &s->next_select);
+    nets.evaluator->Predict(batch.next_obs, &s->next_probs);
+  } else {
+    nets.evaluator->QValues(batch.next_obs, &s->next_eval, &s->next_probs);
+  }
   const Eigen::MatrixXf& select = nets.double_q ? s->next_select : s->next_eval;
   // 2. Target distributions: Phi(r + discount z) of the evaluator's a*
   //    (terminal: discount 0, all mass at r).
@@ -69,8 +75,9 @@ double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
     }
     const float discount = (1.0f - batch.terminated(i)) * batch.discounts(i);
     float* m = s->target_dist.col(i).data();
-    ProjectDistribution<float>(spec.support, batch.rewards(i), discount,
-                               s->next_probs.col(i).data() + best * nz, m);
+    float* p = s->next_probs.col(i).data() + best * nz;
+    if (nets.double_q) Softmax(p, nz, p);
+    ProjectDistribution<float>(spec.support, batch.rewards(i), discount, p, m);
     s->y(i) = ExpectedValue<float>(spec.support, m);
   }
   // 3. Weighted cross-entropy of the learner's distribution of (s, a),
