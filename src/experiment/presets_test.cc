@@ -1,5 +1,5 @@
 // Every shipped config parses and validates, and the tuned Double DQN preset
-// solves CartPole-v1.
+// and the Rainbow preset solve CartPole-v1.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -75,6 +75,14 @@ int SolvedOfFiveSeeds(const std::string& preset, std::string* results) {
 TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
   std::string results;
   EXPECT_GE(SolvedOfFiveSeeds("ddqn.toml", &results), 4)
+      << "greedy means over 100 episodes:" << results;
+}
+
+// Issue 7's learning test: the Rainbow preset (all six components). Measured
+// kept-network means on seeds 0-4: 500, 500, 500, 494.2, 500. No retries.
+TEST(Presets, TunedRainbowSolvesCartPoleInFourOfFiveSeeds) {
+  std::string results;
+  EXPECT_GE(SolvedOfFiveSeeds("rainbow.toml", &results), 4)
       << "greedy means over 100 episodes:" << results;
 }
 
