@@ -1,7 +1,8 @@
 # nn: the multilayer perceptron, losses and optimisers of the DQN agents.
 # Everything is compiled for baseline x86-64 except the kernels in kernels/,
 # one translation unit per instruction set, chosen at run time (kernel.h).
-add_library(qpole_nn mlp.cc optimizer.cc kernel.cc kernels/gemm_generic.cc)
+add_library(qpole_nn mlp.cc optimizer.cc kernel.cc kernels/gemm_generic.cc
+            noisy_mlp.cc q_head.cc categorical.cc)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   target_sources(qpole_nn PRIVATE kernels/gemm_avx2.cc kernels/gemm_avx512.cc)
   set_source_files_properties(kernels/gemm_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
@@ -22,3 +23,6 @@ set_source_files_properties(optimizer.cc PROPERTIES COMPILE_OPTIONS -fno-math-er
 qpole_test(mlp_test SOURCES mlp_test.cc LIBS qpole_nn)
 qpole_test(loss_test SOURCES loss_test.cc LIBS qpole_nn)
 qpole_test(optimizer_test SOURCES optimizer_test.cc LIBS qpole_nn)
+qpole_test(noisy_mlp_test SOURCES noisy_mlp_test.cc LIBS qpole_nn)
+qpole_test(q_head_test SOURCES q_head_test.cc LIBS qpole_nn)
+qpole_test(categorical_test SOURCES categorical_test.cc LIBS qpole_nn)
