@@ -412,4 +412,75 @@ AggregateResult AggregateStudy(const fs::path& dir, const AggregateOptions& opti
   return result;
 }
 
+EvalCurve ReadEvalCurve(const fs::path& file) {
+  const std::string text = ReadFile(file);
+  const std::string where = "'" + file.string() + "'";
+  size_t pos = text.find('\n');
+  if (pos == std::string::npos || text.compare(0, pos, "env_steps,episodes,eval_mean,eval_std") != 0) {
+    throw Error(where + ": expected the header 'env_steps,episodes,eval_mean,eval_std'");
+  }
+  EvalCurve c;
+  ++pos;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string row = text.substr(pos, end - pos);
+    pos = end + 1;
+    if (row.empty()) continue;
+    const size_t c1 = row.find(','), c2 = c1 == std::string::npos ? c1 : row.find(',', c1 + 1);
+    const size_t c3 = c2 == std::string::npos ? c2 : row.find(',', c2 + 1);
+    double steps = 0, mean = 0;
+    const bool ok =
+        c3 != std::string::npos &&
+        std::from_chars(row.data(), row.data() + c1, steps).ptr == row.data() + c1 &&
+        std::from_chars(row.data() + c2 + 1, row.data() + c3, mean).ptr == row.data() + c3;
+    if (!ok) throw Error(where + ": malformed row '" + row + "'");
+    c.env_steps.push_back(steps);
+    c.mean.push_back(mean);
+  }
+  return c;
+}
+
+EvalGrid CommonEvalGrid(const std::vector<EvalCurve>& runs) {
+  EvalGrid g;
+  if (runs.empty()) return g;
+  size_t n = runs[0].env_steps.size();
+  for (const EvalCurve& r : runs) n = std::min(n, r.env_steps.size());
+  size_t common = 0;
+  while (common < n && std::all_of(runs.begin(), runs.end(), [&](const EvalCurve& r) {
+           return r.env_steps[common] == runs[0].env_steps[common];
+         })) {
+    ++common;
+  }
+  g.grid.assign(runs[0].env_steps.begin(), runs[0].env_steps.begin() + common);
+  for (const EvalCurve& r : runs) g.values.emplace_back(r.mean.begin(), r.mean.begin() + common);
+  return g;
+}
+
+double EvalCurveAuc(const EvalCurve& curve) {
+  if (curve.mean.empty()) return std::numeric_limits<double>::quiet_NaN();
+  return Mean(curve.mean);
+}
+
+CurveBand IqmBand(const std::vector<std::vector<double>>& curves,
+                  const BootstrapOptions& bootstrap) {
+  QPOLE_CHECK(!curves.empty());
+  const size_t length = curves[0].size();
+  CurveBand band;
+  std::vector<double> column(curves.size());
+  for (size_t i = 0; i < length; ++i) {
+    for (size_t r = 0; r < curves.size(); ++r) {
+      QPOLE_CHECK_EQ(curves[r].size(), length);
+      column[r] = curves[r][i];
+    }
+    BootstrapOptions b = bootstrap;
+    b.stream_index = bootstrap.stream_index + i;
+    const Estimate e = StratifiedBootstrapCi(column, Aggregate::kInterquartileMean, b);
+    band.mean.push_back(e.point);
+    band.lower.push_back(e.lower);
+    band.upper.push_back(e.upper);
+  }
+  return band;
+}
+
 }  // namespace qpole

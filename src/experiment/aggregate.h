@@ -104,6 +104,43 @@ struct AggregateResult {
 AggregateResult AggregateStudy(const std::filesystem::path& dir,
                                const AggregateOptions& options = {});
 
+// ---------------------------------------------------------------------------
+// Learning curves from periodic greedy evaluations (dqn.eval_every).
+
+// One run's periodic evaluations (its eval.csv: env_steps, episodes,
+// eval_mean, eval_std), in file order.
+struct EvalCurve {
+  std::vector<double> env_steps;  // env steps trained when evaluated
+  std::vector<double> mean;       // mean greedy return of that evaluation
+};
+
+// Reads `file` (an eval.csv). Throws Error naming the file when it cannot be
+// read, lacks a column or holds a non-number.
+EvalCurve ReadEvalCurve(const std::filesystem::path& file);
+
+// Curves of several runs on their common env-step grid: the longest prefix
+// of evaluations taken at the same env steps in every run (runs of one
+// config evaluate at every multiple of eval_every, so only the last ones past
+// the step budget can differ). grid[i] is an env-step count; values[r][i] run
+// r's evaluation there.
+struct EvalGrid {
+  std::vector<double> grid;
+  std::vector<std::vector<double>> values;  // runs x grid
+};
+EvalGrid CommonEvalGrid(const std::vector<EvalCurve>& runs);
+
+// Area under an evaluation curve divided by its length: the mean of its
+// evaluations (they are equally spaced in env steps). NaN for no evaluation.
+double EvalCurveAuc(const EvalCurve& curve);
+
+// Per grid index, the interquartile mean across runs with a stratified
+// bootstrap percentile interval (experiment/stats.h, Agarwal et al. 2021),
+// index i drawn from stream bootstrap.stream_index + i. Returned in
+// CurveBand's fields (mean = the IQM). REQUIRES: !curves.empty(), all curves
+// of one length.
+CurveBand IqmBand(const std::vector<std::vector<double>>& curves,
+                  const BootstrapOptions& bootstrap);
+
 }  // namespace qpole
 
 #endif  // QPOLE_EXPERIMENT_AGGREGATE_H_

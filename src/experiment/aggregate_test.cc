@@ -220,5 +220,62 @@ TEST_F(AggregateTest, MissingNonStandardMetricAndMissingStudyAreErrors) {
   EXPECT_FALSE(fs::exists(dir_ / "summary.json"));
 }
 
+TEST(EvalCurveTest, ReadsEvalCsvAndRefusesMalformedFiles) {
+  const fs::path file = fs::temp_directory_path() /
+                        ("qpole_eval_curve_test_" + std::to_string(::getpid()) + ".csv");
+  WriteFileAtomic(file, "env_steps,episodes,eval_mean,eval_std\n500,10,21.5,3\n1000,14,500,0\n");
+  const EvalCurve c = ReadEvalCurve(file);
+  EXPECT_EQ(c.env_steps, (std::vector<double>{500, 1000}));
+  EXPECT_EQ(c.mean, (std::vector<double>{21.5, 500}));
+  EXPECT_DOUBLE_EQ(EvalCurveAuc(c), 260.75);
+  EXPECT_TRUE(std::isnan(EvalCurveAuc(EvalCurve{})));
+  WriteFileAtomic(file, "env_steps,episodes,eval_mean,eval_std\n500,10,x,3\n");
+  try {
+    ReadEvalCurve(file);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("malformed row '500,10,x,3'"), std::string::npos);
+  }
+  WriteFileAtomic(file, "steps,mean\n1,2\n");
+  EXPECT_THROW(ReadEvalCurve(file), Error);
+  fs::remove(file);
+}
+
+TEST(EvalCurveTest, CommonGridIsTheSharedPrefix) {
+  // The third run stopped early; the second evaluated at 3100 past the budget.
+  EvalCurve a{{1000, 2000, 3000}, {10, 20, 30}};
+  EvalCurve b{{1000, 2000, 3100}, {11, 21, 31}};
+  EvalCurve c{{1000, 2000, 3000, 4000}, {12, 22, 32, 42}};
+  EvalGrid g = CommonEvalGrid({a, b, c});
+  EXPECT_EQ(g.grid, (std::vector<double>{1000, 2000}));
+  ASSERT_EQ(g.values.size(), 3u);
+  EXPECT_EQ(g.values[2], (std::vector<double>{12, 22}));
+  g = CommonEvalGrid({a, c});
+  EXPECT_EQ(g.grid, (std::vector<double>{1000, 2000, 3000}));
+  EXPECT_TRUE(CommonEvalGrid({}).grid.empty());
+}
+
+TEST(EvalCurveTest, IqmBandIsThePerStepIqmWithABootstrapInterval) {
+  // 8 runs at 2 steps: at step 0 the values 1..8 (IQM of the middle four:
+  // 4.5); at step 1 all equal (no spread: a zero-width band).
+  std::vector<std::vector<double>> runs;
+  for (int r = 1; r <= 8; ++r) runs.push_back({double(r), 7.0});
+  runs[0][0] = 1000;  // an outlier the IQM ignores: values 2..8 and 1000
+  BootstrapOptions b;
+  b.seed = 5;
+  const CurveBand band = IqmBand(runs, b);
+  ASSERT_EQ(band.mean.size(), 2u);
+  EXPECT_DOUBLE_EQ(band.mean[0], InterquartileMean(std::vector<double>{2, 3, 4, 5, 6, 7, 8, 1000}));
+  EXPECT_LT(band.lower[0], band.mean[0]);
+  EXPECT_GT(band.upper[0], band.mean[0]);
+  EXPECT_LT(band.upper[0], 1000.0);
+  EXPECT_EQ(band.lower[1], 7.0);
+  EXPECT_EQ(band.upper[1], 7.0);
+  // Deterministic for a seed.
+  const CurveBand again = IqmBand(runs, b);
+  EXPECT_EQ(again.lower, band.lower);
+  EXPECT_EQ(again.upper, band.upper);
+}
+
 }  // namespace
 }  // namespace qpole

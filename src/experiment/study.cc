@@ -197,11 +197,12 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   s.file_ = file;
   s.quick_ = options.quick;
   for (const auto& [k, v] : doc) {
-    static const std::vector<std::string> tables = {"study", "set", "axes", "quick"};
+    static const std::vector<std::string> tables = {"study", "set", "axes", "quick",
+                                                    "variants"};
     std::string key(k.str());
     if (std::find(tables.begin(), tables.end(), key) == tables.end()) {
       std::string msg = f + ": unknown table or key '" + key +
-                        "': a study file has [study], [set], [axes] and [quick]";
+                        "': a study file has [study], [set], [axes], [quick] and [variants]";
       std::string near = NearestKey(key, tables);
       if (!near.empty()) msg += "; did you mean [" + near + "]?";
       throw Error(msg);
@@ -350,6 +351,37 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   read_settings("set");
   if (options.quick) read_settings("quick");
 
+  if (const toml::table* variants = doc["variants"].as_table()) {
+    // Each variant name = { keys }, in file order.
+    std::vector<std::pair<std::string, const toml::node*>> named;
+    for (const auto& [k, v] : *variants) named.emplace_back(std::string(k.str()), &v);
+    std::stable_sort(named.begin(), named.end(), [](const auto& a, const auto& b) {
+      const auto& sa = a.second->source().begin;
+      const auto& sb = b.second->source().begin;
+      return sa.line != sb.line ? sa.line < sb.line : sa.column < sb.column;
+    });
+    StudyAxis axis{kVariantAxis, {}, {}};
+    for (const auto& [name, node] : named) {
+      const std::string where = f + ":" + std::to_string(node->source().begin.line);
+      if (!ValidName(name)) {
+        throw Error(where + ": variant '" + name + "' must be a plain name of [A-Za-z0-9_.-]");
+      }
+      const toml::table* keys = node->as_table();
+      if (!keys) {
+        throw Error(where + ": variant '" + name +
+                    "' must be a table of config keys, e.g. { \"dqn.n_step\" = 3 } ({} for none)");
+      }
+      std::vector<std::pair<std::string, std::string>> settings;
+      for (const Leaf& leaf : LeavesInFileOrder(*keys)) {
+        CheckConfigKey(schema, leaf.key, Where(file, leaf), "variants");
+        settings.emplace_back(leaf.key, TomlText(*leaf.node, Where(file, leaf)));
+      }
+      axis.values.push_back(QuoteToml(name));
+      axis.variant_settings.push_back(std::move(settings));
+    }
+    if (!axis.values.empty()) s.axes_.push_back(std::move(axis));
+  }
+
   if (const toml::table* axes = doc["axes"].as_table()) {
     for (const Leaf& leaf : LeavesInFileOrder(*axes)) {
       const std::string where = Where(file, leaf);
@@ -365,7 +397,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
       if (values->empty()) {
         throw Error(where + ": axis '" + leaf.key + "' is empty: give at least one value");
       }
-      StudyAxis axis{leaf.key, {}};
+      StudyAxis axis{leaf.key, {}, {}};
       for (const toml::node& v : *values) axis.values.push_back(TomlText(v, where));
       for (size_t i = 0; i < axis.values.size(); ++i) {
         for (size_t j = 0; j < i; ++j) {
@@ -379,6 +411,10 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   }
 
   // The grid.
+  auto named_variant = [](const StudyAxis& axis, size_t i) {
+    const std::string& quoted = axis.values[i];  // a ValidName: no escapes
+    return quoted.substr(1, quoted.size() - 2);
+  };
   std::vector<size_t> sizes;
   for (const StudyAxis& a : s.axes_) sizes.push_back(a.values.size());
   std::vector<std::vector<size_t>> grid = ExpandGrid(sizes);
@@ -388,8 +424,14 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
     point.id = PaddedIndex('p', p, grid.size(), 2);
     point.value_index = grid[p];
     for (size_t a = 0; a < s.axes_.size(); ++a) {
-      point.values.push_back(s.axes_[a].values[grid[p][a]]);
-      point.label += (a ? ", " : "") + s.axes_[a].key + "=" + point.values.back();
+      const StudyAxis& axis = s.axes_[a];
+      point.values.push_back(axis.values[grid[p][a]]);
+      point.label += a ? ", " : "";
+      if (axis.is_variant()) {
+        point.label += named_variant(axis, grid[p][a]);
+      } else {
+        point.label += axis.key + "=" + point.values.back();
+      }
     }
     if (point.label.empty()) point.label = "base";
     s.points_.push_back(std::move(point));
@@ -436,7 +478,13 @@ void Study::ApplyPoint(size_t point, BoundRunConfig& bound) const {
   }
   const StudyPoint& p = points_[point];
   for (size_t a = 0; a < axes_.size(); ++a) {
-    schema.ApplyToml(axes_[a].key + " = " + p.values[a], f);
+    if (axes_[a].is_variant()) {
+      for (const auto& [key, text] : axes_[a].variant_settings[p.value_index[a]]) {
+        schema.ApplyToml(key + " = " + text, f);
+      }
+    } else {
+      schema.ApplyToml(axes_[a].key + " = " + p.values[a], f);
+    }
   }
 }
 

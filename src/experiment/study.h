@@ -24,6 +24,10 @@
 //   [quick]                           # config keys applied only with --quick
 //   tabular.episodes = 300
 //
+//   [variants]                        # named points that are no product of
+//   base = {}                         # axes (an ablation): name = { config
+//   double = { "dqn.double_q" = "target" }  # keys }, in file order
+//
 // Keys may be quoted ("tabular.alpha") or dotted (tabular.alpha); both name
 // the same config key. Axes are taken in the order they appear in the file
 // (toml++ sorts a table's keys, so the order comes from each value's source
@@ -32,10 +36,15 @@
 // point. Each value is applied as TOML text through the run config's Schema,
 // so it may be anything a config key takes (number, string, list).
 //
+// Variants form one more axis, named "variant" and taken before (slower
+// than) every [axes] axis; its values are the variant names ([A-Za-z0-9_.-]+)
+// and a point of variant v applies v's keys where an axis would apply its
+// value. Its label part is the bare name ("rainbow", not variant="rainbow").
+//
 // The config of a run is built in this order: the base file, then
 // output.figures = false (so sweeps draw no per-run figures unless [set] turns
-// them on), then [set], then [quick] (with --quick), then the point's axis
-// values, then run.seed. run.seed may not appear in [set], [quick] or [axes].
+// them on), then [set], then [quick] (with --quick), then the point's variant
+// keys and axis values, then run.seed. run.seed may not appear in [set], [quick] or [axes].
 //
 // Seeds. Runs are numbered seed-major: run index = seed_index * points +
 // point, so adding seeds only appends runs. With `seeds = N` the run seed is
@@ -63,7 +72,14 @@ namespace qpole {
 struct StudyAxis {
   std::string key;                  // dotted config key, e.g. "tabular.alpha"
   std::vector<std::string> values;  // TOML text of each value: "0.5", "[20, 50]"
+  // The variant axis (key kVariantAxis, values the quoted names): per value,
+  // the (config key, TOML text) pairs it applies. Empty for a grid axis.
+  std::vector<std::vector<std::pair<std::string, std::string>>> variant_settings;
+  bool is_variant() const { return !variant_settings.empty(); }
 };
+
+// The key of the axis that [variants] makes.
+inline constexpr char kVariantAxis[] = "variant";
 
 // One grid point: one value of each axis.
 struct StudyPoint {
@@ -113,7 +129,8 @@ class Study {
   // name or base, a base file that does not exist, seeds = 0 (or neither
   // seeds nor seed_list), an empty axis, an unknown config key (suggesting
   // the nearest), a value a key does not accept, run.seed set by the study,
-  // or a metric name that looks like a typo of a standard one.
+  // a metric name that looks like a typo of a standard one, or a variant
+  // that is not an inline table or has an invalid name.
   static Study Load(const std::filesystem::path& file,
                     const StudyOptions& options = {});
 

@@ -112,6 +112,45 @@ TEST_F(StudyTest, AxesInFileOrderAndProductOfPoints) {
   EXPECT_FALSE(bound.config().output.figures);  // sweeps' default
 }
 
+TEST_F(StudyTest, VariantsAreNamedPointsInFileOrderBeforeTheAxes) {
+  // "slow" before "fast" in the file: toml++ would iterate "fast" first.
+  Study s = Study::Load(Write("s.toml", Header() +
+                                            "[variants]\n"
+                                            "slow = { \"tabular.alpha\" = 0.01 }\n"
+                                            "fast = { tabular.alpha = 0.9, tabular.gamma = 0.5 }\n"
+                                            "plain = {}\n"
+                                            "[axes]\n"
+                                            "tabular.epsilon_min = [0.1, 0.2]\n"));
+  ASSERT_EQ(s.axes().size(), 2u);
+  EXPECT_EQ(s.axes()[0].key, kVariantAxis);
+  EXPECT_TRUE(s.axes()[0].is_variant());
+  EXPECT_FALSE(s.axes()[1].is_variant());
+  EXPECT_EQ(s.axes()[0].values, (std::vector<std::string>{"\"slow\"", "\"fast\"", "\"plain\""}));
+  ASSERT_EQ(s.points().size(), 6u);
+  EXPECT_EQ(s.points()[3].label, "fast, tabular.epsilon_min=0.2");
+  EXPECT_EQ(s.points()[4].label, "plain, tabular.epsilon_min=0.1");
+  BoundRunConfig fast, plain, slow;
+  s.BuildRunConfig(3, fast);
+  EXPECT_DOUBLE_EQ(fast.config().tabular.alpha, 0.9);
+  EXPECT_DOUBLE_EQ(fast.config().tabular.gamma, 0.5);
+  EXPECT_DOUBLE_EQ(fast.config().tabular.epsilon_min, 0.2);
+  s.BuildRunConfig(4, plain);  // the base's values
+  EXPECT_DOUBLE_EQ(plain.config().tabular.alpha, 0.1);
+  EXPECT_DOUBLE_EQ(plain.config().tabular.gamma, 0.95);
+  s.BuildRunConfig(0, slow);
+  EXPECT_DOUBLE_EQ(slow.config().tabular.alpha, 0.01);
+
+  EXPECT_NE(LoadError(Header() + "[variants]\nx = 3\n").find("variant 'x' must be a table"),
+            std::string::npos);
+  EXPECT_NE(LoadError(Header() + "[variants]\n\"a b\" = {}\n").find("plain name"),
+            std::string::npos);
+  const std::string typo = LoadError(Header() + "[variants]\nx = { tabular.alpah = 0.5 }\n");
+  EXPECT_NE(typo.find("unknown config key 'tabular.alpah' in [variants]"), std::string::npos)
+      << typo;
+  EXPECT_NE(LoadError(Header() + "[variants]\nx = { tabular.alpha = 5.0 }\n").find("point p00"),
+            std::string::npos);
+}
+
 TEST_F(StudyTest, SetQuickListValuesAndStrings) {
   const std::string text = Header("seeds = 4\nquick_seeds = 1\n") +
                            "[set]\n"

@@ -204,7 +204,7 @@ std::vector<Claim> LoadClaims(const fs::path& file) {
   if (!arr) throw Error(fname + ": no [[claim]]");
   static const std::set<std::string> kKeys = {
       "id",    "text",  "figure", "study",     "metric",    "better",     "kind",
-      "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note"};
+      "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note", "among"};
   std::vector<Claim> claims;
   std::set<std::string> ids;
   for (size_t i = 0; i < arr->size(); ++i) {
@@ -269,6 +269,25 @@ std::vector<Claim> LoadClaims(const fs::path& file) {
     c.ratio_high = num("ratio_high", c.ratio);
     c.threshold = num("threshold", 0.0);
     c.note = str("note", false);
+    if (const toml::node* n = t->get("among")) {
+      const toml::array* a = n->as_array();
+      if (!a || a->size() < 2) {
+        throw Error(where + ": 'among' must be a list of at least two points, e.g. among = "
+                    "[{ variant = \"a\" }, { variant = \"b\" }]");
+      }
+      for (const toml::node& e : *a) {
+        const toml::table* sel = e.as_table();
+        if (!sel || sel->empty()) {
+          throw Error(where + ": each point of 'among' must be a non-empty table of config keys");
+        }
+        SettingValues v;
+        FlattenSelector(*sel, "", v, where);
+        c.among.push_back(std::move(v));
+      }
+      if (c.kind != ClaimKind::kBest && c.kind != ClaimKind::kWorst) {
+        throw Error(where + ": 'among' is for kind best or worst");
+      }
+    }
     const bool needs_point = c.kind != ClaimKind::kAbove;
     const bool needs_other = c.kind == ClaimKind::kBetter || c.kind == ClaimKind::kRatio;
     if (needs_point && c.point.empty()) throw Error(where + ": this kind needs 'point'");
@@ -462,14 +481,46 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
         f.reason = "study '" + claim.study + "' has only one point";
         return f;
       }
+      // The compared points: `among` (with `point`), else all, in study order.
+      std::vector<size_t> compared;
+      std::string left_out;
+      if (claim.among.empty()) {
+        for (size_t i = 0; i < study->points.size(); ++i) compared.push_back(i);
+      } else {
+        // A point of `among` that the study lacks (e.g. a component not yet
+        // in its variants) is left out, and the verdict says so.
+        std::vector<bool> in(study->points.size(), false);
+        in[*p] = true;
+        for (const SettingValues& sel : claim.among) {
+          if (auto q = study->FindPoint(sel)) {
+            in[*q] = true;
+          } else {
+            left_out += (left_out.empty() ? "" : ", ") + describe(sel);
+          }
+        }
+        for (size_t i = 0; i < in.size(); ++i) {
+          if (in[i]) compared.push_back(i);
+        }
+        if (compared.size() < 2) {
+          f.reason = "no point of 'among' is in study '" + claim.study + "'";
+          return f;
+        }
+      }
       std::vector<PointSample> all;
-      for (size_t i = 0; i < study->points.size(); ++i) {
+      size_t index = 0;
+      for (size_t i : compared) {
         auto s = sample(i);
         if (!s) return f;
+        if (i == *p) index = all.size();
         all.push_back(*s);
       }
-      return claim.kind == ClaimKind::kBest ? JudgeBest(all, *p, claim.higher_is_better, b)
-                                            : JudgeWorst(all, *p, claim.higher_is_better, b);
+      Finding judged = claim.kind == ClaimKind::kBest
+                           ? JudgeBest(all, index, claim.higher_is_better, b)
+                           : JudgeWorst(all, index, claim.higher_is_better, b);
+      if (!left_out.empty()) {
+        judged.reason += " (not in the study, so not compared: " + left_out + ")";
+      }
+      return judged;
     }
     case ClaimKind::kBetter:
     case ClaimKind::kRatio: {

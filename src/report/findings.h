@@ -59,6 +59,10 @@ struct Claim {
   ClaimKind kind = ClaimKind::kBest;
   SettingValues point;  // best/worst/above: the point; better/ratio: the first
   SettingValues other;  // better/ratio: the second point
+  // best/worst: the points `point` is compared with (it is one of them or
+  // added); empty = every point of the study. Those the study lacks are left
+  // out of the comparison, and the verdict's reason names them.
+  std::vector<SettingValues> among;
   double ratio = 2.0, ratio_low = 2.0, ratio_high = 2.0;  // ratio
   double threshold = 0.0;                                 // above
   std::string note;
@@ -67,7 +71,8 @@ struct Claim {
 // Reads a claims file. Throws Error naming the file, the claim and the key
 // for invalid TOML, an unknown key, a missing id/text/study/metric/kind, a
 // duplicate id, an unknown kind or `better`, a kind that lacks `point` or
-// `other`, or a ratio range that does not hold ratio_low <= ratio <=
+// `other`, `among` on a kind other than best/worst or with fewer than two
+// points, or a ratio range that does not hold ratio_low <= ratio <=
 // ratio_high with ratio_low > 0.
 std::vector<Claim> LoadClaims(const std::filesystem::path& file);
 

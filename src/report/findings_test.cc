@@ -348,6 +348,12 @@ TEST(ShippedClaimsTest, EveryClaimSelectsPointsOfAShippedStudy) {
       PointData pt;
       pt.index = p;
       pt.config = ParseConfigValues(study.PointConfig(p));
+      pt.axes = nlohmann::ordered_json::object();
+      for (size_t a = 0; a < study.axes().size(); ++a) {
+        if (!study.axes()[a].is_variant()) continue;
+        const std::string& quoted = study.points()[p].values[a];
+        pt.axes[study.axes()[a].key] = quoted.substr(1, quoted.size() - 2);
+      }
       d.points.push_back(pt);
     }
     if (!c.point.empty()) {
@@ -356,6 +362,11 @@ TEST(ShippedClaimsTest, EveryClaimSelectsPointsOfAShippedStudy) {
     if (!c.other.empty()) {
       EXPECT_TRUE(d.FindPoint(c.other).has_value());
     }
+    // `among` may name variants a study does not have yet (they are left
+    // out and named in the verdict), but at least one other point is there.
+    size_t among = 0;
+    for (const SettingValues& sel : c.among) among += d.FindPoint(sel).has_value() ? 1 : 0;
+    if (!c.among.empty()) EXPECT_GE(among, 2u);
   }
 }
 

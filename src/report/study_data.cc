@@ -136,7 +136,16 @@ std::optional<size_t> StudyData::FindPoint(const SettingValues& selector) const 
     bool all = true;
     for (const auto& [key, value] : selector) {
       auto it = points[p].config.find(key);
-      if (it == points[p].config.end() || !(it->second == value)) {
+      if (it == points[p].config.end()) {
+        const Json& axes = points[p].axes;
+        if (axes.is_object() && axes.contains(key) &&
+            SettingValue::FromJson(axes.at(key)) == value) {
+          continue;
+        }
+        all = false;
+        break;
+      }
+      if (!(it->second == value)) {
         all = false;
         break;
       }
@@ -194,7 +203,13 @@ StudyData LoadStudyData(const fs::path& dir) {
       for (const Json& id : mp.at("runs")) {
         const std::string run = id.get<std::string>();
         point.run_ids.push_back(run);
-        point.run_summaries.push_back(ParseJsonFile(dir / "runs" / run / "summary.json"));
+        Json summary = ParseJsonFile(dir / "runs" / run / "summary.json");
+        const fs::path eval = dir / "runs" / run / "eval.csv";
+        if (fs::exists(eval, ec) && summary.is_object() && !summary.contains("eval_auc")) {
+          const double auc = EvalCurveAuc(ReadEvalCurve(eval));
+          if (std::isfinite(auc)) summary["eval_auc"] = auc;
+        }
+        point.run_summaries.push_back(std::move(summary));
       }
       d.points.push_back(std::move(point));
     }

@@ -49,7 +49,10 @@ struct PointData {
   SettingValues config;          // the point's resolved config
   std::string curve_file;       // relative to the study directory; "" if none
   std::vector<std::string> run_ids;  // finished runs, in seed order
-  // Each finished run's summary.json, parsed, in run_ids order.
+  // Each finished run's summary.json, parsed, in run_ids order. A run with
+  // periodic evaluations (eval.csv) also gets "eval_auc" here: the area under
+  // its evaluation curve divided by its length (experiment/aggregate.h
+  // EvalCurveAuc), a plain metric for figures and claims.
   std::vector<nlohmann::ordered_json> run_summaries;
   // The point's entry of the study's summary.json (metrics with statistics).
   nlohmann::ordered_json summary;
@@ -66,7 +69,8 @@ struct StudyData {
   size_t runs_finished = 0;
 
   // The point whose config has every (key, value) of `selector`, or nullopt
-  // when none or several do.
+  // when none or several do. A key that is no config key is looked up among
+  // the point's axes (e.g. "variant", experiment/study.h).
   std::optional<size_t> FindPoint(const SettingValues& selector) const;
 };
 

@@ -93,6 +93,7 @@ std::string KindName(FigureKind k) {
     case FigureKind::kMetric: return "metric";
     case FigureKind::kTargets: return "targets";
     case FigureKind::kQVsReturn: return "q-vs-return";
+    case FigureKind::kEvalCurves: return "eval-curves";
   }
   return "";
 }
@@ -104,10 +105,18 @@ std::string TwoDigits(size_t i) {
 }
 
 // The value of config key `key` at a point, named by spec.names.
-std::string NamedValue(const StudySpec& spec, const PointData& p, const std::string& key) {
+// A key that is no config key is looked up among the point's axes ("variant").
+std::optional<SettingValue> PointValue(const PointData& p, const std::string& key) {
   auto it = p.config.find(key);
-  if (it == p.config.end()) return "";
-  const std::string v = it->second.ToString();
+  if (it != p.config.end()) return it->second;
+  if (p.axes.is_object() && p.axes.contains(key)) return SettingValue::FromJson(p.axes.at(key));
+  return std::nullopt;
+}
+
+std::string NamedValue(const StudySpec& spec, const PointData& p, const std::string& key) {
+  const std::optional<SettingValue> value = PointValue(p, key);
+  if (!value) return "";
+  const std::string v = value->ToString();
   auto n = spec.names.find(key);
   if (n != spec.names.end()) {
     auto m = n->second.find(v);
@@ -210,6 +219,7 @@ class Drawer {
         case FigureKind::kMetric: Metric(f, base, i); break;
         case FigureKind::kTargets: Targets(f, base); break;
         case FigureKind::kQVsReturn: QVsReturn(f, base, i); break;
+        case FigureKind::kEvalCurves: EvalCurves(f, base, i); break;
       }
     }
     return std::move(out_);
@@ -248,8 +258,9 @@ class Drawer {
   void Curves(const FigureSpec& spec, const std::string& base) {
     const bool steps = spec.x == "env_steps";
     std::vector<std::pair<size_t, CurveData>> curves;
-    for (const PointData& p : study_.points) {
-      if (!p.curve_file.empty()) curves.emplace_back(p.index, ReadCurve(study_, p));
+    for (size_t p : Selected(spec)) {
+      const PointData& pd = study_.points[p];
+      if (!pd.curve_file.empty()) curves.emplace_back(p, ReadCurve(study_, pd));
     }
     if (curves.empty()) return Skip(spec, base, "no finished run yet");
     double y_min = 0, y_max = 1;
@@ -302,6 +313,59 @@ class Drawer {
     Emit(spec, fig, base);
   }
 
+  // The points a figure draws: spec.only's, in its order, else all.
+  std::vector<size_t> Selected(const FigureSpec& spec) const {
+    std::vector<size_t> out;
+    if (spec.only.empty()) {
+      for (const PointData& p : study_.points) out.push_back(p.index);
+      return out;
+    }
+    for (const std::string& label : spec.only) {
+      for (const PointData& p : study_.points) {
+        if (p.label == label) out.push_back(p.index);
+      }
+    }
+    return out;
+  }
+
+  void EvalCurves(const FigureSpec& spec, const std::string& base, size_t figure_index) {
+    Figure fig = Base(spec);
+    fig.legend = LegendPosition::kBottomRight;
+    double y_max = 1, x_max = 0;
+    for (size_t p : Selected(spec)) {
+      const PointData& pd = study_.points[p];
+      std::vector<EvalCurve> runs;
+      for (const std::string& run : pd.run_ids) {
+        const fs::path file = study_.dir / "runs" / run / "eval.csv";
+        std::error_code ec;
+        if (fs::exists(file, ec)) runs.push_back(ReadEvalCurve(file));
+      }
+      if (runs.empty()) continue;
+      EvalGrid g = CommonEvalGrid(runs);
+      if (g.grid.empty()) continue;
+      BootstrapOptions b;
+      b.seed = kFigureBootstrapSeed;
+      b.stream_index = (figure_index << 32) + (static_cast<uint64_t>(p) << 20);
+      const CurveBand band = IqmBand(g.values, b);
+      Series s;
+      s.name = labels_[p] + " (IQM of " + std::to_string(runs.size()) + " seeds)";
+      s.x = g.grid;
+      s.y = band.mean;
+      s.lower = band.lower;
+      s.upper = band.upper;
+      for (double v : s.upper) y_max = std::max(y_max, v);
+      x_max = std::max(x_max, g.grid.back());
+      fig.series.push_back(std::move(s));
+    }
+    if (fig.series.empty()) {
+      return Skip(spec, base, "no run has eval.csv (set dqn.eval_every > 0)");
+    }
+    fig.x_range = AxisRange{0, std::max(1.0, x_max)};
+    fig.y_range = AxisRange{0, std::max(1.0, y_max) * 1.05};
+    AddThresholds(spec, y_max, fig);
+    Emit(spec, fig, base);
+  }
+
   void Metric(const FigureSpec& spec, const std::string& base, size_t figure_index) {
     const Json& axes = study_.study.at("axes");
     std::string axis = spec.axis;
@@ -326,7 +390,8 @@ class Drawer {
     std::vector<std::string> categories;
     double y_max = 0, x_min = 0, x_max = 0;
     bool any = false;
-    for (const PointData& p : study_.points) {
+    for (size_t pi : Selected(spec)) {
+      const PointData& p = study_.points[pi];
       auto est = PointMean(study_, p, spec.metric, (figure_index << 16) + p.index);
       if (!est) continue;
       std::string group;
@@ -607,7 +672,7 @@ ReportConfig LoadReportConfig(const fs::path& file) {
         if (!ft) throw Error(fw + " is not a table");
         check_keys(*ft,
                    {"kind", "number", "title", "x_label", "y_label", "metric", "axis", "log_x",
-                    "per_point", "minmax", "gap", "x", "thresholds"},
+                    "per_point", "minmax", "gap", "x", "thresholds", "only"},
                    fw);
         FigureSpec f;
         const std::string kind = get_str(*ft, "kind", fw, "");
@@ -619,9 +684,12 @@ ReportConfig LoadReportConfig(const fs::path& file) {
           f.kind = FigureKind::kTargets;
         } else if (kind == "q_vs_return") {
           f.kind = FigureKind::kQVsReturn;
+        } else if (kind == "eval_curves") {
+          f.kind = FigureKind::kEvalCurves;
         } else {
           throw Error(fw + ": kind = \"" + kind +
-                      "\" is not one of \"curves\", \"metric\", \"targets\", \"q_vs_return\"");
+                      "\" is not one of \"curves\", \"metric\", \"targets\", \"q_vs_return\", "
+                      "\"eval_curves\"");
         }
         f.number = get_str(*ft, "number", fw, "");
         f.title = get_str(*ft, "title", fw, s.name);
@@ -649,6 +717,15 @@ ReportConfig LoadReportConfig(const fs::path& file) {
             auto v = e.value<double>();
             if (!v) throw Error(fw + ": 'thresholds' must be an array of numbers");
             f.thresholds.push_back(*v);
+          }
+        }
+        if (const toml::node* only = ft->get("only")) {
+          const toml::array* a = only->as_array();
+          if (!a) throw Error(fw + ": 'only' must be a list of point labels (strings)");
+          for (const toml::node& e : *a) {
+            auto v = e.value_exact<std::string>();
+            if (!v) throw Error(fw + ": 'only' must be a list of point labels (strings)");
+            f.only.push_back(*v);
           }
         }
         s.figures.push_back(std::move(f));
@@ -690,7 +767,7 @@ std::vector<std::string> PointLabels(const StudySpec& spec, const StudyData& stu
       if (close == std::string::npos) return sweep_labels;
       label += spec.label.substr(i, open - i);
       const std::string key = spec.label.substr(open + 1, close - open - 1);
-      if (!p.config.count(key)) return sweep_labels;
+      if (!PointValue(p, key)) return sweep_labels;
       label += NamedValue(spec, p, key);
       i = close + 1;
     }

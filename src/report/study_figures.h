@@ -19,6 +19,8 @@ enum class FigureKind {
   kMetric,     // a metric's mean per point with 95% bootstrap error bars
   kTargets,    // DQN target vs Double DQN target per update (targets.csv)
   kQVsReturn,  // greedy Q estimate vs true discounted return per point
+  kEvalCurves, // periodic greedy evaluations (eval.csv) against env steps:
+               // IQM over seeds with a 95% stratified bootstrap band
 };
 
 // One figure of a study (see configs/report.toml for the fields).
@@ -36,6 +38,9 @@ struct FigureSpec {
   bool minmax = false;                      // kCurves: rolling max and min too
   std::string x = "episode";                // kCurves: "episode" | "env_steps"
   std::vector<double> thresholds = {195, 475};  // reference lines (returns)
+  // kCurves, kEvalCurves, kMetric: only these points, in this order, named
+  // by their sweep label (a variant's name); empty = every point.
+  std::vector<std::string> only;
 };
 
 // How one study is shown.
@@ -57,7 +62,8 @@ struct ReportConfig {
 
 // Reads configs/report.toml. Throws Error naming the file, the study and the
 // key for invalid TOML, unknown keys, a missing name, a duplicate study, an
-// unknown figure kind or x, or a censored metric in a metric figure.
+// unknown figure kind or x, a censored metric in a metric figure, or `only`
+// that is not a list of strings.
 ReportConfig LoadReportConfig(const std::filesystem::path& file);
 
 // The spec of a study report.toml does not list: its learning curves.

@@ -1,0 +1,238 @@
+// The figures of a tiny ablation study with [variants] (the Rainbow
+// ablation's shape): its greedy-evaluation curves and per-variant metrics
+// hold exactly the series and categories report.toml asks for, and claims
+// that select variants by name (with `among`) are judged on its runs. Also
+// the overlaid learning curves of a grid study beside its per-point panels.
+#include "report/study_figures.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <fstream>
+#include <set>
+
+#include "core/io.h"
+#include "experiment/aggregate.h"
+#include "experiment/study.h"
+#include "experiment/sweep.h"
+#include "report/findings.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+const fs::path kRoot = QPOLE_SOURCE_DIR;
+
+// The series names of a figure's CSV (plot/figure.h FigureCsv), in order.
+std::vector<std::string> SeriesOf(const fs::path& csv) {
+  std::vector<std::string> out;
+  const std::string text = ReadFile(csv);
+  size_t pos = text.find('\n') + 1;
+  while (pos < text.size()) {
+    const size_t end = text.find('\n', pos);
+    std::string row = text.substr(pos, end - pos);
+    pos = end + 1;
+    std::string name;
+    if (!row.empty() && row[0] == '"') {
+      name = row.substr(1, row.find('"', 1) - 1);
+    } else {
+      name = row.substr(0, row.find(','));
+    }
+    if (out.empty() || out.back() != name) out.push_back(name);
+  }
+  return out;
+}
+
+// Rows of one series: (x, y, lo, hi) as text.
+size_t RowsOf(const fs::path& csv, const std::string& series) {
+  const std::string text = ReadFile(csv);
+  size_t n = 0;
+  for (size_t p = text.find("\n" + series + ","); p != std::string::npos;
+       p = text.find("\n" + series + ",", p + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+class StudyFiguresTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(fs::path(testing::TempDir()) /
+                        ("qpole_study_figures_test_" + std::to_string(getpid())));
+    fs::remove_all(*dir_);
+    fs::create_directories(*dir_);
+    // Four variants of a tiny target-network DQN, 5 seeds (enough for a
+    // verdict), evaluated every 100 env steps over 600 steps.
+    std::ofstream(*dir_ / "abl.toml")
+        << "[study]\nname = \"abl\"\nbase = \"" << (kRoot / "configs/tuned/dqn.toml").string()
+        << "\"\nseeds = 5\nkeep_checkpoints = false\n"
+           "[set]\n\"dqn.total_steps\" = 600\n\"dqn.learning_starts\" = 100\n"
+           "\"dqn.hidden\" = [16]\n\"dqn.stop_at_eval_return\" = 0.0\n"
+           "\"dqn.eval_every\" = 100\n\"dqn.eval_episodes\" = 2\n\"eval.episodes\" = 2\n"
+           "[variants]\n"
+           "base = {}\n"
+           "n_step = { \"dqn.n_step\" = 3 }\n"
+           "rainbow = { \"dqn.n_step\" = 3, \"dqn.double_q\" = \"target\" }\n"
+           "no_n_step = { \"dqn.double_q\" = \"target\" }\n";
+    std::ofstream(*dir_ / "tab.toml")
+        << "[study]\nname = \"tab\"\nbase = \"" << (kRoot / "configs/seed/tabular.toml").string()
+        << "\"\nseeds = 2\nkeep_checkpoints = false\n"
+           "[set]\n\"tabular.episodes\" = 120\n\"eval.episodes\" = 2\n"
+           "[axes]\n\"tabular.alpha\" = [0.1, 0.5, 1.0]\n";
+    for (const char* name : {"abl", "tab"}) {
+      Study s = Study::Load(*dir_ / (std::string(name) + ".toml"));
+      SweepOptions o;
+      o.out_dir = *dir_ / "out" / name;
+      o.jobs = 2;
+      o.progress = false;
+      RunSweep(s, o);
+      AggregateStudy(o.out_dir);
+    }
+    std::ofstream(*dir_ / "report.toml") << R"(
+[[study]]
+name = "abl"
+label = "{variant}"
+[study.names."variant"]
+base = "DQN"
+n_step = "+ 3-step"
+rainbow = "Rainbow"
+no_n_step = "- 3-step"
+[[study.figure]]
+kind = "eval_curves"
+only = ["base", "n_step", "dueling", "rainbow"]
+title = "add one"
+[[study.figure]]
+kind = "eval_curves"
+only = ["rainbow", "no_n_step"]
+title = "remove one"
+[[study.figure]]
+kind = "metric"
+metric = "eval_auc"
+axis = "variant"
+only = ["rainbow", "no_n_step"]
+title = "auc"
+
+[[study]]
+name = "tab"
+label = "α = {tabular.alpha}"
+[[study.figure]]
+kind = "curves"
+title = "overlaid"
+[[study.figure]]
+kind = "curves"
+per_point = true
+title = "panel"
+)";
+    config_ = new ReportConfig(LoadReportConfig(*dir_ / "report.toml"));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete dir_;
+    delete config_;
+  }
+
+  static std::vector<DrawnFigure> Draw(const std::string& name, StudyData* data = nullptr) {
+    StudyData d = LoadStudyData(*dir_ / "out" / name);
+    const StudySpec& spec = *config_->Find(name);
+    std::vector<DrawnFigure> f =
+        DrawStudyFigures(d, spec, PointLabels(spec, d), *dir_ / "figures" / name);
+    if (data) *data = std::move(d);
+    return f;
+  }
+
+  static fs::path* dir_;
+  static ReportConfig* config_;
+};
+fs::path* StudyFiguresTest::dir_ = nullptr;
+ReportConfig* StudyFiguresTest::config_ = nullptr;
+
+TEST_F(StudyFiguresTest, VariantsAreLabelledAndSelectableByName) {
+  StudyData d;
+  Draw("abl", &d);
+  ASSERT_EQ(d.points.size(), 4u);
+  EXPECT_EQ(d.points[2].label, "rainbow");
+  EXPECT_EQ(PointLabels(*config_->Find("abl"), d),
+            (std::vector<std::string>{"DQN", "+ 3-step", "Rainbow", "- 3-step"}));
+  EXPECT_EQ(d.FindPoint(ParseConfigValues("variant = \"no_n_step\"")), std::optional<size_t>(3));
+  EXPECT_EQ(d.FindPoint(ParseConfigValues("variant = \"dueling\"")), std::nullopt);
+  // eval_auc comes from each run's eval.csv: the mean of its evaluations.
+  const fs::path run = d.dir / "runs" / d.points[1].run_ids[0] / "eval.csv";
+  const EvalCurve c = ReadEvalCurve(run);
+  ASSERT_GE(c.mean.size(), 6u);
+  EXPECT_EQ(c.env_steps[0], 100.0);
+  EXPECT_DOUBLE_EQ(d.points[1].run_summaries[0].at("eval_auc").get<double>(), EvalCurveAuc(c));
+}
+
+TEST_F(StudyFiguresTest, AblationFiguresHoldTheAskedSeries) {
+  const std::vector<DrawnFigure> figs = Draw("abl");
+  ASSERT_EQ(figs.size(), 3u);
+  for (const DrawnFigure& f : figs) EXPECT_TRUE(f.drawn) << f.basename << ": " << f.note;
+  const fs::path dir = *dir_ / "figures" / "abl";
+  EXPECT_EQ(figs[0].basename, "01-eval-curves");
+  // "dueling" is no variant of this study: left out, the others in order.
+  EXPECT_EQ(SeriesOf(dir / "01-eval-curves.csv"),
+            (std::vector<std::string>{"DQN (IQM of 5 seeds)", "+ 3-step (IQM of 5 seeds)",
+                                      "Rainbow (IQM of 5 seeds)"}));
+  EXPECT_EQ(SeriesOf(dir / "02-eval-curves.csv"),
+            (std::vector<std::string>{"Rainbow (IQM of 5 seeds)", "- 3-step (IQM of 5 seeds)"}));
+  // One row per evaluation on the common grid (100, 200, ..., 600 at least).
+  EXPECT_GE(RowsOf(dir / "02-eval-curves.csv", "Rainbow (IQM of 5 seeds)"), 6u);
+  // The metric figure: one series, one category per selected variant.
+  EXPECT_EQ(SeriesOf(dir / "03-metric.csv").size(), 1u);
+  EXPECT_EQ(RowsOf(dir / "03-metric.csv", "\"mean over seeds, 95% bootstrap interval\""), 2u);
+  EXPECT_NE(ReadFile(dir / "03-metric.gp").find("'- 3-step'"), std::string::npos);
+}
+
+TEST_F(StudyFiguresTest, OverlaidCurvesBesidePerPointPanels) {
+  const std::vector<DrawnFigure> figs = Draw("tab");
+  ASSERT_EQ(figs.size(), 4u);  // the overlay, then three panels
+  const fs::path dir = *dir_ / "figures" / "tab";
+  EXPECT_FALSE(figs[0].panel);
+  EXPECT_EQ(SeriesOf(dir / "01-curves.csv"),
+            (std::vector<std::string>{"α = 0.1", "α = 0.5", "α = 1"}));
+  // Every overlaid series has its band (lo and hi on every row).
+  const std::string csv = ReadFile(dir / "01-curves.csv");
+  EXPECT_EQ(csv.find(",,"), std::string::npos);
+  for (size_t i = 1; i < 4; ++i) {
+    EXPECT_TRUE(figs[i].panel);
+    EXPECT_EQ(SeriesOf(dir / (figs[i].basename + ".csv")).size(), 1u);
+  }
+}
+
+TEST_F(StudyFiguresTest, VariantClaimsAreJudgedOnTheRuns) {
+  StudyData d;
+  Draw("abl", &d);
+  const std::vector<std::string> labels = PointLabels(*config_->Find("abl"), d);
+  Claim better;
+  better.id = "b";
+  better.study = "abl";
+  better.metric = "eval_auc";
+  better.kind = ClaimKind::kBetter;
+  better.point = ParseConfigValues("variant = \"rainbow\"");
+  better.other = ParseConfigValues("variant = \"base\"");
+  Finding f = JudgeClaim(better, 0, &d, labels);
+  EXPECT_NE(f.verdict, Verdict::kNotMeasured) << f.reason;
+  ASSERT_EQ(f.measured.size(), 2u);
+  EXPECT_NE(f.measured[0].find("Rainbow"), std::string::npos);
+
+  Claim worst;
+  worst.id = "w";
+  worst.study = "abl";
+  worst.metric = "eval_auc";
+  worst.kind = ClaimKind::kWorst;
+  worst.point = ParseConfigValues("variant = \"no_n_step\"");
+  worst.among = {ParseConfigValues("variant = \"rainbow\""),
+                 ParseConfigValues("variant = \"no_dueling\"")};
+  f = JudgeClaim(worst, 1, &d, labels);
+  EXPECT_NE(f.verdict, Verdict::kNotMeasured) << f.reason;
+  // Compared with Rainbow only: one comparison, and the missing one named.
+  EXPECT_EQ(f.comparisons.size(), 1u);
+  EXPECT_NE(f.reason.find("not compared: variant = no_dueling"), std::string::npos) << f.reason;
+  worst.among = {ParseConfigValues("variant = \"no_noisy\""),
+                 ParseConfigValues("variant = \"no_dueling\"")};
+  EXPECT_EQ(JudgeClaim(worst, 1, &d, labels).verdict, Verdict::kNotMeasured);
+}
+
+}  // namespace
+}  // namespace qpole
