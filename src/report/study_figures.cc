@@ -329,8 +329,7 @@ class Drawer {
   }
 
   void EvalCurves(const FigureSpec& spec, const std::string& base, size_t figure_index) {
-    Figure fig = Base(spec);
-    fig.legend = LegendPosition::kBottomRight;
+    Figure fig = Base(spec);  // legend top left: curves start low and rise
     double y_max = 1, x_max = 0;
     for (size_t p : Selected(spec)) {
       const PointData& pd = study_.points[p];
