@@ -21,8 +21,7 @@ targets=("$@")
 [[ ${#targets[@]} -eq 0 ]] && targets=(run_config study claims report_config golden csv checkpoint)
 
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -O1"
-launcher=()
-command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+source "$root/scripts/ccache.sh"
 cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="" -DCMAKE_CXX_FLAGS="$flags" \
   -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" \
@@ -40,7 +39,7 @@ for t in "${targets[@]}"; do
   [[ -d "$root/fuzz/regressions/$t" ]] && cp -r "$root/fuzz/regressions/$t/." "$work/"
   start=$SECONDS
   if (cd "$findings" && "$dir/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout="$timeout" \
-        -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 "$work" >"$dir/fuzz_$t.log" 2>&1); then
+        -seed="${QPOLE_FUZZ_SEED:-1}" -rss_limit_mb=2048 -max_len=65536 -print_final_stats=1 "$work" >"$dir/fuzz_$t.log" 2>&1); then
     echo "fuzz: $t: no finding in $((SECONDS - start)) s ($(grep -m1 -o 'stat::number_of_executed_units: *[0-9]*' "$dir/fuzz_$t.log" | grep -o '[0-9]*$') inputs)"
   else
     echo "fuzz: $t: FINDING (log: $dir/fuzz_$t.log, input under $findings/)"

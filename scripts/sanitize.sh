@@ -16,10 +16,7 @@ jobs="$(nproc)"
 modes=("$@")
 [[ ${#modes[@]} -eq 0 ]] && modes=(asan tsan)
 
-launcher=()
-if command -v ccache >/dev/null; then
-  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-fi
+source "$root/scripts/ccache.sh"
 
 configure() {  # configure DIR FLAGS
   cmake -S "$root" -B "$1" -DCMAKE_BUILD_TYPE=RelWithDebInfo \

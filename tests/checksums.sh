@@ -33,6 +33,7 @@ runs=(
   "tuned_ddqn|configs/tuned/ddqn.toml|--set dqn.total_steps=1500"
   "per_nstep|configs/tuned/ddqn.toml|--set dqn.replay=prioritized --set dqn.n_step=3 --set dqn.total_steps=1500"
   "tabular|configs/seed/tabular.toml|--set tabular.episodes=300"
+  "rainbow|configs/tuned/rainbow.toml|--set dqn.total_steps=800 --set dqn.learning_starts=400 --set dqn.eval_every=400"
 )
 
 manifest() {  # DIR -> "sha256  relative/path" lines, sorted, timing.json excluded

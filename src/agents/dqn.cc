@@ -476,6 +476,17 @@ std::vector<QNetwork> ReadNets(BinaryReader& r) {
   for (const QNetwork& q : nets) {
     if (!(q.spec() == nets[0].spec())) throw Error(r.what() + ": corrupt (network specs)");
   }
+  // The networks must fit CartPole: acting reads obs_dim inputs and writes
+  // num_actions values.
+  const EnvSpec env = CartPoleSpec();
+  const QNetworkSpec& spec = nets[0].spec();
+  if (spec.trunk.empty() || spec.trunk.front() != env.obs_dim ||
+      spec.head.num_actions != env.num_actions) {
+    throw Error(r.what() + ": corrupt (the network does not fit CartPole: " +
+                std::to_string(spec.trunk.empty() ? 0 : spec.trunk.front()) + " inputs, " +
+                std::to_string(spec.head.num_actions) + " actions; expected " +
+                std::to_string(env.obs_dim) + " and " + std::to_string(env.num_actions) + ")");
+  }
   return nets;
 }
 

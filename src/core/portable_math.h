@@ -28,6 +28,13 @@ inline float Exp(float x) { return static_cast<float>(Exp(static_cast<double>(x)
 double Log(double x);
 inline float Log(float x) { return static_cast<float>(Log(static_cast<double>(x))); }
 
+// x^y for x > 0, as Exp(y * Log(x)): the same bits on every CPU, unlike
+// std::pow (glibc picks its pow by CPU too). Its relative error grows with
+// |y * log(x)| (about that many ulp of y * log(x)); fine for exponents of
+// priorities and importance weights, not a replacement for a correctly
+// rounded pow. REQUIRES: x > 0.
+inline double Pow(double x, double y) { return Exp(y * Log(x)); }
+
 }  // namespace qpole
 
 #endif  // QPOLE_CORE_PORTABLE_MATH_H_

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/portable_math.h"
 
 namespace qpole {
 namespace {
@@ -228,7 +229,7 @@ void PrioritizedReplay::Sample(int batch_size, Pcg64& rng,
     ring_.CopyTo(slot, i, out);
     // (N P(i))^-beta / (N P_min)^-beta = (p_i / p_min)^-beta.
     out->weights[i] =
-        static_cast<float>(std::pow(tree_.Get(slot) / p_min, -beta_));
+        static_cast<float>(Pow(tree_.Get(slot) / p_min, -beta_));
   }
 }
 
@@ -239,7 +240,7 @@ void PrioritizedReplay::UpdatePriorities(std::span<const int64_t> indices,
     QPOLE_CHECK(indices[k] >= 0 &&
                 static_cast<size_t>(indices[k]) < ring_.size());
     QPOLE_CHECK(std::isfinite(td_errors[k]));
-    const double p = std::pow(
+    const double p = Pow(
         std::abs(static_cast<double>(td_errors[k])) + epsilon_, alpha_);
     tree_.Set(static_cast<size_t>(indices[k]), p);
     max_priority_ = std::max(max_priority_, p);

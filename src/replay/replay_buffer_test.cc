@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/portable_math.h"
 
 namespace qpole {
 namespace {
@@ -284,11 +285,11 @@ TEST(PrioritizedReplayTest, NewTransitionsGetTheMaxPriorityAndUpdatesSetIt) {
   const std::vector<int64_t> idx = {0, 2, 0};
   const std::vector<float> td = {-5.0f, 0.25f, 3.0f};  // slot 0 keeps the last
   buffer.UpdatePriorities(idx, td);
-  EXPECT_EQ(buffer.priority(0), std::pow(3.0 + 1e-6, 0.6));
+  EXPECT_EQ(buffer.priority(0), Pow(3.0 + 1e-6, 0.6));
   EXPECT_EQ(buffer.priority(1), 1.0);
-  EXPECT_EQ(buffer.priority(2), std::pow(0.25 + 1e-6, 0.6));
+  EXPECT_EQ(buffer.priority(2), Pow(0.25 + 1e-6, 0.6));
   // The running maximum counts every priority ever set, including 5^0.6.
-  EXPECT_EQ(buffer.max_priority(), std::pow(5.0 + 1e-6, 0.6));
+  EXPECT_EQ(buffer.max_priority(), Pow(5.0 + 1e-6, 0.6));
   AddNumbered(buffer, 3);
   EXPECT_EQ(buffer.priority(3), buffer.max_priority());
   AddNumbered(buffer, 4);  // wraps onto slot 0
@@ -310,13 +311,13 @@ TEST(PrioritizedReplayTest, StratifiedDrawsAndImportanceWeightsByHand) {
   const std::vector<int64_t> expected = {0, 1, 1, 2, 2, 2, 2};
   EXPECT_EQ(batch.indices, expected);
   const double n = 3.0, total = 7.0;
-  const double w_max = std::pow(n * 1.0 / total, -0.5);  // the smallest p
+  const double w_max = Pow(n * 1.0 / total, -0.5);  // the smallest p
   for (int i = 0; i < 7; ++i) {
     const int k = CheckColumn(batch, i, /*unit_weight=*/false);
     EXPECT_EQ(k, expected[i]);
     const double p = k == 0 ? 1.0 : k == 1 ? 2.0 : 4.0;
     EXPECT_FLOAT_EQ(batch.weights(i),
-                    static_cast<float>(std::pow(n * p / total, -0.5) / w_max));
+                    static_cast<float>(Pow(n * p / total, -0.5) / w_max));
   }
   EXPECT_FLOAT_EQ(batch.weights(6), 0.5f);  // (4 / 1)^-0.5
   // beta = 0: no correction; beta = 1: full correction, 1 / 4 for slot 2.

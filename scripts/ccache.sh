@@ -1,0 +1,9 @@
+# Sourced by the build scripts: when ccache is installed, compile through it,
+# with paths taken relative to the checkout so that another clone of the same
+# sources (CI's fresh clone, a worktree) reuses the cache. Results are the
+# same bytes as without it; it only skips recompiling unchanged sources.
+launcher=()
+if command -v ccache >/dev/null; then
+  launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+  export CCACHE_BASEDIR="$root" CCACHE_NOHASHDIR=1
+fi
