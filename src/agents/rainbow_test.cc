@@ -193,15 +193,23 @@ TEST(DqnTrainer, NaNInSecondQValueStopsTheRun) {
   c.hidden = {8};
   DqnTrainer t(c, {}, 1);
   t.SaveCheckpoint(dir / "ckpt.bin");
-  // The last parameter of the online network is the output bias of action
-  // 1; find the network's bytes in the payload and poison that bias.
+  // Checkpoints refuse non-finite weights, so poison the online network with
+  // finite ones whose products overflow: the network is 4-8-2 and its 58
+  // parameters close its bytes (W1 8x4, b1, W2 2x8 column-major, b2). Hidden
+  // biases 1e30 make every hidden unit 1e30; action 1's output weights
+  // +-1e30 then give +inf + -inf = NaN, while action 0's Q stays finite.
   BinaryWriter w;
   t.online().Save(w);
+  ASSERT_EQ(t.online().num_parameters(), 58u);
   std::string payload = ReadChecksummedFile(dir / "ckpt.bin", "QPOLEDQN", 3);
   const size_t at = payload.find(w.buffer());
   ASSERT_NE(at, std::string::npos);
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  std::memcpy(&payload[at + w.buffer().size() - sizeof(float)], &nan, sizeof nan);
+  const size_t params = at + w.buffer().size() - 58 * sizeof(float);
+  auto set = [&](size_t i, float v) {
+    std::memcpy(&payload[params + i * sizeof(float)], &v, sizeof v);
+  };
+  for (size_t j = 0; j < 8; ++j) set(32 + j, 1e30f);                  // b1
+  for (size_t j = 0; j < 8; ++j) set(40 + 2 * j + 1, j % 2 ? -1e30f : 1e30f);  // W2 row 1
   WriteChecksummedFile(dir / "nan.bin", "QPOLEDQN", 3, payload);
   auto r = DqnTrainer::Resume(c, {}, 1, dir / "nan.bin");
   try {

@@ -295,8 +295,21 @@ class CraftedCheckpointTest : public RunTest {
     w.PutVector(std::vector<double>{-1, -1, -1, -1});
     w.PutVector(std::vector<double>{1, 1, 1, 1});
   }
+  // A plain (dense, scalar-head) Q-network as QNetwork::Save writes it.
+  static void QNetHeader(BinaryWriter& w, int32_t actions) {
+    w.PutString("qpole.QNetwork");
+    w.Put<uint8_t>(0);      // not noisy
+    w.Put<double>(0.5);     // sigma0
+    w.Put<int32_t>(actions);
+    w.Put<int32_t>(1);      // atoms: scalar head
+    w.Put<uint8_t>(0);      // not dueling
+    w.Put<int32_t>(1);
+    w.Put<double>(0.0);
+    w.Put<double>(1.0);
+  }
   static void Net(BinaryWriter& w, const std::vector<int32_t>& sizes, size_t params,
                   float value = 0.5f) {
+    QNetHeader(w, sizes.back());
     w.PutString("qpole.Mlp");
     w.Put<uint32_t>(1);
     w.Put<uint32_t>(4);
@@ -386,9 +399,26 @@ TEST_F(CraftedCheckpointTest, DqnNetworksOfImpossibleSize) {
     Net(w, {4, 8, 2}, 58, std::nanf(""));
   });
   EXPECT_NE(m.find("is not finite"), std::string::npos) << m;
+  // Well-formed networks that do not fit CartPole: one output for its two
+  // actions, three inputs for its four observations.
   m = LoadDqn([](BinaryWriter& w) {
     w.Put<uint32_t>(1);
     w.Put<uint32_t>(1);
+    Net(w, {4, 8, 1}, 49);
+    w.Put<uint8_t>(0);
+  });
+  EXPECT_NE(m.find("does not fit CartPole"), std::string::npos) << m;
+  m = LoadDqn([](BinaryWriter& w) {
+    w.Put<uint32_t>(1);
+    w.Put<uint32_t>(1);
+    Net(w, {3, 8, 2}, 50);
+    w.Put<uint8_t>(0);
+  });
+  EXPECT_NE(m.find("does not fit CartPole"), std::string::npos) << m;
+  m = LoadDqn([](BinaryWriter& w) {
+    w.Put<uint32_t>(1);
+    w.Put<uint32_t>(1);
+    QNetHeader(w, 2);
     w.PutString("qpole.Mlp");
     w.Put<uint32_t>(1);
     w.Put<uint32_t>(4);

@@ -100,8 +100,9 @@ def test_policy_evaluation_equals_cli_eval(dqn_runs):
     import json
 
     run, d = dqn_runs
-    for best, final in ((False, True), (True, False)):
-        args = ["eval", str(d / "cli"), "--episodes", "7", "--json"] + (["--best"] if best else [])
+    # The CLI evaluates the kept network by default and the last one with --final.
+    for final in (True, False):
+        args = ["eval", str(d / "cli"), "--episodes", "7", "--json"] + (["--final"] if final else [])
         cli_result = json.loads(cli(*args).stdout)
         py_result = qpole.load(d / "cli").policy(final=final).evaluate(episodes=7)
         assert py_result["mean"] == cli_result["mean"]
