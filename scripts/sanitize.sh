@@ -36,7 +36,17 @@ for mode in "${modes[@]}"; do
       # Child processes (the qpole binary run by the shell tests) inherit these.
       export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=1"
       export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
-      (cd "$dir" && ctest --output-on-failure -j"$jobs" --timeout 1200)
+      # Left out here: the Rainbow learning test (a learning outcome, over 20
+      # minutes under ASan on 2 cores; the same code runs under ASan in
+      # rainbow_test with every component on), and python_test, run next.
+      (cd "$dir" && ctest --output-on-failure -j"$jobs" --timeout 1200 \
+        -E '^(python_test|Presets\.TunedRainbowSolvesCartPoleInFourOfFiveSeeds)$')
+      # The Python module under ASan: /usr/bin/python3 is not instrumented, so
+      # the sanitizer runtimes must be preloaded, and leak checking is off for
+      # this one test (CPython keeps objects alive until exit by design).
+      (cd "$dir" && LD_PRELOAD="$(c++ -print-file-name=libasan.so):$(c++ -print-file-name=libubsan.so)" \
+        ASAN_OPTIONS="detect_leaks=0:strict_string_checks=1" \
+        ctest --output-on-failure --timeout 1200 -R '^python_test$')
       ;;
     tsan)
       dir="$base/tsan"
