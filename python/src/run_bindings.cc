@@ -79,9 +79,8 @@ class PyPolicy {
 
   // One observation (4,) -> int; a batch (N, 4) -> int64 array (N,).
   py::object Act(ObsArray obs) {
-    if (obs.ndim() == 1 && obs.shape(0) == 4) return py::int_(policy_->Act(Row(obs.data())));
-    CheckBatch(obs);
-    const int64_t n = obs.shape(0);
+    if (IsSingle(obs)) return py::int_(policy_->Act(Row(obs.data())));
+    const int64_t n = BatchSize(obs);
     py::array_t<int64_t> out(n);
     int64_t* o = out.mutable_data();
     const float* p = obs.data();
@@ -95,13 +94,12 @@ class PyPolicy {
   // (4,) -> (num_actions,); (N, 4) -> (N, num_actions), float64.
   py::array_t<double> QValues(ObsArray obs) {
     const int a = policy_->num_actions();
-    if (obs.ndim() == 1 && obs.shape(0) == 4) {
+    if (IsSingle(obs)) {
       py::array_t<double> out(a);
       policy_->QValues(Row(obs.data()), out.mutable_data());
       return out;
     }
-    CheckBatch(obs);
-    const int64_t n = obs.shape(0);
+    const int64_t n = BatchSize(obs);
     py::array_t<double> out({n, static_cast<int64_t>(a)});
     double* o = out.mutable_data();
     const float* p = obs.data();
@@ -119,8 +117,7 @@ class PyPolicy {
     env.max_episode_steps = c.eval.max_episode_steps;
     const int64_t n = episodes ? *episodes : std::max<int64_t>(c.eval.episodes, 1);
     if (n < 1) throw Error("episodes = " + std::to_string(n) + ", must be >= 1");
-    const int64_t s = seed ? *seed : c.eval.seed;
-    if (s < 0) throw Error("seed = " + std::to_string(s) + ", must be >= 0");
+    const int64_t s = SeedOr(seed, c.eval.seed);
     EvalResult r;
     {
       py::gil_scoped_release release;
@@ -146,8 +143,7 @@ class PyPolicy {
     env.max_episode_steps = c.eval.max_episode_steps;
     if (episodes < 1) throw Error("episodes = " + std::to_string(episodes) + ", must be >= 1");
     if (env.max_episode_steps <= 0) throw Error("eval.max_episode_steps must be > 0 to record");
-    const int64_t s = seed ? *seed : c.eval.seed;
-    if (s < 0) throw Error("seed = " + std::to_string(s) + ", must be >= 0");
+    const int64_t s = SeedOr(seed, c.eval.seed);
     std::vector<RecordedEpisode> eps;
     {
       py::gil_scoped_release release;
@@ -176,12 +172,21 @@ class PyPolicy {
   std::unique_ptr<Policy> policy_;
 
  private:
-  static void CheckBatch(const ObsArray& obs) {
+  static bool IsSingle(const ObsArray& obs) { return obs.ndim() == 1 && obs.shape(0) == 4; }
+  // N of an (N, 4) batch; throws Error naming the shape otherwise.
+  static int64_t BatchSize(const ObsArray& obs) {
     if (obs.ndim() != 2 || obs.shape(1) != 4) {
       throw Error("observations have shape " +
                   std::string(py::str(py::object(obs.attr("shape")))) +
                   ", must be (4,) or (N, 4)");
     }
+    return obs.shape(0);
+  }
+  // `seed` when given, else the run's eval seed; throws Error when negative.
+  static int64_t SeedOr(std::optional<int64_t> seed, int64_t run_seed) {
+    const int64_t s = seed ? *seed : run_seed;
+    if (s < 0) throw Error("seed = " + std::to_string(s) + ", must be >= 0");
+    return s;
   }
 };
 
@@ -270,13 +275,7 @@ void BindRuns(py::module_& m) {
       [](const std::string& out, int64_t seeds, int jobs, bool quick,
          const std::vector<std::string>& only, const std::string& studies, bool report,
          bool quiet, bool forward_stderr, const std::string& command) {
-        // As cli/report_commands.cc Reproduce().
-        ReproduceOptions o;
-        o.studies_dir = studies.empty() ? ResolveProjectPath("configs/studies") : fs::path(studies);
-        o.out_dir = out.empty() ? fs::path(quick ? "runs/reproduce-quick" : "runs/reproduce")
-                                : fs::path(out);
-        o.quick = quick;
-        o.seeds = seeds > 0 ? seeds : (quick ? 0 : 10);
+        ReproduceOptions o = DefaultReproduceOptions(out, studies, quick, seeds);
         o.jobs = jobs;
         o.only = only;
         o.progress = !quiet;
@@ -284,8 +283,7 @@ void BindRuns(py::module_& m) {
         o.keep_going = InterruptKeepGoing;
         ReportOptions ro;
         if (report) {
-          ro.report_config = ResolveProjectPath("configs/report.toml");
-          ro.claims = ResolveProjectPath("configs/claims.toml");
+          ro = ProjectReportOptions("", "");
           ro.progress = !quiet;
         }
         ReproduceResult r;

@@ -20,14 +20,6 @@ void OnReproduceSignal(int) { reproduce_interrupted = true; }
 bool ReproduceKeepGoing() { return !reproduce_interrupted; }
 
 
-ReportOptions MakeReportOptions(const std::string& report_config, const std::string& claims) {
-  ReportOptions o;
-  o.report_config = report_config.empty() ? ResolveProjectPath("configs/report.toml")
-                                          : fs::path(report_config);
-  o.claims = claims.empty() ? ResolveProjectPath("configs/claims.toml") : fs::path(claims);
-  return o;
-}
-
 void PrintReport(const ReportResult& r) {
   size_t counts[4] = {0, 0, 0, 0};
   for (const auto& v : r.verdicts) ++counts[static_cast<int>(v.verdict)];
@@ -84,19 +76,14 @@ std::optional<int> ReportCommands::RunIfSelected(int argc, char** argv) {
 }
 
 int ReportCommands::Report() {
-  ReportOptions o = MakeReportOptions(report_config_, claims_);
+  ReportOptions o = ProjectReportOptions(report_config_, claims_);
   o.progress = true;
   PrintReport(WriteReport(report_dir_, o));
   return 0;
 }
 
 int ReportCommands::Reproduce(int argc, char** argv) {
-  ReproduceOptions o;
-  o.studies_dir = studies_.empty() ? ResolveProjectPath("configs/studies") : fs::path(studies_);
-  o.out_dir = out_.empty() ? fs::path(quick_ ? "runs/reproduce-quick" : "runs/reproduce")
-                           : fs::path(out_);
-  o.quick = quick_;
-  o.seeds = seeds_ > 0 ? seeds_ : (quick_ ? 0 : 10);
+  ReproduceOptions o = DefaultReproduceOptions(out_, studies_, quick_, seeds_);
   o.jobs = jobs_;
   o.only = only_;
   o.progress = !quiet_;
@@ -104,7 +91,7 @@ int ReportCommands::Reproduce(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) o.command += " " + ShellQuote(argv[i]);
   // Resolve the report's configs before hours of runs, so a missing file
   // fails now.
-  ReportOptions ro = MakeReportOptions("", "");
+  ReportOptions ro = ProjectReportOptions("", "");
   std::signal(SIGINT, OnReproduceSignal);
   std::signal(SIGTERM, OnReproduceSignal);
   o.keep_going = ReproduceKeepGoing;

@@ -85,6 +85,17 @@ std::vector<fs::path> ListStudyFiles(const fs::path& dir) {
   return files;
 }
 
+ReproduceOptions DefaultReproduceOptions(const std::string& out, const std::string& studies,
+                                         bool quick, int64_t seeds) {
+  ReproduceOptions o;
+  o.studies_dir = studies.empty() ? ResolveProjectPath("configs/studies") : fs::path(studies);
+  o.out_dir = out.empty() ? fs::path(quick ? "runs/reproduce-quick" : "runs/reproduce")
+                          : fs::path(out);
+  o.quick = quick;
+  o.seeds = seeds > 0 ? seeds : (quick ? 0 : 10);
+  return o;
+}
+
 ReproduceResult RunReproduction(const ReproduceOptions& options) {
   QPOLE_CHECK(!options.studies_dir.empty());
   QPOLE_CHECK(!options.out_dir.empty());

@@ -57,6 +57,15 @@ struct ReproduceOptions {
   bool (*keep_going)() = nullptr;
 };
 
+// The options `qpole reproduce` and Python's qpole.reproduce() start from,
+// so that both mean the same by their defaults: `out` empty gives
+// runs/reproduce (runs/reproduce-quick with `quick`); `studies` empty gives
+// configs/studies via ResolveProjectPath; `seeds` <= 0 gives 10 (each study's
+// quick_seeds with `quick`). The caller sets jobs, only, progress, command
+// and keep_going.
+ReproduceOptions DefaultReproduceOptions(const std::string& out, const std::string& studies,
+                                         bool quick, int64_t seeds);
+
 struct StudyOutcome {
   std::string name;
   std::filesystem::path file;  // the study file

@@ -15,6 +15,7 @@
 #include "core/io.h"
 #include "experiment/aggregate.h"
 #include "experiment/progress.h"
+#include "experiment/reproduce.h"
 #include "experiment/sweep.h"
 #include "report/study_data.h"
 #include "report/animation.h"
@@ -359,6 +360,14 @@ std::vector<fs::path> FindStudyDirectories(const fs::path& dir,
     return a.filename() < b.filename();
   });
   return found;
+}
+
+ReportOptions ProjectReportOptions(const std::string& report_config, const std::string& claims) {
+  ReportOptions o;
+  o.report_config = report_config.empty() ? ResolveProjectPath("configs/report.toml")
+                                          : fs::path(report_config);
+  o.claims = claims.empty() ? ResolveProjectPath("configs/claims.toml") : fs::path(claims);
+  return o;
 }
 
 ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {

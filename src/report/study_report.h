@@ -40,6 +40,13 @@ struct ReportOptions {
   bool progress = false;                // a line per study on stderr
 };
 
+// ReportOptions for the project's own report: `report_config` and `claims`
+// as given, or, when empty, configs/report.toml and configs/claims.toml
+// resolved by ResolveProjectPath (experiment/reproduce.h). Throws Error when
+// a default file is found in neither place. Used by `qpole report`,
+// `qpole reproduce` and Python's qpole.reproduce().
+ReportOptions ProjectReportOptions(const std::string& report_config, const std::string& claims);
+
 struct ReportResult {
   std::filesystem::path html;
   std::filesystem::path findings;  // findings.json
