@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cerrno>
@@ -333,6 +334,16 @@ std::string FigureScript(const Figure& figure, const std::string& basename,
   if (figure.y_range) {
     s += "set yrange [" + FormatNumber(figure.y_range->min) + ":" +
          FormatNumber(figure.y_range->max) + "]\n";
+  } else if (!figure.reference_lines.empty()) {
+    // Autoscale, but never so tight that a reference line falls outside
+    // the plot (gnuplot would draw it above the title): the range's ends
+    // are constrained to reach at least the lowest and highest line.
+    double lo = figure.reference_lines.front().y, hi = lo;
+    for (const ReferenceLine& line : figure.reference_lines) {
+      lo = std::min(lo, line.y);
+      hi = std::max(hi, line.y);
+    }
+    s += "set yrange [*<" + FormatNumber(lo) + ":" + FormatNumber(hi) + "<*]\n";
   }
   if (!figure.x_ticks.empty()) {
     s += "set xtics (";

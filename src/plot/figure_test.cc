@@ -250,6 +250,33 @@ TEST_F(FigureTest, DrawsErrorBarsBarsPointsAndLogAxis) {
   EXPECT_NE(ReadFile(dir_ / "alpha.gp").find("yerrorbars"), std::string::npos);
 }
 
+// A threshold above the data (a 195 line over returns that stay below 150)
+// must widen the automatic y range, not be drawn outside the plot.
+TEST_F(FigureTest, AutomaticRangeReachesEveryReferenceLine) {
+  if (!HaveGnuplot()) GTEST_SKIP() << "gnuplot is not installed";
+  Figure f;
+  f.title = "curve below its threshold";
+  f.x_label = "episode";
+  f.y_label = "return";
+  f.reference_lines = {{195, "195"}};
+  Series s;
+  s.name = "run";
+  for (int i = 0; i < 50; ++i) {
+    s.x.push_back(i);
+    s.y.push_back(20.0 + 2.0 * i);  // 20 .. 118
+  }
+  f.series = {s};
+  WriteFigure(f, dir_, "low");
+  const fs::path printed = dir_ / "ymax.txt";
+  const std::string cmd = "cd '" + dir_.string() +
+                          "' && gnuplot low.gp -e 'set print \"ymax.txt\"; print GPVAL_Y_MAX'"
+                          " >/dev/null 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const double y_max = std::stod(ReadFile(printed));
+  EXPECT_GE(y_max, 195.0);
+  EXPECT_LT(y_max, 400.0);
+}
+
 TEST_F(FigureTest, MalformedFigureWritesNothing) {
   Figure f = TwoSeriesFigure();
   f.series[0].x.pop_back();
