@@ -361,6 +361,9 @@ class Drawer {
     }
     fig.x_range = AxisRange{0, std::max(1.0, x_max)};
     fig.y_range = AxisRange{0, std::max(1.0, y_max) * 1.05};
+    // Many long legend entries (the ablation's eight variants) would cover
+    // the curves inside the plot.
+    if (fig.series.size() > 4) fig.legend = LegendPosition::kOutsideRight;
     AddThresholds(spec, y_max, fig);
     Emit(spec, fig, base);
   }
