@@ -69,6 +69,7 @@ void GemmGeneric(const GemmArgs& a);
 void GemmAvx2(const GemmArgs& a);
 void GemmAvx512(const GemmArgs& a);
 void TransposeGeneric(const float* a, int rows, int cols, float* t);
+void TransposeAvx2(const float* a, int rows, int cols, float* t);
 void TransposeAvx512(const float* a, int rows, int cols, float* t);
 
 }  // namespace qpole::internal

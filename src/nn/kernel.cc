@@ -21,7 +21,7 @@ struct KernelOps {
 constexpr KernelOps kOps[] = {
     {NnKernel::kGeneric, internal::GemmGeneric, internal::TransposeGeneric},
 #ifdef QPOLE_NN_X86_KERNELS
-    {NnKernel::kAvx2, internal::GemmAvx2, internal::TransposeGeneric},
+    {NnKernel::kAvx2, internal::GemmAvx2, internal::TransposeAvx2},
     {NnKernel::kAvx512, internal::GemmAvx512, internal::TransposeAvx512},
 #else
     {NnKernel::kAvx2, internal::GemmGeneric, internal::TransposeGeneric},

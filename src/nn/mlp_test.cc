@@ -407,6 +407,32 @@ TEST(MlpTest, GenericKernelFmaIsCorrectlyRounded) {
   EXPECT_NE(got[0], got[1]);
 }
 
+// Every kernel's Transpose is the exact transposition, for shapes with and
+// without 8- and 16-wide blocks and tails on either side.
+TEST(MlpTest, EveryKernelTransposes) {
+  const NnKernel before = ActiveNnKernel();
+  for (NnKernel k : {NnKernel::kGeneric, NnKernel::kAvx2, NnKernel::kAvx512}) {
+    if (!NnKernelSupported(k)) continue;
+    SetNnKernel(k);
+    for (int rows : {1, 3, 8, 15, 16, 17, 24, 40, 64}) {
+      for (int cols : {1, 2, 8, 9, 16, 23, 32, 33}) {
+        std::vector<float> a(static_cast<size_t>(rows) * cols);
+        for (size_t i = 0; i < a.size(); ++i) a[i] = static_cast<float>(i) + 0.5f;
+        std::vector<float> t(a.size(), -1.0f);
+        internal::Transpose(a.data(), rows, cols, t.data());
+        size_t wrong = 0;
+        for (int i = 0; i < rows; ++i) {
+          for (int j = 0; j < cols; ++j) {
+            wrong += t[j + static_cast<size_t>(i) * cols] != a[i + static_cast<size_t>(j) * rows];
+          }
+        }
+        EXPECT_EQ(wrong, 0u) << NnKernelName(k) << " " << rows << " x " << cols;
+      }
+    }
+  }
+  SetNnKernel(before);
+}
+
 TEST(MlpTest, KernelNamesAndSupport) {
   EXPECT_EQ(NnKernelName(NnKernel::kGeneric), "generic");
   EXPECT_EQ(NnKernelName(NnKernel::kAvx2), "avx2");

@@ -12,7 +12,8 @@ namespace {
 struct V256 {
   static constexpr int kLanes = 8;
   // 16 ymm registers: RV * NC accumulators plus RV operands and a broadcast.
-  static constexpr int kMaxAccumulators = 12;
+  static constexpr int kColumns[4] = {12, 6, 4, 3};
+  static constexpr int kTallRowVectors = 2;
   using Reg = __m256;
   using Mask = __m256i;
   static Mask Full() { return _mm256_set1_epi32(-1); }
@@ -40,6 +41,7 @@ struct V256 {
     return _mm256_and_ps(_mm256_cmp_ps(m, _mm256_setzero_ps(), _CMP_GT_OQ), x);
   }
   static Reg Add(Reg a, Reg b) { return _mm256_add_ps(a, b); }
+  static void Store(float* p, Reg x) { _mm256_storeu_ps(p, x); }
   static void StoreMasked(Mask m, float* p, Reg x) {
     if (IsFull(m)) {
       _mm256_storeu_ps(p, x);
@@ -49,6 +51,27 @@ struct V256 {
   }
 };
 
+// t[0..7] (stride ldt) = transpose of the 8 x 8 block a (stride lda).
+void Transpose8x8(const float* a, std::ptrdiff_t lda, float* t, std::ptrdiff_t ldt) {
+  __m256 r[8], u[8];
+  for (int i = 0; i < 8; ++i) r[i] = _mm256_loadu_ps(a + i * lda);
+  for (int i = 0; i < 8; i += 2) {
+    u[i] = _mm256_unpacklo_ps(r[i], r[i + 1]);
+    u[i + 1] = _mm256_unpackhi_ps(r[i], r[i + 1]);
+  }
+  for (int i = 0; i < 8; i += 4) {
+    r[i] = _mm256_shuffle_ps(u[i], u[i + 2], 0x44);
+    r[i + 1] = _mm256_shuffle_ps(u[i], u[i + 2], 0xEE);
+    r[i + 2] = _mm256_shuffle_ps(u[i + 1], u[i + 3], 0x44);
+    r[i + 3] = _mm256_shuffle_ps(u[i + 1], u[i + 3], 0xEE);
+  }
+  // r[4q + c] holds, in each 128-bit lane, column c of rows 4q..4q+3.
+  for (int c = 0; c < 4; ++c) {
+    _mm256_storeu_ps(t + c * ldt, _mm256_permute2f128_ps(r[c], r[4 + c], 0x20));
+    _mm256_storeu_ps(t + (c + 4) * ldt, _mm256_permute2f128_ps(r[c], r[4 + c], 0x31));
+  }
+}
+
 }  // namespace
 
 void GemmAvx2(const GemmArgs& a) {
@@ -56,6 +79,32 @@ void GemmAvx2(const GemmArgs& a) {
   // Clean upper register halves before returning to baseline (SSE) code:
   // GCC did not emit vzeroupper in the tiles, and the dirty state made the
   // SSE code that follows (Adam, the losses) about 5x slower (measured).
+  _mm256_zeroupper();
+}
+
+}  // namespace qpole::internal
+
+namespace qpole::internal {
+
+void TransposeAvx2(const float* a, int rows, int cols, float* t) {
+  const int rows8 = rows & ~7, cols8 = cols & ~7;
+  for (int j0 = 0; j0 < cols8; j0 += 8) {
+    for (int i0 = 0; i0 < rows8; i0 += 8) {
+      // Columns j0.. of a are rows of the block; they become columns of t.
+      Transpose8x8(a + i0 + static_cast<std::ptrdiff_t>(j0) * rows, rows,
+                   t + j0 + static_cast<std::ptrdiff_t>(i0) * cols, cols);
+    }
+  }
+  auto scalar = [&](int i_begin, int i_end, int j_begin, int j_end) {
+    for (int j = j_begin; j < j_end; ++j) {
+      for (int i = i_begin; i < i_end; ++i) {
+        t[j + static_cast<std::ptrdiff_t>(i) * cols] =
+            a[i + static_cast<std::ptrdiff_t>(j) * rows];
+      }
+    }
+  };
+  scalar(rows8, rows, 0, cols);
+  scalar(0, rows8, cols8, cols);
   _mm256_zeroupper();
 }
 

@@ -18,7 +18,9 @@ namespace {
 struct V512 {
   static constexpr int kLanes = 16;
   // 32 zmm registers: RV * NC accumulators plus RV operands and a broadcast.
-  static constexpr int kMaxAccumulators = 24;
+  // (At most 24 accumulators and 12 columns.)
+  static constexpr int kColumns[4] = {12, 12, 8, 6};
+  static constexpr int kTallRowVectors = 2;
   using Reg = __m512;
   using Mask = __mmask16;
   static Mask Full() { return Mask(0xFFFF); }
@@ -39,6 +41,7 @@ struct V512 {
     return _mm512_maskz_mov_ps(_mm512_cmp_ps_mask(m, _mm512_setzero_ps(), _CMP_GT_OQ), x);
   }
   static Reg Add(Reg a, Reg b) { return _mm512_add_ps(a, b); }
+  static void Store(float* p, Reg x) { _mm512_storeu_ps(p, x); }
   static void StoreMasked(Mask m, float* p, Reg x) { _mm512_mask_storeu_ps(p, m, x); }
 };
 

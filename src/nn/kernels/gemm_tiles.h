@@ -3,11 +3,11 @@
 // folder, each of which defines its V in an anonymous namespace (so every
 // instantiation is local to a translation unit compiled for one ISA).
 //
-// V provides: kLanes, kMaxAccumulators (registers left for the tile's
-// accumulators), Reg, Mask, Full(), Tail(rows), Load(p), LoadMasked(mask, p),
+// V provides: kLanes, kColumns[RV - 1] (a tile's columns at RV row vectors),
+// kTallRowVectors (the tile height for matrices over 4 vectors tall), Reg, Mask, Full(), Tail(rows), Load(p), LoadMasked(mask, p),
 // Zero(), Broadcast(x), Fma(a, b, c) = a * b + c with one rounding,
 // Relu(x) = maxps(0, x), KeepIfPositive(m, x) = m > 0 ? x : +0,
-// Add(a, b), StoreMasked(mask, p, x).
+// Add(a, b), Store(p, x), StoreMasked(mask, p, x).
 #ifndef QPOLE_NN_KERNELS_GEMM_TILES_H_
 #define QPOLE_NN_KERNELS_GEMM_TILES_H_
 
@@ -19,18 +19,21 @@
 namespace qpole::internal::gemm_tiles {
 
 // One tile of RV row vectors (kLanes rows each; the last one masked by
-// `last`) by NC columns, starting at row i0, column j0.
-template <class V, int RV, int NC>
+// `last`, unless kFull: then every vector is whole and `last` is unused, so
+// the inner loop holds no mask and tests none) by NC columns, starting at
+// row i0, column j0.
+template <class V, int RV, int NC, bool kFull>
 void Tile(const GemmArgs& a, int i0, int j0, typename V::Mask last) {
   using Reg = typename V::Reg;
   constexpr int L = V::kLanes;
   typename V::Mask mk[RV];
 #pragma GCC unroll 16
-  for (int v = 0; v < RV; ++v) mk[v] = v == RV - 1 ? last : V::Full();
+  for (int v = 0; v < RV; ++v) mk[v] = v == RV - 1 && !kFull ? last : V::Full();
   Reg acc[RV][NC];
 #pragma GCC unroll 16
   for (int v = 0; v < RV; ++v) {
-    const Reg init = a.bias ? V::LoadMasked(mk[v], a.bias + i0 + L * v) : V::Zero();
+    const float* bp = a.bias + i0 + L * v;
+    const Reg init = a.bias ? (kFull ? V::Load(bp) : V::LoadMasked(mk[v], bp)) : V::Zero();
 #pragma GCC unroll 16
     for (int c = 0; c < NC; ++c) acc[v][c] = init;
   }
@@ -41,7 +44,7 @@ void Tile(const GemmArgs& a, int i0, int j0, typename V::Mask last) {
     Reg lv[RV];
 #pragma GCC unroll 16
     for (int v = 0; v < RV; ++v) {
-      lv[v] = v == RV - 1 ? V::LoadMasked(last, lp + L * v) : V::Load(lp + L * v);
+      lv[v] = v == RV - 1 && !kFull ? V::LoadMasked(last, lp + L * v) : V::Load(lp + L * v);
     }
 #pragma GCC unroll 16
     for (int c = 0; c < NC; ++c) {
@@ -61,11 +64,17 @@ void Tile(const GemmArgs& a, int i0, int j0, typename V::Mask last) {
       if (a.epilogue == Epilogue::kRelu) {
         x = V::Relu(x);
       } else if (a.epilogue == Epilogue::kReluMask) {
-        x = V::KeepIfPositive(
-            V::LoadMasked(mk[v], a.mask + i0 + L * v + (j0 + c) * a.ldm), x);
+        const float* mp = a.mask + i0 + L * v + (j0 + c) * a.ldm;
+        x = V::KeepIfPositive(kFull ? V::Load(mp) : V::LoadMasked(mk[v], mp), x);
       }
-      if (a.accumulate) x = V::Add(V::LoadMasked(mk[v], cp + L * v), x);
-      V::StoreMasked(mk[v], cp + L * v, x);
+      if (a.accumulate) {
+        x = V::Add(kFull ? V::Load(cp + L * v) : V::LoadMasked(mk[v], cp + L * v), x);
+      }
+      if (kFull) {
+        V::Store(cp + L * v, x);
+      } else {
+        V::StoreMasked(mk[v], cp + L * v, x);
+      }
     }
   }
 }
@@ -76,47 +85,57 @@ using TileFn = void (*)(const GemmArgs&, int, int, typename V::Mask);
 constexpr int kMaxRowVectors = 4;
 constexpr int kMaxColumns = 12;
 
+// Columns of a tile RV vectors tall: V::kColumns[RV - 1] (<= kMaxColumns),
+// chosen per instruction set so that the accumulators, the RV operands and
+// the broadcast fit the vector registers.
 template <class V, int RV>
 constexpr int ColumnsFor() {
-  const int nc = V::kMaxAccumulators / RV;
-  return nc < kMaxColumns ? nc : kMaxColumns;
+  static_assert(V::kColumns[RV - 1] >= 1 && V::kColumns[RV - 1] <= kMaxColumns);
+  return V::kColumns[RV - 1];
 }
 
-template <class V, int RV, int... NC>
+template <class V, int RV, bool kFull, int... NC>
 constexpr void FillRow(TileFn<V>* row, std::integer_sequence<int, NC...>) {
-  ((row[NC] = &Tile<V, RV, NC + 1>), ...);
+  ((row[NC] = &Tile<V, RV, NC + 1, kFull>), ...);
 }
 
-// fn[RV - 1][NC - 1]: RV * NC <= kMaxAccumulators.
+// fn[kFull][RV - 1][NC - 1]: NC <= ColumnsFor<V, RV>().
 template <class V>
 struct TileTable {
-  TileFn<V> fn[kMaxRowVectors][kMaxColumns] = {};
+  TileFn<V> fn[2][kMaxRowVectors][kMaxColumns] = {};
+  template <bool kFull>
+  constexpr void Fill() {
+    FillRow<V, 1, kFull>(fn[kFull][0], std::make_integer_sequence<int, ColumnsFor<V, 1>()>());
+    FillRow<V, 2, kFull>(fn[kFull][1], std::make_integer_sequence<int, ColumnsFor<V, 2>()>());
+    FillRow<V, 3, kFull>(fn[kFull][2], std::make_integer_sequence<int, ColumnsFor<V, 3>()>());
+    FillRow<V, 4, kFull>(fn[kFull][3], std::make_integer_sequence<int, ColumnsFor<V, 4>()>());
+  }
   constexpr TileTable() {
-    FillRow<V, 1>(fn[0], std::make_integer_sequence<int, ColumnsFor<V, 1>()>());
-    FillRow<V, 2>(fn[1], std::make_integer_sequence<int, ColumnsFor<V, 2>()>());
-    FillRow<V, 3>(fn[2], std::make_integer_sequence<int, ColumnsFor<V, 3>()>());
-    FillRow<V, 4>(fn[3], std::make_integer_sequence<int, ColumnsFor<V, 4>()>());
+    Fill<false>();
+    Fill<true>();
   }
 };
 
 // Up to 4 row vectors: the whole column height in one tile (the weights of
-// a small layer stay in L1). Taller: 2-vector tiles. The tiling changes
-// only which elements are computed together, never an element's operations.
+// a small layer stay in L1). Taller: tiles V::kTallRowVectors vectors tall.
+// The tiling changes only which elements are computed together, never an
+// element's operations.
 template <class V>
 void Gemm(const GemmArgs& a) {
   static constexpr TileTable<V> kTiles;
   constexpr int L = V::kLanes;
   const int nvec = (a.m + L - 1) / L;
-  const int rv_max = nvec <= kMaxRowVectors ? nvec : 2;
-  int nc_max = V::kMaxAccumulators / rv_max;
-  if (nc_max > kMaxColumns) nc_max = kMaxColumns;
+  const int rv_max = nvec <= kMaxRowVectors ? nvec : V::kTallRowVectors;
+  const int nc_max = V::kColumns[rv_max - 1];
   for (int i0 = 0; i0 < a.m; i0 += L * rv_max) {
     const int rows = a.m - i0 < L * rv_max ? a.m - i0 : L * rv_max;
     const int rv = (rows + L - 1) / L;
-    const typename V::Mask last = V::Tail(rows - L * (rv - 1));
+    const int tail_rows = rows - L * (rv - 1);
+    const typename V::Mask last = V::Tail(tail_rows);
+    const bool full = tail_rows == L;
     for (int j0 = 0; j0 < a.n; j0 += nc_max) {
       const int nc = a.n - j0 < nc_max ? a.n - j0 : nc_max;
-      kTiles.fn[rv - 1][nc - 1](a, i0, j0, last);
+      kTiles.fn[full][rv - 1][nc - 1](a, i0, j0, last);
     }
   }
 }
