@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/portable_math.h"
 #include "core/random.h"
 
 namespace qpole {
@@ -121,18 +122,55 @@ double PoiOfBuffers(std::span<const double> x, size_t x_runs,
   return sum / static_cast<double>(tasks);
 }
 
+// log(1 + x) for x > -1 from Log alone: with u = 1 + x rounded, x / (u - 1)
+// corrects the rounding of u (Goldberg 1991, "What every computer scientist
+// should know about floating-point arithmetic", Theorem 4), so small x keep
+// their relative accuracy.
+double PortableLog1p(double x) {
+  const double u = 1.0 + x;
+  if (u == 1.0) return x;
+  return Log(u) * (x / (u - 1.0));
+}
+
+// log Gamma(x) for x > 0: shifted up to x >= 10 by Gamma(x + 1) = x Gamma(x),
+// then Stirling's series to the x^-13 term (truncation error below
+// 3e-17 at x = 10). Fixed operations on Log only, so the same bits on every
+// IEEE-754 machine (std::lgamma is glibc's, which may differ by CPU).
+double PortableLogGamma(double x) {
+  QPOLE_CHECK(x > 0.0);
+  double shift = 1.0;
+  while (x < 10.0) {
+    shift *= x;
+    x += 1.0;
+  }
+  const double inv = 1.0 / x;
+  const double inv2 = inv * inv;
+  // B_{2k} / (2k (2k - 1)), k = 1 .. 7.
+  const double series =
+      inv * (1.0 / 12.0 +
+             inv2 * (-1.0 / 360.0 +
+                     inv2 * (1.0 / 1260.0 +
+                             inv2 * (-1.0 / 1680.0 +
+                                     inv2 * (1.0 / 1188.0 +
+                                             inv2 * (-691.0 / 360360.0 +
+                                                     inv2 * (1.0 / 156.0)))))));
+  constexpr double kHalfLogTwoPi = 0.91893853320467274178;
+  return (x - 0.5) * Log(x) - x + kHalfLogTwoPi + series - Log(shift);
+}
+
 // Regularised incomplete beta function I_x(a, b) by its continued fraction
 // (modified Lentz evaluation), using the symmetry I_x(a, b) =
-// 1 - I_{1-x}(b, a) where the fraction converges slowly.
+// 1 - I_{1-x}(b, a) where the fraction converges slowly. Exp, Log and the
+// functions above only, so the same bits on every CPU.
 double RegularizedIncompleteBeta(double a, double b, double x) {
   if (x <= 0.0) return 0.0;
   if (x >= 1.0) return 1.0;
   if (x > (a + 1.0) / (a + b + 2.0)) {
     return 1.0 - RegularizedIncompleteBeta(b, a, 1.0 - x);
   }
-  const double log_front = a * std::log(x) + b * std::log1p(-x) -
-                           (std::lgamma(a) + std::lgamma(b) -
-                            std::lgamma(a + b));
+  const double log_front = a * Log(x) + b * PortableLog1p(-x) -
+                           (PortableLogGamma(a) + PortableLogGamma(b) -
+                            PortableLogGamma(a + b));
   constexpr double kTiny = 1e-300;
   constexpr double kEps = 1e-16;
   auto guard = [](double v) { return std::fabs(v) < kTiny ? kTiny : v; };
@@ -154,7 +192,7 @@ double RegularizedIncompleteBeta(double a, double b, double x) {
     f *= delta;
     if (std::fabs(delta - 1.0) < kEps) break;
   }
-  return std::exp(log_front) * f / a;
+  return Exp(log_front) * f / a;
 }
 
 // CDF of Student's t at t >= 0.
