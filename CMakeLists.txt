@@ -37,8 +37,18 @@ add_compile_options(-ffp-contract=off)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+# toml++ header-only (no libtomlplusplus of the target needed) for cross
+# builds (cmake/aarch64-linux-gnu.cmake); Debian's shared library otherwise.
+option(QPOLE_TOMLPP_HEADER_ONLY "Use toml++ header-only instead of libtomlplusplus" OFF)
+if(QPOLE_TOMLPP_HEADER_ONLY)
+  find_path(QPOLE_TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
+  add_library(PkgConfig::TOMLPP INTERFACE IMPORTED)
+  target_include_directories(PkgConfig::TOMLPP INTERFACE ${QPOLE_TOMLPP_INCLUDE_DIR})
+  target_compile_definitions(PkgConfig::TOMLPP INTERFACE TOML_HEADER_ONLY=1)
+else()
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+endif()
 find_package(Threads REQUIRED)
 # The Python module (python/) links the static libraries into a shared
 # object, so every library is position-independent.

@@ -2,7 +2,9 @@
 // one element at a time, the fused multiply-add computed exactly in binary64
 // (Fma32 below), inline, instead of calling std::fma (glibc's fmaf is exact
 // too, but a call per element, and on CPUs without FMA its software path is
-// about 10x slower still). Compiled with the project's baseline flags.
+// about 10x slower still). Compiled with the project's baseline flags. Where
+// the target itself has FMA (aarch64), std::fma is one instruction and is
+// used instead.
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -53,7 +55,11 @@ void GemmGeneric(const GemmArgs& a) {
         const float x = rcol[k * a.rk];
 #if defined(QPOLE_NN_UNFUSED)  // measurement only (CMake QPOLE_NN_UNFUSED)
         for (int i = 0; i < rows; ++i) acc[i] = lp[i] * x + acc[i];
-#elif defined(QPOLE_NN_LIBM_FMA)  // measurement only: glibc's fmaf
+#elif defined(QPOLE_NN_LIBM_FMA) || defined(__ARM_FEATURE_FMA) || defined(__FMA__)
+        // glibc's fmaf (measurement only, QPOLE_NN_LIBM_FMA), or where the
+        // target has a fused multiply-add instruction (aarch64; x86 built
+        // with QPOLE_NATIVE), that instruction: exact, so the same bits as
+        // Fma32.
         for (int i = 0; i < rows; ++i) acc[i] = std::fma(lp[i], x, acc[i]);
 #else
         for (int i = 0; i < rows; ++i) acc[i] = Fma32(lp[i], x, acc[i]);
