@@ -69,7 +69,7 @@ expect_error "eval --best --final" "excludes" "$qpole" eval dqn1 --best --final
 grep -q '^"greedy evaluation' dqn1/learning_curve.csv && ok || bad "learning curve lacks the greedy evaluations"
 expect_error "dqn batch" "'dqn.batch_size' = 6000 exceeds 'dqn.buffer_size' = 5000" \
   "$qpole" train "$dcfg" --set dqn.batch_size=6000 --out badrun
-expect_error "dqn hidden" "'dqn.hidden\[0\]' = 0 is out of range" \
+expect_error "dqn hidden" "--set dqn.hidden=\[0\]: key 'dqn.hidden\[0\]': 0 is out of range; allowed: an integer >= 1" \
   "$qpole" train "$dcfg" --set 'dqn.hidden=[0]' --out badrun
 # A diverging run stops with the step and the quantity, exits non-zero, and
 # keeps what was logged.
@@ -129,40 +129,40 @@ cmp -s part/checkpoint.bin run1/checkpoint.bin && ok || bad "resumed checkpoint 
 expect_error "resume finished" "already finished" "$qpole" train --resume run1
 
 # Bad input: exit 2, a clear message, no run directory left behind.
-expect_error "unknown key" "unknown config key 'tabular.alpah'.*did you mean 'tabular.alpha'" \
+expect_error "unknown key" "--set tabular.alpah=0.5: key 'tabular.alpah': unknown key \(did you mean 'tabular.alpha'\?" \
   "$qpole" train "$cfg" --set tabular.alpah=0.5 --out badrun
-expect_error "gamma range" "'tabular.gamma' = 1.5 is out of range: must be in \[0, 1\]" \
+expect_error "gamma range" "--set tabular.gamma=1.5: key 'tabular.gamma': 1.5 is out of range; allowed: a finite number in \[0, 1\]" \
   "$qpole" train "$cfg" --set tabular.gamma=1.5 --out badrun
-expect_error "alpha range" "'tabular.alpha' = 0.0 is out of range: must be in \(0, 1\]" \
+expect_error "alpha range" "key 'tabular.alpha': 0.0 is out of range; allowed: a finite number in \(0, 1\]" \
   "$qpole" train "$cfg" --set tabular.alpha=0 --out badrun
-expect_error "bins" "'tabular.bins\[1\]' = 0 is out of range" \
+expect_error "bins" "key 'tabular.bins\[1\]': 0 is out of range" \
   "$qpole" train "$cfg" --set 'tabular.bins=[20,0,20,50]' --out badrun
 expect_error "bounds" "'tabular.lows'.*'tabular.highs'.*below" \
   "$qpole" train "$cfg" --set 'tabular.lows=[5,-10,-0.4,-10]' --out badrun
-expect_error "episodes" "'tabular.episodes' = 0 is out of range: must be >= 1" \
+expect_error "episodes" "key 'tabular.episodes': 0 is out of range; allowed: an integer >= 1" \
   "$qpole" train "$cfg" --set tabular.episodes=0 --out badrun
-expect_error "penalty threshold" "'tabular.penalty_threshold' = -1.0 is out of range" \
+expect_error "penalty threshold" "key 'tabular.penalty_threshold': -1.0 is out of range" \
   "$qpole" train "$cfg" --set tabular.penalty_threshold=-1 --out badrun
-expect_error "wrong type" "'tabular.episodes' must be an integer" \
+expect_error "wrong type" "key 'tabular.episodes': string \"ten\" is not an integer" \
   "$qpole" train "$cfg" --set tabular.episodes=ten --out badrun
-expect_error "env mass" "'env.masspole' = -0.1 is out of range: must be > 0" \
+expect_error "env mass" "key 'env.masspole': -0.1 is out of range; allowed: a finite number > 0" \
   "$qpole" train "$cfg" --set env.masspole=-0.1 --out badrun
-expect_error "no time limit" "'env.max_episode_steps' = 0 is out of range: must be >= 1" \
+expect_error "no time limit" "key 'env.max_episode_steps': 0 is out of range; allowed: an integer " \
   "$qpole" train "$cfg" --set env.max_episode_steps=0 --out badrun
-expect_error "inf initial value" "'tabular.q_init_high' = inf is not finite: must be any finite number" \
+expect_error "inf initial value" "key 'tabular.q_init_high': inf is not finite; allowed: a finite number" \
   "$qpole" train "$cfg" --set tabular.q_init_high=inf --out badrun
-expect_error "nan bound" "'tabular.highs\[0\]' = nan is not finite" \
+expect_error "nan bound" "key 'tabular.highs\[0\]': nan is not finite" \
   "$qpole" train "$cfg" --set 'tabular.highs=[nan,10,0.4,10]' --out badrun
-expect_error "inf learning rate" "'dqn.learning_rate' = inf is not finite: must be a finite number > 0" \
+expect_error "inf learning rate" "key 'dqn.learning_rate': inf is not finite; allowed: a finite number > 0" \
   "$qpole" train "$dcfg" --set dqn.learning_rate=inf --out badrun
-expect_error "enum" "'env.integrator' = \"rk4\" is not allowed" \
+expect_error "enum" "key 'env.integrator': \"rk4\" is not allowed; allowed: one of" \
   "$qpole" train "$cfg" --set env.integrator=rk4 --out badrun
 expect_error "missing file" "config file 'nope.toml' does not exist" \
   "$qpole" train nope.toml --out badrun
 printf '[tabular]\nalpha = \n' >broken.toml
 expect_error "invalid toml" "broken.toml:2:.*invalid TOML" "$qpole" train broken.toml --out badrun
 printf '[tabular]\nalhpa = 0.2\n' >typo.toml
-expect_error "unknown key in file" "unknown config key 'tabular.alhpa' \(in typo.toml\)" \
+expect_error "unknown key in file" "typo.toml:2: key 'tabular.alhpa': unknown key \(did you mean 'tabular.alpha'\?" \
   "$qpole" train typo.toml --out badrun
 [[ ! -e badrun ]] && ok || bad "a failed train left badrun behind"
 mkdir ro && chmod 555 ro

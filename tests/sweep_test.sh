@@ -121,17 +121,17 @@ same_summaries j1 split "--index runs + aggregate"
 cp j1/study.json study.before
 cp j1/summary.json summary.before
 sed 's/"tabular.alpha"/"tabular.alpah"/' tiny.toml >typo.toml
-expect_error "unknown key" "unknown config key 'tabular.alpah'.*did you mean 'tabular.alpha'" \
+expect_error "unknown key" "typo.toml:[0-9]+: key 'axes.tabular.alpah': unknown key \(did you mean 'tabular.alpha'\?" \
   "$qpole" sweep typo.toml --out bad1
 sed 's/^tabular.epsilon_decay = .*/tabular.epsilon_decay = []/' tiny.toml >empty.toml
-expect_error "empty axis" "axis 'tabular.epsilon_decay' is empty" "$qpole" sweep empty.toml --out bad1
+expect_error "empty axis" "empty.toml:[0-9]+: key 'axes.tabular.epsilon_decay': the list is empty" "$qpole" sweep empty.toml --out bad1
 sed 's/^seeds = 2$/seeds = 0/' tiny.toml >zero.toml
-expect_error "seeds = 0" "'study.seeds' = 0 is out of range: must be >= 1" "$qpole" sweep zero.toml --out bad1
+expect_error "seeds = 0" "zero.toml:[0-9]+: key 'study.seeds': 0 is out of range; allowed: an integer >= 1" "$qpole" sweep zero.toml --out bad1
 expect_error "--seeds 0" "seeds" "$qpole" sweep tiny.toml --seeds 0 --out bad1
 sed "s|^base = .*|base = \"nope.toml\"|" tiny.toml >nobase.toml
-expect_error "missing base" "base config 'nope.toml'.*does not exist" "$qpole" sweep nobase.toml --out bad1
+expect_error "missing base" "nobase.toml:[0-9]+: key 'study.base': \"nope.toml\".*does not exist" "$qpole" sweep nobase.toml --out bad1
 sed 's/0.1, 0.5\]/0.1, 1.5]/' tiny.toml >range.toml
-expect_error "bad value" "'tabular.alpha' = 1.5 is out of range" "$qpole" sweep range.toml --out bad1
+expect_error "bad value" "range.toml:[0-9]+: key 'tabular.alpha': 1.5 is out of range" "$qpole" sweep range.toml --out bad1
 expect_error "missing study" "study file 'none.toml' does not exist" "$qpole" sweep none.toml --out bad1
 [[ ! -e bad1 ]] && ok || bad "a refused sweep left bad1 behind"
 sed 's/^name = "tiny"$/name = "other"/' tiny.toml >renamed.toml

@@ -263,7 +263,7 @@ TEST(DqnConfig, ValidationNamesKeys) {
   EXPECT_NE(message("dqn.batch_size=6000").find("'dqn.batch_size' = 6000 exceeds"), std::string::npos);
   EXPECT_NE(message("dqn.hidden=[24, 0]").find("dqn.hidden[1]"), std::string::npos);
   EXPECT_NE(message("dqn.learning_rate=0").find("'dqn.learning_rate'"), std::string::npos);
-  EXPECT_NE(message("dqn.gamma=2").find("'dqn.gamma' = 2"), std::string::npos);
+  EXPECT_NE(message("dqn.gamma=2").find("key 'dqn.gamma': 2.0 is out of range"), std::string::npos);
   EXPECT_NE(message("dqn.double_q=target").find("needs a target network"), std::string::npos);
   EXPECT_NE(message("dqn.double_q=symmetric;dqn.target=hard").find("needs 'dqn.target'"),
             std::string::npos);
@@ -508,10 +508,10 @@ TEST(DqnConfig, ValidationOfPrioritizedAndNStepKeys) {
     }
     return std::string();
   };
-  EXPECT_NE(message("dqn.per_alpha=1.5").find("'dqn.per_alpha' = 1.5"), std::string::npos);
+  EXPECT_NE(message("dqn.per_alpha=1.5").find("key 'dqn.per_alpha': 1.5 is out of range"), std::string::npos);
   EXPECT_NE(message("dqn.per_beta_start=-0.1").find("'dqn.per_beta_start'"), std::string::npos);
   EXPECT_NE(message("dqn.per_epsilon=0").find("'dqn.per_epsilon'"), std::string::npos);
-  EXPECT_NE(message("dqn.n_step=0").find("'dqn.n_step' = 0"), std::string::npos);
+  EXPECT_NE(message("dqn.n_step=0").find("key 'dqn.n_step': 0 is out of range"), std::string::npos);
   EXPECT_NE(message("dqn.n_step=101").find("[1, 100]"), std::string::npos);
   EXPECT_NE(message("dqn.replay=ranked").find("'dqn.replay'"), std::string::npos);
   EXPECT_EQ(message("dqn.replay=prioritized"), "");

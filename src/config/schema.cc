@@ -6,6 +6,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "config/toml_doc.h"
 #include "core/error.h"
 #include "core/io.h"
 
@@ -48,27 +49,6 @@ std::string FormatList(const std::vector<T>& v, F f) {
     s += f(v[i]);
   }
   return s + "]";
-}
-
-std::string DescribeNode(const toml::node& node) {
-  std::ostringstream out;
-  if (node.is_string()) {
-    out << "string " << Quote(*node.value<std::string>());
-  } else if (node.is_table()) {
-    out << "a table";
-  } else {
-    node.visit([&](auto&& n) {
-      using T = std::decay_t<decltype(n)>;
-      if constexpr (toml::is_array<T>) {
-        out << "array " << n;
-      } else if constexpr (toml::is_value<T>) {
-        out << node.type() << " " << n;
-      } else {
-        out << node.type();
-      }
-    });
-  }
-  return out.str();
 }
 
 }  // namespace
@@ -152,7 +132,7 @@ void Schema::AddDoubleList(const std::string& key, std::vector<double>* field,
   Add({key, Kind::kDoubleList, field, range, {}, min_size, max_size, doc, ""});
 }
 void Schema::MarkResumeSafe(const std::string& key) {
-  Find(key, "").resume_safe = true;
+  Find(key, "MarkResumeSafe").resume_safe = true;
 }
 bool Schema::IsResumeSafe(const std::string& key) const {
   const Entry* e = FindOrNull(key);
@@ -177,146 +157,54 @@ std::vector<std::string> Schema::Keys() const {
 
 bool Schema::HasKey(const std::string& key) const { return FindOrNull(key) != nullptr; }
 
-Schema::Entry& Schema::Find(const std::string& key, const std::string& origin) {
+Schema::Entry& Schema::Find(const std::string& key, const std::string& where) {
   for (Entry& e : entries_) {
     if (e.key == key) return e;
   }
-  std::string msg = "unknown config key '" + key + "'";
-  if (!origin.empty()) msg += " (in " + origin + ")";
-  std::string near = NearestKey(key, Keys());
-  if (!near.empty()) msg += "; did you mean '" + near + "'?";
-  msg += " 'qpole keys' lists every key";
-  throw Error(msg);
+  ThrowUnknownKey(where, key, Keys(), "the keys 'qpole keys' lists");
 }
 
 namespace {
 
-[[noreturn]] void TypeError(const std::string& key, Kind kind,
-                            const toml::node& node, const std::string& origin) {
-  std::string msg = "config key '" + key + "' must be " + KindName(kind) +
-                    ", got " + DescribeNode(node);
-  if (!origin.empty()) msg += " (in " + origin + ")";
-  throw Error(msg);
-}
-
-void CheckRange(const std::string& key, double v, const Range& r,
-                const std::string& text, const std::string& origin) {
-  if (!r.Contains(v)) {
-    const std::string allowed = r.Describe();
-    std::string msg =
-        "config key '" + key + "' = " + text +
-        (std::isfinite(v) ? " is out of range: must be " + allowed
-         : allowed == "any finite number"
-             ? " is not finite: must be any finite number"
-             : " is not finite: must be a finite number " + allowed);
-    if (!origin.empty()) msg += " (in " + origin + ")";
-    throw Error(msg);
-  }
-}
-
-std::optional<int64_t> AsInt(const toml::node& n) {
-  if (auto v = n.value_exact<int64_t>()) return *v;
-  return std::nullopt;
-}
-std::optional<double> AsDouble(const toml::node& n) {
-  if (n.is_integer()) return static_cast<double>(*n.value_exact<int64_t>());
-  if (n.is_floating_point()) return *n.value_exact<double>();
-  return std::nullopt;
-}
-
 void SetEntry(const std::string& key, Kind kind, void* field, const Range& range,
-              const std::vector<std::string>& allowed, size_t min_size,
-              size_t max_size, const toml::node& node, const std::string& origin) {
-  auto where = [&] { return origin.empty() ? std::string() : " (in " + origin + ")"; };
+              const std::vector<std::string>& allowed, size_t min_size, size_t max_size,
+              const toml::node& node, const std::string& where) {
   switch (kind) {
-    case Kind::kBool: {
-      auto v = node.value_exact<bool>();
-      if (!v) TypeError(key, kind, node, origin);
-      *static_cast<bool*>(field) = *v;
+    case Kind::kBool:
+      *static_cast<bool*>(field) = ReadTomlBool(node, where, key);
       return;
-    }
     case Kind::kInt64:
-    case Kind::kInt: {
-      auto v = AsInt(node);
-      if (!v) TypeError(key, kind, node, origin);
-      CheckRange(key, static_cast<double>(*v), range, FormatInt(*v), origin);
-      if (kind == Kind::kInt) *static_cast<int*>(field) = static_cast<int>(*v);
-      else *static_cast<int64_t*>(field) = *v;
+      *static_cast<int64_t*>(field) = ReadTomlInt(node, where, key, range);
       return;
-    }
-    case Kind::kDouble: {
-      auto v = AsDouble(node);
-      if (!v) TypeError(key, kind, node, origin);
-      CheckRange(key, *v, range, FormatDouble(*v), origin);
-      *static_cast<double*>(field) = *v;
+    case Kind::kInt:
+      *static_cast<int*>(field) = static_cast<int>(ReadTomlInt(node, where, key, range));
       return;
-    }
-    case Kind::kString: {
-      auto v = node.value_exact<std::string>();
-      if (!v) TypeError(key, kind, node, origin);
-      if (!allowed.empty() &&
-          std::find(allowed.begin(), allowed.end(), *v) == allowed.end()) {
-        std::string list;
-        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + Quote(a);
-        throw Error("config key '" + key + "' = " + Quote(*v) +
-                    " is not allowed: must be one of " + list + where());
-      }
-      *static_cast<std::string*>(field) = *v;
+    case Kind::kDouble:
+      *static_cast<double*>(field) = ReadTomlDouble(node, where, key, range);
       return;
-    }
+    case Kind::kString:
+      *static_cast<std::string*>(field) = ReadTomlString(node, where, key, allowed);
+      return;
     case Kind::kIntList:
-    case Kind::kDoubleList: {
-      const toml::array* arr = node.as_array();
-      if (!arr) TypeError(key, kind, node, origin);
-      if (arr->size() < min_size || arr->size() > max_size) {
-        std::string allowed_size =
-            min_size == max_size ? "exactly " + std::to_string(min_size)
-            : max_size == SIZE_MAX ? "at least " + std::to_string(min_size)
-            : "between " + std::to_string(min_size) + " and " + std::to_string(max_size);
-        throw Error("config key '" + key + "' has " + std::to_string(arr->size()) +
-                    " elements: must have " + allowed_size + where());
-      }
-      std::vector<int64_t> ints;
-      std::vector<double> dbls;
-      for (size_t i = 0; i < arr->size(); ++i) {
-        const toml::node& el = *arr->get(i);
-        std::string ekey = key + "[" + std::to_string(i) + "]";
-        if (kind == Kind::kIntList) {
-          auto v = AsInt(el);
-          if (!v) TypeError(ekey, Kind::kInt64, el, origin);
-          CheckRange(ekey, static_cast<double>(*v), range, FormatInt(*v), origin);
-          ints.push_back(*v);
-        } else {
-          auto v = AsDouble(el);
-          if (!v) TypeError(ekey, Kind::kDouble, el, origin);
-          CheckRange(ekey, *v, range, FormatDouble(*v), origin);
-          dbls.push_back(*v);
-        }
-      }
-      if (kind == Kind::kIntList) *static_cast<std::vector<int64_t>*>(field) = ints;
-      else *static_cast<std::vector<double>*>(field) = dbls;
+      *static_cast<std::vector<int64_t>*>(field) =
+          ReadTomlIntList(node, where, key, range, min_size, max_size);
       return;
-    }
-  }
-}
-
-void Flatten(const toml::table& table, const std::string& prefix,
-             std::vector<std::pair<std::string, const toml::node*>>& out) {
-  for (const auto& [k, v] : table) {
-    std::string key = prefix.empty() ? std::string(k.str())
-                                     : prefix + "." + std::string(k.str());
-    if (const toml::table* t = v.as_table()) {
-      Flatten(*t, key, out);
-    } else {
-      out.emplace_back(key, &v);
-    }
+    case Kind::kDoubleList:
+      *static_cast<std::vector<double>*>(field) =
+          ReadTomlDoubleList(node, where, key, range, min_size, max_size);
+      return;
   }
 }
 
 }  // namespace
 
 void Schema::SetFromText(const std::string& key, const std::string& text) {
-  Entry& e = Find(key, "--set");
+  SetFromText(key, text, "--set " + key + "=" + text);
+}
+
+void Schema::SetFromText(const std::string& key, const std::string& text,
+                         const std::string& where) {
+  Entry& e = Find(key, where);
   toml::table doc;
   bool parsed = false;
   try {
@@ -325,17 +213,14 @@ void Schema::SetFromText(const std::string& key, const std::string& text) {
   } catch (const toml::parse_error&) {
   }
   if (!parsed) {
-    if (e.kind == Kind::kString) {
-      toml::value<std::string> raw(text);
-      SetEntry(e.key, e.kind, e.field, e.range, e.allowed, e.min_size,
-               e.max_size, raw, "--set");
-      return;
-    }
-    throw Error("config key '" + key + "' must be " + KindName(e.kind) +
-                ", got '" + text + "' (--set)");
+    // A bare word is a string ("--set env.integrator=euler").
+    const toml::value<std::string> raw(text);
+    SetEntry(e.key, e.kind, e.field, e.range, e.allowed, e.min_size, e.max_size,
+             raw, where);
+    return;
   }
   SetEntry(e.key, e.kind, e.field, e.range, e.allowed, e.min_size, e.max_size,
-           *doc.get("v"), "--set");
+           *doc.get("v"), where);
 }
 
 void Schema::SetAssignment(const std::string& assignment) {
@@ -351,21 +236,11 @@ void Schema::SetAssignment(const std::string& assignment) {
 }
 
 void Schema::ApplyToml(const std::string& toml_text, const std::string& origin) {
-  toml::table doc;
-  try {
-    doc = toml::parse(toml_text, origin);
-  } catch (const toml::parse_error& err) {
-    std::ostringstream msg;
-    msg << origin << ":" << err.source().begin.line << ":"
-        << err.source().begin.column << ": invalid TOML: " << err.description();
-    throw Error(msg.str());
-  }
-  std::vector<std::pair<std::string, const toml::node*>> leaves;
-  Flatten(doc, "", leaves);
-  for (const auto& [key, node] : leaves) {
-    Entry& e = Find(key, origin);
+  const TomlDoc doc = TomlDoc::Parse(toml_text, origin);
+  for (const TomlTable::Leaf& leaf : doc.Root().Leaves()) {
+    Entry& e = Find(leaf.key, leaf.where);
     SetEntry(e.key, e.kind, e.field, e.range, e.allowed, e.min_size, e.max_size,
-             *node, origin);
+             *leaf.node, leaf.where);
   }
 }
 

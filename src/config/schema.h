@@ -72,12 +72,17 @@ class Schema {
   // Sets one key from a TOML value written as text (as in --set key=value:
   // "0.5", "[20, 50]", "true", "euler" or "\"euler\""). Throws Error for an
   // unknown key (suggesting the nearest), a wrong type or an out-of-range
-  // value.
+  // value, in config/toml_doc.h's form, located "--set key=value".
   void SetFromText(const std::string& key, const std::string& text);
+  // The same, with messages located at `where` ("study.toml:12": a value a
+  // study file gave, applied later).
+  void SetFromText(const std::string& key, const std::string& text,
+                   const std::string& where);
   // "key=value" as given to --set.
   void SetAssignment(const std::string& assignment);
   // Applies every key of a TOML document (nested tables become dotted keys).
-  // `origin` names the source in error messages (a file path).
+  // `origin` names the source in error messages (a file path), which say
+  // "origin:LINE: key '...': ..." (config/toml_doc.h).
   void ApplyToml(const std::string& toml_text, const std::string& origin);
   void ApplyTomlFile(const std::filesystem::path& path);
   // Runs every AddCheck() check.
@@ -96,7 +101,7 @@ class Schema {
 
  private:
   struct Entry;
-  Entry& Find(const std::string& key, const std::string& origin);
+  Entry& Find(const std::string& key, const std::string& where);
   const Entry* FindOrNull(const std::string& key) const;
   void Add(Entry entry);
   std::vector<Entry> entries_;

@@ -81,11 +81,14 @@ TEST(Schema, UnknownKeySuggestsNearest) {
   Describe(e, s);
   std::string msg = ErrorOf([&] { s.SetAssignment("algo.alpah=0.2"); });
 
-  EXPECT_NE(msg.find("unknown config key 'algo.alpah'"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("did you mean 'algo.alpha'"), std::string::npos) << msg;
-  msg = ErrorOf([&] { s.ApplyToml("[algo]\nepisode = 3\n", "f.toml"); });
-  EXPECT_NE(msg.find("'algo.episodes'"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("f.toml"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--set algo.alpah=0.2: key 'algo.alpah': unknown key (did you mean "
+                     "'algo.alpha'?); allowed: the keys 'qpole keys' lists"),
+            std::string::npos)
+      << msg;
+  msg = ErrorOf([&] { s.ApplyToml("[algo]\nalpha = 0.5\n\nepisode = 3\n", "f.toml"); });
+  EXPECT_NE(msg.find("f.toml:4: key 'algo.episode': unknown key (did you mean 'algo.episodes'?)"),
+            std::string::npos)
+      << msg;
 }
 
 TEST(Schema, OutOfRangeNamesKeyValueAndRange) {
@@ -93,17 +96,26 @@ TEST(Schema, OutOfRangeNamesKeyValueAndRange) {
   Schema s;
   Describe(e, s);
   std::string msg = ErrorOf([&] { s.SetAssignment("algo.alpha=-0.5"); });
-  EXPECT_NE(msg.find("'algo.alpha' = -0.5"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("in (0, 1]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--set algo.alpha=-0.5: key 'algo.alpha': -0.5 is out of range; allowed: "
+                     "a finite number in (0, 1]"),
+            std::string::npos)
+      << msg;
   msg = ErrorOf([&] { s.SetAssignment("algo.episodes=0"); });
   EXPECT_NE(msg.find(">= 1"), std::string::npos) << msg;
   msg = ErrorOf([&] { s.SetAssignment("algo.bins=[20, 0]"); });
-  EXPECT_NE(msg.find("algo.bins[1]"), std::string::npos) << msg;
-  msg = ErrorOf([&] { s.SetAssignment("algo.lows=[1.0]"); });
-  EXPECT_NE(msg.find("exactly 2"), std::string::npos) << msg;
-  msg = ErrorOf([&] { s.SetAssignment("algo.alpha=nan"); });
-  EXPECT_NE(msg.find("'algo.alpha' = nan is not finite"), std::string::npos)
+  EXPECT_NE(msg.find("key 'algo.bins[1]': 0 is out of range; allowed: an integer >= 1"),
+            std::string::npos)
       << msg;
+  msg = ErrorOf([&] { s.SetAssignment("algo.lows=[1.0]"); });
+  EXPECT_NE(msg.find("key 'algo.lows': the list has 1 element; allowed: a list of exactly 2 "
+                     "finite numbers"),
+            std::string::npos)
+      << msg;
+  msg = ErrorOf([&] { s.ApplyToml("[algo]\nbins = [\n  3,\n  -1,\n]\n", "f.toml"); });
+  EXPECT_NE(msg.find("f.toml:4: key 'algo.bins[1]': -1 is out of range"), std::string::npos)
+      << msg;
+  msg = ErrorOf([&] { s.SetAssignment("algo.alpha=nan"); });
+  EXPECT_NE(msg.find("key 'algo.alpha': nan is not finite"), std::string::npos) << msg;
   EXPECT_EQ(e.alpha, 0.1);  // unchanged by every failed assignment
 }
 
@@ -119,8 +131,7 @@ TEST(Schema, NonFiniteNumbersRefusedForEveryRange) {
   s.AddDouble("algo.at_least", &at_least, Range::AtLeast(0), "at least 0");
   for (const char* text : {"inf", "-inf", "nan", "+inf", "-nan"}) {
     std::string msg = ErrorOf([&] { s.SetFromText("algo.any", text); });
-    EXPECT_NE(msg.find("is not finite: must be any finite number"),
-              std::string::npos)
+    EXPECT_NE(msg.find("is not finite; allowed: a finite number"), std::string::npos)
         << text << ": " << msg;
     msg = ErrorOf([&] { s.SetFromText("algo.at_least", text); });
     EXPECT_NE(msg.find("is not finite"), std::string::npos) << text << ": " << msg;
@@ -130,8 +141,8 @@ TEST(Schema, NonFiniteNumbersRefusedForEveryRange) {
   }
   std::string msg =
       ErrorOf([&] { s.ApplyToml("[algo]\nat_least = inf\n", "f.toml"); });
-  EXPECT_NE(msg.find("'algo.at_least' = inf is not finite: must be a finite "
-                     "number >= 0 (in f.toml)"),
+  EXPECT_NE(msg.find("f.toml:2: key 'algo.at_least': inf is not finite; allowed: a finite "
+                     "number >= 0"),
             std::string::npos)
       << msg;
   EXPECT_EQ(low_inf, 0);
@@ -146,11 +157,18 @@ TEST(Schema, WrongTypeNamesKey) {
   Schema s;
   Describe(e, s);
   std::string msg = ErrorOf([&] { s.SetAssignment("algo.episodes=2.5"); });
-  EXPECT_NE(msg.find("'algo.episodes' must be an integer"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("--set algo.episodes=2.5: key 'algo.episodes': floating-point 2.5 is not "
+                     "an integer; allowed: an integer >= 1"),
+            std::string::npos)
+      << msg;
   msg = ErrorOf([&] { s.SetAssignment("algo.alpha=abc"); });
-  EXPECT_NE(msg.find("'algo.alpha' must be a number"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("key 'algo.alpha': string \"abc\" is not a number"), std::string::npos)
+      << msg;
   msg = ErrorOf([&] { s.ApplyToml("[algo]\nflag = 1\n", "f.toml"); });
-  EXPECT_NE(msg.find("'algo.flag' must be a boolean"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("f.toml:2: key 'algo.flag': integer 1 is not a boolean; allowed: true or "
+                     "false"),
+            std::string::npos)
+      << msg;
 }
 
 TEST(Schema, EnumStringsChecked) {
@@ -159,8 +177,12 @@ TEST(Schema, EnumStringsChecked) {
   Describe(e, s);
   s.SetAssignment("env.mode=euler");  // bare word accepted for strings
   std::string msg = ErrorOf([&] { s.SetAssignment("env.mode=rk4"); });
-  EXPECT_NE(msg.find("must be one of \"euler\", \"semi-implicit euler\""),
+  EXPECT_NE(msg.find("key 'env.mode': \"rk4\" is not allowed; allowed: one of \"euler\", "
+                     "\"semi-implicit euler\""),
             std::string::npos) << msg;
+  msg = ErrorOf([&] { s.ApplyToml("[env]\nmode = \"rk4\"\n", "f.toml"); });
+  EXPECT_NE(msg.find("f.toml:2: key 'env.mode': \"rk4\" is not allowed"), std::string::npos)
+      << msg;
 }
 
 TEST(Schema, InvalidTomlReportsLine) {

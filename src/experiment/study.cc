@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include "config/schema.h"
+#include "config/toml_doc.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "core/random.h"
@@ -17,36 +18,6 @@ namespace qpole {
 namespace fs = std::filesystem;
 
 namespace {
-
-// A leaf of a TOML table with its dotted key and where it was written.
-struct Leaf {
-  std::string key;
-  const toml::node* node;
-  uint32_t line, column;
-};
-
-void Flatten(const toml::table& table, const std::string& prefix,
-             std::vector<Leaf>& out) {
-  for (const auto& [k, v] : table) {
-    std::string key = prefix.empty() ? std::string(k.str())
-                                     : prefix + "." + std::string(k.str());
-    if (const toml::table* t = v.as_table()) {
-      Flatten(*t, key, out);
-    } else {
-      out.push_back({key, &v, v.source().begin.line, v.source().begin.column});
-    }
-  }
-}
-
-// The leaves of `table` in the order they appear in the file.
-std::vector<Leaf> LeavesInFileOrder(const toml::table& table) {
-  std::vector<Leaf> leaves;
-  Flatten(table, "", leaves);
-  std::stable_sort(leaves.begin(), leaves.end(), [](const Leaf& a, const Leaf& b) {
-    return a.line != b.line ? a.line < b.line : a.column < b.column;
-  });
-  return leaves;
-}
 
 std::string QuoteToml(const std::string& s) {
   std::string out = "\"";
@@ -83,8 +54,9 @@ std::string FloatText(double v) {
 }
 
 // A TOML value written back as TOML text, numbers in their shortest
-// round-trip form. Throws Error (naming `what`) for tables and dates.
-std::string TomlText(const toml::node& node, const std::string& what) {
+// round-trip form. Throws Error (at `where`, naming `key`) for tables and
+// dates.
+std::string TomlText(const toml::node& node, const std::string& where, const std::string& key) {
   if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
   if (auto v = node.value_exact<int64_t>()) return std::to_string(*v);
   if (auto v = node.value_exact<double>()) return FloatText(*v);
@@ -93,31 +65,30 @@ std::string TomlText(const toml::node& node, const std::string& what) {
     std::string s = "[";
     for (size_t i = 0; i < a->size(); ++i) {
       if (i) s += ", ";
-      s += TomlText(*a->get(i), what);
+      s += TomlText(*a->get(i), where, key + "[" + std::to_string(i) + "]");
     }
     return s + "]";
   }
-  std::ostringstream type;
-  type << node.type();
-  throw Error(what + ": a " + type.str() + " is not a config value");
+  ThrowKeyError(where, key, DescribeTomlValue(node) + " is not a config value",
+                "a boolean, number, string or list");
 }
 
-std::string Where(const fs::path& file, const Leaf& leaf) {
-  return file.string() + ":" + std::to_string(leaf.line);
-}
-
-void CheckConfigKey(const Schema& schema, const std::string& key,
-                    const std::string& where, const std::string& table) {
-  if (!schema.HasKey(key)) {
-    std::string msg = where + ": unknown config key '" + key + "' in [" + table + "]";
-    std::string near = NearestKey(key, schema.Keys());
-    if (!near.empty()) msg += "; did you mean '" + near + "'?";
-    msg += " ('qpole keys' lists every key)";
-    throw Error(msg);
+// A config key `leaf.key` given in table `table` ("set", "variants.a"):
+// it must be a key of the run config's schema, and not run.seed.
+void CheckConfigKey(const Schema& schema, const TomlTable::Leaf& leaf,
+                    const std::string& table) {
+  const std::string shown = table + "." + leaf.key;
+  if (!schema.HasKey(leaf.key)) {
+    const std::string near = NearestKey(leaf.key, schema.Keys());
+    ThrowKeyError(leaf.where, shown,
+                  "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)"),
+                  "the run config's keys ('qpole keys' lists them)");
   }
-  if (key == "run.seed") {
-    throw Error(where + ": [" + table + "] may not set 'run.seed': each run's seed "
-                "is derived from [study] seed (see 'seed' and 'seed_list')");
+  if (leaf.key == "run.seed") {
+    ThrowKeyError(leaf.where, shown,
+                  "run.seed may not be set here: each run's seed is derived from "
+                  "[study] seed (see 'seed' and 'seed_list')",
+                  "any run config key but run.seed");
   }
 }
 
@@ -178,160 +149,105 @@ int64_t DeriveRunSeed(uint64_t study_seed, size_t point, size_t seed_index) {
 }
 
 Study Study::Load(const fs::path& file, const StudyOptions& options) {
-  std::error_code ec;
-  if (!fs::exists(file, ec)) {
-    throw Error("study file '" + file.string() + "' does not exist");
-  }
-  const std::string text = ReadFile(file);
+  const TomlDoc doc = TomlDoc::Load(file, "study file");
   const std::string f = file.string();
-  toml::table doc;
-  try {
-    doc = toml::parse(text, f);
-  } catch (const toml::parse_error& err) {
-    throw Error(f + ":" + std::to_string(err.source().begin.line) + ":" +
-                std::to_string(err.source().begin.column) +
-                ": invalid TOML: " + std::string(err.description()));
-  }
+  const TomlTable root = doc.Root();
+  root.AllowKeys({"study", "set", "axes", "quick", "variants"});
+  const std::optional<TomlTable> set_table = root.GetTable("set");
+  const std::optional<TomlTable> quick_table = root.GetTable("quick");
+  const std::optional<TomlTable> axes_table = root.GetTable("axes");
+  const std::optional<TomlTable> variants_table = root.GetTable("variants");
+  const TomlTable study = root.RequireTable("study");
 
   Study s;
   s.file_ = file;
   s.quick_ = options.quick;
-  for (const auto& [k, v] : doc) {
-    static const std::vector<std::string> tables = {"study", "set", "axes", "quick",
-                                                    "variants"};
-    std::string key(k.str());
-    if (std::find(tables.begin(), tables.end(), key) == tables.end()) {
-      std::string msg = f + ": unknown table or key '" + key +
-                        "': a study file has [study], [set], [axes], [quick] and [variants]";
-      std::string near = NearestKey(key, tables);
-      if (!near.empty()) msg += "; did you mean [" + near + "]?";
-      throw Error(msg);
-    }
-    if (!v.is_table()) throw Error(f + ": '" + key + "' must be a table ([" + key + "])");
-  }
-  const toml::table* study = doc["study"].as_table();
-  if (!study) throw Error(f + ": no [study] table");
 
   // [study]
-  static const std::vector<std::string> study_keys = {
-      "name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds", "metrics",
-      "keep_checkpoints"};
-  for (const auto& [k, v] : *study) {
-    std::string key(k.str());
-    if (std::find(study_keys.begin(), study_keys.end(), key) == study_keys.end()) {
-      std::string msg = f + ": unknown key 'study." + key + "'";
-      std::string near = NearestKey(key, study_keys);
-      if (!near.empty()) msg += "; did you mean 'study." + near + "'?";
-      throw Error(msg);
-    }
-  }
-  auto string_key = [&](const char* key, bool required) -> std::string {
-    const toml::node* n = study->get(key);
-    if (!n) {
-      if (required) throw Error(f + ": [study] needs '" + key + "'");
-      return "";
-    }
-    auto v = n->value_exact<std::string>();
-    if (!v) throw Error(f + ": 'study." + key + "' must be a string");
-    return *v;
-  };
-  auto int_key = [&](const char* key, int64_t min, int64_t fallback) -> int64_t {
-    const toml::node* n = study->get(key);
-    if (!n) return fallback;
-    auto v = n->value_exact<int64_t>();
-    if (!v) throw Error(f + ": 'study." + key + "' must be an integer");
-    if (*v < min) {
-      throw Error(f + ": 'study." + key + "' = " + std::to_string(*v) +
-                  " is out of range: must be >= " + std::to_string(min));
-    }
-    return *v;
-  };
-  s.name_ = string_key("name", true);
+  study.AllowKeys({"name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds",
+                   "metrics", "keep_checkpoints"});
+  const std::string plain_name = "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'";
+  s.name_ = study.RequireString("name");
   if (!ValidName(s.name_)) {
-    throw Error(f + ": 'study.name' = \"" + s.name_ +
-                "\" must be a plain name of [A-Za-z0-9_.-] (it names the output directory)");
+    study.Fail("name", QuoteToml(s.name_) + " is not a plain name (it names the output directory)",
+               plain_name);
   }
-  s.description_ = string_key("description", false);
+  s.description_ = study.GetString("description").value_or("");
   if (s.description_.find('\n') != std::string::npos) {
-    throw Error(f + ": 'study.description' must be one line");
+    study.Fail("description", "the text has a line break", "one line of text");
   }
-  s.base_as_written_ = string_key("base", true);
+  s.base_as_written_ = study.RequireString("base");
   s.base_ = (file.parent_path() / s.base_as_written_).lexically_normal();
+  std::error_code ec;
   if (!fs::exists(s.base_, ec) || fs::is_directory(s.base_, ec)) {
-    throw Error(f + ": base config '" + s.base_as_written_ + "' (" + s.base_.string() +
-                ") does not exist");
+    study.Fail("base", QuoteToml(s.base_as_written_) + " (" + s.base_.string() +
+                           ") does not exist",
+               "a run config file, relative to the study file");
   }
   s.base_text_ = ReadFile(s.base_);
-  s.seed_ = static_cast<uint64_t>(int_key("seed", 0, 0));
-  if (const toml::node* n = study->get("keep_checkpoints")) {
-    auto v = n->value_exact<bool>();
-    if (!v) throw Error(f + ": 'study.keep_checkpoints' must be true or false");
-    s.keep_checkpoints_ = *v;
-  }
+  s.seed_ = static_cast<uint64_t>(study.GetInt("seed", Range::AtLeast(0)).value_or(0));
+  s.keep_checkpoints_ = study.GetBool("keep_checkpoints").value_or(s.keep_checkpoints_);
 
-  const bool has_list = study->contains("seed_list");
-  if (has_list && study->contains("seeds")) {
-    throw Error(f + ": give either 'study.seeds' (a count) or 'study.seed_list', not both");
+  const bool has_list = study.Has("seed_list");
+  const std::string seeds_allowed = "either 'study.seeds' (a count) or 'study.seed_list', not both";
+  if (has_list && study.Has("seeds")) {
+    study.Fail("seed_list", "given together with 'study.seeds'", seeds_allowed);
   }
-  if (!has_list && !study->contains("seeds")) {
-    throw Error(f + ": [study] needs 'seeds' (a count) or 'seed_list'");
-  }
+  if (!has_list && !study.Has("seeds")) study.Fail("seeds", "missing (required)", seeds_allowed);
   int64_t seeds = 0;
   if (has_list) {
-    const toml::array* list = study->get("seed_list")->as_array();
-    if (!list || list->empty()) {
-      throw Error(f + ": 'study.seed_list' must be a non-empty list of integers >= 0");
-    }
-    for (const toml::node& n : *list) {
-      auto v = n.value_exact<int64_t>();
-      if (!v || *v < 0) throw Error(f + ": 'study.seed_list' must hold integers >= 0");
-      if (std::find(s.seed_list_.begin(), s.seed_list_.end(), *v) != s.seed_list_.end()) {
-        throw Error(f + ": 'study.seed_list' names seed " + std::to_string(*v) + " twice");
+    const std::vector<int64_t> list = *study.GetIntList("seed_list", Range::AtLeast(0), 1);
+    for (int64_t v : list) {
+      if (std::find(s.seed_list_.begin(), s.seed_list_.end(), v) != s.seed_list_.end()) {
+        study.Fail("seed_list", "names seed " + std::to_string(v) + " twice",
+                   "distinct integers >= 0");
       }
-      s.seed_list_.push_back(*v);
+      s.seed_list_.push_back(v);
     }
     seeds = static_cast<int64_t>(s.seed_list_.size());
   } else {
-    seeds = int_key("seeds", 1, 0);
+    seeds = *study.GetInt("seeds", Range::AtLeast(1));
   }
-  if (options.quick) seeds = int_key("quick_seeds", 1, std::min<int64_t>(seeds, 2));
+  if (options.quick) {
+    seeds = study.GetInt("quick_seeds", Range::AtLeast(1)).value_or(std::min<int64_t>(seeds, 2));
+  }
   if (options.seeds < 0) throw Error("--seeds must be >= 1");
   if (options.seeds > 0) {
     if (has_list && options.seeds > static_cast<int64_t>(s.seed_list_.size())) {
-      throw Error("--seeds " + std::to_string(options.seeds) + ": " + f + " lists only " +
-                  std::to_string(s.seed_list_.size()) + " seeds in 'study.seed_list'");
+      throw Error("--seeds " + std::to_string(options.seeds) + ": " + study.Where("seed_list") +
+                  ": key 'study.seed_list' lists only " + std::to_string(s.seed_list_.size()) +
+                  " seeds");
     }
     seeds = options.seeds;
   }
   if (has_list && seeds > static_cast<int64_t>(s.seed_list_.size())) {
-    throw Error(f + ": 'study.quick_seeds' = " + std::to_string(seeds) +
-                " exceeds the length of 'study.seed_list'");
+    study.Fail("quick_seeds",
+               std::to_string(seeds) + " exceeds the length of 'study.seed_list'",
+               "an integer in [1, " + std::to_string(s.seed_list_.size()) + "]");
   }
   s.seeds_ = static_cast<size_t>(seeds);
   if (has_list) s.seed_list_.resize(s.seeds_);
 
-  if (const toml::node* m = study->get("metrics")) {
-    const toml::array* list = m->as_array();
-    if (!list || list->empty()) {
-      throw Error(f + ": 'study.metrics' must be a non-empty list of metric names");
-    }
-    for (const toml::node& n : *list) {
-      auto v = n.value_exact<std::string>();
-      if (!v) throw Error(f + ": 'study.metrics' must hold strings");
-      const auto& standard = StandardMetrics();
-      if (std::find(standard.begin(), standard.end(), *v) == standard.end()) {
-        std::string near = NearestKey(*v, standard);
-        if (!near.empty() || v->empty()) {
-          throw Error(f + ": unknown metric '" + *v + "'" +
-                      (near.empty() ? "" : "; did you mean '" + near + "'?"));
+  if (const auto metrics = study.GetStringList("metrics", 1)) {
+    const auto& standard = StandardMetrics();
+    std::string standard_list;
+    for (const std::string& m : standard) standard_list += (standard_list.empty() ? "" : ", ") + m;
+    for (const std::string& v : *metrics) {
+      if (std::find(standard.begin(), standard.end(), v) == standard.end()) {
+        std::string near = NearestKey(v, standard);
+        if (!near.empty() || v.empty()) {
+          study.Fail("metrics",
+                     "unknown metric '" + v + "'" +
+                         (near.empty() ? "" : "; did you mean '" + near + "'?"),
+                     standard_list + ", or a field of the runs' summary.json");
         }
         // Otherwise a field of the runs' summary.json (e.g. an algorithm's
         // own metric); aggregate checks that the runs have it.
       }
-      if (std::find(s.metrics_.begin(), s.metrics_.end(), *v) != s.metrics_.end()) {
-        throw Error(f + ": 'study.metrics' names '" + *v + "' twice");
+      if (std::find(s.metrics_.begin(), s.metrics_.end(), v) != s.metrics_.end()) {
+        study.Fail("metrics", "names '" + v + "' twice", "distinct metric names");
       }
-      s.metrics_.push_back(*v);
+      s.metrics_.push_back(v);
     }
   } else {
     s.metrics_ = StandardMetrics();
@@ -340,41 +256,34 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   // [set], [quick] and [axes]: keys checked against the run config's schema.
   BoundRunConfig probe;
   const Schema& schema = probe.schema();
-  auto read_settings = [&](const char* table) {
-    const toml::table* t = doc[table].as_table();
+  auto read_settings = [&](const std::optional<TomlTable>& t) {
     if (!t) return;
-    for (const Leaf& leaf : LeavesInFileOrder(*t)) {
-      CheckConfigKey(schema, leaf.key, Where(file, leaf), table);
-      s.settings_.emplace_back(leaf.key, TomlText(*leaf.node, Where(file, leaf)));
+    for (const TomlTable::Leaf& leaf : t->Leaves()) {
+      CheckConfigKey(schema, leaf, t->path());
+      s.where_["s" + std::to_string(s.settings_.size())] = leaf.where;
+      s.settings_.emplace_back(leaf.key, TomlText(*leaf.node, leaf.where, leaf.key));
     }
   };
-  read_settings("set");
-  if (options.quick) read_settings("quick");
+  read_settings(set_table);
+  if (options.quick) read_settings(quick_table);
 
-  if (const toml::table* variants = doc["variants"].as_table()) {
+  if (variants_table) {
     // Each variant name = { keys }, in file order.
-    std::vector<std::pair<std::string, const toml::node*>> named;
-    for (const auto& [k, v] : *variants) named.emplace_back(std::string(k.str()), &v);
-    std::stable_sort(named.begin(), named.end(), [](const auto& a, const auto& b) {
-      const auto& sa = a.second->source().begin;
-      const auto& sb = b.second->source().begin;
-      return sa.line != sb.line ? sa.line < sb.line : sa.column < sb.column;
-    });
     StudyAxis axis{kVariantAxis, {}, {}};
-    for (const auto& [name, node] : named) {
-      const std::string where = f + ":" + std::to_string(node->source().begin.line);
+    for (const auto& [name, node] : variants_table->Entries()) {
       if (!ValidName(name)) {
-        throw Error(where + ": variant '" + name + "' must be a plain name of [A-Za-z0-9_.-]");
+        variants_table->Fail(name, "'" + name + "' is not a plain name", plain_name);
       }
-      const toml::table* keys = node->as_table();
-      if (!keys) {
-        throw Error(where + ": variant '" + name +
-                    "' must be a table of config keys, e.g. { \"dqn.n_step\" = 3 } ({} for none)");
+      if (!node->is_table()) {
+        variants_table->Fail(name, DescribeTomlValue(*node) + " is not a table of config keys",
+                             "a table of config keys, e.g. { \"dqn.n_step\" = 3 } ({} for none)");
       }
+      const TomlTable keys = *variants_table->GetTable(name);
       std::vector<std::pair<std::string, std::string>> settings;
-      for (const Leaf& leaf : LeavesInFileOrder(*keys)) {
-        CheckConfigKey(schema, leaf.key, Where(file, leaf), "variants");
-        settings.emplace_back(leaf.key, TomlText(*leaf.node, Where(file, leaf)));
+      for (const TomlTable::Leaf& leaf : keys.Leaves()) {
+        CheckConfigKey(schema, leaf, keys.path());
+        s.where_["v" + name + "." + std::to_string(settings.size())] = leaf.where;
+        settings.emplace_back(leaf.key, TomlText(*leaf.node, leaf.where, leaf.key));
       }
       axis.values.push_back(QuoteToml(name));
       axis.variant_settings.push_back(std::move(settings));
@@ -382,30 +291,36 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
     if (!axis.values.empty()) s.axes_.push_back(std::move(axis));
   }
 
-  if (const toml::table* axes = doc["axes"].as_table()) {
-    for (const Leaf& leaf : LeavesInFileOrder(*axes)) {
-      const std::string where = Where(file, leaf);
-      CheckConfigKey(schema, leaf.key, where, "axes");
+  if (axes_table) {
+    const std::string list_allowed = "a non-empty list of distinct values, e.g. [0.1, 0.5]";
+    for (const TomlTable::Leaf& leaf : axes_table->Leaves()) {
+      const std::string shown = "axes." + leaf.key;
+      CheckConfigKey(schema, leaf, "axes");
       for (const StudyAxis& a : s.axes_) {
-        if (a.key == leaf.key) throw Error(where + ": axis '" + leaf.key + "' given twice");
+        if (a.key == leaf.key) {
+          ThrowKeyError(leaf.where, shown, "the axis is given twice", "each config key once");
+        }
       }
       const toml::array* values = leaf.node->as_array();
       if (!values) {
-        throw Error(where + ": axis '" + leaf.key +
-                    "' must be a list of values, e.g. [0.1, 0.5]");
+        ThrowKeyError(leaf.where, shown, DescribeTomlValue(*leaf.node) + " is not a list of values",
+                      list_allowed);
       }
-      if (values->empty()) {
-        throw Error(where + ": axis '" + leaf.key + "' is empty: give at least one value");
-      }
+      if (values->empty()) ThrowKeyError(leaf.where, shown, "the list is empty", list_allowed);
       StudyAxis axis{leaf.key, {}, {}};
-      for (const toml::node& v : *values) axis.values.push_back(TomlText(v, where));
+      for (size_t i = 0; i < values->size(); ++i) {
+        axis.values.push_back(
+            TomlText(*values->get(i), leaf.where, shown + "[" + std::to_string(i) + "]"));
+      }
       for (size_t i = 0; i < axis.values.size(); ++i) {
         for (size_t j = 0; j < i; ++j) {
           if (axis.values[i] == axis.values[j]) {
-            throw Error(where + ": axis '" + leaf.key + "' lists " + axis.values[i] + " twice");
+            ThrowKeyError(leaf.where, shown, "the list has " + axis.values[i] + " twice",
+                          list_allowed);
           }
         }
       }
+      s.where_["a" + leaf.key] = leaf.where;
       s.axes_.push_back(std::move(axis));
     }
   }
@@ -471,19 +386,27 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
 void Study::ApplyPoint(size_t point, BoundRunConfig& bound) const {
   Schema& schema = bound.schema();
   schema.ApplyToml(base_text_, base_.string());
-  schema.SetFromText("output.figures", "false");
+  schema.SetFromText("output.figures", "false", "a study's runs");
   const std::string f = file_.string();
-  for (const auto& [key, text] : settings_) {
-    schema.ApplyToml(key + " = " + text, f);
+  auto where = [&](const std::string& id) {
+    auto it = where_.find(id);
+    return it == where_.end() ? f : it->second;
+  };
+  for (size_t i = 0; i < settings_.size(); ++i) {
+    schema.SetFromText(settings_[i].first, settings_[i].second, where("s" + std::to_string(i)));
   }
   const StudyPoint& p = points_[point];
   for (size_t a = 0; a < axes_.size(); ++a) {
     if (axes_[a].is_variant()) {
-      for (const auto& [key, text] : axes_[a].variant_settings[p.value_index[a]]) {
-        schema.ApplyToml(key + " = " + text, f);
+      const std::string& quoted = axes_[a].values[p.value_index[a]];
+      const std::string name = quoted.substr(1, quoted.size() - 2);
+      const auto& settings = axes_[a].variant_settings[p.value_index[a]];
+      for (size_t j = 0; j < settings.size(); ++j) {
+        schema.SetFromText(settings[j].first, settings[j].second,
+                           where("v" + name + "." + std::to_string(j)));
       }
     } else {
-      schema.ApplyToml(axes_[a].key + " = " + p.values[a], f);
+      schema.SetFromText(axes_[a].key, p.values[a], where("a" + axes_[a].key));
     }
   }
 }

@@ -60,6 +60,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -182,6 +183,10 @@ class Study {
   std::vector<int64_t> seed_list_;
   std::vector<std::string> metrics_;
   std::vector<std::pair<std::string, std::string>> settings_;
+  // "FILE:LINE" of each value applied by ApplyPoint, for its messages:
+  // settings_[i] at "s<i>", axis key k at "a<k>", setting j of variant v at
+  // "v<v>.<j>".
+  std::map<std::string, std::string> where_;
   std::vector<StudyAxis> axes_;
   std::vector<StudyPoint> points_;
   std::vector<std::string> point_configs_;

@@ -37,6 +37,8 @@ class StudyTest : public ::testing::Test {
   std::string Header(const std::string& extra = "seeds = 3\n") {
     return "[study]\nname = \"t\"\nbase = \"" + base_.string() + "\"\nseed = 11\n" + extra;
   }
+  // "FILE:LINE" of line `line` of the file LoadError writes.
+  std::string At(int line) const { return (dir_ / "bad.toml").string() + ":" + std::to_string(line); }
   std::string LoadError(const std::string& text, const StudyOptions& opt = {}) {
     try {
       Study::Load(Write("bad.toml", text), opt);
@@ -140,12 +142,15 @@ TEST_F(StudyTest, VariantsAreNamedPointsInFileOrderBeforeTheAxes) {
   s.BuildRunConfig(0, slow);
   EXPECT_DOUBLE_EQ(slow.config().tabular.alpha, 0.01);
 
-  EXPECT_NE(LoadError(Header() + "[variants]\nx = 3\n").find("variant 'x' must be a table"),
+  EXPECT_NE(LoadError(Header() + "[variants]\nx = 3\n")
+                .find(At(7) + ": key 'variants.x': integer 3 is not a table of config keys"),
             std::string::npos);
   EXPECT_NE(LoadError(Header() + "[variants]\n\"a b\" = {}\n").find("plain name"),
             std::string::npos);
   const std::string typo = LoadError(Header() + "[variants]\nx = { tabular.alpah = 0.5 }\n");
-  EXPECT_NE(typo.find("unknown config key 'tabular.alpah' in [variants]"), std::string::npos)
+  EXPECT_NE(typo.find(At(7) + ": key 'variants.x.tabular.alpah': unknown key (did you mean "
+                      "'tabular.alpha'?)"),
+            std::string::npos)
       << typo;
   EXPECT_NE(LoadError(Header() + "[variants]\nx = { tabular.alpha = 5.0 }\n").find("point p00"),
             std::string::npos);
@@ -232,35 +237,51 @@ TEST_F(StudyTest, BadInputIsAClearError) {
   };
   std::string e;
   e = LoadError(Header() + "[axes]\ntabular.alpah = [0.1]\n");
-  EXPECT_TRUE(has(e, "unknown config key 'tabular.alpah'") &&
+  EXPECT_TRUE(has(e, At(7) + ": key 'axes.tabular.alpah': unknown key") &&
               has(e, "did you mean 'tabular.alpha'")) << e;
   e = LoadError(Header() + "[set]\ntabular.epsilondecay = 0.1\n");
   EXPECT_TRUE(has(e, "did you mean 'tabular.epsilon_decay'")) << e;
   e = LoadError(Header() + "[axes]\ntabular.alpha = []\n");
-  EXPECT_TRUE(has(e, "axis 'tabular.alpha' is empty")) << e;
+  EXPECT_TRUE(has(e, At(7) + ": key 'axes.tabular.alpha': the list is empty; allowed: a "
+                     "non-empty list")) << e;
   e = LoadError(Header() + "[axes]\ntabular.alpha = 0.5\n");
-  EXPECT_TRUE(has(e, "must be a list of values")) << e;
+  EXPECT_TRUE(has(e, At(7) + ": key 'axes.tabular.alpha': floating-point 0.5 is not a list of "
+                     "values")) << e;
   e = LoadError(Header("seeds = 0\n"));
-  EXPECT_TRUE(has(e, "'study.seeds' = 0 is out of range: must be >= 1")) << e;
+  EXPECT_TRUE(has(e, At(5) + ": key 'study.seeds': 0 is out of range; allowed: an integer >= 1"))
+      << e;
   e = LoadError(Header(""));
-  EXPECT_TRUE(has(e, "needs 'seeds'")) << e;
+  EXPECT_TRUE(has(e, At(1) + ": key 'study.seeds': missing (required); allowed: either "
+                     "'study.seeds' (a count) or 'study.seed_list'")) << e;
   e = LoadError(Header("seeds = 2\nseed_list = [1]\n"));
   EXPECT_TRUE(has(e, "not both")) << e;
   e = LoadError("[study]\nname = \"t\"\nbase = \"missing.toml\"\nseeds = 1\n");
-  EXPECT_TRUE(has(e, "base config 'missing.toml'") && has(e, "does not exist")) << e;
+  EXPECT_TRUE(has(e, At(3) + ": key 'study.base': \"missing.toml\" (") &&
+              has(e, "does not exist; allowed: a run config file")) << e;
   e = LoadError(Header() + "[axes]\ntabular.alpha = [0.5, 2.0]\n");
   EXPECT_TRUE(has(e, "point p01 (tabular.alpha=2.0)") &&
-              has(e, "'tabular.alpha' = 2.0 is out of range")) << e;
+              has(e, At(7) + ": key 'tabular.alpha': 2.0 is out of range")) << e;
+  e = LoadError(Header() + "[set]\n\"tabular.episodes\" = \"many\"\n");
+  EXPECT_TRUE(has(e, At(7) + ": key 'tabular.episodes': string \"many\" is not an integer"))
+      << e;
   e = LoadError(Header() + "[axes]\n\"run.seed\" = [1, 2]\n");
-  EXPECT_TRUE(has(e, "may not set 'run.seed'")) << e;
+  EXPECT_TRUE(has(e, At(7) + ": key 'axes.run.seed': run.seed may not be set here")) << e;
   e = LoadError(Header() + "[axis]\ntabular.alpha = [0.5]\n");
-  EXPECT_TRUE(has(e, "unknown table or key 'axis'") && has(e, "did you mean [axes]")) << e;
+  EXPECT_TRUE(has(e, At(6) + ": key 'axis': unknown key (did you mean 'axes'?); allowed: study, "
+                     "set, axes, quick, variants")) << e;
+  e = LoadError(Header() + "colour = 3\n");
+  EXPECT_TRUE(has(e, At(6) + ": key 'study.colour': unknown key")) << e;
+  e = LoadError(Header() + "keep_checkpoints = 1\n");
+  EXPECT_TRUE(has(e, At(6) + ": key 'study.keep_checkpoints': integer 1 is not a boolean")) << e;
+  e = LoadError("[set]\nx = 1\n");
+  EXPECT_TRUE(has(e, At(1) + ": key 'study': missing (required)")) << e;
   e = LoadError(Header("seeds = 1\nmetrics = [\"final_avg_retrun\"]\n"));
-  EXPECT_TRUE(has(e, "did you mean 'final_avg_return'")) << e;
+  EXPECT_TRUE(has(e, At(6) + ": key 'study.metrics': unknown metric 'final_avg_retrun'; did you "
+                     "mean 'final_avg_return'?")) << e;
   e = LoadError("[study]\nname = \"a b\"\nbase = \"" + base_.string() + "\"\nseeds = 1\n");
-  EXPECT_TRUE(has(e, "'study.name'")) << e;
+  EXPECT_TRUE(has(e, At(2) + ": key 'study.name': \"a b\" is not a plain name")) << e;
   e = LoadError(Header() + "[axes\n");
-  EXPECT_TRUE(has(e, "invalid TOML")) << e;
+  EXPECT_TRUE(has(e, At(6) + ":") && has(e, "invalid TOML")) << e;
   StudyOptions too_many;
   too_many.seeds = 4;
   e = LoadError(Header("seed_list = [1, 2]\n"), too_many);
