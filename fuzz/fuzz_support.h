@@ -87,6 +87,29 @@ bool AcceptsOrRejects(F&& f) {
   }
 }
 
+// As AcceptsOrRejects, and a rejection's message must contain `where`: the
+// file the loader read (its TOML messages say FILE:LINE, see
+// config/toml_doc.h).
+template <typename F>
+bool AcceptsOrRejectsNaming(const std::string& where, F&& f) {
+  try {
+    f();
+    return true;
+  } catch (const Error& e) {
+    if (std::string_view(e.what()).find(where) == std::string_view::npos) {
+      std::fprintf(stderr, "fuzz: the message does not name '%s': %s\n", where.c_str(), e.what());
+      std::abort();
+    }
+    return false;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "fuzz: exception other than qpole::Error: %s\n", e.what());
+    std::abort();
+  } catch (...) {
+    std::fprintf(stderr, "fuzz: non-standard exception\n");
+    std::abort();
+  }
+}
+
 // Aborts with `what` unless `ok` (a property the target checks).
 inline void Require(bool ok, const char* what) {
   if (!ok) {

@@ -10,7 +10,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   (void)base;
   const auto file =
       fuzz::WriteScratch("study.toml", {reinterpret_cast<const char*>(data), size});
-  fuzz::AcceptsOrRejects([&] { Study::Load(file); });
-  fuzz::AcceptsOrRejects([&] { Study::Load(file, StudyOptions{.quick = true, .seeds = 3}); });
+  fuzz::AcceptsOrRejectsNaming(file.string(), [&] { Study::Load(file); });
+  fuzz::AcceptsOrRejectsNaming(file.string(),
+                               [&] { Study::Load(file, StudyOptions{.quick = true, .seeds = 3}); });
   return 0;
 }

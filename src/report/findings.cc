@@ -8,6 +8,7 @@
 #include <sstream>
 #include <toml++/toml.h>
 
+#include "config/toml_doc.h"
 #include "core/error.h"
 #include "core/random.h"
 #include "experiment/aggregate.h"
@@ -83,6 +84,48 @@ std::string PString(const Comparison& c) {
   return "P(" + c.label + ") = " + Fmt(c.probability.point) + " " + Interval(c.probability);
 }
 
+// One bootstrap test of a family judged by Holm's step-down procedure.
+struct HolmTest {
+  HolmStep step;
+  double p_value = 1.0;
+  Estimate interval;  // the percentile interval at 1 - step.level
+  int decided = 0;    // +1: significantly above the null value, -1: below, 0: not decided
+};
+
+// Holm's step-down (Holm 1979) at kFamilyAlpha over the tests "statistic i
+// equals `null_value`", test i given by its observed statistic points[i] and
+// its bootstrap resamples[i]: p-values by BootstrapPValue, test i judged by
+// its percentile interval at 1 - (its Holm level); in rank order, and once
+// one is not significant, none of higher rank is.
+std::vector<HolmTest> HolmStepDown(const std::vector<double>& points,
+                                   const std::vector<std::vector<double>>& resamples,
+                                   double null_value) {
+  QPOLE_CHECK_EQ(points.size(), resamples.size());
+  const size_t m = points.size();
+  std::vector<double> p_values(m);
+  for (size_t i = 0; i < m; ++i) p_values[i] = BootstrapPValue(resamples[i], null_value);
+  const std::vector<HolmStep> steps = HolmLevels(p_values, kFamilyAlpha);
+  std::vector<HolmTest> tests(m);
+  std::vector<size_t> by_rank(m);
+  for (size_t i = 0; i < m; ++i) {
+    tests[i].step = steps[i];
+    tests[i].p_value = p_values[i];
+    tests[i].interval = PercentileIntervalOf(points[i], resamples[i], 1.0 - steps[i].level);
+    by_rank[steps[i].rank] = i;
+  }
+  for (size_t r = 0; r < m; ++r) {
+    HolmTest& t = tests[by_rank[r]];
+    if (t.interval.lower > null_value) {
+      t.decided = 1;
+    } else if (t.interval.upper < null_value) {
+      t.decided = -1;
+    } else {
+      break;
+    }
+  }
+  return tests;
+}
+
 // best: samples[index] against all others (higher_is_better as given); worst
 // is best with the orientation flipped. The k - 1 comparisons are one family:
 // Holm's step-down procedure at kFamilyAlpha, each comparison judged by its
@@ -102,7 +145,7 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
   const char* verb = best ? " beats " : " is beaten by ";
   // Resample every comparison first: Holm needs all p-values before any level.
   std::vector<size_t> others;
-  std::vector<double> points, p_values;
+  std::vector<double> points;
   std::vector<std::vector<double>> resamples;
   for (size_t j = 0; j < samples.size(); ++j) {
     if (j == index) continue;
@@ -112,46 +155,29 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
     others.push_back(j);
     points.push_back(ProbabilityOfImprovement(mx, my));
     resamples.push_back(ProbabilityOfImprovementResamples(mx, my, b));
-    p_values.push_back(BootstrapPValue(resamples.back(), 0.5));
     ++b.stream_index;
   }
-  const std::vector<HolmStep> steps = HolmLevels(p_values, kFamilyAlpha);
+  const std::vector<HolmTest> tests = HolmStepDown(points, resamples, 0.5);
   const size_t m = others.size();
-  // Step down in rank order; once a comparison is not significant, none of
-  // higher rank is.
-  std::vector<size_t> by_rank(m);
-  for (size_t i = 0; i < m; ++i) by_rank[steps[i].rank] = i;
-  std::vector<int> decided(m, 0);  // +1: point significantly better, -1: worse
-  for (size_t r = 0; r < m; ++r) {
-    const size_t i = by_rank[r];
-    const Estimate e = PercentileIntervalOf(points[i], resamples[i], 1.0 - steps[i].level);
-    if (e.lower > 0.5) {
-      decided[i] = 1;
-    } else if (e.upper < 0.5) {
-      decided[i] = -1;
-    } else {
-      break;
-    }
-  }
   std::vector<std::string> beaten_by, unclear;  // labels with P's interval
   double min_lower = 1.0;
   for (size_t i = 0; i < m; ++i) {
     const size_t j = others[i];
     Comparison c;
     c.label = samples[index].label + (best ? " better than " : " worse than ") + samples[j].label;
-    c.confidence = 1.0 - steps[i].level;
-    c.p_value = p_values[i];
-    c.probability = PercentileIntervalOf(points[i], resamples[i], c.confidence);
+    c.confidence = 1.0 - tests[i].step.level;
+    c.p_value = tests[i].p_value;
+    c.probability = tests[i].interval;
     const std::string with_p = samples[j].label + " (P = " + Fmt(c.probability.point) + " " +
                                Interval(c.probability) + ")";
-    if (decided[i] < 0) {
+    if (tests[i].decided < 0) {
       beaten_by.push_back(with_p);
-    } else if (decided[i] == 0) {
+    } else if (tests[i].decided == 0) {
       unclear.push_back(with_p);
     }
     min_lower = std::min(min_lower, c.probability.lower);
     f.comparison_lines.push_back(PString(c) + " (" + Percent(c.confidence) +
-                                 " interval: Holm step " + std::to_string(steps[i].rank + 1) +
+                                 " interval: Holm step " + std::to_string(tests[i].step.rank + 1) +
                                  " of " + std::to_string(m) + ")");
     f.comparisons.push_back(c);
   }
@@ -183,32 +209,36 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
   return f;
 }
 
-ClaimKind ParseKind(const std::string& s, const std::string& where) {
+ClaimKind ParseKind(const std::string& s) {
   for (ClaimKind k : {ClaimKind::kBest, ClaimKind::kWorst, ClaimKind::kBetter, ClaimKind::kRatio,
                       ClaimKind::kAbove}) {
     if (s == ClaimKindName(k)) return k;
   }
-  throw Error(where + ": kind = \"" + s +
-              "\" is not one of \"best\", \"worst\", \"better\", \"ratio\", \"above\"");
+  QPOLE_CHECK(false);  // RequireString checked it is one of the names
+  return ClaimKind::kBest;
 }
 
-void FlattenSelector(const toml::table& t, const std::string& prefix, SettingValues& out,
-                     const std::string& where) {
-  for (const auto& [key, node] : t) {
-    const std::string name =
-        prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
-    if (const toml::table* sub = node.as_table()) {
-      FlattenSelector(*sub, name, out, where);
-      continue;
-    }
+const std::string kSelectorAllowed =
+    "a non-empty table of config keys, e.g. { \"tabular.alpha\" = 0.5 }";
+
+// A selector table's config keys and values (nested tables as dotted keys).
+SettingValues Selector(const TomlTable& sel) {
+  if (sel.empty()) ThrowKeyError(sel.Where(), sel.path(), "the table is empty", kSelectorAllowed);
+  SettingValues out;
+  for (const TomlTable::Leaf& leaf : sel.Leaves()) {
     // Round-trip through TOML text so the value parses exactly as a config
     // value does.
     std::ostringstream text;
-    text << "v = " << toml::node_view<const toml::node>(&node);
+    text << "v = " << toml::node_view<const toml::node>(leaf.node);
     SettingValues v = ParseConfigValues(text.str());
-    if (!v.count("v")) throw Error(where + ": '" + name + "' has a value of an unsupported type");
-    out[name] = v.at("v");
+    if (!v.count("v")) {
+      ThrowKeyError(leaf.where, sel.path() + "." + leaf.key,
+                    DescribeTomlValue(*leaf.node) + " is not a config value",
+                    "a boolean, number, string or list");
+    }
+    out[leaf.key] = v.at("v");
   }
+  return out;
 }
 
 }  // namespace
@@ -235,121 +265,64 @@ std::string VerdictName(Verdict verdict) {
 }
 
 std::vector<Claim> LoadClaims(const fs::path& file) {
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw Error("'" + file.string() + "': invalid TOML: " + std::string(e.description()));
-  }
-  const std::string fname = "'" + file.string() + "'";
-  for (const auto& [key, node] : root) {
-    if (key.str() != "claim") {
-      throw Error(fname + ": unknown table '" + std::string(key.str()) + "' (only [[claim]])");
-    }
-  }
-  const toml::array* arr = root["claim"].as_array();
-  if (!arr) throw Error(fname + ": no [[claim]]");
-  static const std::set<std::string> kKeys = {
+  const TomlDoc doc = TomlDoc::Load(file, "claims file");
+  const TomlTable root = doc.Root();
+  root.AllowKeys({"claim"});
+  static const std::vector<std::string> kKeys = {
       "id",    "text",  "figure", "study",     "metric",    "better",     "kind",
       "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note", "among"};
   std::vector<Claim> claims;
   std::set<std::string> ids;
-  for (size_t i = 0; i < arr->size(); ++i) {
-    const toml::table* t = (*arr)[i].as_table();
-    if (!t) throw Error(fname + ": claim " + std::to_string(i + 1) + " is not a table");
-    std::string where = fname + ", claim " + std::to_string(i + 1);
-    for (const auto& [key, node] : *t) {
-      if (!kKeys.count(std::string(key.str()))) {
-        throw Error(where + ": unknown key '" + std::string(key.str()) + "'");
-      }
-    }
-    auto str = [&](const char* key, bool required) -> std::string {
-      const toml::node* n = t->get(key);
-      if (!n) {
-        if (required) throw Error(where + ": missing '" + key + "'");
-        return "";
-      }
-      auto v = n->value_exact<std::string>();
-      if (!v) throw Error(where + ": '" + key + "' must be a string");
-      return *v;
-    };
-    auto num = [&](const char* key, double fallback) -> double {
-      const toml::node* n = t->get(key);
-      if (!n) return fallback;
-      auto v = n->value<double>();
-      if (!v || !std::isfinite(*v)) throw Error(where + ": '" + key + "' must be a finite number");
-      return *v;
-    };
-    auto selector = [&](const char* key) -> SettingValues {
-      SettingValues out;
-      const toml::node* n = t->get(key);
-      if (!n) return out;
-      const toml::table* sel = n->as_table();
-      if (!sel || sel->empty()) {
-        throw Error(where + ": '" + key + "' must be a non-empty table of config keys, e.g. " +
-                    key + " = { \"tabular.alpha\" = 0.5 }");
-      }
-      FlattenSelector(*sel, "", out, where);
-      return out;
-    };
+  for (const TomlTable& t : root.GetTableArray("claim", 1)) {
+    t.AllowKeys(kKeys);
     Claim c;
-    c.id = str("id", true);
-    where += " ('" + c.id + "')";
-    if (!ids.insert(c.id).second) throw Error(where + ": duplicate id");
-    c.text = str("text", true);
-    c.figure = str("figure", false);
-    c.study = str("study", true);
-    c.metric = str("metric", true);
-    c.kind = ParseKind(str("kind", true), where);
-    const std::string better = str("better", false);
-    if (better.empty()) {
-      c.higher_is_better = !IsCensoredMetric(c.metric);
-    } else if (better == "higher" || better == "lower") {
-      c.higher_is_better = better == "higher";
-    } else {
-      throw Error(where + ": better = \"" + better + "\" is not \"higher\" or \"lower\"");
+    c.id = t.RequireString("id");
+    if (!ids.insert(c.id).second) {
+      t.Fail("id", "\"" + c.id + "\" is the id of an earlier claim", "an id no other claim has");
     }
-    c.point = selector("point");
-    c.other = selector("other");
-    c.ratio = num("ratio", 2.0);
-    c.ratio_low = num("ratio_low", c.ratio);
-    c.ratio_high = num("ratio_high", c.ratio);
-    c.threshold = num("threshold", 0.0);
-    c.note = str("note", false);
-    if (const toml::node* n = t->get("among")) {
-      const toml::array* a = n->as_array();
-      if (!a || a->size() < 2) {
-        throw Error(where + ": 'among' must be a list of at least two points, e.g. among = "
-                    "[{ variant = \"a\" }, { variant = \"b\" }]");
-      }
-      for (const toml::node& e : *a) {
-        const toml::table* sel = e.as_table();
-        if (!sel || sel->empty()) {
-          throw Error(where + ": each point of 'among' must be a non-empty table of config keys");
-        }
-        SettingValues v;
-        FlattenSelector(*sel, "", v, where);
-        c.among.push_back(std::move(v));
-      }
+    c.text = t.RequireString("text");
+    c.figure = t.GetString("figure").value_or("");
+    c.study = t.RequireString("study");
+    c.metric = t.RequireString("metric");
+    const std::string kind = t.RequireString("kind", {"best", "worst", "better", "ratio", "above"});
+    c.kind = ParseKind(kind);
+    const std::optional<std::string> better = t.GetString("better", {"higher", "lower"});
+    c.higher_is_better = better ? *better == "higher" : !IsCensoredMetric(c.metric);
+    if (auto sel = t.GetTable("point")) c.point = Selector(*sel);
+    if (auto sel = t.GetTable("other")) c.other = Selector(*sel);
+    c.ratio = t.GetDouble("ratio").value_or(2.0);
+    c.ratio_low = t.GetDouble("ratio_low").value_or(c.ratio);
+    c.ratio_high = t.GetDouble("ratio_high").value_or(c.ratio);
+    c.threshold = t.GetDouble("threshold").value_or(0.0);
+    c.note = t.GetString("note").value_or("");
+    if (t.Has("among")) {
+      for (const TomlTable& sel : t.GetTableArray("among", 2)) c.among.push_back(Selector(sel));
       if (c.kind != ClaimKind::kBest && c.kind != ClaimKind::kWorst) {
-        throw Error(where + ": 'among' is for kind best or worst");
+        t.Fail("among", "given for kind \"" + kind + "\"", "only with kind \"best\" or \"worst\"");
       }
     }
     const bool needs_point = c.kind != ClaimKind::kAbove;
     const bool needs_other = c.kind == ClaimKind::kBetter || c.kind == ClaimKind::kRatio;
-    if (needs_point && c.point.empty()) throw Error(where + ": this kind needs 'point'");
-    if (needs_other && c.other.empty()) throw Error(where + ": this kind needs 'other'");
-    if (!needs_other && !c.other.empty()) throw Error(where + ": this kind takes no 'other'");
+    if (needs_point && c.point.empty()) {
+      t.Fail("point", "missing (kind \"" + kind + "\" needs it)", kSelectorAllowed);
+    }
+    if (needs_other && c.other.empty()) {
+      t.Fail("other", "missing (kind \"" + kind + "\" needs it)", kSelectorAllowed);
+    }
+    if (!needs_other && !c.other.empty()) {
+      t.Fail("other", "given for kind \"" + kind + "\"", "only with kind \"better\" or \"ratio\"");
+    }
     if (c.kind == ClaimKind::kRatio &&
         !(c.ratio_low > 0 && c.ratio_low <= c.ratio && c.ratio <= c.ratio_high)) {
-      throw Error(where + ": needs 0 < ratio_low <= ratio <= ratio_high (have " +
-                  std::to_string(c.ratio_low) + ", " + std::to_string(c.ratio) + ", " +
-                  std::to_string(c.ratio_high) + ")");
+      t.Fail(t.Has("ratio_low") ? "ratio_low" : "ratio",
+             "ratio_low, ratio, ratio_high = " + FormatDouble(c.ratio_low) + ", " +
+                 FormatDouble(c.ratio) + ", " + FormatDouble(c.ratio_high),
+             "0 < ratio_low <= ratio <= ratio_high");
     }
     if ((c.kind == ClaimKind::kRatio || c.kind == ClaimKind::kAbove) &&
         IsCensoredMetric(c.metric)) {
-      throw Error(where + ": metric '" + c.metric + "' is censored; kind ratio/above needs a "
-                  "plain metric");
+      t.Fail("metric", "'" + c.metric + "' is censored (a run may never reach it)",
+             "a plain metric for kind \"ratio\" or \"above\"");
     }
     claims.push_back(std::move(c));
   }
@@ -447,31 +420,82 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
   QPOLE_CHECK(!samples.empty());
   Finding f;
   BootstrapOptions b = bootstrap;
-  std::vector<std::string> below, unclear;
+  const size_t m = samples.size();
+  // The mean's interval at each point: with one point the 95% interval (the
+  // summary's where given); with several, one family judged by Holm's
+  // step-down at kFamilyAlpha, each point's interval at 1 - its Holm level.
+  std::vector<Estimate> intervals;
+  std::vector<int> decided(m, 0);
+  std::vector<std::string> levels(m);
   for (const PointSample& s : samples) {
     QPOLE_CHECK(!s.values.empty() && AllFinite(s.values));
-    const Estimate m = s.mean ? *s.mean : StratifiedBootstrapCi(s.values, Aggregate::kMean, b);
     f.measured.push_back(Describe(s, b));
+    if (m == 1) {
+      const Estimate e = s.mean ? *s.mean : StratifiedBootstrapCi(s.values, Aggregate::kMean, b);
+      intervals.push_back(e);
+      decided[0] = e.lower > threshold ? 1 : e.upper < threshold ? -1 : 0;
+    }
     ++b.stream_index;
-    if (m.upper < threshold) {
-      below.push_back(s.label);
-    } else if (!(m.lower > threshold)) {
-      unclear.push_back(s.label);
+  }
+  if (m > 1) {
+    QPOLE_CHECK_GE(b.resamples, 1);
+    std::vector<double> points;
+    std::vector<std::vector<double>> resamples;
+    for (const PointSample& s : samples) {
+      // The stratified bootstrap of the mean (one task): each resample draws
+      // n runs uniformly with replacement.
+      Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, b.stream_index++);
+      const size_t n = s.values.size();
+      std::vector<double> means(static_cast<size_t>(b.resamples));
+      for (double& mean : means) {
+        double sum = 0;
+        for (size_t i = 0; i < n; ++i) sum += s.values[rng.UniformInt(n)];
+        mean = sum / static_cast<double>(n);
+      }
+      points.push_back(Mean(s.values));
+      resamples.push_back(std::move(means));
+    }
+    const std::vector<HolmTest> tests = HolmStepDown(points, resamples, threshold);
+    for (size_t i = 0; i < m; ++i) {
+      intervals.push_back(tests[i].interval);
+      decided[i] = tests[i].decided;
+      const double confidence = 1.0 - tests[i].step.level;
+      levels[i] = ", " + Percent(confidence) + " interval: Holm step " +
+                  std::to_string(tests[i].step.rank + 1) + " of " + std::to_string(m);
+      f.comparison_lines.push_back(samples[i].label + ": mean " + Fmt(intervals[i].point) + " " +
+                                   Interval(intervals[i]) + " vs " + Fmt(threshold) + " (" +
+                                   levels[i].substr(2) + ")");
+    }
+  }
+  std::vector<std::string> below, unclear;
+  for (size_t i = 0; i < m; ++i) {
+    const std::string at =
+        m == 1 ? samples[i].label
+               : samples[i].label + " (" + Interval(intervals[i]) + levels[i] + ")";
+    if (decided[i] < 0) {
+      below.push_back(at);
+    } else if (decided[i] == 0) {
+      unclear.push_back(at);
     }
   }
   const std::string t = Fmt(threshold);
   std::vector<const PointSample*> all;
   for (const PointSample& s : samples) all.push_back(&s);
   if (TooFewRuns(all, f)) return f;
+  const std::string adjusted = m > 1 ? " (Holm-adjusted across the " + std::to_string(m) +
+                                           " points)"
+                                     : "";
   if (!below.empty()) {
     f.verdict = Verdict::kDoesNotHold;
-    f.reason = "the mean's interval lies below " + t + " for " + below.front();
+    f.reason = "the mean's interval" + adjusted + " lies below " + t + " for " + below.front();
   } else if (!unclear.empty()) {
     f.verdict = Verdict::kInconclusive;
-    f.reason = "the mean's interval contains " + t + " for " + unclear.front();
+    f.reason = "the mean's interval" + adjusted + " contains " + t + " for " + unclear.front() +
+               (m > 1 ? " (or an earlier Holm step was not significant)" : "");
   } else {
     f.verdict = Verdict::kHolds;
-    f.reason = "the mean's interval lies above " + t;
+    f.reason = "the mean's interval" + adjusted + " lies above " + t +
+               (m > 1 ? " at each point" : "");
   }
   return f;
 }
@@ -639,8 +663,11 @@ std::vector<std::string> VerdictRules() {
       "only when the interval lies inside the claimed range; does not hold when it lies "
       "outside it; inconclusive when it overlaps the range without lying inside.",
       "above: holds when the interval of the mean lies above the threshold (at every point "
-      "the claim names); does not hold when it lies below at some point; inconclusive "
-      "otherwise.",
+      "when the claim names none); does not hold when it lies below at some point; "
+      "inconclusive otherwise. At one point that is the 95% interval; at k > 1 points the k "
+      "tests are one family, judged by Holm-Bonferroni at 5% as for best: ranked by "
+      "bootstrap p-value, the r-th (from 1) by its interval at confidence 1 - 0.05 / "
+      "(k - r + 1), and once one is neither above nor below, none after it is decided.",
       "Episodes to reach a 100-episode average (episodes_to_195/475) count a run that never "
       "reached it as infinitely slow.",
       "Every verdict needs at least " + std::to_string(kMinRunsForVerdict) +

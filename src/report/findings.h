@@ -25,7 +25,12 @@
 //   above  from the bootstrap interval [lo, hi] of the mean at the point (at
 //          every point when none is given): holds when lo > threshold (at
 //          every point); does not hold when hi < threshold (at some point);
-//          otherwise inconclusive.
+//          otherwise inconclusive. With k > 1 points the k tests are one
+//          family, judged by Holm's step-down as best's are: ranked by
+//          bootstrap p-value of "mean = threshold", the r-th (0-based) by its
+//          interval at 1 - kFamilyAlpha / (k - r), none decided after the
+//          first that is neither above nor below. One point: its 95% interval
+//          (the summary's where given).
 // Every verdict needs at least kMinRunsForVerdict runs at each point it
 // compares: with fewer, a percentile bootstrap is overconfident (two runs
 // each that never overlap give the interval [1, 1]), so the verdict is

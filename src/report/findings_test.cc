@@ -200,6 +200,42 @@ TEST(JudgeAboveTest, ThreeOutcomes) {
             Verdict::kDoesNotHold);
 }
 
+// An above claim at k > 1 points is one family, corrected with Holm like
+// best's: there are thresholds that every point's 95% interval clears on its
+// own (JudgeAbove of each point alone holds) while the claim at all three,
+// corrected, is not decided. Clear cases stay decided.
+TEST(JudgeAboveTest, HolmCorrectsTheFamilyOfPoints) {
+  const std::vector<PointSample> s = {
+      {"a", Range(0, 1, 10)}, {"b", Range(0.1, 1, 10)}, {"c", Range(0.2, 1, 10)}};
+  bool found = false;
+  for (double threshold = 0.0; threshold <= 4.0 && !found; threshold += 0.05) {
+    bool each_holds = true;
+    for (const PointSample& p : s) {
+      each_holds = each_holds && JudgeAbove({p}, threshold, Boot()).verdict == Verdict::kHolds;
+    }
+    const Finding f = JudgeAbove(s, threshold, Boot());
+    ASSERT_EQ(f.comparison_lines.size(), 3u);
+    std::string lines;
+    for (const std::string& l : f.comparison_lines) lines += l + "\n";
+    EXPECT_NE(lines.find("98.3% interval: Holm step 1 of 3"), std::string::npos) << lines;
+    EXPECT_NE(lines.find("97.5% interval: Holm step 2 of 3"), std::string::npos) << lines;
+    EXPECT_NE(lines.find("95.0% interval: Holm step 3 of 3"), std::string::npos) << lines;
+    if (each_holds && f.verdict == Verdict::kInconclusive) {
+      found = true;
+      EXPECT_NE(f.reason.find("Holm-adjusted across the 3 points"), std::string::npos) << f.reason;
+    }
+  }
+  EXPECT_TRUE(found) << "no threshold where uncorrected tests all pass but Holm does not";
+  EXPECT_EQ(JudgeAbove(s, -10.0, Boot()).verdict, Verdict::kHolds);
+  EXPECT_EQ(JudgeAbove(s, 20.0, Boot()).verdict, Verdict::kDoesNotHold);
+  // The rules findings prints say so.
+  bool stated = false;
+  for (const std::string& rule : VerdictRules()) {
+    stated = stated || (rule.rfind("above:", 0) == 0 && rule.find("Holm-Bonferroni") != std::string::npos);
+  }
+  EXPECT_TRUE(stated);
+}
+
 TEST(JudgeTest, SameInputsSameIntervals) {
   PointSample a{"a", Range(1, 1, 10)}, b{"b", Range(1.5, 1, 10)};
   Finding f1 = JudgeBetter(a, b, true, Boot()), f2 = JudgeBetter(a, b, true, Boot());
@@ -347,9 +383,13 @@ point = { "tabular.alpha" = 0.5 }
   EXPECT_EQ(c[1].figure, "");
 }
 
-TEST(LoadClaimsTest, BadInputIsAnErrorNamingTheProblem) {
-  auto expect_error = [](const std::string& body, const std::string& needle) {
+TEST(LoadClaimsTest, BadInputIsAnErrorNamingFileLineAndKey) {
+  // `needle` with "@" standing for the file's path.
+  auto expect_error = [](const std::string& body, std::string needle) {
     const fs::path f = WriteTemp("claims_bad.toml", body);
+    for (size_t at; (at = needle.find('@')) != std::string::npos;) {
+      needle.replace(at, 1, f.string());
+    }
     try {
       LoadClaims(f);
       ADD_FAILURE() << "no error for: " << body;
@@ -358,17 +398,46 @@ TEST(LoadClaimsTest, BadInputIsAnErrorNamingTheProblem) {
     }
   };
   const std::string head = "[[claim]]\nid = \"a\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"auc\"\n";
-  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\ncolour = 1\n", "unknown key 'colour'");
-  expect_error(head + "kind = \"greatest\"\npoint = { x = 1 }\n", "\"greatest\"");
-  expect_error(head + "kind = \"better\"\npoint = { x = 1 }\n", "needs 'other'");
-  expect_error(head + "kind = \"best\"\n", "needs 'point'");
-  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\nbetter = \"more\"\n", "\"more\"");
+  // Unknown key.
+  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\ncolour = 1\n",
+               "@:8: key 'claim[1].colour': unknown key; allowed: id, text, figure");
+  expect_error(head + "kind = \"best\"\nponit = { x = 1 }\n",
+               "@:7: key 'claim[1].ponit': unknown key (did you mean 'claim[1].point'?)");
+  expect_error("[claims]\nx = 1\n", "@:1: key 'claims': unknown key (did you mean 'claim'?)");
+  // Bad value.
+  expect_error(head + "kind = \"greatest\"\npoint = { x = 1 }\n",
+               "@:6: key 'claim[1].kind': \"greatest\" is not allowed; allowed: one of \"best\", "
+               "\"worst\", \"better\", \"ratio\", \"above\"");
+  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\nbetter = \"more\"\n",
+               "@:8: key 'claim[1].better': \"more\" is not allowed; allowed: one of \"higher\", "
+               "\"lower\"");
   expect_error(head + "kind = \"ratio\"\npoint = { x = 1 }\nother = { x = 2 }\nratio_low = 3\n",
-               "ratio_low <= ratio");
-  expect_error("[[claim]]\ntext = \"t\"\n", "missing 'id'");
-  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\n" + head +
-                   "kind = \"best\"\npoint = { x = 1 }\n",
-               "duplicate id");
+               "@:9: key 'claim[1].ratio_low': ratio_low, ratio, ratio_high = 3.0, 2.0, 2.0; "
+               "allowed: 0 < ratio_low <= ratio <= ratio_high");
+  expect_error(head + "kind = \"above\"\nthreshold = 1\n" + head + "kind = \"above\"\n",
+               "@:9: key 'claim[2].id': \"a\" is the id of an earlier claim");
+  expect_error(head + "kind = \"best\"\npoint = {}\n",
+               "@:7: key 'claim[1].point': the table is empty");
+  // Wrong type.
+  expect_error(head + "kind = \"above\"\nthreshold = \"high\"\n",
+               "@:7: key 'claim[1].threshold': string \"high\" is not a number; allowed: a "
+               "finite number");
+  expect_error(head + "kind = \"above\"\nthreshold = nan\n",
+               "@:7: key 'claim[1].threshold': nan is not finite");
+  expect_error(head + "kind = \"best\"\npoint = 3\n",
+               "@:7: key 'claim[1].point': integer 3 is not a table");
+  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\namong = [{ x = 2 }]\n",
+               "@:8: key 'claim[1].among': the array has 1 table; allowed: an array of at least 2 "
+               "tables");
+  expect_error("claim = 3\n", "@:1: key 'claim': integer 3 is not an array of tables");
+  // Missing key: the line of its [[claim]].
+  expect_error(head + "kind = \"better\"\npoint = { x = 1 }\n",
+               "@:1: key 'claim[1].other': missing (kind \"better\" needs it)");
+  expect_error(head + "kind = \"best\"\n", "@:1: key 'claim[1].point': missing");
+  expect_error(head + "kind = \"best\"\npoint = { x = 1 }\n\n[[claim]]\ntext = \"t\"\n",
+               "@:9: key 'claim[2].id': missing (required); allowed: a string");
+  expect_error("", "@:1: key 'claim': missing; allowed: an array of at least 1 tables");
+  expect_error("[[claim]\n", "@:1:");
   expect_error("[[claim]\n", "invalid TOML");
 }
 

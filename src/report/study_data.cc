@@ -6,6 +6,8 @@
 #include <limits>
 #include <toml++/toml.h>
 
+#include "config/toml_doc.h"
+
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
@@ -48,18 +50,6 @@ std::optional<SettingValue> FromToml(const toml::node& node) {
     return std::nullopt;
   }
   return v;
-}
-
-void Flatten(const toml::table& table, const std::string& prefix, SettingValues& out) {
-  for (const auto& [key, node] : table) {
-    const std::string name = prefix.empty() ? std::string(key.str())
-                                            : prefix + "." + std::string(key.str());
-    if (const toml::table* t = node.as_table()) {
-      Flatten(*t, name, out);
-    } else if (auto v = FromToml(node)) {
-      out[name] = *v;
-    }
-  }
 }
 
 }  // namespace
@@ -118,15 +108,12 @@ SettingValue SettingValue::FromJson(const Json& value) {
   return v;
 }
 
-SettingValues ParseConfigValues(const std::string& toml_text) {
-  toml::table table;
-  try {
-    table = toml::parse(toml_text);
-  } catch (const toml::parse_error& e) {
-    throw Error(std::string("config is not valid TOML: ") + std::string(e.description()));
-  }
+SettingValues ParseConfigValues(const std::string& toml_text, const std::string& origin) {
+  const TomlDoc doc = TomlDoc::Parse(toml_text, origin);
   SettingValues out;
-  Flatten(table, "", out);
+  for (const TomlTable::Leaf& leaf : doc.Root().Leaves()) {
+    if (auto v = FromToml(*leaf.node)) out[leaf.key] = *v;
+  }
   return out;
 }
 
@@ -195,7 +182,9 @@ StudyData LoadStudyData(const fs::path& dir) {
       point.index = p;
       point.label = sp.at("label").get<std::string>();
       point.axes = sp.at("axes");
-      point.config = ParseConfigValues(sp.at("config").get<std::string>());
+      point.config = ParseConfigValues(sp.at("config").get<std::string>(),
+                                       (dir / "study.json").string() + " (point " + point.id +
+                                           " config)");
       point.summary = mp;
       if (mp.contains("curve") && mp.at("curve").is_object()) {
         point.curve_file = mp.at("curve").at("file").get<std::string>();

@@ -37,9 +37,11 @@ struct SettingValue {
 // Dotted config keys and their values, e.g. "tabular.alpha" -> 0.5.
 using SettingValues = std::map<std::string, SettingValue>;
 
-// Every key of a TOML config text (tables flattened to dotted keys).
-// Throws Error when the text is not TOML.
-SettingValues ParseConfigValues(const std::string& toml_text);
+// Every key of a TOML config text (tables flattened to dotted keys; values
+// of other types, such as dates, left out). Throws Error "ORIGIN:LINE:COL:
+// invalid TOML: ..." (config/toml_doc.h) when the text is not TOML.
+SettingValues ParseConfigValues(const std::string& toml_text,
+                                const std::string& origin = "config");
 
 struct PointData {
   std::string id;      // "p03"

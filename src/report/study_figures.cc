@@ -8,6 +8,8 @@
 #include <set>
 #include <toml++/toml.h>
 
+#include "config/toml_doc.h"
+#include "core/csv.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
@@ -27,54 +29,11 @@ constexpr size_t kMaxCurvePoints = 1000;
 constexpr size_t kMaxTargetBins = 400;
 
 // Columns `names` of a CSV file with a header row, as numbers ("" or a
-// non-number reads as NaN).
+// non-number reads as NaN): core/csv.h's reader, the one aggregate uses.
 std::vector<std::vector<double>> ReadCsvColumns(const fs::path& file,
                                                 const std::vector<std::string>& names) {
-  const std::string text = ReadFile(file);
-  size_t pos = text.find('\n');
-  if (pos == std::string::npos) throw Error("'" + file.string() + "' has no header row");
-  std::vector<std::string> header;
-  {
-    const std::string h = text.substr(0, pos);
-    size_t s = 0;
-    while (s <= h.size()) {
-      size_t e = h.find(',', s);
-      if (e == std::string::npos) e = h.size();
-      header.push_back(h.substr(s, e - s));
-      s = e + 1;
-    }
-  }
-  std::vector<size_t> cols;
-  for (const std::string& n : names) {
-    auto it = std::find(header.begin(), header.end(), n);
-    if (it == header.end()) throw Error("'" + file.string() + "' has no '" + n + "' column");
-    cols.push_back(static_cast<size_t>(it - header.begin()));
-  }
-  std::vector<std::vector<double>> out(names.size());
-  ++pos;
-  std::vector<double> row(header.size());
-  while (pos < text.size()) {
-    size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    if (end == pos) {
-      pos = end + 1;
-      continue;
-    }
-    std::fill(row.begin(), row.end(), std::numeric_limits<double>::quiet_NaN());
-    size_t col = 0, s = pos;
-    while (s <= end && col < row.size()) {
-      size_t e = text.find(',', s);
-      if (e == std::string::npos || e > end) e = end;
-      double v;
-      auto r = std::from_chars(text.data() + s, text.data() + e, v);
-      if (r.ec == std::errc() && r.ptr == text.data() + e) row[col] = v;
-      ++col;
-      s = e + 1;
-    }
-    for (size_t i = 0; i < cols.size(); ++i) out[i].push_back(row[cols[i]]);
-    pos = end + 1;
-  }
-  return out;
+  return qpole::ReadCsvColumns(ReadFile(file), names, "'" + file.string() + "'",
+                               CsvCells::kNanIfMissing);
 }
 
 // Indices 0, k, 2k, ... and always the last one, at most about `max` of them.
@@ -599,136 +558,64 @@ const StudySpec* ReportConfig::Find(const std::string& name) const {
 }
 
 ReportConfig LoadReportConfig(const fs::path& file) {
-  toml::table root;
-  try {
-    root = toml::parse_file(file.string());
-  } catch (const toml::parse_error& e) {
-    throw Error("'" + file.string() + "': invalid TOML: " + std::string(e.description()));
-  }
-  const std::string fname = "'" + file.string() + "'";
-  for (const auto& [key, node] : root) {
-    if (key.str() != "study") {
-      throw Error(fname + ": unknown table '" + std::string(key.str()) + "' (only [[study]])");
-    }
-  }
+  const TomlDoc doc = TomlDoc::Load(file, "report config");
+  const TomlTable root = doc.Root();
+  root.AllowKeys({"study"});
   ReportConfig config;
-  const toml::array* studies = root["study"].as_array();
-  if (!studies) return config;
-  auto check_keys = [](const toml::table& t, const std::set<std::string>& allowed,
-                       const std::string& where) {
-    for (const auto& [key, node] : t) {
-      if (!allowed.count(std::string(key.str()))) {
-        throw Error(where + ": unknown key '" + std::string(key.str()) + "'");
-      }
-    }
-  };
-  auto get_str = [](const toml::table& t, const char* key, const std::string& where,
-                    const std::string& fallback) {
-    const toml::node* n = t.get(key);
-    if (!n) return fallback;
-    auto v = n->value_exact<std::string>();
-    if (!v) throw Error(where + ": '" + key + "' must be a string");
-    return *v;
-  };
-  auto get_bool = [](const toml::table& t, const char* key, const std::string& where) {
-    const toml::node* n = t.get(key);
-    if (!n) return false;
-    auto v = n->value_exact<bool>();
-    if (!v) throw Error(where + ": '" + key + "' must be true or false");
-    return *v;
-  };
-  for (size_t i = 0; i < studies->size(); ++i) {
-    const toml::table* t = (*studies)[i].as_table();
-    std::string where = fname + ", study " + std::to_string(i + 1);
-    if (!t) throw Error(where + " is not a table");
-    check_keys(*t, {"name", "title", "label", "names", "figure"}, where);
+  for (const TomlTable& t : root.GetTableArray("study")) {
+    t.AllowKeys({"name", "title", "label", "names", "figure"});
     StudySpec s;
-    s.name = get_str(*t, "name", where, "");
-    if (s.name.empty()) throw Error(where + ": missing 'name'");
-    where += " ('" + s.name + "')";
-    if (config.Find(s.name)) throw Error(where + ": listed twice");
-    s.title = get_str(*t, "title", where, "");
-    s.label = get_str(*t, "label", where, "");
-    if (const toml::node* n = t->get("names")) {
-      const toml::table* names = n->as_table();
-      if (!names) throw Error(where + ": 'names' must be a table");
-      for (const auto& [key, values] : *names) {
-        const toml::table* vt = values.as_table();
-        if (!vt) throw Error(where + ": names." + std::string(key.str()) + " must be a table");
-        for (const auto& [value, name] : *vt) {
-          auto v = name.value_exact<std::string>();
-          if (!v) throw Error(where + ": names values must be strings");
-          s.names[std::string(key.str())][std::string(value.str())] = *v;
+    s.name = t.RequireString("name");
+    if (s.name.empty()) t.Fail("name", "the name is empty", "a study's name");
+    if (config.Find(s.name)) {
+      t.Fail("name", "study \"" + s.name + "\" is listed twice", "each study once");
+    }
+    s.title = t.GetString("title").value_or("");
+    s.label = t.GetString("label").value_or("");
+    if (const auto names = t.GetTable("names")) {
+      for (const auto& [key, node] : names->Entries()) {
+        const TomlTable values = *names->GetTable(key);
+        for (const auto& [value, name] : values.Entries()) {
+          s.names[key][value] = *values.GetString(value);
         }
       }
     }
-    if (const toml::node* n = t->get("figure")) {
-      const toml::array* figs = n->as_array();
-      if (!figs) throw Error(where + ": 'figure' must be an array of tables ([[study.figure]])");
-      for (size_t j = 0; j < figs->size(); ++j) {
-        const toml::table* ft = (*figs)[j].as_table();
-        const std::string fw = where + ", figure " + std::to_string(j + 1);
-        if (!ft) throw Error(fw + " is not a table");
-        check_keys(*ft,
-                   {"kind", "number", "title", "x_label", "y_label", "metric", "axis", "log_x",
-                    "per_point", "minmax", "gap", "x", "thresholds", "only"},
-                   fw);
-        FigureSpec f;
-        const std::string kind = get_str(*ft, "kind", fw, "");
-        if (kind == "curves") {
-          f.kind = FigureKind::kCurves;
-        } else if (kind == "metric") {
-          f.kind = FigureKind::kMetric;
-        } else if (kind == "targets") {
-          f.kind = FigureKind::kTargets;
-        } else if (kind == "q_vs_return") {
-          f.kind = FigureKind::kQVsReturn;
-        } else if (kind == "eval_curves") {
-          f.kind = FigureKind::kEvalCurves;
-        } else {
-          throw Error(fw + ": kind = \"" + kind +
-                      "\" is not one of \"curves\", \"metric\", \"targets\", \"q_vs_return\", "
-                      "\"eval_curves\"");
-        }
-        f.number = get_str(*ft, "number", fw, "");
-        f.title = get_str(*ft, "title", fw, s.name);
-        f.x_label = get_str(*ft, "x_label", fw, f.kind == FigureKind::kTargets ? "update" : "episode");
-        f.y_label = get_str(*ft, "y_label", fw, "return (steps)");
-        f.metric = get_str(*ft, "metric", fw, f.metric);
-        if (f.kind == FigureKind::kMetric && IsCensoredMetric(f.metric)) {
-          throw Error(fw + ": metric '" + f.metric + "' is censored; a metric figure needs a "
-                      "plain metric");
-        }
-        f.axis = get_str(*ft, "axis", fw, "");
-        f.log_x = get_bool(*ft, "log_x", fw);
-        f.per_point = get_bool(*ft, "per_point", fw);
-        f.minmax = get_bool(*ft, "minmax", fw);
-        f.gap = get_bool(*ft, "gap", fw);
-        f.x = get_str(*ft, "x", fw, "episode");
-        if (f.x != "episode" && f.x != "env_steps") {
-          throw Error(fw + ": x = \"" + f.x + "\" is not \"episode\" or \"env_steps\"");
-        }
-        if (const toml::node* th = ft->get("thresholds")) {
-          const toml::array* a = th->as_array();
-          if (!a) throw Error(fw + ": 'thresholds' must be an array of numbers");
-          f.thresholds.clear();
-          for (const toml::node& e : *a) {
-            auto v = e.value<double>();
-            if (!v) throw Error(fw + ": 'thresholds' must be an array of numbers");
-            f.thresholds.push_back(*v);
-          }
-        }
-        if (const toml::node* only = ft->get("only")) {
-          const toml::array* a = only->as_array();
-          if (!a) throw Error(fw + ": 'only' must be a list of point labels (strings)");
-          for (const toml::node& e : *a) {
-            auto v = e.value_exact<std::string>();
-            if (!v) throw Error(fw + ": 'only' must be a list of point labels (strings)");
-            f.only.push_back(*v);
-          }
-        }
-        s.figures.push_back(std::move(f));
+    for (const TomlTable& ft : t.GetTableArray("figure")) {
+      ft.AllowKeys({"kind", "number", "title", "x_label", "y_label", "metric", "axis", "log_x",
+                    "per_point", "minmax", "gap", "x", "thresholds", "only"});
+      FigureSpec f;
+      const std::string kind =
+          ft.RequireString("kind", {"curves", "metric", "targets", "q_vs_return", "eval_curves"});
+      if (kind == "curves") {
+        f.kind = FigureKind::kCurves;
+      } else if (kind == "metric") {
+        f.kind = FigureKind::kMetric;
+      } else if (kind == "targets") {
+        f.kind = FigureKind::kTargets;
+      } else if (kind == "q_vs_return") {
+        f.kind = FigureKind::kQVsReturn;
+      } else {
+        f.kind = FigureKind::kEvalCurves;
       }
+      f.number = ft.GetString("number").value_or("");
+      f.title = ft.GetString("title").value_or(s.name);
+      f.x_label =
+          ft.GetString("x_label").value_or(f.kind == FigureKind::kTargets ? "update" : "episode");
+      f.y_label = ft.GetString("y_label").value_or("return (steps)");
+      f.metric = ft.GetString("metric").value_or(f.metric);
+      if (f.kind == FigureKind::kMetric && IsCensoredMetric(f.metric)) {
+        ft.Fail("metric", "'" + f.metric + "' is censored (a run may never reach it)",
+                "a plain metric for a metric figure");
+      }
+      f.axis = ft.GetString("axis").value_or("");
+      f.log_x = ft.GetBool("log_x").value_or(false);
+      f.per_point = ft.GetBool("per_point").value_or(false);
+      f.minmax = ft.GetBool("minmax").value_or(false);
+      f.gap = ft.GetBool("gap").value_or(false);
+      f.x = ft.GetString("x", {"episode", "env_steps"}).value_or("episode");
+      if (auto th = ft.GetDoubleList("thresholds")) f.thresholds = *th;
+      if (auto only = ft.GetStringList("only")) f.only = *only;
+      s.figures.push_back(std::move(f));
     }
     config.studies.push_back(std::move(s));
   }

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <set>
 
+#include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
@@ -232,6 +233,32 @@ TEST_F(StudyFiguresTest, VariantClaimsAreJudgedOnTheRuns) {
   worst.among = {ParseConfigValues("variant = \"no_noisy\""),
                  ParseConfigValues("variant = \"no_dueling\"")};
   EXPECT_EQ(JudgeClaim(worst, 1, &d, labels).verdict, Verdict::kNotMeasured);
+}
+
+// Curve files are read by core/csv.h's reader, the one aggregate uses: a
+// damaged one is an error naming the file and the column.
+TEST_F(StudyFiguresTest, ADamagedCurveFileNamesTheFileAndColumn) {
+  const fs::path copy = *dir_ / "out" / "tab_damaged";
+  fs::remove_all(copy);
+  fs::copy(*dir_ / "out" / "tab", copy, fs::copy_options::recursive);
+  StudyData d = LoadStudyData(copy);
+  ASSERT_FALSE(d.points.empty());
+  ASSERT_FALSE(d.points[0].curve_file.empty());
+  const fs::path curve = copy / d.points[0].curve_file;
+  std::string text = ReadFile(curve);
+  const size_t at = text.find("env_steps_mean");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "env_steps_mead");
+  WriteFileAtomic(curve, text);
+  const StudySpec& spec = *config_->Find("tab");
+  try {
+    DrawStudyFigures(d, spec, PointLabels(spec, d), *dir_ / "figures" / "tab_damaged");
+    ADD_FAILURE() << "a curve file without env_steps_mean was drawn";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'" + curve.string() + "': no 'env_steps_mean' column"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

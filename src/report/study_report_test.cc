@@ -70,10 +70,14 @@ TEST(ShippedReportConfigTest, LoadsAndNamesShippedStudies) {
   }
 }
 
-TEST(LoadReportConfigTest, BadInputIsAnError) {
+TEST(LoadReportConfigTest, BadInputIsAnErrorNamingFileLineAndKey) {
   const fs::path f = fs::path(testing::TempDir()) / "bad_report.toml";
-  auto expect_error = [&](const std::string& body, const std::string& needle) {
+  // `needle` with "@" standing for the file's path.
+  auto expect_error = [&](const std::string& body, std::string needle) {
     std::ofstream(f) << body;
+    for (size_t at; (at = needle.find('@')) != std::string::npos;) {
+      needle.replace(at, 1, f.string());
+    }
     try {
       LoadReportConfig(f);
       ADD_FAILURE() << "no error for: " << body;
@@ -81,13 +85,41 @@ TEST(LoadReportConfigTest, BadInputIsAnError) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
-  expect_error("[[study]]\nname = \"a\"\n[[study.figure]]\nkind = \"pie\"\n", "\"pie\"");
-  expect_error("[[study]]\nname = \"a\"\nwidth = 3\n", "unknown key 'width'");
-  expect_error("[[study]]\ntitle = \"a\"\n", "missing 'name'");
-  expect_error("[[study]]\nname = \"a\"\n[[study]]\nname = \"a\"\n", "listed twice");
-  expect_error("[[study]]\nname = \"a\"\n[[study.figure]]\nkind = \"metric\"\n"
-               "metric = \"episodes_to_195\"\n",
-               "censored");
+  const std::string fig = "[[study]]\nname = \"a\"\n[[study.figure]]\n";  // lines 1-3
+  // Bad value.
+  expect_error(fig + "kind = \"pie\"\n",
+               "@:4: key 'study[1].figure[1].kind': \"pie\" is not allowed; allowed: one of "
+               "\"curves\", \"metric\"");
+  expect_error(fig + "kind = \"curves\"\nx = \"time\"\n",
+               "@:5: key 'study[1].figure[1].x': \"time\" is not allowed; allowed: one of "
+               "\"episode\", \"env_steps\"");
+  expect_error("[[study]]\nname = \"a\"\n[[study]]\nname = \"a\"\n",
+               "@:4: key 'study[2].name': study \"a\" is listed twice");
+  expect_error(fig + "kind = \"metric\"\nmetric = \"episodes_to_195\"\n",
+               "@:5: key 'study[1].figure[1].metric': 'episodes_to_195' is censored");
+  // Unknown key.
+  expect_error("[[study]]\nname = \"a\"\nwidth = 3\n",
+               "@:3: key 'study[1].width': unknown key; allowed: name, title, label, names, figure");
+  expect_error(fig + "kind = \"curves\"\nlogx = true\n",
+               "@:5: key 'study[1].figure[1].logx': unknown key (did you mean "
+               "'study[1].figure[1].log_x'?)");
+  expect_error("[report]\n", "@:1: key 'report': unknown key; allowed: study");
+  // Missing key: the line of the table that lacks it.
+  expect_error("[[study]]\ntitle = \"a\"\n",
+               "@:1: key 'study[1].name': missing (required); allowed: a string");
+  expect_error("[[study]]\nname = \"a\"\n\n[[study.figure]]\ntitle = \"t\"\n",
+               "@:4: key 'study[1].figure[1].kind': missing (required)");
+  // Wrong type.
+  expect_error(fig + "kind = \"curves\"\nlog_x = \"yes\"\n",
+               "@:5: key 'study[1].figure[1].log_x': string \"yes\" is not a boolean; allowed: "
+               "true or false");
+  expect_error(fig + "kind = \"curves\"\nthresholds = [195, \"x\"]\n",
+               "@:5: key 'study[1].figure[1].thresholds[1]': string \"x\" is not a number");
+  expect_error("[[study]]\nname = \"a\"\nnames = { variant = 3 }\n",
+               "@:3: key 'study[1].names.variant': integer 3 is not a table");
+  expect_error("[[study]]\nname = 7\n",
+               "@:2: key 'study[1].name': integer 7 is not a string");
+  expect_error("[[study]\n", "@:1:");
 }
 
 // Two tiny studies swept into one reproduction-style directory, built once.
