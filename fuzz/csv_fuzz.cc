@@ -1,10 +1,12 @@
 // Fuzzes the readers of files a run or a sweep wrote: CSV columns
-// (core/csv.h, both cell modes) and a run's summary.json (ReadMetric, every
-// standard metric).
+// (core/csv.h, both cell modes), the rows --resume reads back from
+// episodes.csv and eval.csv (experiment/run.h), and a run's summary.json
+// (ReadMetric, every standard metric).
 #include <cmath>
 
 #include "core/csv.h"
 #include "experiment/aggregate.h"
+#include "experiment/run.h"
 #include "experiment/study.h"
 #include "fuzz_support.h"
 
@@ -22,6 +24,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       }
     });
   }
+  fuzz::AcceptsOrRejects([&] {
+    const auto rows = ParseEpisodeRows(text, 1000, "fuzz/episodes.csv");
+    fuzz::Require(rows.size() <= 1000, "at most the rows asked for");
+  });
+  fuzz::AcceptsOrRejects([&] {
+    for (const GreedyEvalPoint& p : ParseEvalCsv(text, "fuzz/eval.csv")) {
+      fuzz::Require(std::isfinite(p.episodes) && std::isfinite(p.mean) && std::isfinite(p.std),
+                    "eval points are finite");
+    }
+  });
   for (const std::string& metric : StandardMetrics()) {
     fuzz::AcceptsOrRejects([&] { ReadMetric(text, metric); });
   }

@@ -1,9 +1,10 @@
 #include "experiment/run.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <nlohmann/json.hpp>
-#include <stdexcept>
+#include <type_traits>
 #include <sstream>
 
 #include "core/error.h"
@@ -39,15 +40,30 @@ std::string CsvRow(const EpisodeStats& s) {
   return r + "\n";
 }
 
-// Reads the return and total_steps columns back from episodes.csv rows.
-void ParseRow(const std::string& row, double& ret, int64_t& total_steps) {
+std::vector<std::string> SplitRow(const std::string& row) {
   std::vector<std::string> f;
-  std::stringstream ss(row);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) f.push_back(cell);
-  if (f.size() < 7) throw Error("episodes.csv: malformed row '" + row + "'");
-  ret = std::stod(f[1]);
-  total_steps = std::stoll(f[6]);
+  size_t s = 0;
+  while (true) {
+    const size_t e = row.find(',', s);
+    f.push_back(row.substr(s, e == std::string::npos ? std::string::npos : e - s));
+    if (e == std::string::npos) return f;
+    s = e + 1;
+  }
+}
+
+// Cell `cell` of data row `row` (1-based; line row + 1) as a T, whole cell
+// (std::from_chars). Throws Error naming `file`, the row and `column`.
+template <typename T>
+T ParseCell(const std::string& cell, const std::string& file, size_t row,
+            const char* column) {
+  T v{};
+  auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+  if (r.ec != std::errc() || r.ptr != cell.data() + cell.size()) {
+    throw Error("'" + file + "' row " + std::to_string(row) + " (line " +
+                std::to_string(row + 1) + "), column '" + column + "': '" + cell +
+                "' is not " + (std::is_integral_v<T> ? "an integer" : "a number"));
+  }
+  return v;
 }
 
 nlohmann::json Crossing(const std::vector<double>& returns,
@@ -134,51 +150,64 @@ void LoadRunConfig(const fs::path& run_dir, BoundRunConfig& bound,
   bound.Load(file, overrides);
 }
 
-std::vector<GreedyEvalPoint> ParseEvalCsv(const std::string& csv) {
+std::vector<GreedyEvalPoint> ParseEvalCsv(const std::string& csv, const std::string& file) {
   std::stringstream in(csv);
   std::string line;
-  auto split = [](const std::string& row) {
-    std::vector<std::string> f;
-    std::stringstream ss(row);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) f.push_back(cell);
-    return f;
-  };
   if (!std::getline(in, line)) return {};
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = SplitRow(line);
   auto column = [&](const char* name) {
     auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end()) {
-      throw Error(std::string("eval.csv: no '") + name + "' column in '" + line + "'");
+      throw Error("'" + file + "': no '" + name + "' column in '" + line + "'");
     }
     return static_cast<size_t>(it - header.begin());
   };
   const size_t ep = column("episodes"), mean = column("eval_mean"),
                sd = column("eval_std");
   std::vector<GreedyEvalPoint> points;
-  int row = 1;
+  size_t row = 0;
   while (std::getline(in, line)) {
     ++row;
-    const std::vector<std::string> f = split(line);
-    GreedyEvalPoint p;
-    try {
-      if (f.size() != header.size()) throw std::invalid_argument("fields");
-      size_t used = 0;
-      p.episodes = std::stod(f[ep], &used);
-      if (used != f[ep].size()) throw std::invalid_argument("episodes");
-      p.mean = std::stod(f[mean], &used);
-      if (used != f[mean].size()) throw std::invalid_argument("mean");
-      p.std = std::stod(f[sd], &used);
-      if (used != f[sd].size()) throw std::invalid_argument("std");
-    } catch (const std::exception&) {
-      throw Error("eval.csv: malformed row " + std::to_string(row) + " '" + line + "'");
+    const std::vector<std::string> f = SplitRow(line);
+    if (f.size() != header.size()) {
+      throw Error("'" + file + "' row " + std::to_string(row) + " (line " +
+                  std::to_string(row + 1) + "): " + std::to_string(f.size()) +
+                  " cells, the header has " + std::to_string(header.size()));
     }
+    GreedyEvalPoint p;
+    p.episodes = ParseCell<double>(f[ep], file, row, "episodes");
+    p.mean = ParseCell<double>(f[mean], file, row, "eval_mean");
+    p.std = ParseCell<double>(f[sd], file, row, "eval_std");
     if (!std::isfinite(p.episodes) || !std::isfinite(p.mean) || !std::isfinite(p.std)) {
-      throw Error("eval.csv: non-finite value in row " + std::to_string(row));
+      throw Error("'" + file + "' row " + std::to_string(row) + " (line " +
+                  std::to_string(row + 1) + "): a value is not finite");
     }
     points.push_back(p);
   }
   return points;
+}
+
+std::vector<EpisodeRow> ParseEpisodeRows(const std::string& csv, size_t count,
+                                         const std::string& file) {
+  std::stringstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  std::vector<EpisodeRow> rows;
+  while (rows.size() < count && std::getline(in, line)) {
+    const size_t row = rows.size() + 1;
+    const std::vector<std::string> f = SplitRow(line);
+    if (f.size() < 7) {
+      throw Error("'" + file + "' row " + std::to_string(row) + " (line " +
+                  std::to_string(row + 1) + "): " + std::to_string(f.size()) +
+                  " cells, need at least 7 (episode,...,total_steps): '" + line + "'");
+    }
+    EpisodeRow r;
+    r.text = line + "\n";
+    r.ret = ParseCell<double>(f[1], file, row, "return");
+    r.total_steps = ParseCell<int64_t>(f[6], file, row, "total_steps");
+    rows.push_back(std::move(r));
+  }
+  return rows;
 }
 
 void WriteLearningCurve(const std::vector<double>& returns, int64_t window,
@@ -256,17 +285,12 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
     trainer = fs::exists(dir / kCheckpoint, ec) ? ResumeTrainer(c, dir / kCheckpoint)
                                                 : MakeTrainer(c);
     if (trainer->episodes_done() > 0) {
-      std::stringstream in(ReadFile(dir / kEpisodes));
-      std::string line;
-      std::getline(in, line);  // header
-      while (static_cast<int64_t>(rows.size()) < trainer->episodes_done() &&
-             std::getline(in, line)) {
-        double r;
-        int64_t s;
-        ParseRow(line, r, s);
-        rows.push_back(line + "\n");
-        returns.push_back(r);
-        steps.push_back(s);
+      for (EpisodeRow& r : ParseEpisodeRows(ReadFile(dir / kEpisodes),
+                                            static_cast<size_t>(trainer->episodes_done()),
+                                            (dir / kEpisodes).string())) {
+        rows.push_back(std::move(r.text));
+        returns.push_back(r.ret);
+        steps.push_back(r.total_steps);
       }
       if (static_cast<int64_t>(rows.size()) != trainer->episodes_done()) {
         throw Error("run '" + dir.string() + "': episodes.csv has fewer rows than the checkpoint");
@@ -409,7 +433,7 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   if (c.output.figures) {
     std::vector<GreedyEvalPoint> evals;
     for (const auto& [name, contents] : trainer->LogFiles()) {
-      if (name == "eval.csv") evals = ParseEvalCsv(contents);
+      if (name == "eval.csv") evals = ParseEvalCsv(contents, (dir / name).string());
     }
     WriteLearningCurve(returns, c.output.window,
                        c.algo + " seed " + std::to_string(c.seed) + ": return over " +

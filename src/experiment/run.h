@@ -92,9 +92,24 @@ struct GreedyEvalPoint {
   double mean = 0, std = 0;
 };
 
-// Parses eval.csv (header with "episodes", "eval_mean" and "eval_std"
-// columns). Throws Error naming the file and row when malformed.
-std::vector<GreedyEvalPoint> ParseEvalCsv(const std::string& csv);
+// Parses eval.csv text (header with "episodes", "eval_mean" and "eval_std"
+// columns; every cell a whole number, std::from_chars). Throws Error naming
+// `file`, the row and the column when malformed.
+std::vector<GreedyEvalPoint> ParseEvalCsv(const std::string& csv,
+                                          const std::string& file = "eval.csv");
+
+// A data row of episodes.csv as --resume reads it back.
+struct EpisodeRow {
+  std::string text;  // the row as written, with its newline
+  double ret = 0;    // column 2, "return"
+  int64_t total_steps = 0;  // column 7, "total_steps"
+};
+
+// The first `count` data rows of episodes.csv text `csv` (fewer if it has
+// fewer). Throws Error naming `file`, the row and the column for a row with
+// fewer than 7 cells or a return / total_steps cell that is not a number.
+std::vector<EpisodeRow> ParseEpisodeRows(const std::string& csv, size_t count,
+                                         const std::string& file);
 
 // The report's Figure 2 for one run: rolling mean, max and min of the return
 // over `window` episodes, and the periodic greedy evaluations (mean, with

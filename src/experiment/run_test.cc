@@ -131,6 +131,66 @@ TEST_F(RunTest, ResumeRefusesAHandEditedConfigToml) {
       << msg;
 }
 
+TEST_F(RunTest, ResumeRefusesADamagedEpisodesCsvNamingFileRowAndColumn) {
+  ASSERT_FALSE(Train(Config("tabular"), "r", 10).finished);
+  const fs::path csv = dir_ / "r" / "episodes.csv";
+  const std::string good = ReadFile(csv);
+  // Row 3's return cell, then its total_steps cell, made unreadable: before
+  // the fix std::stod threw std::invalid_argument, not qpole::Error.
+  std::vector<std::string> lines;
+  for (size_t s = 0, e; (e = good.find('\n', s)) != std::string::npos; s = e + 1) {
+    lines.push_back(good.substr(s, e - s));
+  }
+  ASSERT_GE(lines.size(), 4u);
+  auto damaged = [&](size_t cell, const std::string& value) {
+    std::vector<std::string> l = lines;
+    std::vector<std::string> cells;
+    for (size_t s = 0;;) {
+      const size_t e = l[3].find(',', s);
+      cells.push_back(l[3].substr(s, e == std::string::npos ? e : e - s));
+      if (e == std::string::npos) break;
+      s = e + 1;
+    }
+    cells[cell] = value;
+    l[3].clear();
+    for (size_t i = 0; i < cells.size(); ++i) l[3] += (i ? "," : "") + cells[i];
+    std::string out;
+    for (const std::string& x : l) out += x + "\n";
+    return out;
+  };
+  WriteFileAtomic(csv, damaged(1, "12x"));
+  std::string msg = ResumeError("r", {});
+  EXPECT_NE(msg.find(csv.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("row 3 (line 4), column 'return': '12x' is not a number"),
+            std::string::npos) << msg;
+  WriteFileAtomic(csv, damaged(6, "99999999999999999999999"));
+  msg = ResumeError("r", {});
+  EXPECT_NE(msg.find("row 3 (line 4), column 'total_steps'"), std::string::npos) << msg;
+  WriteFileAtomic(csv, damaged(6, ""));
+  msg = ResumeError("r", {});
+  EXPECT_NE(msg.find("column 'total_steps': '' is not an integer"), std::string::npos) << msg;
+  // Restored, the run resumes and finishes.
+  WriteFileAtomic(csv, good);
+  EXPECT_TRUE(Resume("r").finished);
+}
+
+TEST(EpisodeRows, ReadsReturnAndStepsAndRefusesShortRows) {
+  const std::string h = "episode,return,length,epsilon,terminated,truncated,total_steps\n";
+  const auto rows = ParseEpisodeRows(h + "1,21,21,1,1,0,21\n2,9.5,9,0.9,1,0,30\n3,1,1,1,1,0,31\n",
+                                     2, "e.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[1].ret, 9.5);
+  EXPECT_EQ(rows[1].total_steps, 30);
+  EXPECT_EQ(rows[1].text, "2,9.5,9,0.9,1,0,30\n");
+  try {
+    ParseEpisodeRows(h + "1,21,21,1,1,0,21\n2,9.5\n", 5, "e.csv");
+    ADD_FAILURE() << "a short row was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'e.csv' row 2 (line 3): 2 cells"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST_F(RunTest, ResumeMayChangeBudgetAndOutputKeys) {
   ASSERT_FALSE(Train(Config("tabular"), "r", 10).finished);
   const RunResult r = Resume("r", {"tabular.episodes=55", "eval.episodes=2",
@@ -228,6 +288,15 @@ TEST(EvalCsv, ParsesAndRefusesMalformedRows) {
   EXPECT_THROW(ParseEvalCsv("env_steps,episodes,eval_mean,eval_std\n100,7,x,3\n"), Error);
   EXPECT_THROW(ParseEvalCsv("env_steps,episodes,eval_mean,eval_std\n100,7\n"), Error);
   EXPECT_THROW(ParseEvalCsv("env_steps,mean\n1,2\n"), Error);
+  try {
+    ParseEvalCsv("env_steps,episodes,eval_mean,eval_std\n100,7,21.5,3\n200,12,5e999,0\n",
+                 "run/eval.csv");
+    ADD_FAILURE() << "an out-of-range cell was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'run/eval.csv' row 2 (line 3), column 'eval_mean'"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // --- every numeric key refuses inf and nan -----------------------------------
