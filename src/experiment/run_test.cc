@@ -135,8 +135,9 @@ TEST_F(RunTest, ResumeRefusesADamagedEpisodesCsvNamingFileRowAndColumn) {
   ASSERT_FALSE(Train(Config("tabular"), "r", 10).finished);
   const fs::path csv = dir_ / "r" / "episodes.csv";
   const std::string good = ReadFile(csv);
-  // Row 3's return cell, then its total_steps cell, made unreadable: before
-  // the fix std::stod threw std::invalid_argument, not qpole::Error.
+  // Row 3's return cell, then its total_steps cell, made unreadable. Before
+  // the fix std::stod read "12x" as 12 and std::stoll threw
+  // std::out_of_range / std::invalid_argument, not qpole::Error.
   std::vector<std::string> lines;
   for (size_t s = 0, e; (e = good.find('\n', s)) != std::string::npos; s = e + 1) {
     lines.push_back(good.substr(s, e - s));
