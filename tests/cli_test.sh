@@ -69,7 +69,7 @@ expect_error "eval --best --final" "excludes" "$qpole" eval dqn1 --best --final
 grep -q '^"greedy evaluation' dqn1/learning_curve.csv && ok || bad "learning curve lacks the greedy evaluations"
 expect_error "dqn batch" "'dqn.batch_size' = 6000 exceeds 'dqn.buffer_size' = 5000" \
   "$qpole" train "$dcfg" --set dqn.batch_size=6000 --out badrun
-expect_error "dqn hidden" "--set dqn.hidden=\[0\]: key 'dqn.hidden\[0\]': 0 is out of range; allowed: an integer >= 1" \
+expect_error "dqn hidden" "--set dqn.hidden=\[0\]: key 'dqn.hidden\[0\]': 0 is out of range; allowed: an integer in \[1, 4096\]" \
   "$qpole" train "$dcfg" --set 'dqn.hidden=[0]' --out badrun
 # A diverging run stops with the step and the quantity, exits non-zero, and
 # keeps what was logged.

@@ -215,8 +215,9 @@ TEST_F(RunTest, UncappedEpisodesAreRefusedBeforeAnythingIsWritten) {
     bound.Load(Config("tabular"), {"env.max_episode_steps=0"});
     ADD_FAILURE() << "accepted env.max_episode_steps = 0";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'env.max_episode_steps' = 0 is out of range: "
-                                         "must be >= 1"),
+    EXPECT_NE(std::string(e.what()).find("--set env.max_episode_steps=0: key "
+                                         "'env.max_episode_steps': 0 is out of range; allowed: "
+                                         "an integer >= 1"),
               std::string::npos)
         << e.what();
   }
