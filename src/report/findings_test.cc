@@ -383,6 +383,21 @@ point = { "tabular.alpha" = 0.5 }
   EXPECT_EQ(c[1].figure, "");
 }
 
+// A point's config (study.json) is read by the same TOML reader: flattened
+// to dotted keys, and a damaged one names where it came from and the line.
+TEST(ParseConfigValuesTest, FlattensAndNamesTheOriginOfInvalidToml) {
+  const SettingValues v = ParseConfigValues("[dqn]\nhidden = [24, 24]\n[env]\ngravity = 9.8\n");
+  EXPECT_EQ(v.at("dqn.hidden").ToString(), "[24, 24]");
+  EXPECT_EQ(v.at("env.gravity").ToString(), "9.8");
+  try {
+    ParseConfigValues("[dqn]\nhidden = = 3\n", "s/study.json (point p01 config)");
+    ADD_FAILURE() << "invalid TOML was accepted";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("s/study.json (point p01 config):2:", 0), 0u) << e.what();
+    EXPECT_NE(std::string(e.what()).find("invalid TOML"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LoadClaimsTest, BadInputIsAnErrorNamingFileLineAndKey) {
   // `needle` with "@" standing for the file's path.
   auto expect_error = [](const std::string& body, std::string needle) {
