@@ -279,10 +279,11 @@ void DqnTrainer::Update() {
   if (c.log_targets) {
     const Eigen::VectorXf& dqn = nets.double_q ? scratch_.y_alt : scratch_.y;
     const Eigen::VectorXf& ddqn = nets.double_q ? scratch_.y : scratch_.y_alt;
-    sum_dqn_target_ += dqn.mean();
-    sum_double_target_ += ddqn.mean();
+    const float dqn_mean = LoggedBatchMean(dqn), ddqn_mean = LoggedBatchMean(ddqn);
+    sum_dqn_target_ += dqn_mean;
+    sum_double_target_ += ddqn_mean;
     targets_csv_ += std::to_string(updates_ + 1) + "," + std::to_string(total_steps_) +
-                    "," + Num(dqn.mean()) + "," + Num(ddqn.mean()) + "\n";
+                    "," + Num(dqn_mean) + "," + Num(ddqn_mean) + "\n";
   }
   // 5. New priorities (a no-op for uniform replay), then the step.
   const size_t b = static_cast<size_t>(c.batch_size);
@@ -297,7 +298,7 @@ void DqnTrainer::Update() {
   ++updates_;
   ++ep_updates_;
   ep_loss_ += loss;
-  ep_target_ += scratch_.y.mean();
+  ep_target_ += LoggedBatchMean(scratch_.y);
 }
 
 void DqnTrainer::Evaluate() {

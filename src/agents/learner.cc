@@ -1,5 +1,6 @@
 #include "agents/learner.h"
 
+#include <algorithm>
 #include <span>
 
 #include "agents/td_target.h"
@@ -66,17 +67,33 @@ double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
   const Eigen::MatrixXf& select = nets.double_q ? s->next_select : s->next_eval;
   // 2. Target distributions: Phi(r + discount z) of the evaluator's a*
   //    (terminal: discount 0, all mass at r).
+  //    Under double Q the a* logits of all samples are gathered into
+  //    next_best and turned into probabilities in one pass (SoftmaxBlocks:
+  //    the same bits as one Softmax per sample).
   s->target_dist.resize(nz, b);
   s->y.resize(b);
+  s->best.resize(static_cast<size_t>(b));
   for (Eigen::Index i = 0; i < b; ++i) {
     int best = 0;
     for (int a = 1; a < na; ++a) {
       if (select(a, i) > select(best, i)) best = a;
     }
+    s->best[static_cast<size_t>(i)] = best;
+  }
+  if (nets.double_q) {
+    s->next_best.resize(nz, b);
+    for (Eigen::Index i = 0; i < b; ++i) {
+      const float* p = s->next_probs.col(i).data() + s->best[static_cast<size_t>(i)] * nz;
+      std::copy(p, p + nz, s->next_best.col(i).data());
+    }
+    SoftmaxBlocks(s->next_best.data(), nz, b);
+  }
+  for (Eigen::Index i = 0; i < b; ++i) {
     const float discount = (1.0f - batch.terminated(i)) * batch.discounts(i);
     float* m = s->target_dist.col(i).data();
-    float* p = s->next_probs.col(i).data() + best * nz;
-    if (nets.double_q) Softmax(p, nz, p);
+    const float* p = nets.double_q
+                         ? s->next_best.col(i).data()
+                         : s->next_probs.col(i).data() + s->best[static_cast<size_t>(i)] * nz;
     ProjectDistribution<float>(spec.support, batch.rewards(i), discount, p, m);
     s->y(i) = ExpectedValue<float>(spec.support, m);
   }

@@ -20,6 +20,7 @@
 #define QPOLE_AGENTS_LEARNER_H_
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "agents/q_network.h"
 #include "nn/loss.h"
@@ -34,8 +35,9 @@ struct UpdateNets {
 };
 
 struct LearnerScratch {
-  Eigen::MatrixXf next_select, next_eval, next_probs, target_dist, grad_out;
+  Eigen::MatrixXf next_select, next_eval, next_probs, next_best, target_dist, grad_out;
   Eigen::VectorXf y, y_alt, chosen, grad_chosen, priority;
+  std::vector<int> best;  // a* per sample (categorical)
 };
 
 // REQUIRES: the learner's head is scalar; denominator > 0. With log_alt the

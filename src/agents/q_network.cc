@@ -88,11 +88,13 @@ void QNetwork::QValues(const Eigen::MatrixXf& obs, Eigen::MatrixXf* q,
   Predict(obs, &p);  // logits, turned into probabilities in place
   const int na = spec_.head.num_actions, nz = spec_.head.num_atoms;
   q->resize(na, obs.cols());
+  // Softmax of every (action, sample) block at once (its exponentials in
+  // one vectorised pass), the same bits as Softmax block by block.
+  SoftmaxBlocks(p.data(), nz, static_cast<std::ptrdiff_t>(na) * obs.cols());
   for (Eigen::Index i = 0; i < obs.cols(); ++i) {
     for (int a = 0; a < na; ++a) {
-      float* col = p.col(i).data() + a * nz;
-      Softmax(col, nz, col);
-      (*q)(a, i) = ExpectedValue(spec_.support, static_cast<const float*>(col));
+      const float* col = p.col(i).data() + a * nz;
+      (*q)(a, i) = ExpectedValue(spec_.support, col);
     }
   }
 }

@@ -55,4 +55,33 @@ void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& don
   }
 }
 
+float LoggedBatchMean(const Eigen::VectorXf& y) {
+  const Eigen::Index n = y.size();
+  QPOLE_CHECK(n >= 1);
+  const float* v = y.data();
+  float s = 0;
+  if (n < 4) {
+    s = v[0];
+    for (Eigen::Index j = 1; j < n; ++j) s += v[j];
+    return s / static_cast<float>(n);
+  }
+  const Eigen::Index end4 = n / 4 * 4, end8 = n / 8 * 8;
+  float a[4], b[4];
+  for (int q = 0; q < 4; ++q) a[q] = v[q];
+  if (end4 > 4) {
+    for (int q = 0; q < 4; ++q) b[q] = v[4 + q];
+    for (Eigen::Index k = 8; k < end8; k += 8) {
+      for (int q = 0; q < 4; ++q) a[q] += v[k + q];
+      for (int q = 0; q < 4; ++q) b[q] += v[k + 4 + q];
+    }
+    for (int q = 0; q < 4; ++q) a[q] += b[q];
+    if (end4 > end8) {
+      for (int q = 0; q < 4; ++q) a[q] += v[end8 + q];
+    }
+  }
+  s = (a[0] + a[2]) + (a[1] + a[3]);
+  for (Eigen::Index j = end4; j < n; ++j) s += v[j];
+  return s / static_cast<float>(n);
+}
+
 }  // namespace qpole

@@ -30,6 +30,18 @@ void DoubleDqnTargets(const Eigen::VectorXf& rewards, const Eigen::VectorXf& don
                       const Eigen::MatrixXf& next_eval,
                       const Eigen::VectorXf& discounts, Eigen::VectorXf* y);
 
+// The batch mean of the targets that the logs report (episodes.csv's
+// mean_td_target, targets.csv), in one fixed order whatever the vector
+// width: the order of Eigen 3.4's SSE sum, which computed these logs
+// before, so that they keep their bytes. With P = 4 and n = y.size():
+// n < 4: y_0 + y_1 + ... in order. Otherwise two 4-lane partial sums,
+// a = y[0..4) and b = y[4..8) (b only when n >= 8), then for each further
+// full block of 8 at k: a += y[k..k+4), b += y[k+4..k+8); then a += b
+// (lane by lane), a += y[8m..8m+4) when 8m + 4 <= n for the block count
+// m = floor(n / 8); s = (a_0 + a_2) + (a_1 + a_3); s += y_j for the tail
+// j >= 4 floor(n / 4), in order. Returns s / n. REQUIRES: n >= 1.
+float LoggedBatchMean(const Eigen::VectorXf& y);
+
 }  // namespace qpole
 
 #endif  // QPOLE_AGENTS_TD_TARGET_H_

@@ -2,11 +2,14 @@
 # Everything is compiled for baseline x86-64 except the kernels in kernels/,
 # one translation unit per instruction set, chosen at run time (kernel.h).
 add_library(qpole_nn mlp.cc optimizer.cc kernel.cc kernels/gemm_generic.cc
-            noisy_mlp.cc q_head.cc categorical.cc)
+            noisy_mlp.cc q_head.cc categorical.cc exp_array.cc kernels/exp_array_generic.cc)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   target_sources(qpole_nn PRIVATE kernels/gemm_avx2.cc kernels/gemm_avx512.cc)
   set_source_files_properties(kernels/gemm_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
   set_source_files_properties(kernels/gemm_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
+  target_sources(qpole_nn PRIVATE kernels/exp_array_avx2.cc kernels/exp_array_avx512.cc)
+  set_source_files_properties(kernels/exp_array_avx2.cc PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
+  set_source_files_properties(kernels/exp_array_avx512.cc PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma")
   target_compile_definitions(qpole_nn PRIVATE QPOLE_NN_X86_KERNELS=1)
 endif()
 # Measurement only: every kernel multiplies and adds separately instead of
@@ -26,3 +29,4 @@ qpole_test(optimizer_test SOURCES optimizer_test.cc LIBS qpole_nn)
 qpole_test(noisy_mlp_test SOURCES noisy_mlp_test.cc LIBS qpole_nn)
 qpole_test(q_head_test SOURCES q_head_test.cc LIBS qpole_nn)
 qpole_test(categorical_test SOURCES categorical_test.cc LIBS qpole_nn)
+qpole_test(exp_array_test SOURCES exp_array_test.cc LIBS qpole_nn)

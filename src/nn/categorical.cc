@@ -2,12 +2,31 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
 #include "core/portable_math.h"
+#include "nn/exp_array.h"
 
 namespace qpole {
+
+namespace {
+
+// Most atoms a support may have for the stack buffers below (larger ones
+// take the heap).
+constexpr int kStackAtoms = 256;
+
+// z_j = static_cast<Scalar>(support.atom(j)), j < n, with delta() computed
+// once (the same double value atom() computes each time).
+template <typename Scalar>
+void Atoms(const CategoricalSupport& support, Scalar* z) {
+  const double v_min = support.v_min, dz = support.delta();
+  for (int j = 0; j < support.num_atoms; ++j) z[j] = static_cast<Scalar>(v_min + j * dz);
+}
+
+}  // namespace
 
 template <typename Scalar>
 void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
@@ -18,34 +37,89 @@ void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
   const Scalar v_min = static_cast<Scalar>(support.v_min);
   const Scalar v_max = static_cast<Scalar>(support.v_max);
   const Scalar dz = static_cast<Scalar>(support.delta());
-  for (int j = 0; j < n; ++j) m[j] = Scalar(0);
+  Scalar stack[3 * kStackAtoms];
+  std::vector<Scalar> heap;
+  Scalar* z = stack;
+  if (n > kStackAtoms) {
+    heap.resize(3 * static_cast<size_t>(n));
+    z = heap.data();
+  }
+  Scalar* bj = z + n;
+  Scalar* lj = bj + n;
+  // First, independently per atom (vectorisable): T z_j and b_j, and l_j =
+  // floor(b_j), computed as a truncation (b_j >= 0: T z_j >= v_min).
+  Atoms(support, z);
   for (int j = 0; j < n; ++j) {
-    const Scalar z = static_cast<Scalar>(support.atom(j));
-    const Scalar tz = std::clamp(reward + discount * z, v_min, v_max);
+    const Scalar tz = std::clamp(reward + discount * z[j], v_min, v_max);
     // Rounding may put b a hair past the last atom: clamp it.
     const Scalar b = std::min((tz - v_min) / dz, static_cast<Scalar>(n - 1));
-    const Scalar lf = std::floor(b), uf = std::ceil(b);
-    const int l = static_cast<int>(lf), u = static_cast<int>(uf);
-    if (l == u) {
+    bj[j] = b;
+    lj[j] = static_cast<Scalar>(static_cast<int>(b));
+  }
+  // Then the masses, added in atom order.
+  for (int j = 0; j < n; ++j) m[j] = Scalar(0);
+  for (int j = 0; j < n; ++j) {
+    const Scalar b = bj[j], lf = lj[j];
+    const int l = static_cast<int>(lf);
+    if (lf == b) {
       m[l] += probs[j];  // b on an atom: (u - b) + (b - l) would give it 0
     } else {
+      const Scalar uf = lf + Scalar(1);  // ceil(b)
       m[l] += probs[j] * (uf - b);
-      m[u] += probs[j] * (b - lf);
+      m[l + 1] += probs[j] * (b - lf);
     }
   }
 }
+
+namespace {
+
+// out[j] = Exp(x[j] - mx), j < n: in lanes for float (nn/exp_array.h, the
+// same bits as the scalar loop), one at a time for double. out may be x.
+template <typename Scalar>
+void ExpShifted(const Scalar* x, int n, Scalar mx, Scalar* out) {
+  for (int j = 0; j < n; ++j) out[j] = x[j] - mx;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    ExpArray(out, n, out);
+  } else {
+    for (int j = 0; j < n; ++j) out[j] = Exp(out[j]);
+  }
+}
+
+}  // namespace
 
 template <typename Scalar>
 void Softmax(const Scalar* x, int n, Scalar* p) {
   Scalar mx = x[0];
   for (int j = 1; j < n; ++j) mx = std::max(mx, x[j]);
+  ExpShifted(x, n, mx, p);
   Scalar sum = 0;
-  for (int j = 0; j < n; ++j) {
-    p[j] = Exp(x[j] - mx);
-    sum += p[j];
-  }
+  for (int j = 0; j < n; ++j) sum += p[j];
   const Scalar inv = Scalar(1) / sum;
   for (int j = 0; j < n; ++j) p[j] *= inv;
+}
+
+template <typename Scalar>
+void SoftmaxBlocks(Scalar* x, int n, std::ptrdiff_t count) {
+  // Shift every block by its max, one Exp pass over all of them, then each
+  // block's sum in order: Softmax's operations, block by block.
+  for (std::ptrdiff_t c = 0; c < count; ++c) {
+    Scalar* b = x + c * n;
+    Scalar mx = b[0];
+    for (int j = 1; j < n; ++j) mx = std::max(mx, b[j]);
+    for (int j = 0; j < n; ++j) b[j] = b[j] - mx;
+  }
+  if constexpr (std::is_same_v<Scalar, float>) {
+    ExpArray(x, n * count, x);
+  } else {
+    for (std::ptrdiff_t j = 0; j < n * count; ++j) x[j] = Exp(x[j]);
+  }
+  for (std::ptrdiff_t c = 0; c < count; ++c) {
+    Scalar* b = x + c * n;
+    Scalar sum = 0;
+    for (int j = 0; j < n; ++j) sum += b[j];
+    const Scalar inv = Scalar(1) / sum;
+    for (int j = 0; j < n; ++j) b[j] *= inv;
+  }
 }
 
 template <typename Scalar>
@@ -64,11 +138,9 @@ double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
   QPOLE_CHECK(n >= 1);
   Scalar mx = logits[0];
   for (int j = 1; j < n; ++j) mx = std::max(mx, logits[j]);
+  ExpShifted(logits, n, mx, grad);  // unnormalised p_j, for now
   Scalar sum = 0;
-  for (int j = 0; j < n; ++j) {
-    grad[j] = Exp(logits[j] - mx);  // unnormalised p_j, for now
-    sum += grad[j];
-  }
+  for (int j = 0; j < n; ++j) sum += grad[j];
   const Scalar lse = mx + Log(sum);
   const Scalar inv = Scalar(1) / sum;
   double loss = 0;
@@ -81,10 +153,17 @@ double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
 
 template <typename Scalar>
 Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs) {
-  Scalar q = 0;
-  for (int j = 0; j < support.num_atoms; ++j) {
-    q += probs[j] * static_cast<Scalar>(support.atom(j));
+  const int n = support.num_atoms;
+  Scalar stack[kStackAtoms];
+  std::vector<Scalar> heap;
+  Scalar* z = stack;
+  if (n > kStackAtoms) {
+    heap.resize(static_cast<size_t>(n));
+    z = heap.data();
   }
+  Atoms(support, z);
+  Scalar q = 0;
+  for (int j = 0; j < n; ++j) q += probs[j] * z[j];
   return q;
 }
 
@@ -92,6 +171,7 @@ Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs) {
   template void ProjectDistribution<S>(const CategoricalSupport&, S, S,        \
                                        const S*, S*);                          \
   template void Softmax<S>(const S*, int, S*);                                 \
+  template void SoftmaxBlocks<S>(S*, int, std::ptrdiff_t);                     \
   template void LogSoftmax<S>(const S*, int, S*);                              \
   template double CategoricalCrossEntropy<S>(const S*, const S*, int, S, S*);  \
   template S ExpectedValue<S>(const CategoricalSupport&, const S*);

@@ -4,9 +4,12 @@
 //
 // Every function here is pure and sums in one fixed, sequential order (atom 0
 // first), so that its results do not depend on vector width; exp and log are
-// qpole::Exp / qpole::Log (core/portable_math.h).
+// qpole::Exp / qpole::Log (core/portable_math.h), the float exponentials
+// computed in vector lanes by nn/exp_array.h (the same bits).
 #ifndef QPOLE_NN_CATEGORICAL_H_
 #define QPOLE_NN_CATEGORICAL_H_
+
+#include <cstddef>
 
 namespace qpole {
 
@@ -37,6 +40,11 @@ void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
 // Numerically stable softmax of x[0..n): exp(x - max) / sum exp(x - max).
 template <typename Scalar>
 void Softmax(const Scalar* x, int n, Scalar* p);
+// Softmax of each of `count` consecutive blocks of n values of x, in place:
+// the same bits as Softmax(x + c * n, n, x + c * n) for each block c, with
+// the exponentials of all blocks computed in one pass.
+template <typename Scalar>
+void SoftmaxBlocks(Scalar* x, int n, std::ptrdiff_t count);
 // log_softmax: x - max - log(sum exp(x - max)).
 template <typename Scalar>
 void LogSoftmax(const Scalar* x, int n, Scalar* out);
