@@ -95,8 +95,8 @@ double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
                          ? s->next_best.col(i).data()
                          : s->next_probs.col(i).data() + s->best[static_cast<size_t>(i)] * nz;
     ProjectDistribution<float>(spec.support, batch.rewards(i), discount, p, m);
-    s->y(i) = ExpectedValue<float>(spec.support, m);
   }
+  ExpectedValues<float>(spec.support, s->target_dist.data(), b, s->y.data());
   // 3. Weighted cross-entropy of the learner's distribution of (s, a),
   //    averaged over the batch; per-sample loss as the priority.
   const Eigen::MatrixXf& logits = learner.Forward(batch.obs);

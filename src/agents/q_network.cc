@@ -91,12 +91,9 @@ void QNetwork::QValues(const Eigen::MatrixXf& obs, Eigen::MatrixXf* q,
   // Softmax of every (action, sample) block at once (its exponentials in
   // one vectorised pass), the same bits as Softmax block by block.
   SoftmaxBlocks(p.data(), nz, static_cast<std::ptrdiff_t>(na) * obs.cols());
-  for (Eigen::Index i = 0; i < obs.cols(); ++i) {
-    for (int a = 0; a < na; ++a) {
-      const float* col = p.col(i).data() + a * nz;
-      (*q)(a, i) = ExpectedValue(spec_.support, col);
-    }
-  }
+  // q(a, i) is block i * na + a of p, in both layouts.
+  ExpectedValues(spec_.support, static_cast<const float*>(p.data()),
+                 static_cast<std::ptrdiff_t>(na) * obs.cols(), q->data());
 }
 
 void QNetwork::QValuesOne(std::span<const float> obs, float* q) {

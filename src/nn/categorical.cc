@@ -98,27 +98,47 @@ void Softmax(const Scalar* x, int n, Scalar* p) {
   for (int j = 0; j < n; ++j) p[j] *= inv;
 }
 
+namespace {
+
+// Blocks handled side by side: their sums are independent, so interleaving
+// them hides the latency of each block's sequential chain of additions
+// without changing any block's order.
+constexpr std::ptrdiff_t kGroup = 8;
+
+}  // namespace
+
 template <typename Scalar>
 void SoftmaxBlocks(Scalar* x, int n, std::ptrdiff_t count) {
   // Shift every block by its max, one Exp pass over all of them, then each
   // block's sum in order: Softmax's operations, block by block.
-  for (std::ptrdiff_t c = 0; c < count; ++c) {
-    Scalar* b = x + c * n;
-    Scalar mx = b[0];
-    for (int j = 1; j < n; ++j) mx = std::max(mx, b[j]);
-    for (int j = 0; j < n; ++j) b[j] = b[j] - mx;
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
+    const std::ptrdiff_t g = std::min(kGroup, count - c0);
+    Scalar* base = x + c0 * n;
+    Scalar mx[kGroup];
+    for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = base[c * n];
+    for (int j = 1; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = std::max(mx[c], base[c * n + j]);
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) {
+      for (int j = 0; j < n; ++j) base[c * n + j] = base[c * n + j] - mx[c];
+    }
   }
   if constexpr (std::is_same_v<Scalar, float>) {
     ExpArray(x, n * count, x);
   } else {
     for (std::ptrdiff_t j = 0; j < n * count; ++j) x[j] = Exp(x[j]);
   }
-  for (std::ptrdiff_t c = 0; c < count; ++c) {
-    Scalar* b = x + c * n;
-    Scalar sum = 0;
-    for (int j = 0; j < n; ++j) sum += b[j];
-    const Scalar inv = Scalar(1) / sum;
-    for (int j = 0; j < n; ++j) b[j] *= inv;
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
+    const std::ptrdiff_t g = std::min(kGroup, count - c0);
+    Scalar* base = x + c0 * n;
+    Scalar sum[kGroup] = {};
+    for (int j = 0; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) sum[c] += base[c * n + j];
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) {
+      const Scalar inv = Scalar(1) / sum[c];
+      for (int j = 0; j < n; ++j) base[c * n + j] *= inv;
+    }
   }
 }
 
@@ -167,6 +187,29 @@ Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs) {
   return q;
 }
 
+template <typename Scalar>
+void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
+                    std::ptrdiff_t count, Scalar* q) {
+  const int n = support.num_atoms;
+  Scalar stack[kStackAtoms];
+  std::vector<Scalar> heap;
+  Scalar* z = stack;
+  if (n > kStackAtoms) {
+    heap.resize(static_cast<size_t>(n));
+    z = heap.data();
+  }
+  Atoms(support, z);
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
+    const std::ptrdiff_t g = std::min(kGroup, count - c0);
+    const Scalar* base = probs + c0 * n;
+    Scalar acc[kGroup] = {};
+    for (int j = 0; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) acc[c] += base[c * n + j] * z[j];
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) q[c0 + c] = acc[c];
+  }
+}
+
 #define QPOLE_CATEGORICAL(S)                                                   \
   template void ProjectDistribution<S>(const CategoricalSupport&, S, S,        \
                                        const S*, S*);                          \
@@ -174,7 +217,9 @@ Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs) {
   template void SoftmaxBlocks<S>(S*, int, std::ptrdiff_t);                     \
   template void LogSoftmax<S>(const S*, int, S*);                              \
   template double CategoricalCrossEntropy<S>(const S*, const S*, int, S, S*);  \
-  template S ExpectedValue<S>(const CategoricalSupport&, const S*);
+  template S ExpectedValue<S>(const CategoricalSupport&, const S*);            \
+  template void ExpectedValues<S>(const CategoricalSupport&, const S*,         \
+                                  std::ptrdiff_t, S*);
 QPOLE_CATEGORICAL(float)
 QPOLE_CATEGORICAL(double)
 #undef QPOLE_CATEGORICAL

@@ -60,6 +60,11 @@ double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
 // Expected value sum_j p_j z_j of softmax(logits) on `support`.
 template <typename Scalar>
 Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs);
+// q[c] = ExpectedValue(support, probs + c * num_atoms) for c < count, the
+// same bits, with several blocks' sums interleaved.
+template <typename Scalar>
+void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
+                    std::ptrdiff_t count, Scalar* q);
 
 }  // namespace qpole
 

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace qpole {
@@ -112,6 +114,43 @@ TEST(CategoricalCrossEntropy, GradientMatchesFiniteDifferences) {
     const double lu = CategoricalCrossEntropy<double>(up.data(), m.data(), n, 1.0, unused.data());
     const double ld = CategoricalCrossEntropy<double>(down.data(), m.data(), n, 1.0, unused.data());
     EXPECT_NEAR(grad[j], scale * (lu - ld) / (2 * h), 1e-8) << j;
+  }
+}
+
+}  // namespace
+}  // namespace qpole
+
+namespace qpole {
+namespace {
+
+// The batched forms give the bits of the one-block functions, for any
+// number of blocks (partial groups included) and logits that span Exp's
+// vector and scalar paths.
+TEST(SoftmaxBlocks, SameBitsAsSoftmaxPerBlock) {
+  const CategoricalSupport support{51, 0.0, 100.0};
+  uint64_t state = 12345;
+  auto next = [&state] {  // a fixed LCG: any spread of values will do
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>(static_cast<int64_t>(state >> 11) % 200000) / 1000.0f - 100.0f;
+  };
+  for (int count : {1, 7, 8, 9, 17, 128}) {
+    std::vector<float> x(51 * static_cast<size_t>(count));
+    for (float& v : x) v = next();
+    x[3] = 1e30f;  // a block whose shifted logits leave Exp's vector range
+    std::vector<float> want = x, got = x;
+    for (int c = 0; c < count; ++c) Softmax(want.data() + c * 51, 51, want.data() + c * 51);
+    SoftmaxBlocks(got.data(), 51, count);
+    for (size_t j = 0; j < x.size(); ++j) {
+      ASSERT_EQ(std::bit_cast<uint32_t>(got[j]), std::bit_cast<uint32_t>(want[j]))
+          << "count " << count << " element " << j;
+    }
+    std::vector<float> q(static_cast<size_t>(count));
+    ExpectedValues(support, static_cast<const float*>(got.data()), count, q.data());
+    for (int c = 0; c < count; ++c) {
+      EXPECT_EQ(std::bit_cast<uint32_t>(q[c]),
+                std::bit_cast<uint32_t>(ExpectedValue(support, want.data() + c * 51)))
+          << "count " << count << " block " << c;
+    }
   }
 }
 

@@ -17,24 +17,35 @@
 
 namespace qpole::internal {
 
-// Blocks of kExpBlock elements: the branch-free path on all of them (lanes
-// past the end compute on 0), then the scalar Exp for the few outside its
-// range, then the store (so that x may be out).
-[[gnu::always_inline]] static inline void ExpArrayBody(const float* x, std::ptrdiff_t n, float* out) {
-  constexpr int kExpBlock = 32;
-  for (std::ptrdiff_t j0 = 0; j0 < n; j0 += kExpBlock) {
-    const int m = static_cast<int>(std::min<std::ptrdiff_t>(kExpBlock, n - j0));
-    double in[kExpBlock];
-    float res[kExpBlock];
-    for (int j = 0; j < kExpBlock; ++j) in[j] = j < m ? static_cast<double>(x[j0 + j]) : 0.0;
-    for (int j = 0; j < kExpBlock; ++j) res[j] = static_cast<float>(ExpFastRange(in[j]));
-    for (int j = 0; j < m; ++j) {
-      if (!(in[j] >= kExpFastMin && in[j] <= kExpFastMax)) {
-        res[j] = static_cast<float>(Exp(in[j]));
-      }
-    }
-    for (int j = 0; j < m; ++j) out[j0 + j] = res[j];
+// Blocks of kExpBlock elements: the branch-free path on all of them, with a
+// flag for any element outside its range (or NaN), then, only when the flag
+// is set, the scalar Exp for those elements; then the store (so that x may
+// be out).
+template <int kBlock>
+[[gnu::always_inline]] static inline void ExpBlock(const float* x, int m, float* out) {
+  float res[kBlock];
+  int outside = 0;
+  for (int j = 0; j < m; ++j) {
+    const double v = static_cast<double>(x[j]);
+    res[j] = static_cast<float>(ExpFastRange(v));
+    // & rather than &&: no branch, so that the loop runs in vector lanes.
+    outside |= static_cast<int>(!(v >= kExpFastMin)) | static_cast<int>(!(v <= kExpFastMax));
   }
+  if (outside) {
+    for (int j = 0; j < m; ++j) {
+      const double v = static_cast<double>(x[j]);
+      if (!(v >= kExpFastMin && v <= kExpFastMax)) res[j] = static_cast<float>(Exp(v));
+    }
+  }
+  for (int j = 0; j < m; ++j) out[j] = res[j];
+}
+
+[[gnu::always_inline]] static inline void ExpArrayBody(const float* x, std::ptrdiff_t n,
+                                                       float* out) {
+  constexpr int kExpBlock = 32;
+  std::ptrdiff_t j0 = 0;
+  for (; j0 + kExpBlock <= n; j0 += kExpBlock) ExpBlock<kExpBlock>(x + j0, kExpBlock, out + j0);
+  if (j0 < n) ExpBlock<kExpBlock>(x + j0, static_cast<int>(n - j0), out + j0);
 }
 
 }  // namespace qpole::internal
