@@ -77,9 +77,10 @@ void NoisyMlp<Scalar>::UseMeanWeights() {
 
 template <typename Scalar>
 void NoisyMlp<Scalar>::Apply() {
-  // Parameters change through the spans the optimiser writes, so the
-  // effective weights are rewritten on every pass (O(parameters), small
-  // beside the batch's matrix products).
+  // Parameters change only through the mutable parameters() span (which
+  // sets stale_) and the members that set it; otherwise the effective
+  // weights are those of the last pass (greedy steps reuse them).
+  if (!stale_) return;
   std::span<Scalar> w = net_.parameters();
   const size_t n = w.size();
   for (size_t i = 0; i < n; ++i) w[i] = params_[i] + params_[n + i] * eps_[i];

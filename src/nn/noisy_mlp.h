@@ -49,7 +49,13 @@ class NoisyMlp {
   int output_size() const { return net_.output_size(); }
   // mu and sigma of every weight and bias: 2 * (Mlp's parameter count).
   size_t num_parameters() const { return params_.size(); }
-  std::span<Scalar> parameters() { return params_; }
+  // The mutable span marks the effective weights stale, so that they are
+  // rewritten at the next pass: write through it before that pass (get it
+  // again for writes after a pass).
+  std::span<Scalar> parameters() {
+    stale_ = true;
+    return params_;
+  }
   std::span<const Scalar> parameters() const { return params_; }
   std::span<Scalar> gradients() { return grads_; }
   std::span<const Scalar> gradients() const { return grads_; }
@@ -86,7 +92,8 @@ class NoisyMlp {
 
  private:
   explicit NoisyMlp(std::vector<int> layer_sizes);
-  // Writes mu + sigma * eps into net_'s parameters when stale.
+  // Writes mu + sigma * eps into net_'s parameters when stale (new noise,
+  // new parameters, or a mutable parameters() span handed out).
   void Apply();
 
   Mlp<Scalar> net_;          // holds the effective weights
