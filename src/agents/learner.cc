@@ -88,14 +88,16 @@ double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
     }
     SoftmaxBlocks(s->next_best.data(), nz, b);
   }
+  s->discount.resize(b);
+  s->target_probs.resize(static_cast<size_t>(b));
   for (Eigen::Index i = 0; i < b; ++i) {
-    const float discount = (1.0f - batch.terminated(i)) * batch.discounts(i);
-    float* m = s->target_dist.col(i).data();
-    const float* p = nets.double_q
-                         ? s->next_best.col(i).data()
-                         : s->next_probs.col(i).data() + s->best[static_cast<size_t>(i)] * nz;
-    ProjectDistribution<float>(spec.support, batch.rewards(i), discount, p, m);
+    s->discount(i) = (1.0f - batch.terminated(i)) * batch.discounts(i);
+    s->target_probs[static_cast<size_t>(i)] =
+        nets.double_q ? s->next_best.col(i).data()
+                      : s->next_probs.col(i).data() + s->best[static_cast<size_t>(i)] * nz;
   }
+  ProjectDistributions<float>(spec.support, b, batch.rewards.data(), s->discount.data(),
+                              s->target_probs.data(), s->target_dist.data(), nz);
   ExpectedValues<float>(spec.support, s->target_dist.data(), b, s->y.data());
   // 3. Weighted cross-entropy of the learner's distribution of (s, a),
   //    averaged over the batch; per-sample loss as the priority.

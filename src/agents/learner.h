@@ -36,8 +36,9 @@ struct UpdateNets {
 
 struct LearnerScratch {
   Eigen::MatrixXf next_select, next_eval, next_probs, next_best, target_dist, grad_out;
-  Eigen::VectorXf y, y_alt, chosen, grad_chosen, priority;
-  std::vector<int> best;  // a* per sample (categorical)
+  Eigen::VectorXf y, y_alt, chosen, grad_chosen, priority, discount;
+  std::vector<int> best;                   // a* per sample (categorical)
+  std::vector<const float*> target_probs;  // a*'s next-state distribution per sample
 };
 
 // REQUIRES: the learner's head is scalar; denominator > 0. With log_alt the

@@ -28,27 +28,20 @@ void Atoms(const CategoricalSupport& support, Scalar* z) {
 
 }  // namespace
 
+namespace {
+
+// T z_j's position b_j on the support and l_j = floor(b_j), computed as a
+// truncation (b_j >= 0: T z_j >= v_min), independently per atom
+// (vectorisable).
 template <typename Scalar>
-void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
-                         Scalar discount, const Scalar* probs, Scalar* m) {
+void ProjectedPositions(const CategoricalSupport& support, const Scalar* z, Scalar reward,
+                        Scalar discount, Scalar* bj, Scalar* lj) {
   const int n = support.num_atoms;
   QPOLE_CHECK(n >= 2 && support.v_min < support.v_max);
   QPOLE_CHECK(discount >= Scalar(0));
   const Scalar v_min = static_cast<Scalar>(support.v_min);
   const Scalar v_max = static_cast<Scalar>(support.v_max);
   const Scalar dz = static_cast<Scalar>(support.delta());
-  Scalar stack[3 * kStackAtoms];
-  std::vector<Scalar> heap;
-  Scalar* z = stack;
-  if (n > kStackAtoms) {
-    heap.resize(3 * static_cast<size_t>(n));
-    z = heap.data();
-  }
-  Scalar* bj = z + n;
-  Scalar* lj = bj + n;
-  // First, independently per atom (vectorisable): T z_j and b_j, and l_j =
-  // floor(b_j), computed as a truncation (b_j >= 0: T z_j >= v_min).
-  Atoms(support, z);
   for (int j = 0; j < n; ++j) {
     const Scalar tz = std::clamp(reward + discount * z[j], v_min, v_max);
     // Rounding may put b a hair past the last atom: clamp it.
@@ -56,17 +49,62 @@ void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
     bj[j] = b;
     lj[j] = static_cast<Scalar>(static_cast<int>(b));
   }
-  // Then the masses, added in atom order.
-  for (int j = 0; j < n; ++j) m[j] = Scalar(0);
-  for (int j = 0; j < n; ++j) {
-    const Scalar b = bj[j], lf = lj[j];
-    const int l = static_cast<int>(lf);
-    if (lf == b) {
-      m[l] += probs[j];  // b on an atom: (u - b) + (b - l) would give it 0
-    } else {
-      const Scalar uf = lf + Scalar(1);  // ceil(b)
-      m[l] += probs[j] * (uf - b);
-      m[l + 1] += probs[j] * (b - lf);
+}
+
+// Atom j's mass added to m, as in ProjectDistribution.
+template <typename Scalar>
+inline void AddMass(Scalar p, Scalar b, Scalar lf, Scalar* m) {
+  const int l = static_cast<int>(lf);
+  if (lf == b) {
+    m[l] += p;  // b on an atom: (u - b) + (b - l) would give it 0
+  } else {
+    const Scalar uf = lf + Scalar(1);  // ceil(b)
+    m[l] += p * (uf - b);
+    m[l + 1] += p * (b - lf);
+  }
+}
+
+}  // namespace
+
+template <typename Scalar>
+void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
+                         Scalar discount, const Scalar* probs, Scalar* m) {
+  const Scalar* p[1] = {probs};
+  ProjectDistributions(support, 1, &reward, &discount, p, m, support.num_atoms);
+}
+
+template <typename Scalar>
+void ProjectDistributions(const CategoricalSupport& support, std::ptrdiff_t count,
+                          const Scalar* rewards, const Scalar* discounts,
+                          const Scalar* const* probs, Scalar* m, std::ptrdiff_t ldm) {
+  constexpr int kSide = 4;  // samples projected side by side
+  const int n = support.num_atoms;
+  const size_t per = static_cast<size_t>(n) * (1 + 2 * kSide);
+  Scalar stack[kStackAtoms * (1 + 2 * kSide)];
+  std::vector<Scalar> heap;
+  Scalar* z = stack;
+  if (n > kStackAtoms) {
+    heap.resize(per);
+    z = heap.data();
+  }
+  Atoms(support, z);
+  Scalar* bj = z + n;             // kSide blocks of n
+  Scalar* lj = bj + kSide * n;    // kSide blocks of n
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kSide) {
+    const int g = static_cast<int>(std::min<std::ptrdiff_t>(kSide, count - c0));
+    for (int c = 0; c < g; ++c) {
+      ProjectedPositions(support, z, rewards[c0 + c], discounts[c0 + c], bj + c * n,
+                         lj + c * n);
+      Scalar* mc = m + (c0 + c) * ldm;
+      for (int j = 0; j < n; ++j) mc[j] = Scalar(0);
+    }
+    // The masses, each sample's in atom order; the samples interleaved
+    // (independent targets), so that one's chain of additions hides
+    // another's latency.
+    for (int j = 0; j < n; ++j) {
+      for (int c = 0; c < g; ++c) {
+        AddMass(probs[c0 + c][j], bj[c * n + j], lj[c * n + j], m + (c0 + c) * ldm);
+      }
     }
   }
 }
@@ -213,6 +251,9 @@ void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
 #define QPOLE_CATEGORICAL(S)                                                   \
   template void ProjectDistribution<S>(const CategoricalSupport&, S, S,        \
                                        const S*, S*);                          \
+  template void ProjectDistributions<S>(const CategoricalSupport&,             \
+                                        std::ptrdiff_t, const S*, const S*,    \
+                                        const S* const*, S*, std::ptrdiff_t);  \
   template void Softmax<S>(const S*, int, S*);                                 \
   template void SoftmaxBlocks<S>(S*, int, std::ptrdiff_t);                     \
   template void LogSoftmax<S>(const S*, int, S*);                              \

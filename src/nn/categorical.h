@@ -37,6 +37,17 @@ template <typename Scalar>
 void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
                          Scalar discount, const Scalar* probs, Scalar* m);
 
+// ProjectDistribution of `count` samples: sample c's reward rewards[c],
+// discount discounts[c], probabilities probs[c][0..num_atoms), projected
+// into m + c * ldm. The same bits as one call per sample (several samples'
+// additions interleaved, each in atom order). REQUIRES: as
+// ProjectDistribution, for each sample; ldm >= num_atoms; no m block
+// overlaps an input.
+template <typename Scalar>
+void ProjectDistributions(const CategoricalSupport& support, std::ptrdiff_t count,
+                          const Scalar* rewards, const Scalar* discounts,
+                          const Scalar* const* probs, Scalar* m, std::ptrdiff_t ldm);
+
 // Numerically stable softmax of x[0..n): exp(x - max) / sum exp(x - max).
 template <typename Scalar>
 void Softmax(const Scalar* x, int n, Scalar* p);

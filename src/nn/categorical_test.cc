@@ -154,5 +154,31 @@ TEST(SoftmaxBlocks, SameBitsAsSoftmaxPerBlock) {
   }
 }
 
+TEST(ProjectDistributions, SameBitsAsOneCallPerSample) {
+  const CategoricalSupport support{51, 0.0, 100.0};
+  for (int count : {1, 3, 4, 5, 64}) {
+    std::vector<float> probs(51 * static_cast<size_t>(count)), rewards(count), discounts(count);
+    std::vector<const float*> ptrs(count);
+    for (int c = 0; c < count; ++c) {
+      float sum = 0;
+      for (int j = 0; j < 51; ++j) sum += probs[c * 51 + j] = 1.0f + static_cast<float>((c * 7 + j * 13) % 17);
+      for (int j = 0; j < 51; ++j) probs[c * 51 + j] /= sum;
+      rewards[c] = c % 3 == 0 ? 1.0f : 2.5f + c;
+      discounts[c] = c % 5 == 4 ? 0.0f : 0.970299f;  // terminal, or gamma^3
+      ptrs[c] = probs.data() + c * 51;
+    }
+    std::vector<float> got(51 * static_cast<size_t>(count), -1.0f), want(got.size());
+    ProjectDistributions<float>(support, count, rewards.data(), discounts.data(), ptrs.data(),
+                                got.data(), 51);
+    for (int c = 0; c < count; ++c) {
+      ProjectDistribution<float>(support, rewards[c], discounts[c], ptrs[c], want.data() + c * 51);
+    }
+    for (size_t j = 0; j < got.size(); ++j) {
+      ASSERT_EQ(std::bit_cast<uint32_t>(got[j]), std::bit_cast<uint32_t>(want[j]))
+          << "count " << count << " element " << j;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace qpole
