@@ -1,5 +1,6 @@
 #include "agents/learner.h"
 
+#include <algorithm>
 #include <span>
 
 #include "agents/td_target.h"
@@ -66,20 +67,38 @@ double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
   const Eigen::MatrixXf& select = nets.double_q ? s->next_select : s->next_eval;
   // 2. Target distributions: Phi(r + discount z) of the evaluator's a*
   //    (terminal: discount 0, all mass at r).
+  //    Under double Q the a* logits of all samples are gathered into
+  //    next_best and turned into probabilities in one pass (SoftmaxBlocks:
+  //    the same bits as one Softmax per sample).
   s->target_dist.resize(nz, b);
   s->y.resize(b);
+  s->best.resize(static_cast<size_t>(b));
   for (Eigen::Index i = 0; i < b; ++i) {
     int best = 0;
     for (int a = 1; a < na; ++a) {
       if (select(a, i) > select(best, i)) best = a;
     }
-    const float discount = (1.0f - batch.terminated(i)) * batch.discounts(i);
-    float* m = s->target_dist.col(i).data();
-    float* p = s->next_probs.col(i).data() + best * nz;
-    if (nets.double_q) Softmax(p, nz, p);
-    ProjectDistribution<float>(spec.support, batch.rewards(i), discount, p, m);
-    s->y(i) = ExpectedValue<float>(spec.support, m);
+    s->best[static_cast<size_t>(i)] = best;
   }
+  if (nets.double_q) {
+    s->next_best.resize(nz, b);
+    for (Eigen::Index i = 0; i < b; ++i) {
+      const float* p = s->next_probs.col(i).data() + s->best[static_cast<size_t>(i)] * nz;
+      std::copy(p, p + nz, s->next_best.col(i).data());
+    }
+    SoftmaxBlocks(s->next_best.data(), nz, b);
+  }
+  s->discount.resize(b);
+  s->target_probs.resize(static_cast<size_t>(b));
+  for (Eigen::Index i = 0; i < b; ++i) {
+    s->discount(i) = (1.0f - batch.terminated(i)) * batch.discounts(i);
+    s->target_probs[static_cast<size_t>(i)] =
+        nets.double_q ? s->next_best.col(i).data()
+                      : s->next_probs.col(i).data() + s->best[static_cast<size_t>(i)] * nz;
+  }
+  ProjectDistributions<float>(spec.support, b, batch.rewards.data(), s->discount.data(),
+                              s->target_probs.data(), s->target_dist.data(), nz);
+  ExpectedValues<float>(spec.support, s->target_dist.data(), b, s->y.data());
   // 3. Weighted cross-entropy of the learner's distribution of (s, a),
   //    averaged over the batch; per-sample loss as the priority.
   const Eigen::MatrixXf& logits = learner.Forward(batch.obs);

@@ -2,50 +2,182 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <type_traits>
 #include <vector>
 
 #include "core/error.h"
 #include "core/portable_math.h"
+#include "nn/exp_array.h"
 
 namespace qpole {
 
+namespace {
+
+// Most atoms a support may have for the stack buffers below (larger ones
+// take the heap).
+constexpr int kStackAtoms = 256;
+
+// z_j = static_cast<Scalar>(support.atom(j)), j < n, with delta() computed
+// once (the same double value atom() computes each time).
 template <typename Scalar>
-void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
-                         Scalar discount, const Scalar* probs, Scalar* m) {
+void Atoms(const CategoricalSupport& support, Scalar* z) {
+  const double v_min = support.v_min, dz = support.delta();
+  for (int j = 0; j < support.num_atoms; ++j) z[j] = static_cast<Scalar>(v_min + j * dz);
+}
+
+}  // namespace
+
+namespace {
+
+// T z_j's position b_j on the support and l_j = floor(b_j), computed as a
+// truncation (b_j >= 0: T z_j >= v_min), independently per atom
+// (vectorisable).
+template <typename Scalar>
+void ProjectedPositions(const CategoricalSupport& support, const Scalar* z, Scalar reward,
+                        Scalar discount, Scalar* bj, Scalar* lj) {
   const int n = support.num_atoms;
   QPOLE_CHECK(n >= 2 && support.v_min < support.v_max);
   QPOLE_CHECK(discount >= Scalar(0));
   const Scalar v_min = static_cast<Scalar>(support.v_min);
   const Scalar v_max = static_cast<Scalar>(support.v_max);
   const Scalar dz = static_cast<Scalar>(support.delta());
-  for (int j = 0; j < n; ++j) m[j] = Scalar(0);
   for (int j = 0; j < n; ++j) {
-    const Scalar z = static_cast<Scalar>(support.atom(j));
-    const Scalar tz = std::clamp(reward + discount * z, v_min, v_max);
+    const Scalar tz = std::clamp(reward + discount * z[j], v_min, v_max);
     // Rounding may put b a hair past the last atom: clamp it.
     const Scalar b = std::min((tz - v_min) / dz, static_cast<Scalar>(n - 1));
-    const Scalar lf = std::floor(b), uf = std::ceil(b);
-    const int l = static_cast<int>(lf), u = static_cast<int>(uf);
-    if (l == u) {
-      m[l] += probs[j];  // b on an atom: (u - b) + (b - l) would give it 0
-    } else {
-      m[l] += probs[j] * (uf - b);
-      m[u] += probs[j] * (b - lf);
+    bj[j] = b;
+    lj[j] = static_cast<Scalar>(static_cast<int>(b));
+  }
+}
+
+// Atom j's mass added to m, as in ProjectDistribution.
+template <typename Scalar>
+inline void AddMass(Scalar p, Scalar b, Scalar lf, Scalar* m) {
+  const int l = static_cast<int>(lf);
+  if (lf == b) {
+    m[l] += p;  // b on an atom: (u - b) + (b - l) would give it 0
+  } else {
+    const Scalar uf = lf + Scalar(1);  // ceil(b)
+    m[l] += p * (uf - b);
+    m[l + 1] += p * (b - lf);
+  }
+}
+
+}  // namespace
+
+template <typename Scalar>
+void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
+                         Scalar discount, const Scalar* probs, Scalar* m) {
+  const Scalar* p[1] = {probs};
+  ProjectDistributions(support, 1, &reward, &discount, p, m, support.num_atoms);
+}
+
+template <typename Scalar>
+void ProjectDistributions(const CategoricalSupport& support, std::ptrdiff_t count,
+                          const Scalar* rewards, const Scalar* discounts,
+                          const Scalar* const* probs, Scalar* m, std::ptrdiff_t ldm) {
+  constexpr int kSide = 4;  // samples projected side by side
+  const int n = support.num_atoms;
+  const size_t per = static_cast<size_t>(n) * (1 + 2 * kSide);
+  Scalar stack[kStackAtoms * (1 + 2 * kSide)];
+  std::vector<Scalar> heap;
+  Scalar* z = stack;
+  if (n > kStackAtoms) {
+    heap.resize(per);
+    z = heap.data();
+  }
+  Atoms(support, z);
+  Scalar* bj = z + n;             // kSide blocks of n
+  Scalar* lj = bj + kSide * n;    // kSide blocks of n
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kSide) {
+    const int g = static_cast<int>(std::min<std::ptrdiff_t>(kSide, count - c0));
+    for (int c = 0; c < g; ++c) {
+      ProjectedPositions(support, z, rewards[c0 + c], discounts[c0 + c], bj + c * n,
+                         lj + c * n);
+      Scalar* mc = m + (c0 + c) * ldm;
+      for (int j = 0; j < n; ++j) mc[j] = Scalar(0);
+    }
+    // The masses, each sample's in atom order; the samples interleaved
+    // (independent targets), so that one's chain of additions hides
+    // another's latency.
+    for (int j = 0; j < n; ++j) {
+      for (int c = 0; c < g; ++c) {
+        AddMass(probs[c0 + c][j], bj[c * n + j], lj[c * n + j], m + (c0 + c) * ldm);
+      }
     }
   }
 }
+
+namespace {
+
+// out[j] = Exp(x[j] - mx), j < n: in lanes for float (nn/exp_array.h, the
+// same bits as the scalar loop), one at a time for double. out may be x.
+template <typename Scalar>
+void ExpShifted(const Scalar* x, int n, Scalar mx, Scalar* out) {
+  for (int j = 0; j < n; ++j) out[j] = x[j] - mx;
+  if constexpr (std::is_same_v<Scalar, float>) {
+    ExpArray(out, n, out);
+  } else {
+    for (int j = 0; j < n; ++j) out[j] = Exp(out[j]);
+  }
+}
+
+}  // namespace
 
 template <typename Scalar>
 void Softmax(const Scalar* x, int n, Scalar* p) {
   Scalar mx = x[0];
   for (int j = 1; j < n; ++j) mx = std::max(mx, x[j]);
+  ExpShifted(x, n, mx, p);
   Scalar sum = 0;
-  for (int j = 0; j < n; ++j) {
-    p[j] = Exp(x[j] - mx);
-    sum += p[j];
-  }
+  for (int j = 0; j < n; ++j) sum += p[j];
   const Scalar inv = Scalar(1) / sum;
   for (int j = 0; j < n; ++j) p[j] *= inv;
+}
+
+namespace {
+
+// Blocks handled side by side: their sums are independent, so interleaving
+// them hides the latency of each block's sequential chain of additions
+// without changing any block's order.
+constexpr std::ptrdiff_t kGroup = 8;
+
+}  // namespace
+
+template <typename Scalar>
+void SoftmaxBlocks(Scalar* x, int n, std::ptrdiff_t count) {
+  // Shift every block by its max, one Exp pass over all of them, then each
+  // block's sum in order: Softmax's operations, block by block.
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
+    const std::ptrdiff_t g = std::min(kGroup, count - c0);
+    Scalar* base = x + c0 * n;
+    Scalar mx[kGroup];
+    for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = base[c * n];
+    for (int j = 1; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = std::max(mx[c], base[c * n + j]);
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) {
+      for (int j = 0; j < n; ++j) base[c * n + j] = base[c * n + j] - mx[c];
+    }
+  }
+  if constexpr (std::is_same_v<Scalar, float>) {
+    ExpArray(x, n * count, x);
+  } else {
+    for (std::ptrdiff_t j = 0; j < n * count; ++j) x[j] = Exp(x[j]);
+  }
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
+    const std::ptrdiff_t g = std::min(kGroup, count - c0);
+    Scalar* base = x + c0 * n;
+    Scalar sum[kGroup] = {};
+    for (int j = 0; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) sum[c] += base[c * n + j];
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) {
+      const Scalar inv = Scalar(1) / sum[c];
+      for (int j = 0; j < n; ++j) base[c * n + j] *= inv;
+    }
+  }
 }
 
 template <typename Scalar>
@@ -64,11 +196,9 @@ double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
   QPOLE_CHECK(n >= 1);
   Scalar mx = logits[0];
   for (int j = 1; j < n; ++j) mx = std::max(mx, logits[j]);
+  ExpShifted(logits, n, mx, grad);  // unnormalised p_j, for now
   Scalar sum = 0;
-  for (int j = 0; j < n; ++j) {
-    grad[j] = Exp(logits[j] - mx);  // unnormalised p_j, for now
-    sum += grad[j];
-  }
+  for (int j = 0; j < n; ++j) sum += grad[j];
   const Scalar lse = mx + Log(sum);
   const Scalar inv = Scalar(1) / sum;
   double loss = 0;
@@ -81,20 +211,56 @@ double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
 
 template <typename Scalar>
 Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs) {
-  Scalar q = 0;
-  for (int j = 0; j < support.num_atoms; ++j) {
-    q += probs[j] * static_cast<Scalar>(support.atom(j));
+  const int n = support.num_atoms;
+  Scalar stack[kStackAtoms];
+  std::vector<Scalar> heap;
+  Scalar* z = stack;
+  if (n > kStackAtoms) {
+    heap.resize(static_cast<size_t>(n));
+    z = heap.data();
   }
+  Atoms(support, z);
+  Scalar q = 0;
+  for (int j = 0; j < n; ++j) q += probs[j] * z[j];
   return q;
+}
+
+template <typename Scalar>
+void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
+                    std::ptrdiff_t count, Scalar* q) {
+  const int n = support.num_atoms;
+  Scalar stack[kStackAtoms];
+  std::vector<Scalar> heap;
+  Scalar* z = stack;
+  if (n > kStackAtoms) {
+    heap.resize(static_cast<size_t>(n));
+    z = heap.data();
+  }
+  Atoms(support, z);
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
+    const std::ptrdiff_t g = std::min(kGroup, count - c0);
+    const Scalar* base = probs + c0 * n;
+    Scalar acc[kGroup] = {};
+    for (int j = 0; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) acc[c] += base[c * n + j] * z[j];
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) q[c0 + c] = acc[c];
+  }
 }
 
 #define QPOLE_CATEGORICAL(S)                                                   \
   template void ProjectDistribution<S>(const CategoricalSupport&, S, S,        \
                                        const S*, S*);                          \
+  template void ProjectDistributions<S>(const CategoricalSupport&,             \
+                                        std::ptrdiff_t, const S*, const S*,    \
+                                        const S* const*, S*, std::ptrdiff_t);  \
   template void Softmax<S>(const S*, int, S*);                                 \
+  template void SoftmaxBlocks<S>(S*, int, std::ptrdiff_t);                     \
   template void LogSoftmax<S>(const S*, int, S*);                              \
   template double CategoricalCrossEntropy<S>(const S*, const S*, int, S, S*);  \
-  template S ExpectedValue<S>(const CategoricalSupport&, const S*);
+  template S ExpectedValue<S>(const CategoricalSupport&, const S*);            \
+  template void ExpectedValues<S>(const CategoricalSupport&, const S*,         \
+                                  std::ptrdiff_t, S*);
 QPOLE_CATEGORICAL(float)
 QPOLE_CATEGORICAL(double)
 #undef QPOLE_CATEGORICAL

@@ -4,9 +4,12 @@
 //
 // Every function here is pure and sums in one fixed, sequential order (atom 0
 // first), so that its results do not depend on vector width; exp and log are
-// qpole::Exp / qpole::Log (core/portable_math.h).
+// qpole::Exp / qpole::Log (core/portable_math.h), the float exponentials
+// computed in vector lanes by nn/exp_array.h (the same bits).
 #ifndef QPOLE_NN_CATEGORICAL_H_
 #define QPOLE_NN_CATEGORICAL_H_
+
+#include <cstddef>
 
 namespace qpole {
 
@@ -34,9 +37,25 @@ template <typename Scalar>
 void ProjectDistribution(const CategoricalSupport& support, Scalar reward,
                          Scalar discount, const Scalar* probs, Scalar* m);
 
+// ProjectDistribution of `count` samples: sample c's reward rewards[c],
+// discount discounts[c], probabilities probs[c][0..num_atoms), projected
+// into m + c * ldm. The same bits as one call per sample (several samples'
+// additions interleaved, each in atom order). REQUIRES: as
+// ProjectDistribution, for each sample; ldm >= num_atoms; no m block
+// overlaps an input.
+template <typename Scalar>
+void ProjectDistributions(const CategoricalSupport& support, std::ptrdiff_t count,
+                          const Scalar* rewards, const Scalar* discounts,
+                          const Scalar* const* probs, Scalar* m, std::ptrdiff_t ldm);
+
 // Numerically stable softmax of x[0..n): exp(x - max) / sum exp(x - max).
 template <typename Scalar>
 void Softmax(const Scalar* x, int n, Scalar* p);
+// Softmax of each of `count` consecutive blocks of n values of x, in place:
+// the same bits as Softmax(x + c * n, n, x + c * n) for each block c, with
+// the exponentials of all blocks computed in one pass.
+template <typename Scalar>
+void SoftmaxBlocks(Scalar* x, int n, std::ptrdiff_t count);
 // log_softmax: x - max - log(sum exp(x - max)).
 template <typename Scalar>
 void LogSoftmax(const Scalar* x, int n, Scalar* out);
@@ -52,6 +71,11 @@ double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
 // Expected value sum_j p_j z_j of softmax(logits) on `support`.
 template <typename Scalar>
 Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs);
+// q[c] = ExpectedValue(support, probs + c * num_atoms) for c < count, the
+// same bits, with several blocks' sums interleaved.
+template <typename Scalar>
+void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
+                    std::ptrdiff_t count, Scalar* q);
 
 }  // namespace qpole
 
