@@ -79,8 +79,8 @@ TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
 }
 
 // Issue 7's learning test: the Rainbow preset (all six components). Measured
-// kept-network means on seeds 0-4 (the tuning seeds of its settings): 500,
-// 500, 500, 500, 495.1 (11.6 k, 14.5 k, 9.7 k, 11.1 k, 58.9 k env steps).
+// kept-network means on seeds 0-4 (the tuning seeds of its settings): 500 on
+// all five (11.6 k, 14.5 k, 9.7 k, 11.1 k, 60.4 k env steps).
 // No retries.
 TEST(Presets, TunedRainbowSolvesCartPoleInFourOfFiveSeeds) {
   std::string results;
