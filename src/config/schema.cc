@@ -88,6 +88,9 @@ struct Schema::Entry {
   std::string doc;
   std::string default_text;
   bool resume_safe = false;
+  // Where the current value came from ("FILE:LINE", "--set key=value"); empty
+  // while it is the default. Cross-field errors quote it (Validate).
+  std::string origin = {};
 };
 
 Schema::Schema() = default;
@@ -217,10 +220,12 @@ void Schema::SetFromText(const std::string& key, const std::string& text,
     const toml::value<std::string> raw(text);
     SetEntry(e.key, e.kind, e.field, e.range, e.allowed, e.min_size, e.max_size,
              raw, where);
+    e.origin = where;
     return;
   }
   SetEntry(e.key, e.kind, e.field, e.range, e.allowed, e.min_size, e.max_size,
            *doc.get("v"), where);
+  e.origin = where;
 }
 
 void Schema::SetAssignment(const std::string& assignment) {
@@ -241,6 +246,7 @@ void Schema::ApplyToml(const std::string& toml_text, const std::string& origin) 
     Entry& e = Find(leaf.key, leaf.where);
     SetEntry(e.key, e.kind, e.field, e.range, e.allowed, e.min_size, e.max_size,
              *leaf.node, leaf.where);
+    e.origin = leaf.where;
   }
 }
 
@@ -253,7 +259,33 @@ void Schema::ApplyTomlFile(const std::filesystem::path& path) {
 }
 
 void Schema::Validate() const {
-  for (const auto& check : checks_) check();
+  for (const auto& check : checks_) {
+    try {
+      check();
+    } catch (const Error& err) {
+      // A cross-field check names its keys ('section.name') but cannot know
+      // where they were set: prefix the origins of the keys it names (in the
+      // order the message names them; keys at their defaults have none), so
+      // that its message, too, carries the file and line.
+      const std::string message = err.what();
+      std::vector<std::pair<size_t, const std::string*>> named;
+      for (const Entry& e : entries_) {
+        const size_t at = message.find("'" + e.key + "'");
+        if (!e.origin.empty() && at != std::string::npos) named.push_back({at, &e.origin});
+      }
+      if (named.empty()) throw;
+      std::sort(named.begin(), named.end());
+      std::vector<std::string> origins;
+      for (const auto& n : named) {
+        if (std::find(origins.begin(), origins.end(), *n.second) == origins.end()) {
+          origins.push_back(*n.second);
+        }
+      }
+      std::string prefix;
+      for (const std::string& o : origins) prefix += (prefix.empty() ? "" : ", ") + o;
+      throw Error(prefix + ": " + message);
+    }
+  }
 }
 
 std::string Schema::ValueText(const std::string& key) const {

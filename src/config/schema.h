@@ -85,7 +85,10 @@ class Schema {
   // "origin:LINE: key '...': ..." (config/toml_doc.h).
   void ApplyToml(const std::string& toml_text, const std::string& origin);
   void ApplyTomlFile(const std::filesystem::path& path);
-  // Runs every AddCheck() check.
+  // Runs every AddCheck() check. An Error from a check is rethrown with the
+  // origins (FILE:LINE or --set key=value) of the keys its message names in
+  // quotes ('section.name'), in the order named, in front: "c.toml:4,
+  // c.toml:5: ...". Keys still at their defaults add nothing.
   void Validate() const;
 
   // The resolved config as TOML, keys grouped by section in declaration

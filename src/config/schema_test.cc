@@ -207,6 +207,35 @@ TEST(Schema, ChecksRunOnValidate) {
   EXPECT_NO_THROW(s.Validate());
 }
 
+// A cross-field error names its keys; Validate adds where each was set, so
+// that it carries the file and line like every per-key error.
+TEST(Schema, CrossFieldErrorsSayWhereTheirKeysWereSet) {
+  Example e;
+  Schema s;
+  Describe(e, s);
+  s.AddCheck([&] {
+    if (e.lows[0] >= e.lows[1]) {
+      throw Error("key 'algo.lows' must increase (see also 'algo.alpha')");
+    }
+  });
+  s.ApplyToml("[algo]\nalpha = 0.5\n\nlows = [3, 1]\n", "c.toml");
+  try {
+    s.Validate();
+    FAIL() << "no error";
+  } catch (const Error& err) {
+    EXPECT_EQ(std::string(err.what()).rfind("c.toml:4, c.toml:2: key 'algo.lows'", 0), 0u)
+        << err.what();
+  }
+  s.SetAssignment("algo.lows=[5, 1]");
+  try {
+    s.Validate();
+    FAIL() << "no error";
+  } catch (const Error& err) {
+    EXPECT_EQ(std::string(err.what()).rfind("--set algo.lows=[5, 1], c.toml:2: ", 0), 0u)
+        << err.what();
+  }
+}
+
 TEST(Schema, HelpListsEveryKeyWithDefault) {
   Example e;
   Schema s;

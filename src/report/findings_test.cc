@@ -492,7 +492,9 @@ TEST(ShippedClaimsTest, EveryClaimSelectsPointsOfAShippedStudy) {
     // out and named in the verdict), but at least one other point is there.
     size_t among = 0;
     for (const SettingValues& sel : c.among) among += d.FindPoint(sel).has_value() ? 1 : 0;
-    if (!c.among.empty()) EXPECT_GE(among, 2u);
+    if (!c.among.empty()) {
+      EXPECT_GE(among, 2u);
+    }
   }
 }
 
