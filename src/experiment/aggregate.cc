@@ -110,7 +110,7 @@ RunMetric ReadMetric(const std::string& summary_json, const std::string& metric)
   Json j;
   try {
     j = Json::parse(summary_json);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
     throw Error(std::string("summary.json is not valid JSON: ") + e.what());
   }
   return ReadMetricFrom(j, metric);
@@ -158,7 +158,7 @@ AggregateResult AggregateStudy(const fs::path& dir, const AggregateOptions& opti
   Json study;
   try {
     study = Json::parse(ReadFile(study_file));
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
     throw Error("'" + study_file.string() + "' is not valid JSON: " + e.what());
   }
   const Json& points = study.at("points");
@@ -209,7 +209,7 @@ AggregateResult AggregateStudy(const fs::path& dir, const AggregateOptions& opti
       Json j;
       try {
         j = Json::parse(ReadFile(run_dir / "summary.json"));
-      } catch (const Json::parse_error& e) {
+      } catch (const Json::exception& e) {
         throw Error("'" + (run_dir / "summary.json").string() + "' is not valid JSON: " + e.what());
       }
       window = j.value("window", int64_t{100});

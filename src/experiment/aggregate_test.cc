@@ -38,6 +38,9 @@ TEST(ReadMetricTest, StandardAndCensoredAndNestedFields) {
   EXPECT_FALSE(ReadMetric(R"({"auc": 1})", "eval_mean").present);
   EXPECT_THROW(ReadMetric(summary, "name"), Error);
   EXPECT_THROW(ReadMetric("{nope", "auc"), Error);
+  // A number too large for a double is nlohmann's out_of_range, not a
+  // parse_error (found by fuzz_csv): still qpole's Error.
+  EXPECT_THROW(ReadMetric(R"({"auc": 199e44444444})", "auc"), Error);
   EXPECT_TRUE(IsCensoredMetric("episodes_to_475"));
   EXPECT_FALSE(IsCensoredMetric("auc"));
 }

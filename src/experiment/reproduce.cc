@@ -39,7 +39,7 @@ void CheckOutDirectory(const fs::path& dir) {
     Json j;
     try {
       j = Json::parse(ReadFile(dir / kReproduceJson));
-    } catch (const Json::parse_error&) {
+    } catch (const Json::exception&) {
     }
     if (!j.is_object() || j.value("format", "") != kFormat) {
       throw Error("'" + (dir / kReproduceJson).string() +

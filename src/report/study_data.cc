@@ -22,7 +22,7 @@ namespace {
 Json ParseJsonFile(const fs::path& file) {
   try {
     return Json::parse(ReadFile(file));
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {
     throw Error("'" + file.string() + "' is not valid JSON: " + e.what());
   }
 }

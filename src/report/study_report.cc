@@ -41,7 +41,7 @@ std::optional<Json> ReadJsonIfExists(const fs::path& file) {
   if (!fs::is_regular_file(file, ec)) return std::nullopt;
   try {
     return Json::parse(ReadFile(file));
-  } catch (const Json::parse_error&) {
+  } catch (const Json::exception&) {
     return std::nullopt;
   }
 }
