@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -69,27 +70,10 @@ inline std::pair<std::string, std::vector<std::string>> SplitAtSeparator(std::st
   return {head, lines};
 }
 
-// Runs `f`; returns true when it finished, false when it threw qpole::Error.
-// Any other exception aborts with its message (a finding).
-template <typename F>
-bool AcceptsOrRejects(F&& f) {
-  try {
-    f();
-    return true;
-  } catch (const Error&) {
-    return false;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "fuzz: exception other than qpole::Error: %s\n", e.what());
-    std::abort();
-  } catch (...) {
-    std::fprintf(stderr, "fuzz: non-standard exception\n");
-    std::abort();
-  }
-}
-
-// As AcceptsOrRejects, and a rejection's message must contain `where`: the
-// file the loader read (its TOML messages say FILE:LINE, see
-// config/toml_doc.h).
+// Runs `f`; returns true when it finished, false when it threw qpole::Error
+// whose message contains `where` (the file the loader read: its TOML
+// messages say FILE:LINE, see config/toml_doc.h). Any other exception, or a
+// message that does not name `where`, aborts with the message (a finding).
 template <typename F>
 bool AcceptsOrRejectsNaming(const std::string& where, F&& f) {
   try {
@@ -108,6 +92,12 @@ bool AcceptsOrRejectsNaming(const std::string& where, F&& f) {
     std::fprintf(stderr, "fuzz: non-standard exception\n");
     std::abort();
   }
+}
+
+// As AcceptsOrRejectsNaming, without a required name.
+template <typename F>
+bool AcceptsOrRejects(F&& f) {
+  return AcceptsOrRejectsNaming(std::string(), std::forward<F>(f));
 }
 
 // Aborts with `what` unless `ok` (a property the target checks).

@@ -87,24 +87,9 @@ void GemmAvx2(const GemmArgs& a) {
 namespace qpole::internal {
 
 void TransposeAvx2(const float* a, int rows, int cols, float* t) {
-  const int rows8 = rows & ~7, cols8 = cols & ~7;
-  for (int j0 = 0; j0 < cols8; j0 += 8) {
-    for (int i0 = 0; i0 < rows8; i0 += 8) {
-      // Columns j0.. of a are rows of the block; they become columns of t.
-      Transpose8x8(a + i0 + static_cast<std::ptrdiff_t>(j0) * rows, rows,
-                   t + j0 + static_cast<std::ptrdiff_t>(i0) * cols, cols);
-    }
-  }
-  auto scalar = [&](int i_begin, int i_end, int j_begin, int j_end) {
-    for (int j = j_begin; j < j_end; ++j) {
-      for (int i = i_begin; i < i_end; ++i) {
-        t[j + static_cast<std::ptrdiff_t>(i) * cols] =
-            a[i + static_cast<std::ptrdiff_t>(j) * rows];
-      }
-    }
-  };
-  scalar(rows8, rows, 0, cols);
-  scalar(0, rows8, cols8, cols);
+  gemm_tiles::TransposeByBlocks<8>(a, rows, cols, t,
+                                    [](const float* b, std::ptrdiff_t lda, float* u,
+                                       std::ptrdiff_t ldt) { Transpose8x8(b, lda, u, ldt); });
   _mm256_zeroupper();
 }
 

@@ -84,24 +84,9 @@ void GemmAvx512(const GemmArgs& a) {
 }
 
 void TransposeAvx512(const float* a, int rows, int cols, float* t) {
-  const int rows16 = rows & ~15, cols16 = cols & ~15;
-  for (int j0 = 0; j0 < cols16; j0 += 16) {
-    for (int i0 = 0; i0 < rows16; i0 += 16) {
-      // Columns j0.. of a are rows of the block; they become columns of t.
-      Transpose16x16(a + i0 + static_cast<std::ptrdiff_t>(j0) * rows, rows,
-                     t + j0 + static_cast<std::ptrdiff_t>(i0) * cols, cols);
-    }
-  }
-  auto scalar = [&](int i_begin, int i_end, int j_begin, int j_end) {
-    for (int j = j_begin; j < j_end; ++j) {
-      for (int i = i_begin; i < i_end; ++i) {
-        t[j + static_cast<std::ptrdiff_t>(i) * cols] =
-            a[i + static_cast<std::ptrdiff_t>(j) * rows];
-      }
-    }
-  };
-  scalar(rows16, rows, 0, cols);
-  scalar(0, rows16, cols16, cols);
+  gemm_tiles::TransposeByBlocks<16>(a, rows, cols, t,
+                                    [](const float* b, std::ptrdiff_t lda, float* u,
+                                       std::ptrdiff_t ldt) { Transpose16x16(b, lda, u, ldt); });
   _mm256_zeroupper();
 }
 

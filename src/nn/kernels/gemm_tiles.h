@@ -140,6 +140,31 @@ void Gemm(const GemmArgs& a) {
   }
 }
 
+// t (cols x rows, column-major) = the transpose of a (rows x cols,
+// column-major): the B x B blocks by block(a_block, lda, t_block, ldt), the
+// edges element by element. Each ISA's file passes its own block transpose
+// (a lambda, so every file gets its own instantiation).
+template <int B, typename Block>
+void TransposeByBlocks(const float* a, int rows, int cols, float* t, Block block) {
+  const int rows_b = rows - rows % B, cols_b = cols - cols % B;
+  for (int j0 = 0; j0 < cols_b; j0 += B) {
+    for (int i0 = 0; i0 < rows_b; i0 += B) {
+      // Columns j0.. of a are rows of the block; they become columns of t.
+      block(a + i0 + static_cast<std::ptrdiff_t>(j0) * rows, rows,
+            t + j0 + static_cast<std::ptrdiff_t>(i0) * cols, cols);
+    }
+  }
+  auto scalar = [&](int i_begin, int i_end, int j_begin, int j_end) {
+    for (int j = j_begin; j < j_end; ++j) {
+      for (int i = i_begin; i < i_end; ++i) {
+        t[j + static_cast<std::ptrdiff_t>(i) * cols] = a[i + static_cast<std::ptrdiff_t>(j) * rows];
+      }
+    }
+  };
+  scalar(rows_b, rows, 0, cols);
+  scalar(0, rows_b, cols_b, cols);
+}
+
 }  // namespace qpole::internal::gemm_tiles
 
 #endif  // QPOLE_NN_KERNELS_GEMM_TILES_H_
