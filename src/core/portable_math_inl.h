@@ -1,11 +1,12 @@
-// Internal to qpole: the branch-free core of qpole::Exp, shared by the
-// scalar Exp (portable_math.cc) and the batched one (nn/exp_array.h), so
-// that both compute every result with the same IEEE-754 operations in the
-// same order. Include only from code compiled with -ffp-contract=off (all of
-// qpole): a fused multiply-add here would change bits. The functions are
-// static (one copy per translation unit, always inlined): the kernels that
-// include this are compiled for different instruction sets, and the linker
-// must not pick one of their copies for the others.
+// Internal to qpole: the branch-free cores of qpole::Exp and qpole::Log,
+// shared by the scalar functions (portable_math.cc) and the batched ones
+// (nn/exp_array.h, Pcg64::FillNormal), so that both compute every result
+// with the same IEEE-754 operations in the same order. Include only from
+// code compiled with -ffp-contract=off (all of qpole): a fused multiply-add
+// here would change bits. The functions are static (one copy per
+// translation unit, always inlined): the kernels that include this are
+// compiled for different instruction sets, and the linker must not pick one
+// of their copies for the others.
 #ifndef QPOLE_CORE_PORTABLE_MATH_INL_H_
 #define QPOLE_CORE_PORTABLE_MATH_INL_H_
 
@@ -73,6 +74,47 @@ constexpr double kExpFastMax = 709.0;
   const uint64_t k = std::bit_cast<uint64_t>(kd + kRoundShift) -
                      std::bit_cast<uint64_t>(kRoundShift);
   return y * std::bit_cast<double>((k + 1023) << 52);
+}
+
+// log(x) + extra_exponent * ln 2 for a positive, normal, finite x (the
+// core of qpole::Log, which scales subnormals by 2^54 and passes -54).
+// No branches (the mantissa test is a select), so that a loop over many
+// inputs runs without mispredictions and may be vectorised; every result
+// is the same IEEE-754 operations in the same order as Log's.
+[[gnu::always_inline]] static inline double LogNormal(double x, int extra_exponent) {
+  const uint64_t bits = std::bit_cast<uint64_t>(x);
+  // m in [sqrt(2)/2, sqrt(2)): take the mantissa with exponent 0, and halve
+  // it (e + 1) when it is at or above sqrt(2) (0x6A09E in the top bits).
+  const uint64_t mant = bits & 0x000FFFFFFFFFFFFFull;
+  const bool high = mant >= 0x6A09E667F3BCDull;
+  const int e = extra_exponent + static_cast<int>(bits >> 52) - 1023 + (high ? 1 : 0);
+  const double m =
+      std::bit_cast<double>(mant | (high ? 0x3FE0000000000000ull : 0x3FF0000000000000ull));
+  // log(1 + f) = f - f^2/2 + s (f^2/2 + R(s^2)), s = f / (2 + f),
+  // R(z) = sum_{n >= 1} 2 z^n / (2n + 1) (the series of 2 atanh(s));
+  // |s| <= 0.1716, so z <= 0.0295 and 11 terms leave < 1e-19.
+  const double f = m - 1.0;
+  const double s = f / (2.0 + f);
+  const double z = s * s;
+  constexpr double r1 = 2.0 / 3, r2 = 2.0 / 5, r3 = 2.0 / 7, r4 = 2.0 / 9,
+                   r5 = 2.0 / 11, r6 = 2.0 / 13, r7 = 2.0 / 15, r8 = 2.0 / 17,
+                   r9 = 2.0 / 19, r10 = 2.0 / 21, r11 = 2.0 / 23;
+  double q = r11;
+  q = r10 + z * q;
+  q = r9 + z * q;
+  q = r8 + z * q;
+  q = r7 + z * q;
+  q = r6 + z * q;
+  q = r5 + z * q;
+  q = r4 + z * q;
+  q = r3 + z * q;
+  q = r2 + z * q;
+  q = r1 + z * q;
+  const double rz = z * q;
+  const double hfsq = 0.5 * f * f;
+  const double ed = e;
+  // e ln2 + log(m), the small terms first.
+  return ed * kLn2Hi - ((hfsq - (s * (hfsq + rz) + ed * kLn2Lo)) - f);
 }
 
 }  // namespace qpole::internal

@@ -1,9 +1,11 @@
 #include "core/random.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
 #include "core/portable_math.h"
+#include "core/portable_math_inl.h"
 
 namespace qpole {
 namespace {
@@ -189,6 +191,47 @@ double Pcg64::Normal() {
   has_normal_ = true;
   normal_ = v * f;
   return u * f;
+}
+
+void Pcg64::FillNormal(std::span<double> out) {
+  size_t i = 0;
+  const size_t n = out.size();
+  if (n > 0 && has_normal_) {
+    has_normal_ = false;
+    out[i++] = normal_;
+  }
+  constexpr size_t kChunk = 64;  // pairs per pass
+  double u[kChunk], v[kChunk], f[kChunk];
+  while (i < n) {
+    const size_t pairs = std::min(kChunk, (n - i + 1) / 2);
+    // 1. The accepted (u, v) of each pair, with Normal()'s draws and test.
+    for (size_t k = 0; k < pairs; ++k) {
+      double s;
+      do {
+        u[k] = 2.0 * NextDouble() - 1.0;
+        v[k] = 2.0 * NextDouble() - 1.0;
+        s = u[k] * u[k] + v[k] * v[k];
+      } while (s >= 1.0 || s == 0.0);
+      f[k] = s;
+    }
+    // 2. f = sqrt(-2 log(s) / s): s is a sum of squares of multiples of
+    //    2^-52 in (0, 1), so normal, and Log(s) is LogNormal(s, 0).
+    for (size_t k = 0; k < pairs; ++k) {
+      const double s = f[k];
+      f[k] = std::sqrt(-2.0 * internal::LogNormal(s, 0) / s);
+    }
+    // 3. u f then v f. Like Normal(), every pair leaves v f in normal_
+    //    (checkpoints store it even when consumed); a last one is buffered.
+    for (size_t k = 0; k < pairs; ++k) {
+      out[i++] = u[k] * f[k];
+      normal_ = v[k] * f[k];
+      if (i < n) {
+        out[i++] = normal_;
+      } else {
+        has_normal_ = true;
+      }
+    }
+  }
 }
 
 Pcg64::State Pcg64::GetState() const {

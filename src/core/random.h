@@ -65,6 +65,11 @@ class Pcg64 {
   // Standard normal via the Marsaglia polar method on NextDouble(); portable
   // (its log is qpole::Log, the same bits on every CPU).
   double Normal();
+  // out.size() draws of Normal(), in order, with the same values and the
+  // same state afterwards (the buffered second normal included); faster
+  // for many draws: the polar method's uniforms are drawn first, then its
+  // logarithms computed in one branch-free loop.
+  void FillNormal(std::span<double> out);
   // True with probability p (NextDouble() < p).
   bool Bernoulli(double p) { return NextDouble() < p; }
 

@@ -165,6 +165,30 @@ TEST(Pcg64Test, NormalHasUnitVariance) {
   EXPECT_NEAR(var, 1.0, 0.015);
 }
 
+// FillNormal is a faster Normal() loop: the same values and the same state
+// after, from a buffered or an empty half, for odd and even counts and
+// counts beyond one internal chunk (64 pairs).
+TEST(Pcg64Test, FillNormalEqualsNormalDraws) {
+  for (const bool buffered : {false, true}) {
+    for (const size_t n : {0, 1, 2, 3, 68, 127, 128, 129, 413, 1000}) {
+      Pcg64 one(2024), many(2024);
+      if (buffered) {
+        one.Normal();
+        many.Normal();
+      }
+      std::vector<double> expected(n), got(n, -1.0);
+      for (double& z : expected) z = one.Normal();
+      many.FillNormal(got);
+      for (size_t i = 0; i < n; ++i) {
+        ASSERT_EQ(std::bit_cast<uint64_t>(got[i]), std::bit_cast<uint64_t>(expected[i]))
+            << "draw " << i << " of " << n << (buffered ? ", buffered" : "");
+      }
+      EXPECT_EQ(many.GetState(), one.GetState()) << n << (buffered ? ", buffered" : "");
+      EXPECT_EQ(many.Normal(), one.Normal());
+    }
+  }
+}
+
 TEST(Pcg64Test, GetSetStateRoundTripsIncludingBufferedHalves) {
   Pcg64 rng(31337);
   rng.NextFloat();  // leaves the upper 32 bits buffered

@@ -20,8 +20,9 @@ if(QPOLE_NN_UNFUSED)
 endif()
 target_link_libraries(qpole_nn PUBLIC qpole_core Eigen3::Eigen)
 target_link_libraries(qpole_all INTERFACE qpole_nn)
-# Lets std::sqrt in the Adam loop vectorise; changes no value (errno only; no fast-math flags).
-set_source_files_properties(optimizer.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
+# Lets std::sqrt in the Adam loop and in the noise scale f(x) vectorise;
+# changes no value (errno only; no fast-math flags).
+set_source_files_properties(optimizer.cc noisy_mlp.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)
 
 qpole_test(mlp_test SOURCES mlp_test.cc LIBS qpole_nn)
 qpole_test(loss_test SOURCES loss_test.cc LIBS qpole_nn)

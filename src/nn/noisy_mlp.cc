@@ -7,11 +7,6 @@
 
 namespace qpole {
 
-double NoiseScale(double x) {
-  const double r = std::sqrt(std::abs(x));
-  return x < 0 ? -r : r;
-}
-
 namespace {
 // The Mlp that holds the effective weights; its own initial values are
 // overwritten before any use, so any fixed generator will do.
@@ -28,11 +23,11 @@ NoisyMlp<Scalar>::NoisyMlp(std::vector<int> layer_sizes)
   const size_t n = net_.num_parameters();
   params_.assign(2 * n, Scalar(0));
   grads_.assign(2 * n, Scalar(0));
-  eps_.assign(n, Scalar(0));
-  int widest = 0;
-  for (int s : net_.layer_sizes()) widest = std::max(widest, s);
-  eps_in_.resize(static_cast<size_t>(widest));
-  eps_out_.resize(static_cast<size_t>(widest));
+  size_t factors = 0;
+  const std::vector<int>& s = net_.layer_sizes();
+  for (size_t l = 0; l + 1 < s.size(); ++l) factors += static_cast<size_t>(s[l] + s[l + 1]);
+  factors_.assign(factors, Scalar(0));
+  normals_.resize(factors);
 }
 
 template <typename Scalar>
@@ -55,24 +50,59 @@ NoisyMlp<Scalar>::NoisyMlp(std::vector<int> layer_sizes, double sigma0, Pcg64& r
 
 template <typename Scalar>
 void NoisyMlp<Scalar>::Resample(Pcg64& rng) {
-  const std::vector<int>& s = net_.layer_sizes();
-  size_t k = 0;
-  for (size_t l = 0; l + 1 < s.size(); ++l) {
-    const int p = s[l], q = s[l + 1];
-    for (int i = 0; i < p; ++i) eps_in_[i] = static_cast<Scalar>(NoiseScale(rng.Normal()));
-    for (int j = 0; j < q; ++j) eps_out_[j] = static_cast<Scalar>(NoiseScale(rng.Normal()));
-    for (int i = 0; i < p; ++i) {
-      for (int j = 0; j < q; ++j) eps_[k++] = eps_out_[j] * eps_in_[i];
-    }
-    for (int j = 0; j < q; ++j) eps_[k++] = eps_out_[j];
+  // Per layer eps_in (p normals) then eps_out (q): one run of draws in the
+  // order of factors_.
+  rng.FillNormal(normals_);
+  for (size_t k = 0; k < factors_.size(); ++k) {
+    factors_[k] = static_cast<Scalar>(NoiseScale(normals_[k]));
   }
+  mean_weights_ = false;
   stale_ = true;
+  eps_stale_ = true;
 }
 
 template <typename Scalar>
 void NoisyMlp<Scalar>::UseMeanWeights() {
-  std::fill(eps_.begin(), eps_.end(), Scalar(0));
+  // Already the mean weights: nothing to redo (greedy steps call this every
+  // step; a change of parameters marks them stale by itself).
+  if (mean_weights_) return;
+  std::fill(factors_.begin(), factors_.end(), Scalar(0));
+  mean_weights_ = true;
   stale_ = true;
+  eps_stale_ = true;
+}
+
+template <typename Scalar>
+template <typename Visit>
+void NoisyMlp<Scalar>::ForEachNoise(Visit visit) const {
+  // eps_W(j, i) = f(eps_out_j) f(eps_in_i), eps_b(j) = f(eps_out_j), in the
+  // Mlp's layout (W column-major: input i's column is q consecutive
+  // outputs, then the q biases). Each run of q is visited as
+  // (offset, q, f(eps_out), factor), the factor 1 for the biases: x * 1 is
+  // x exactly, so one loop serves both.
+  const std::vector<int>& s = net_.layer_sizes();
+  const Scalar* in = factors_.data();
+  size_t k = 0;
+  for (size_t l = 0; l + 1 < s.size(); ++l) {
+    const size_t p = static_cast<size_t>(s[l]), q = static_cast<size_t>(s[l + 1]);
+    const Scalar* out = in + p;
+    for (size_t i = 0; i < p; ++i, k += q) visit(k, q, out, in[i]);
+    visit(k, q, out, Scalar(1));
+    k += q;
+    in += p + q;
+  }
+}
+
+template <typename Scalar>
+std::span<const Scalar> NoisyMlp<Scalar>::noise() const {
+  if (eps_stale_) {
+    eps_.resize(net_.num_parameters());
+    ForEachNoise([this](size_t k, size_t q, const Scalar* out, Scalar in) {
+      for (size_t j = 0; j < q; ++j) eps_[k + j] = out[j] * in;
+    });
+    eps_stale_ = false;
+  }
+  return eps_;
 }
 
 template <typename Scalar>
@@ -81,9 +111,12 @@ void NoisyMlp<Scalar>::Apply() {
   // sets stale_) and the members that set it; otherwise the effective
   // weights are those of the last pass (greedy steps reuse them).
   if (!stale_) return;
-  std::span<Scalar> w = net_.parameters();
-  const size_t n = w.size();
-  for (size_t i = 0; i < n; ++i) w[i] = params_[i] + params_[n + i] * eps_[i];
+  Scalar* w = net_.parameters().data();
+  const Scalar* mu = params_.data();
+  const Scalar* sigma = mu + net_.num_parameters();
+  ForEachNoise([&](size_t k, size_t q, const Scalar* out, Scalar in) {
+    for (size_t j = k; j < k + q; ++j) w[j] = mu[j] + sigma[j] * (out[j - k] * in);
+  });
   stale_ = false;
 }
 
@@ -97,12 +130,13 @@ const typename NoisyMlp<Scalar>::Matrix& NoisyMlp<Scalar>::Forward(
 template <typename Scalar>
 void NoisyMlp<Scalar>::Backward(const ConstMatrixRef& grad_outputs) {
   net_.Backward(grad_outputs);
-  std::span<const Scalar> g = net_.gradients();
-  const size_t n = g.size();
-  for (size_t i = 0; i < n; ++i) {
-    grads_[i] = g[i];
-    grads_[n + i] = g[i] * eps_[i];
-  }
+  const Scalar* g = net_.gradients().data();
+  const size_t n = net_.num_parameters();
+  std::copy(g, g + n, grads_.begin());
+  Scalar* g_sigma = grads_.data() + n;
+  ForEachNoise([&](size_t k, size_t q, const Scalar* out, Scalar in) {
+    for (size_t j = k; j < k + q; ++j) g_sigma[j] = g[j] * (out[j - k] * in);
+  });
 }
 
 template <typename Scalar>

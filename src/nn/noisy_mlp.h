@@ -20,6 +20,7 @@
 #ifndef QPOLE_NN_NOISY_MLP_H_
 #define QPOLE_NN_NOISY_MLP_H_
 
+#include <cmath>
 #include <span>
 #include <vector>
 
@@ -30,7 +31,10 @@
 namespace qpole {
 
 // f(x) = sgn(x) sqrt(|x|) of factorised noise (Fortunato et al. 2018, eq. 11).
-double NoiseScale(double x);
+inline double NoiseScale(double x) {
+  const double r = std::sqrt(std::abs(x));
+  return x < 0 ? -r : r;
+}
 
 template <typename Scalar>
 class NoisyMlp {
@@ -59,8 +63,9 @@ class NoisyMlp {
   std::span<const Scalar> parameters() const { return params_; }
   std::span<Scalar> gradients() { return grads_; }
   std::span<const Scalar> gradients() const { return grads_; }
-  // The eps of every weight and bias, in the Mlp's layout.
-  std::span<const Scalar> noise() const { return eps_; }
+  // The eps of every weight and bias, in the Mlp's layout (formed from the
+  // factors on demand: the passes use the factors directly).
+  std::span<const Scalar> noise() const;
 
   // Draws fresh factorised noise from `rng`: per layer, eps_in (p normals,
   // rng.Normal()) then eps_out (q normals).
@@ -95,11 +100,20 @@ class NoisyMlp {
   // Writes mu + sigma * eps into net_'s parameters when stale (new noise,
   // new parameters, or a mutable parameters() span handed out).
   void Apply();
+  // Calls visit(offset, q, f(eps_out), factor) for every run of q
+  // consecutive parameters of a layer, whose eps are f(eps_out) * factor.
+  template <typename Visit>
+  void ForEachNoise(Visit visit) const;
 
   Mlp<Scalar> net_;          // holds the effective weights
   std::vector<Scalar> params_, grads_;  // [mu, sigma]
-  std::vector<Scalar> eps_;  // Mlp layout
-  std::vector<Scalar> eps_in_, eps_out_;  // scratch for Resample
+  // Per layer f(eps_in) (p values) then f(eps_out) (q), in draw order; all
+  // 0 for the mean weights.
+  std::vector<Scalar> factors_;
+  std::vector<double> normals_;          // scratch for Resample
+  mutable std::vector<Scalar> eps_;      // noise()'s view, Mlp layout
+  mutable bool eps_stale_ = true;
+  bool mean_weights_ = true;  // factors_ all 0
   bool stale_ = true;
 };
 
