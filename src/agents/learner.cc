@@ -101,19 +101,33 @@ double CategoricalLoss(const ReplayBatch& batch, const UpdateNets& nets,
   ExpectedValues<float>(spec.support, s->target_dist.data(), b, s->y.data());
   // 3. Weighted cross-entropy of the learner's distribution of (s, a),
   //    averaged over the batch; per-sample loss as the priority.
+  //    The chosen actions' logits are gathered so that all samples go
+  //    through one CategoricalCrossEntropyBlocks (the same bits as one
+  //    CategoricalCrossEntropy per sample).
   const Eigen::MatrixXf& logits = learner.Forward(batch.obs);
+  s->chosen_logits.resize(nz, b);
+  s->chosen_grad.resize(nz, b);
+  s->scale.resize(b);
+  s->sample_loss.resize(static_cast<size_t>(b));
+  const float inv_b = 1.0f / static_cast<float>(b);
+  for (Eigen::Index i = 0; i < b; ++i) {
+    const float* p = logits.col(i).data() + batch.actions[static_cast<size_t>(i)] * nz;
+    std::copy(p, p + nz, s->chosen_logits.col(i).data());
+    s->scale(i) = batch.weights(i) * inv_b;
+  }
+  CategoricalCrossEntropyBlocks<float>(s->chosen_logits.data(), s->target_dist.data(), nz, b,
+                                       s->scale.data(), s->chosen_grad.data(),
+                                       s->sample_loss.data());
   s->grad_out.setZero(logits.rows(), b);
   s->priority.resize(b);
-  const float inv_b = 1.0f / static_cast<float>(b);
   double loss = 0;
   for (Eigen::Index i = 0; i < b; ++i) {
-    const int a = batch.actions[static_cast<size_t>(i)];
-    const float w = batch.weights(i);
-    const double li = CategoricalCrossEntropy<float>(
-        logits.col(i).data() + a * nz, s->target_dist.col(i).data(), nz, w * inv_b,
-        s->grad_out.col(i).data() + a * nz);
+    const float* g = s->chosen_grad.col(i).data();
+    std::copy(g, g + nz,
+              s->grad_out.col(i).data() + batch.actions[static_cast<size_t>(i)] * nz);
+    const double li = s->sample_loss[static_cast<size_t>(i)];
     s->priority(i) = static_cast<float>(li);
-    loss += static_cast<double>(w) * li;
+    loss += static_cast<double>(batch.weights(i)) * li;
   }
   return loss / static_cast<double>(b);
 }

@@ -36,7 +36,9 @@ struct UpdateNets {
 
 struct LearnerScratch {
   Eigen::MatrixXf next_select, next_eval, next_probs, next_best, target_dist, grad_out;
-  Eigen::VectorXf y, y_alt, chosen, grad_chosen, priority, discount;
+  Eigen::MatrixXf chosen_logits, chosen_grad;  // (s, a)'s logits and gradient (categorical)
+  Eigen::VectorXf y, y_alt, chosen, grad_chosen, priority, discount, scale;
+  std::vector<double> sample_loss;
   std::vector<int> best;                   // a* per sample (categorical)
   std::vector<const float*> target_probs;  // a*'s next-state distribution per sample
 };

@@ -193,20 +193,59 @@ void LogSoftmax(const Scalar* x, int n, Scalar* out) {
 template <typename Scalar>
 double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
                                Scalar scale, Scalar* grad) {
-  QPOLE_CHECK(n >= 1);
-  Scalar mx = logits[0];
-  for (int j = 1; j < n; ++j) mx = std::max(mx, logits[j]);
-  ExpShifted(logits, n, mx, grad);  // unnormalised p_j, for now
-  Scalar sum = 0;
-  for (int j = 0; j < n; ++j) sum += grad[j];
-  const Scalar lse = mx + Log(sum);
-  const Scalar inv = Scalar(1) / sum;
   double loss = 0;
-  for (int j = 0; j < n; ++j) {
-    loss -= static_cast<double>(m[j]) * static_cast<double>(logits[j] - lse);
-    grad[j] = scale * (grad[j] * inv - m[j]);
-  }
+  CategoricalCrossEntropyBlocks(logits, m, n, 1, &scale, grad, &loss);
   return loss;
+}
+
+template <typename Scalar>
+void CategoricalCrossEntropyBlocks(const Scalar* x, const Scalar* m, int n,
+                                   std::ptrdiff_t count, const Scalar* scale, Scalar* grad,
+                                   double* loss) {
+  QPOLE_CHECK(n >= 1);
+  // CategoricalCrossEntropy's operations, sample by sample, kGroup samples
+  // side by side: their shifted logits, one Exp pass over them, then each
+  // sample's sum, log-sum and loss in atom order.
+  for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
+    const std::ptrdiff_t g = std::min(kGroup, count - c0);
+    const Scalar* xb = x + c0 * n;
+    const Scalar* mb = m + c0 * n;
+    Scalar* gb = grad + c0 * n;
+    Scalar mx[kGroup], sum[kGroup] = {}, lse[kGroup], inv[kGroup];
+    double acc[kGroup] = {};
+    for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = xb[c * n];
+    for (int j = 1; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = std::max(mx[c], xb[c * n + j]);
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) {
+      for (int j = 0; j < n; ++j) gb[c * n + j] = xb[c * n + j] - mx[c];
+    }
+    if constexpr (std::is_same_v<Scalar, float>) {
+      ExpArray(gb, n * g, gb);  // unnormalised p, for now
+    } else {
+      for (std::ptrdiff_t j = 0; j < n * g; ++j) gb[j] = Exp(gb[j]);
+    }
+    for (int j = 0; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) sum[c] += gb[c * n + j];
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) {
+      lse[c] = mx[c] + Log(sum[c]);
+      inv[c] = Scalar(1) / sum[c];
+    }
+    for (int j = 0; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < g; ++c) {
+        acc[c] -= static_cast<double>(mb[c * n + j]) *
+                  static_cast<double>(xb[c * n + j] - lse[c]);
+      }
+    }
+    for (std::ptrdiff_t c = 0; c < g; ++c) {
+      const Scalar sc = scale[c0 + c];
+      for (int j = 0; j < n; ++j) {
+        gb[c * n + j] = sc * (gb[c * n + j] * inv[c] - mb[c * n + j]);
+      }
+      loss[c0 + c] = acc[c];
+    }
+  }
 }
 
 template <typename Scalar>
@@ -258,6 +297,9 @@ void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
   template void SoftmaxBlocks<S>(S*, int, std::ptrdiff_t);                     \
   template void LogSoftmax<S>(const S*, int, S*);                              \
   template double CategoricalCrossEntropy<S>(const S*, const S*, int, S, S*);  \
+  template void CategoricalCrossEntropyBlocks<S>(const S*, const S*, int,      \
+                                                 std::ptrdiff_t, const S*, S*, \
+                                                 double*);                     \
   template S ExpectedValue<S>(const CategoricalSupport&, const S*);            \
   template void ExpectedValues<S>(const CategoricalSupport&, const S*,         \
                                   std::ptrdiff_t, S*);

@@ -67,6 +67,16 @@ void LogSoftmax(const Scalar* x, int n, Scalar* out);
 template <typename Scalar>
 double CategoricalCrossEntropy(const Scalar* logits, const Scalar* m, int n,
                                Scalar scale, Scalar* grad);
+// CategoricalCrossEntropy of each of `count` samples at once, the same bits:
+// sample c's logits are x + c * n, its target m + c * n, its scale
+// scale[c]; writes its gradient to grad + c * n and its loss to loss[c].
+// The exponentials of several samples are computed in one pass and their
+// sums interleaved (each in its own order). REQUIRES: n >= 1; grad overlaps
+// neither x nor m.
+template <typename Scalar>
+void CategoricalCrossEntropyBlocks(const Scalar* x, const Scalar* m, int n,
+                                   std::ptrdiff_t count, const Scalar* scale, Scalar* grad,
+                                   double* loss);
 
 // Expected value sum_j p_j z_j of softmax(logits) on `support`.
 template <typename Scalar>

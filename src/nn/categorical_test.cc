@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include "core/portable_math.h"
 
 namespace qpole {
 namespace {
@@ -150,6 +153,48 @@ TEST(SoftmaxBlocks, SameBitsAsSoftmaxPerBlock) {
       EXPECT_EQ(std::bit_cast<uint32_t>(q[c]),
                 std::bit_cast<uint32_t>(ExpectedValue(support, want.data() + c * 51)))
           << "count " << count << " block " << c;
+    }
+  }
+}
+
+// The batched cross-entropy against its recurrence written out one sample
+// and one atom at a time with the scalar Exp and Log.
+TEST(CategoricalCrossEntropyBlocks, SameBitsAsTheScalarRecurrence) {
+  uint64_t state = 777;
+  auto next = [&state] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>(static_cast<int64_t>(state >> 11) % 200000) / 1000.0f - 100.0f;
+  };
+  constexpr int n = 51;
+  for (int count : {1, 5, 8, 9, 64}) {
+    const size_t size = static_cast<size_t>(n) * count;
+    std::vector<float> x(size), m(size), scale(count), got(size, -1.0f);
+    for (float& v : x) v = next();
+    x[5] = 1e30f;  // shifted logits outside Exp's vector range
+    for (int c = 0; c < count; ++c) {
+      for (int j = 0; j < n; ++j) m[c * n + j] = (c + j) % 4 == 0 ? 0.25f / 13 : 0.0f;
+      scale[c] = 0.5f + static_cast<float>(c) / 64;
+    }
+    std::vector<double> loss(count, -1.0);
+    CategoricalCrossEntropyBlocks<float>(x.data(), m.data(), n, count, scale.data(),
+                                         got.data(), loss.data());
+    for (int c = 0; c < count; ++c) {
+      const float* xc = x.data() + c * n;
+      const float* mc = m.data() + c * n;
+      float mx = xc[0];
+      for (int j = 1; j < n; ++j) mx = std::max(mx, xc[j]);
+      float p[n], sum = 0;
+      for (int j = 0; j < n; ++j) sum += p[j] = Exp(xc[j] - mx);
+      const float lse = mx + Log(sum), inv = 1.0f / sum;
+      double want = 0;
+      for (int j = 0; j < n; ++j) {
+        want -= static_cast<double>(mc[j]) * static_cast<double>(xc[j] - lse);
+        const float g = scale[c] * (p[j] * inv - mc[j]);
+        ASSERT_EQ(std::bit_cast<uint32_t>(got[c * n + j]), std::bit_cast<uint32_t>(g))
+            << "count " << count << " sample " << c << " atom " << j;
+      }
+      EXPECT_EQ(std::bit_cast<uint64_t>(loss[c]), std::bit_cast<uint64_t>(want))
+          << "count " << count << " sample " << c;
     }
   }
 }
