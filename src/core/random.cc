@@ -193,6 +193,25 @@ double Pcg64::Normal() {
   return u * f;
 }
 
+namespace {
+// f[k] = sqrt(-2 Log(s) / s) for s = f[k], k < n: the polar method's
+// factor. s is a sum of squares of multiples of 2^-52 in (0, 1), so normal,
+// and Log(s) is LogNormal(s, 0). On x86-64 one clone per instruction set,
+// picked at load time, so that the loop runs in AVX2 or AVX-512 lanes
+// (baseline SSE2 cannot vectorise its integer steps): every lane computes
+// the same IEEE-754 operations as the scalar code, so every clone gives the
+// same bits (random_test.cc checks the clone this CPU runs).
+#if defined(__x86_64__)
+[[gnu::target_clones("avx512f", "avx2", "default")]]
+#endif
+void PolarFactors(double* f, size_t n) {
+  for (size_t k = 0; k < n; ++k) {
+    const double s = f[k];
+    f[k] = std::sqrt(-2.0 * internal::LogNormal(s, 0) / s);
+  }
+}
+}  // namespace
+
 void Pcg64::FillNormal(std::span<double> out) {
   size_t i = 0;
   const size_t n = out.size();
@@ -214,12 +233,8 @@ void Pcg64::FillNormal(std::span<double> out) {
       } while (s >= 1.0 || s == 0.0);
       f[k] = s;
     }
-    // 2. f = sqrt(-2 log(s) / s): s is a sum of squares of multiples of
-    //    2^-52 in (0, 1), so normal, and Log(s) is LogNormal(s, 0).
-    for (size_t k = 0; k < pairs; ++k) {
-      const double s = f[k];
-      f[k] = std::sqrt(-2.0 * internal::LogNormal(s, 0) / s);
-    }
+    // 2. f = sqrt(-2 log(s) / s).
+    PolarFactors(f, pairs);
     // 3. u f then v f. Like Normal(), every pair leaves v f in normal_
     //    (checkpoints store it even when consumed); a last one is buffered.
     for (size_t k = 0; k < pairs; ++k) {

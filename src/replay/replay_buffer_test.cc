@@ -38,7 +38,9 @@ int CheckColumn(const ReplayBatch& batch, int i, bool unit_weight = true) {
   EXPECT_EQ(batch.rewards(i), 1.0f + f);
   EXPECT_EQ(batch.terminated(i), k % 3 == 0 ? 1.0f : 0.0f);
   EXPECT_EQ(batch.discounts(i), NumberedDiscount(k));
-  if (unit_weight) EXPECT_EQ(batch.weights(i), 1.0f);
+  if (unit_weight) {
+    EXPECT_EQ(batch.weights(i), 1.0f);
+  }
   return k;
 }
 
