@@ -223,9 +223,13 @@ void PrioritizedReplay::Sample(int batch_size, Pcg64& rng,
   const double total = tree_.Total();
   const double segment = total / batch_size;
   const double p_min = tree_.Min();
+  // One mass per segment, in order; then all descents at once.
+  masses_.resize(static_cast<size_t>(batch_size));
+  slots_.resize(static_cast<size_t>(batch_size));
+  for (int i = 0; i < batch_size; ++i) masses_[i] = segment * (i + rng.NextDouble());
+  tree_.FindMany(masses_.data(), masses_.size(), slots_.data());
   for (int i = 0; i < batch_size; ++i) {
-    const double mass = segment * (i + rng.NextDouble());
-    const size_t slot = tree_.Find(mass);
+    const size_t slot = slots_[i];
     ring_.CopyTo(slot, i, out);
     // (N P(i))^-beta / (N P_min)^-beta = (p_i / p_min)^-beta.
     out->weights[i] =

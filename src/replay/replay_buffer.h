@@ -221,6 +221,9 @@ class PrioritizedReplay final : public ReplayBuffer {
   double alpha_, epsilon_;
   double beta_ = 1.0;
   double max_priority_ = 1.0;
+  // Sample's scratch (one sampler per buffer, as everywhere in qpole).
+  mutable std::vector<double> masses_;
+  mutable std::vector<size_t> slots_;
 };
 
 }  // namespace qpole

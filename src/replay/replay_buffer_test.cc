@@ -271,6 +271,30 @@ TEST(SumTreeTest, NeverFindsAnEmptyLeaf) {
   }
 }
 
+// FindMany is Find for every mass: boundaries, past the total, empty
+// leaves and counts that are not a multiple of its 16 lanes.
+TEST(SumTreeTest, FindManyEqualsFind) {
+  for (size_t n : {1, 5, 7, 64, 1000}) {
+    SumTree tree(n);
+    uint64_t state = 99 + n;
+    auto next = [&state] {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return static_cast<double>(state >> 11) * 0x1.0p-53;
+    };
+    for (size_t i = 0; i < n; ++i) tree.Set(i, i % 3 == 1 ? 0.0 : next() + 1e-3);
+    if (tree.Total() == 0.0) tree.Set(0, 0.5);
+    std::vector<double> mass;
+    for (int k = 0; k <= 100; ++k) mass.push_back(tree.Total() * k / 100.0);
+    for (int k = 0; k < 37; ++k) mass.push_back(tree.Total() * next());
+    mass.push_back(tree.Total() * 2.0);
+    std::vector<size_t> got(mass.size(), 12345);
+    tree.FindMany(mass.data(), mass.size(), got.data());
+    for (size_t k = 0; k < mass.size(); ++k) {
+      EXPECT_EQ(got[k], tree.Find(mass[k])) << "n " << n << " mass " << mass[k];
+    }
+  }
+}
+
 // Sets the priorities of slots 0..n-1 so that, with alpha = 1 and
 // epsilon = 0.5, p_i = td[i] + 0.5.
 void SetPriorities(ReplayBuffer& buffer, const std::vector<float>& td) {

@@ -78,6 +78,34 @@ class SumTree {
     return j - leaves_;
   }
 
+  // out[c] = Find(mass[c]) for c < count, the same leaves: the descents run
+  // side by side, level by level, without branches, so that their memory
+  // reads overlap. REQUIRES: as Find, for every mass.
+  void FindMany(const double* mass, size_t count, size_t* out) const {
+    QPOLE_CHECK(sum_[1] > 0.0);
+    constexpr size_t kLanes = 16;
+    size_t j[kLanes];
+    double m[kLanes];
+    for (size_t c0 = 0; c0 < count; c0 += kLanes) {
+      const size_t g = std::min(kLanes, count - c0);
+      for (size_t c = 0; c < g; ++c) {
+        QPOLE_CHECK(mass[c0 + c] >= 0.0);
+        j[c] = 1;
+        m[c] = mass[c0 + c];
+      }
+      for (size_t level = 1; level < leaves_; level *= 2) {
+        for (size_t c = 0; c < g; ++c) {
+          const size_t left = 2 * j[c];
+          const double l = sum_[left];
+          const bool go_left = m[c] < l || sum_[left + 1] <= 0.0;
+          m[c] = go_left ? m[c] : m[c] - l;
+          j[c] = go_left ? left : left + 1;
+        }
+      }
+      for (size_t c = 0; c < g; ++c) out[c0 + c] = j[c] - leaves_;
+    }
+  }
+
  private:
   static constexpr double kInf = std::numeric_limits<double>::infinity();
   size_t n_;
