@@ -80,7 +80,7 @@ TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
 
 // Issue 7's learning test: the Rainbow preset (all six components). Measured
 // kept-network means on seeds 0-4 (the tuning seeds of its settings): 500 on
-// all five (11.6 k, 14.5 k, 9.7 k, 11.1 k, 60.4 k env steps).
+// all five (8.7 k, 11.2 k, 10.5 k, 10.6 k, 11.5 k env steps).
 // No retries.
 TEST(Presets, TunedRainbowSolvesCartPoleInFourOfFiveSeeds) {
   std::string results;
