@@ -248,17 +248,34 @@ void CategoricalCrossEntropyBlocks(const Scalar* x, const Scalar* m, int n,
   }
 }
 
+namespace {
+// The atoms z_j of a support, on the stack for up to kStackAtoms of them.
+template <typename Scalar>
+class AtomValues {
+ public:
+  explicit AtomValues(const CategoricalSupport& support) {
+    if (support.num_atoms > kStackAtoms) {
+      heap_.resize(static_cast<size_t>(support.num_atoms));
+      z_ = heap_.data();
+    }
+    Atoms(support, z_);
+  }
+  AtomValues(const AtomValues&) = delete;
+  AtomValues& operator=(const AtomValues&) = delete;
+  const Scalar* data() const { return z_; }
+
+ private:
+  Scalar stack_[kStackAtoms];
+  std::vector<Scalar> heap_;
+  Scalar* z_ = stack_;
+};
+}  // namespace
+
 template <typename Scalar>
 Scalar ExpectedValue(const CategoricalSupport& support, const Scalar* probs) {
   const int n = support.num_atoms;
-  Scalar stack[kStackAtoms];
-  std::vector<Scalar> heap;
-  Scalar* z = stack;
-  if (n > kStackAtoms) {
-    heap.resize(static_cast<size_t>(n));
-    z = heap.data();
-  }
-  Atoms(support, z);
+  const AtomValues<Scalar> atoms(support);
+  const Scalar* z = atoms.data();
   Scalar q = 0;
   for (int j = 0; j < n; ++j) q += probs[j] * z[j];
   return q;
@@ -268,14 +285,8 @@ template <typename Scalar>
 void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
                     std::ptrdiff_t count, Scalar* q) {
   const int n = support.num_atoms;
-  Scalar stack[kStackAtoms];
-  std::vector<Scalar> heap;
-  Scalar* z = stack;
-  if (n > kStackAtoms) {
-    heap.resize(static_cast<size_t>(n));
-    z = heap.data();
-  }
-  Atoms(support, z);
+  const AtomValues<Scalar> atoms(support);
+  const Scalar* z = atoms.data();
   for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
     const std::ptrdiff_t g = std::min(kGroup, count - c0);
     const Scalar* base = probs + c0 * n;
