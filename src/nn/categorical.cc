@@ -111,16 +111,22 @@ void ProjectDistributions(const CategoricalSupport& support, std::ptrdiff_t coun
 
 namespace {
 
-// out[j] = Exp(x[j] - mx), j < n: in lanes for float (nn/exp_array.h, the
-// same bits as the scalar loop), one at a time for double. out may be x.
+// x = Exp(x) elementwise: in vector lanes for float (nn/exp_array.h, the
+// same bits as the scalar loop), one at a time for double.
+template <typename Scalar>
+void ExpInPlace(Scalar* x, std::ptrdiff_t n) {
+  if constexpr (std::is_same_v<Scalar, float>) {
+    ExpArray(x, n, x);
+  } else {
+    for (std::ptrdiff_t j = 0; j < n; ++j) x[j] = Exp(x[j]);
+  }
+}
+
+// out[j] = Exp(x[j] - mx), j < n. out may be x.
 template <typename Scalar>
 void ExpShifted(const Scalar* x, int n, Scalar mx, Scalar* out) {
   for (int j = 0; j < n; ++j) out[j] = x[j] - mx;
-  if constexpr (std::is_same_v<Scalar, float>) {
-    ExpArray(out, n, out);
-  } else {
-    for (int j = 0; j < n; ++j) out[j] = Exp(out[j]);
-  }
+  ExpInPlace(out, n);
 }
 
 }  // namespace
@@ -143,6 +149,19 @@ namespace {
 // without changing any block's order.
 constexpr std::ptrdiff_t kGroup = 8;
 
+// For each of g consecutive blocks of n values of x (g <= kGroup): its max
+// in index order to mx[c], and out = x - mx[c] (out may be x).
+template <typename Scalar>
+void ShiftByMax(const Scalar* x, int n, std::ptrdiff_t g, Scalar* mx, Scalar* out) {
+  for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = x[c * n];
+  for (int j = 1; j < n; ++j) {
+    for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = std::max(mx[c], x[c * n + j]);
+  }
+  for (std::ptrdiff_t c = 0; c < g; ++c) {
+    for (int j = 0; j < n; ++j) out[c * n + j] = x[c * n + j] - mx[c];
+  }
+}
+
 }  // namespace
 
 template <typename Scalar>
@@ -151,21 +170,10 @@ void SoftmaxBlocks(Scalar* x, int n, std::ptrdiff_t count) {
   // block's sum in order: Softmax's operations, block by block.
   for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
     const std::ptrdiff_t g = std::min(kGroup, count - c0);
-    Scalar* base = x + c0 * n;
     Scalar mx[kGroup];
-    for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = base[c * n];
-    for (int j = 1; j < n; ++j) {
-      for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = std::max(mx[c], base[c * n + j]);
-    }
-    for (std::ptrdiff_t c = 0; c < g; ++c) {
-      for (int j = 0; j < n; ++j) base[c * n + j] = base[c * n + j] - mx[c];
-    }
+    ShiftByMax(x + c0 * n, n, g, mx, x + c0 * n);
   }
-  if constexpr (std::is_same_v<Scalar, float>) {
-    ExpArray(x, n * count, x);
-  } else {
-    for (std::ptrdiff_t j = 0; j < n * count; ++j) x[j] = Exp(x[j]);
-  }
+  ExpInPlace(x, n * count);
   for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
     const std::ptrdiff_t g = std::min(kGroup, count - c0);
     Scalar* base = x + c0 * n;
@@ -213,18 +221,8 @@ void CategoricalCrossEntropyBlocks(const Scalar* x, const Scalar* m, int n,
     Scalar* gb = grad + c0 * n;
     Scalar mx[kGroup], sum[kGroup] = {}, lse[kGroup], inv[kGroup];
     double acc[kGroup] = {};
-    for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = xb[c * n];
-    for (int j = 1; j < n; ++j) {
-      for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = std::max(mx[c], xb[c * n + j]);
-    }
-    for (std::ptrdiff_t c = 0; c < g; ++c) {
-      for (int j = 0; j < n; ++j) gb[c * n + j] = xb[c * n + j] - mx[c];
-    }
-    if constexpr (std::is_same_v<Scalar, float>) {
-      ExpArray(gb, n * g, gb);  // unnormalised p, for now
-    } else {
-      for (std::ptrdiff_t j = 0; j < n * g; ++j) gb[j] = Exp(gb[j]);
-    }
+    ShiftByMax(xb, n, g, mx, gb);
+    ExpInPlace(gb, n * g);  // unnormalised p, for now
     for (int j = 0; j < n; ++j) {
       for (std::ptrdiff_t c = 0; c < g; ++c) sum[c] += gb[c * n + j];
     }
