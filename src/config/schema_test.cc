@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/error.h"
+#include "core/error_testing.h"
 
 namespace qpole {
 namespace {
@@ -23,15 +23,6 @@ void Describe(Example& e, Schema& s) {
   s.AddString("env.mode", &e.mode, {"euler", "semi-implicit euler"}, "integrator");
   s.AddIntList("algo.bins", &e.bins, Range::AtLeast(1), 1, 4, "bins");
   s.AddDoubleList("algo.lows", &e.lows, Range::Any(), 2, 2, "lows");
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(Schema, AppliesTomlAndRoundTrips) {
