@@ -196,19 +196,42 @@ double Pcg64::Normal() {
 namespace {
 // f[k] = sqrt(-2 Log(s) / s) for s = f[k], k < n: the polar method's
 // factor. s is a sum of squares of multiples of 2^-52 in (0, 1), so normal,
-// and Log(s) is LogNormal(s, 0). On x86-64 one clone per instruction set,
-// picked at load time, so that the loop runs in AVX2 or AVX-512 lanes
-// (baseline SSE2 cannot vectorise its integer steps): every lane computes
-// the same IEEE-754 operations as the scalar code, so every clone gives the
-// same bits (random_test.cc checks the clone this CPU runs).
-#if defined(__x86_64__)
-[[gnu::target_clones("avx512f", "avx2", "default")]]
-#endif
-void PolarFactors(double* f, size_t n) {
+// and Log(s) is LogNormal(s, 0). Every lane computes the same IEEE-754
+// operations as the scalar code (elementwise; + - * / sqrt and exact integer
+// steps), so every instruction set gives the same bits.
+[[gnu::always_inline]] inline void PolarFactorsBody(double* f, size_t n) {
   for (size_t k = 0; k < n; ++k) {
     const double s = f[k];
     f[k] = std::sqrt(-2.0 * internal::LogNormal(s, 0) / s);
   }
+}
+void PolarFactorsBaseline(double* f, size_t n) { PolarFactorsBody(f, n); }
+#if defined(__x86_64__)
+// Baseline SSE2 cannot vectorise LogNormal's integer steps; AVX2 and
+// AVX-512 can. Chosen once by CPU (no IFUNC: its resolver would run before
+// the sanitizers' runtimes start).
+[[gnu::target("avx2")]] void PolarFactorsAvx2(double* f, size_t n) {
+  PolarFactorsBody(f, n);
+  __builtin_ia32_vzeroupper();
+}
+[[gnu::target("avx512f")]] void PolarFactorsAvx512(double* f, size_t n) {
+  PolarFactorsBody(f, n);
+  __builtin_ia32_vzeroupper();
+}
+#endif
+
+void PolarFactors(double* f, size_t n) {
+#if defined(__x86_64__)
+  static void (*const impl)(double*, size_t) = [] {
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx512f")) return &PolarFactorsAvx512;
+    if (__builtin_cpu_supports("avx2")) return &PolarFactorsAvx2;
+    return &PolarFactorsBaseline;
+  }();
+  impl(f, n);
+#else
+  PolarFactorsBaseline(f, n);
+#endif
 }
 }  // namespace
 
