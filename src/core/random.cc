@@ -177,20 +177,9 @@ uint64_t Pcg64::UniformInt(uint64_t n) {
 }
 
 double Pcg64::Normal() {
-  if (has_normal_) {
-    has_normal_ = false;
-    return normal_;
-  }
-  double u, v, s;
-  do {
-    u = 2.0 * NextDouble() - 1.0;
-    v = 2.0 * NextDouble() - 1.0;
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  double f = std::sqrt(-2.0 * Log(s) / s);
-  has_normal_ = true;
-  normal_ = v * f;
-  return u * f;
+  double z;
+  FillNormal(std::span<double>(&z, 1));
+  return z;
 }
 
 namespace {

@@ -67,8 +67,10 @@ class Pcg64 {
   double Normal();
   // out.size() draws of Normal(), in order, with the same values and the
   // same state afterwards (the buffered second normal included); faster
-  // for many draws: the polar method's uniforms are drawn first, then its
-  // logarithms computed in one branch-free loop.
+  // for many draws: per chunk of pairs, the polar method's uniforms are
+  // drawn first (u, v = 2 NextDouble() - 1 until 0 < s = u^2 + v^2 < 1),
+  // then f = sqrt(-2 Log(s) / s) in one branch-free loop; a pair gives
+  // u f then v f.
   void FillNormal(std::span<double> out);
   // True with probability p (NextDouble() < p).
   bool Bernoulli(double p) { return NextDouble() < p; }

@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <vector>
 
+#include "core/portable_math.h"
+
 namespace qpole {
 namespace {
 
@@ -165,9 +167,40 @@ TEST(Pcg64Test, NormalHasUnitVariance) {
   EXPECT_NEAR(var, 1.0, 0.015);
 }
 
-// FillNormal is a faster Normal() loop: the same values and the same state
+// The polar method written out one pair at a time with the scalar Log: the
+// values FillNormal (and so Normal) must give, for counts within and beyond
+// one internal chunk (64 pairs), and the generator's state after them.
+TEST(Pcg64Test, FillNormalFollowsThePolarRecurrence) {
+  for (const size_t n : {1, 2, 127, 128, 129, 1000}) {
+    Pcg64 ref(77), rng(77);
+    std::vector<double> want;
+    while (want.size() < n) {  // an odd n leaves want[n] buffered
+      double u, v, s;
+      do {
+        u = 2.0 * ref.NextDouble() - 1.0;
+        v = 2.0 * ref.NextDouble() - 1.0;
+        s = u * u + v * v;
+      } while (s >= 1.0 || s == 0.0);
+      const double f = std::sqrt(-2.0 * Log(s) / s);
+      want.push_back(u * f);
+      want.push_back(v * f);
+    }
+    std::vector<double> got(n);
+    rng.FillNormal(got);
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(std::bit_cast<uint64_t>(got[i]), std::bit_cast<uint64_t>(want[i]))
+          << "draw " << i << " of " << n;
+    }
+    EXPECT_EQ(rng.GetState().state_lo, ref.GetState().state_lo) << n;
+    EXPECT_EQ(rng.GetState().state_hi, ref.GetState().state_hi) << n;
+    EXPECT_EQ(rng.GetState().has_normal, n % 2 == 1) << n;
+    if (n % 2 == 1) EXPECT_EQ(rng.Normal(), want[n]) << n;
+  }
+}
+
+// Many draws at once or one at a time: the same values and the same state
 // after, from a buffered or an empty half, for odd and even counts and
-// counts beyond one internal chunk (64 pairs).
+// counts beyond one internal chunk.
 TEST(Pcg64Test, FillNormalEqualsNormalDraws) {
   for (const bool buffered : {false, true}) {
     for (const size_t n : {0, 1, 2, 3, 68, 127, 128, 129, 413, 1000}) {

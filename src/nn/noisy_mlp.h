@@ -68,7 +68,7 @@ class NoisyMlp {
   std::span<const Scalar> noise() const;
 
   // Draws fresh factorised noise from `rng`: per layer, eps_in (p normals,
-  // rng.Normal()) then eps_out (q normals).
+  // as rng.Normal() draws them) then eps_out (q normals).
   void Resample(Pcg64& rng);
   // Sets every eps to 0, so that the network computes with mu alone (greedy
   // evaluation).

@@ -63,24 +63,16 @@ class SumTree {
   // or past Total() gives the last positive leaf).
   // REQUIRES: Total() > 0; mass >= 0.
   size_t Find(double mass) const {
-    QPOLE_CHECK(sum_[1] > 0.0);
-    QPOLE_CHECK(mass >= 0.0);
-    size_t j = 1;
-    while (j < leaves_) {
-      const size_t left = 2 * j;
-      if (mass < sum_[left] || sum_[left + 1] <= 0.0) {
-        j = left;
-      } else {
-        mass -= sum_[left];
-        j = left + 1;
-      }
-    }
-    return j - leaves_;
+    size_t leaf;
+    FindMany(&mass, 1, &leaf);
+    return leaf;
   }
 
-  // out[c] = Find(mass[c]) for c < count, the same leaves: the descents run
-  // side by side, level by level, without branches, so that their memory
-  // reads overlap. REQUIRES: as Find, for every mass.
+  // out[c] = Find(mass[c]) for c < count: the descents run side by side,
+  // level by level, without branches, so that their memory reads overlap.
+  // From the root: go left when mass < the left sum (or the right one is
+  // empty), else subtract the left sum and go right. REQUIRES: as Find, for
+  // every mass.
   void FindMany(const double* mass, size_t count, size_t* out) const {
     QPOLE_CHECK(sum_[1] > 0.0);
     constexpr size_t kLanes = 16;
