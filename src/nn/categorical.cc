@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstddef>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -149,17 +150,46 @@ namespace {
 // without changing any block's order.
 constexpr std::ptrdiff_t kGroup = 8;
 
+// f(std::integral_constant<std::ptrdiff_t, kGroup>()) when g == kGroup, the
+// usual case, so that f's loops over the group have a constant count and
+// keep their kGroup accumulators in registers; f(g) otherwise.
+template <typename F>
+void WithGroup(std::ptrdiff_t g, F&& f) {
+  if (g == kGroup) {
+    f(std::integral_constant<std::ptrdiff_t, kGroup>());
+  } else {
+    f(g);
+  }
+}
+
 // For each of g consecutive blocks of n values of x (g <= kGroup): its max
 // in index order to mx[c], and out = x - mx[c] (out may be x).
 template <typename Scalar>
 void ShiftByMax(const Scalar* x, int n, std::ptrdiff_t g, Scalar* mx, Scalar* out) {
-  for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = x[c * n];
-  for (int j = 1; j < n; ++j) {
-    for (std::ptrdiff_t c = 0; c < g; ++c) mx[c] = std::max(mx[c], x[c * n + j]);
-  }
+  WithGroup(g, [&](auto gc) {
+    Scalar m[kGroup];
+    for (std::ptrdiff_t c = 0; c < gc; ++c) m[c] = x[c * n];
+    for (int j = 1; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < gc; ++c) m[c] = std::max(m[c], x[c * n + j]);
+    }
+    for (std::ptrdiff_t c = 0; c < gc; ++c) mx[c] = m[c];
+  });
   for (std::ptrdiff_t c = 0; c < g; ++c) {
     for (int j = 0; j < n; ++j) out[c * n + j] = x[c * n + j] - mx[c];
   }
+}
+
+// sum[c] = the sum of block c of g consecutive blocks of n values of x,
+// in index order (g <= kGroup).
+template <typename Scalar>
+void SumBlocks(const Scalar* x, int n, std::ptrdiff_t g, Scalar* sum) {
+  WithGroup(g, [&](auto gc) {
+    Scalar s[kGroup] = {};
+    for (int j = 0; j < n; ++j) {
+      for (std::ptrdiff_t c = 0; c < gc; ++c) s[c] += x[c * n + j];
+    }
+    for (std::ptrdiff_t c = 0; c < gc; ++c) sum[c] = s[c];
+  });
 }
 
 }  // namespace
@@ -177,10 +207,8 @@ void SoftmaxBlocks(Scalar* x, int n, std::ptrdiff_t count) {
   for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
     const std::ptrdiff_t g = std::min(kGroup, count - c0);
     Scalar* base = x + c0 * n;
-    Scalar sum[kGroup] = {};
-    for (int j = 0; j < n; ++j) {
-      for (std::ptrdiff_t c = 0; c < g; ++c) sum[c] += base[c * n + j];
-    }
+    Scalar sum[kGroup];
+    SumBlocks(base, n, g, sum);
     for (std::ptrdiff_t c = 0; c < g; ++c) {
       const Scalar inv = Scalar(1) / sum[c];
       for (int j = 0; j < n; ++j) base[c * n + j] *= inv;
@@ -219,29 +247,29 @@ void CategoricalCrossEntropyBlocks(const Scalar* x, const Scalar* m, int n,
     const Scalar* xb = x + c0 * n;
     const Scalar* mb = m + c0 * n;
     Scalar* gb = grad + c0 * n;
-    Scalar mx[kGroup], sum[kGroup] = {}, lse[kGroup], inv[kGroup];
-    double acc[kGroup] = {};
+    Scalar mx[kGroup], sum[kGroup], lse[kGroup], inv[kGroup];
     ShiftByMax(xb, n, g, mx, gb);
     ExpInPlace(gb, n * g);  // unnormalised p, for now
-    for (int j = 0; j < n; ++j) {
-      for (std::ptrdiff_t c = 0; c < g; ++c) sum[c] += gb[c * n + j];
-    }
+    SumBlocks(gb, n, g, sum);
     for (std::ptrdiff_t c = 0; c < g; ++c) {
       lse[c] = mx[c] + Log(sum[c]);
       inv[c] = Scalar(1) / sum[c];
     }
-    for (int j = 0; j < n; ++j) {
-      for (std::ptrdiff_t c = 0; c < g; ++c) {
-        acc[c] -= static_cast<double>(mb[c * n + j]) *
-                  static_cast<double>(xb[c * n + j] - lse[c]);
+    WithGroup(g, [&](auto gc) {
+      double acc[kGroup] = {};
+      for (int j = 0; j < n; ++j) {
+        for (std::ptrdiff_t c = 0; c < gc; ++c) {
+          acc[c] -= static_cast<double>(mb[c * n + j]) *
+                    static_cast<double>(xb[c * n + j] - lse[c]);
+        }
       }
-    }
+      for (std::ptrdiff_t c = 0; c < gc; ++c) loss[c0 + c] = acc[c];
+    });
     for (std::ptrdiff_t c = 0; c < g; ++c) {
       const Scalar sc = scale[c0 + c];
       for (int j = 0; j < n; ++j) {
         gb[c * n + j] = sc * (gb[c * n + j] * inv[c] - mb[c * n + j]);
       }
-      loss[c0 + c] = acc[c];
     }
   }
 }
@@ -288,11 +316,13 @@ void ExpectedValues(const CategoricalSupport& support, const Scalar* probs,
   for (std::ptrdiff_t c0 = 0; c0 < count; c0 += kGroup) {
     const std::ptrdiff_t g = std::min(kGroup, count - c0);
     const Scalar* base = probs + c0 * n;
-    Scalar acc[kGroup] = {};
-    for (int j = 0; j < n; ++j) {
-      for (std::ptrdiff_t c = 0; c < g; ++c) acc[c] += base[c * n + j] * z[j];
-    }
-    for (std::ptrdiff_t c = 0; c < g; ++c) q[c0 + c] = acc[c];
+    WithGroup(g, [&](auto gc) {
+      Scalar acc[kGroup] = {};
+      for (int j = 0; j < n; ++j) {
+        for (std::ptrdiff_t c = 0; c < gc; ++c) acc[c] += base[c * n + j] * z[j];
+      }
+      for (std::ptrdiff_t c = 0; c < gc; ++c) q[c0 + c] = acc[c];
+    });
   }
 }
 
