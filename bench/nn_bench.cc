@@ -16,6 +16,7 @@
 #include "agents/learner.h"
 #include "agents/q_network.h"
 #include "core/random.h"
+#include "nn/exp_array.h"
 #include "nn/kernel.h"
 #include "nn/loss.h"
 #include "nn/mlp.h"
@@ -239,6 +240,30 @@ void BM_PredictOneColumnBatch(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PredictOneColumnBatch)->ComputeStatistics("min", Min);
+
+// ExpArray on 408 softmax-range inputs (8 samples of 51 atoms), on each
+// kernel (0 generic, 1 avx2, 2 avx512); kernels this CPU cannot run are
+// skipped.
+void BM_ExpArray(benchmark::State& state) {
+  const NnKernel kernel = static_cast<NnKernel>(state.range(0));
+  if (!NnKernelSupported(kernel)) {
+    state.SkipWithError("kernel not supported by this CPU");
+    return;
+  }
+  const NnKernel before = ActiveNnKernel();
+  SetNnKernel(kernel);
+  Pcg64 rng(13);
+  std::vector<float> x(408), y(408);
+  for (float& v : x) v = static_cast<float>(rng.Uniform(-20, 0));
+  for (auto _ : state) {
+    ExpArray(x.data(), static_cast<std::ptrdiff_t>(x.size()), y.data());
+    benchmark::DoNotOptimize(y.data());
+  }
+  state.SetLabel(std::string(NnKernelName(kernel)));
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(x.size()));
+  SetNnKernel(before);
+}
+BENCHMARK(BM_ExpArray)->DenseRange(0, 2)->ComputeStatistics("min", Min);
 
 // Issue 10: the DQN update on each kernel forced (nn/kernel.h), all of which
 // give the same bits. Arguments: kernel (0 generic, 1 avx2, 2 avx512),

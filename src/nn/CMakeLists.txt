@@ -31,3 +31,9 @@ qpole_test(noisy_mlp_test SOURCES noisy_mlp_test.cc LIBS qpole_nn)
 qpole_test(q_head_test SOURCES q_head_test.cc LIBS qpole_nn)
 qpole_test(categorical_test SOURCES categorical_test.cc LIBS qpole_nn)
 qpole_test(exp_array_test SOURCES exp_array_test.cc LIBS qpole_nn)
+# Run by hand (not a test: about a minute): ExpArray against Exp on all 2^32
+# float bit patterns, every kernel.
+if(QPOLE_BUILD_TESTS)
+  add_executable(exp_array_exhaustive exp_array_exhaustive.cc)
+  target_link_libraries(exp_array_exhaustive PRIVATE qpole_nn Threads::Threads)
+endif()

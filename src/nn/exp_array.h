@@ -1,11 +1,13 @@
 // qpole::Exp over an array, vectorised across elements: out[j] = Exp(x[j])
 // (core/portable_math.h, the float overload), the same bits as the scalar
 // call for every input, NaN, infinities and subnormal results included.
-// Each element is computed on its own (no reduction), with the operations
-// of the scalar Exp; elements in the common range take a branch-free path
-// that runs in vector lanes (nn/kernels/exp_array_*.cc, one per instruction
-// set, chosen like the network kernel by nn/kernel.h's ActiveNnKernel), the
-// rest the scalar Exp. Checked bit for bit against Exp in exp_array_test.cc.
+// Each element is computed on its own (no reduction); elements in the
+// common range take a branch-free path that runs in vector lanes
+// (nn/kernels/exp_array_*.cc, one per instruction set, chosen like the
+// network kernel by nn/kernel.h's ActiveNnKernel) and that leaves to the
+// scalar Exp the few elements whose rounding it cannot be sure of
+// (kernels/exp_array_body.h). Checked bit for bit against Exp in
+// exp_array_test.cc, and on all 2^32 floats by exp_array_exhaustive.cc.
 #ifndef QPOLE_NN_EXP_ARRAY_H_
 #define QPOLE_NN_EXP_ARRAY_H_
 

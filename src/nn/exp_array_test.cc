@@ -1,12 +1,14 @@
 // ExpArray against the scalar qpole::Exp, bit for bit, on every kernel this
 // CPU runs: over 10^7 inputs (uniform in the softmax range and the whole
 // float range, and random bit patterns: NaN, infinities, subnormals), the
-// edges of the vector path's range, every length of a partial block, and
-// in place.
+// inputs whose rounding the vector path leaves to the scalar Exp, the edges
+// of the vector path's range, every length of a partial block, and in
+// place. (exp_array_exhaustive, run by hand, checks all 2^32 floats.)
 #include "nn/exp_array.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -17,6 +19,7 @@
 #include "core/portable_math.h"
 #include "core/random.h"
 #include "nn/kernel.h"
+#include "nn/kernels/exp_array_body.h"
 
 namespace qpole {
 namespace {
@@ -79,6 +82,31 @@ TEST(ExpArray, SameBitsAsExpOnTenMillionInputs) {
   }
   ASSERT_GE(x.size(), 10000000u);
   ExpectSameBits(x, "random inputs");
+}
+
+// The vector path's double e^x stays within 64 ulps of the double Exp (its
+// midpoint margin, 2^12 ulps, assumes far less than that margin), and the inputs it finds too near a
+// float midpoint, which take the scalar Exp, come out right too. Every
+// 61st float in [-30, 30]: about 2 x 10^7 inputs.
+TEST(ExpArray, VectorPathErrorAndTheInputsItLeavesToExp) {
+  const uint32_t lo = std::bit_cast<uint32_t>(-30.0f), hi = std::bit_cast<uint32_t>(30.0f);
+  std::vector<float> x, doubt;
+  for (uint32_t b = lo; b > 0x80000000u; b -= 61) x.push_back(std::bit_cast<float>(b));
+  for (uint32_t b = 0; b <= hi; b += 61) x.push_back(std::bit_cast<float>(b));
+  int64_t worst = 0;
+  for (float v : x) {
+    bool near = false;
+    const double fast = internal::exp_float::Exp(static_cast<double>(v), &near);
+    const double exact = Exp(static_cast<double>(v));
+    const int64_t ulps = std::bit_cast<int64_t>(fast) - std::bit_cast<int64_t>(exact);
+    worst = std::max(worst, ulps < 0 ? -ulps : ulps);
+    if (near) doubt.push_back(v);
+  }
+  EXPECT_LE(worst, 64) << "the vector path's error exceeds its midpoint margin's assumption";
+  // About 2 x 2^12 / 2^29 of the inputs: some hundreds.
+  EXPECT_GT(doubt.size(), 100u);
+  EXPECT_LT(doubt.size(), 2000u);
+  ExpectSameBits(doubt, "inputs near a float midpoint");
 }
 
 TEST(ExpArray, SameBitsAtTheEdges) {
