@@ -17,6 +17,8 @@
 #ifndef QPOLE_CORE_PORTABLE_MATH_H_
 #define QPOLE_CORE_PORTABLE_MATH_H_
 
+#include <cstddef>
+
 namespace qpole {
 
 // e^x. +inf for x > 709.78..., +0 for x < -745.13..., NaN for NaN;
@@ -34,6 +36,12 @@ inline float Log(float x) { return static_cast<float>(Log(static_cast<double>(x)
 // priorities and importance weights, not a replacement for a correctly
 // rounded pow. REQUIRES: x > 0.
 inline double Pow(double x, double y) { return Exp(y * Log(x)); }
+
+// out[k] = Pow(x[k], y) for k < n, the same bits, computed side by side
+// without branches for the usual inputs (x[k] positive, normal and finite,
+// y log x[k] in Exp's range without special cases); the rest through Pow.
+// x and out may be the same array. REQUIRES: x[k] > 0.
+void PowArray(const double* x, double y, std::ptrdiff_t n, double* out);
 
 }  // namespace qpole
 

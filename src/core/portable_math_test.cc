@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <vector>
 
 #include "core/random.h"
 
@@ -98,6 +99,41 @@ TEST(PortableMathTest, SpecialValues) {
   EXPECT_EQ(Log(2.0), std::log(2.0));
   EXPECT_EQ(Exp(1.0f), std::exp(1.0f));
   EXPECT_EQ(Log(10.0f), std::log(10.0f));
+}
+
+// PowArray is Pow, bit for bit: priorities' and importance weights' ranges,
+// every exponent of x (subnormal, huge: the scalar fallback), results that
+// overflow or underflow, special x values, and odd lengths, in place.
+TEST(PortableMathTest, PowArrayEqualsPow) {
+  Pcg64 rng(21);
+  std::vector<double> x;
+  for (int i = 0; i < 20000; ++i) x.push_back(rng.Uniform(1e-6, 50.0));
+  for (int i = 0; i < 20000; ++i) x.push_back(1.0 + rng.Uniform(0.0, 1e4));
+  for (int i = 0; i < 20000; ++i) {
+    const uint64_t bits = rng.NextUint64() & 0x7FFFFFFFFFFFFFFFull;  // positive
+    x.push_back(std::bit_cast<double>(bits));
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  for (double v : {0.0, -0.0, -1.0, inf, std::numeric_limits<double>::quiet_NaN(),
+                   std::numeric_limits<double>::denorm_min(),
+                   std::numeric_limits<double>::min(), std::numeric_limits<double>::max()}) {
+    x.push_back(v);
+  }
+  for (double y : {0.6, 0.5, 1.0, -0.4, -1.0, 0.0, 300.0, -300.0}) {
+    for (size_t n : {x.size(), size_t{1}, size_t{17}}) {
+      std::vector<double> out(x.begin(), x.begin() + static_cast<std::ptrdiff_t>(n));
+      PowArray(out.data(), y, static_cast<std::ptrdiff_t>(n), out.data());
+      int64_t bad = 0;
+      for (size_t k = 0; k < n; ++k) {
+        const double want = Pow(x[k], y);
+        if (std::bit_cast<uint64_t>(out[k]) != std::bit_cast<uint64_t>(want) &&
+            bad++ == 0) {
+          ADD_FAILURE() << "y " << y << " x " << x[k] << ": " << out[k] << " vs " << want;
+        }
+      }
+      EXPECT_EQ(bad, 0) << "y " << y << " n " << n;
+    }
+  }
 }
 
 // FNV-1a over the bits of Exp and Log on 10^5 fixed inputs. The constants

@@ -194,7 +194,9 @@ TEST(Pcg64Test, FillNormalFollowsThePolarRecurrence) {
     EXPECT_EQ(rng.GetState().state_lo, ref.GetState().state_lo) << n;
     EXPECT_EQ(rng.GetState().state_hi, ref.GetState().state_hi) << n;
     EXPECT_EQ(rng.GetState().has_normal, n % 2 == 1) << n;
-    if (n % 2 == 1) EXPECT_EQ(rng.Normal(), want[n]) << n;
+    if (n % 2 == 1) {
+      EXPECT_EQ(rng.Normal(), want[n]) << n;
+    }
   }
 }
 

@@ -231,24 +231,29 @@ void PrioritizedReplay::Sample(int batch_size, Pcg64& rng,
   for (int i = 0; i < batch_size; ++i) {
     const size_t slot = slots_[i];
     ring_.CopyTo(slot, i, out);
-    // (N P(i))^-beta / (N P_min)^-beta = (p_i / p_min)^-beta.
-    out->weights[i] =
-        static_cast<float>(Pow(tree_.Get(slot) / p_min, -beta_));
+    masses_[i] = tree_.Get(slot) / p_min;
   }
+  // (N P(i))^-beta / (N P_min)^-beta = (p_i / p_min)^-beta.
+  PowArray(masses_.data(), -beta_, batch_size, masses_.data());
+  for (int i = 0; i < batch_size; ++i) out->weights[i] = static_cast<float>(masses_[i]);
 }
 
 void PrioritizedReplay::UpdatePriorities(std::span<const int64_t> indices,
                                          std::span<const float> td_errors) {
   QPOLE_CHECK_EQ(indices.size(), td_errors.size());
-  for (size_t k = 0; k < indices.size(); ++k) {
+  const size_t n = indices.size();
+  update_slots_.resize(n);
+  update_p_.resize(n);
+  for (size_t k = 0; k < n; ++k) {
     QPOLE_CHECK(indices[k] >= 0 &&
                 static_cast<size_t>(indices[k]) < ring_.size());
     QPOLE_CHECK(std::isfinite(td_errors[k]));
-    const double p = Pow(
-        std::abs(static_cast<double>(td_errors[k])) + epsilon_, alpha_);
-    tree_.Set(static_cast<size_t>(indices[k]), p);
-    max_priority_ = std::max(max_priority_, p);
+    update_slots_[k] = static_cast<size_t>(indices[k]);
+    update_p_[k] = std::abs(static_cast<double>(td_errors[k])) + epsilon_;
   }
+  PowArray(update_p_.data(), alpha_, static_cast<std::ptrdiff_t>(n), update_p_.data());
+  tree_.SetMany(update_slots_.data(), update_p_.data(), n);
+  for (size_t k = 0; k < n; ++k) max_priority_ = std::max(max_priority_, update_p_[k]);
 }
 
 void PrioritizedReplay::set_beta(double beta) {

@@ -224,6 +224,8 @@ class PrioritizedReplay final : public ReplayBuffer {
   // Sample's scratch (one sampler per buffer, as everywhere in qpole).
   mutable std::vector<double> masses_;
   mutable std::vector<size_t> slots_;
+  std::vector<size_t> update_slots_;  // UpdatePriorities' slots and priorities
+  std::vector<double> update_p_;
 };
 
 }  // namespace qpole

@@ -295,6 +295,43 @@ TEST(SumTreeTest, FindManyEqualsFind) {
   }
 }
 
+// SetMany leaves every node (sums, minima, so Total, Min, Find) as the same
+// Set calls in order do: repeated leaves (the last value wins), zeros,
+// counts of 0, 1 and 64.
+TEST(SumTreeTest, SetManyEqualsSetInOrder) {
+  for (size_t n : {1, 7, 64, 1000}) {
+    SumTree one(n), many(n);
+    uint64_t state = 7 + n;
+    auto next = [&state] {
+      state = state * 6364136223846793005ull + 1442695040888963407ull;
+      return state >> 11;
+    };
+    for (size_t i = 0; i < n; ++i) {
+      one.Set(i, 1.0);
+      many.Set(i, 1.0);
+    }
+    for (size_t count : {0, 1, 64, 64}) {
+      std::vector<size_t> slot(count);
+      std::vector<double> p(count);
+      for (size_t c = 0; c < count; ++c) {
+        slot[c] = c > 0 && next() % 4 == 0 ? slot[c - 1] : next() % n;  // repeats
+        p[c] = next() % 9 == 0 ? 0.0 : static_cast<double>(next() % 1000) * 1e-3 + 1e-4;
+        one.Set(slot[c], p[c]);
+      }
+      many.SetMany(slot.data(), p.data(), count);
+      for (size_t i = 0; i < n; ++i) ASSERT_EQ(many.Get(i), one.Get(i)) << "n " << n;
+      ASSERT_EQ(many.Total(), one.Total()) << "n " << n << " count " << count;
+      ASSERT_EQ(many.Min(), one.Min()) << "n " << n << " count " << count;
+      if (one.Total() > 0.0) {
+        for (int k = 0; k <= 50; ++k) {
+          const double mass = one.Total() * k / 50.0;
+          ASSERT_EQ(many.Find(mass), one.Find(mass)) << "n " << n << " k " << k;
+        }
+      }
+    }
+  }
+}
+
 // Sets the priorities of slots 0..n-1 so that, with alpha = 1 and
 // epsilon = 0.5, p_i = td[i] + 0.5.
 void SetPriorities(ReplayBuffer& buffer, const std::vector<float>& td) {

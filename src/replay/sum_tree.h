@@ -46,6 +46,31 @@ class SumTree {
     }
   }
 
+  // Set(i[c], p[c]) for c < count, in order (a repeated leaf keeps its last
+  // value): the leaves first, then their ancestors level by level, each
+  // recomputed once its children are final. The nodes end as count Set
+  // calls leave them (each is left + right of its final children), but
+  // the recomputations of one level are independent, not a chain through
+  // the shared upper nodes. REQUIRES: as Set, for every pair.
+  void SetMany(const size_t* i, const double* p, size_t count) {
+    path_.resize(count);
+    for (size_t c = 0; c < count; ++c) {
+      QPOLE_CHECK_LT(i[c], n_);
+      QPOLE_CHECK(p[c] >= 0.0 && std::isfinite(p[c]));
+      const size_t j = leaves_ + i[c];
+      sum_[j] = p[c];
+      min_[j] = p[c] > 0.0 ? p[c] : kInf;
+      path_[c] = j;
+    }
+    for (size_t level = 1; level < leaves_; level *= 2) {
+      for (size_t c = 0; c < count; ++c) {
+        const size_t j = path_[c] /= 2;
+        sum_[j] = sum_[2 * j] + sum_[2 * j + 1];
+        min_[j] = std::min(min_[2 * j], min_[2 * j + 1]);
+      }
+    }
+  }
+
   // Leaf i's value. REQUIRES: i < size().
   double Get(size_t i) const {
     QPOLE_CHECK_LT(i, n_);
@@ -104,6 +129,7 @@ class SumTree {
   size_t leaves_ = 1;  // n rounded up to a power of two
   std::vector<double> sum_;  // 1-based heap layout; leaves at [leaves_, 2 leaves_)
   std::vector<double> min_;  // same layout; empty leaves are +inf
+  std::vector<size_t> path_;  // SetMany's current node per pair
 };
 
 }  // namespace qpole
