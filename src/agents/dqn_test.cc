@@ -15,6 +15,7 @@
 #include "core/io.h"
 
 #include "core/error.h"
+#include "core/error_testing.h"
 
 namespace qpole {
 namespace {
@@ -248,17 +249,14 @@ TEST(DqnConfig, ValidationNamesKeys) {
     DqnConfig d;
     Schema t;
     Describe(d, t);
-    try {
+    return ErrorOf([&] {
       for (size_t a = 0, b; a < set.size(); a = b + 1) {
         b = set.find(';', a);
         if (b == std::string::npos) b = set.size();
         t.SetAssignment(set.substr(a, b - a));
       }
       t.Validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    });
   };
   EXPECT_NE(message("dqn.batch_size=6000").find("'dqn.batch_size' = 6000 exceeds"), std::string::npos);
   EXPECT_NE(message("dqn.hidden=[24, 0]").find("dqn.hidden[1]"), std::string::npos);
@@ -458,13 +456,10 @@ TEST(DqnConfig, ValidationOfPrioritizedAndNStepKeys) {
     DqnConfig d;
     Schema t;
     Describe(d, t);
-    try {
+    return ErrorOf([&] {
       t.SetAssignment(set);
       t.Validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    });
   };
   EXPECT_NE(message("dqn.per_alpha=1.5").find("key 'dqn.per_alpha': 1.5 is out of range"), std::string::npos);
   EXPECT_NE(message("dqn.per_beta_start=-0.1").find("'dqn.per_beta_start'"), std::string::npos);

@@ -10,6 +10,7 @@
 
 #include "agents/dqn.h"
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 
 namespace qpole {
@@ -121,15 +122,13 @@ TEST(Rainbow, PreviousFormatCheckpointIsRefusedNamingBothVersions) {
       ReadChecksummedFile(dir / "ckpt.bin", "QPOLEDQN", 3);
   WriteChecksummedFile(dir / "old.bin", "QPOLEDQN", 2, payload);
   for (int k = 0; k < 2; ++k) {
-    try {
+    const std::string m = ErrorOf([&] {
       if (k == 0) LoadDqnPolicy(dir / "old.bin", PolicyChoice::kKept);
       if (k == 1) DqnTrainer::Resume(c, {}, 1, dir / "old.bin");
-      FAIL() << "a version-2 checkpoint was accepted";
-    } catch (const Error& e) {
-      const std::string m = e.what();
-      EXPECT_NE(m.find("version 2"), std::string::npos) << m;
-      EXPECT_NE(m.find("version 3"), std::string::npos) << m;
-    }
+    });
+    ASSERT_FALSE(m.empty()) << "a version-2 checkpoint was accepted";
+    EXPECT_NE(m.find("version 2"), std::string::npos) << m;
+    EXPECT_NE(m.find("version 3"), std::string::npos) << m;
   }
 }
 

@@ -210,21 +210,13 @@ TEST(Schema, CrossFieldErrorsSayWhereTheirKeysWereSet) {
     }
   });
   s.ApplyToml("[algo]\nalpha = 0.5\n\nlows = [3, 1]\n", "c.toml");
-  try {
-    s.Validate();
-    FAIL() << "no error";
-  } catch (const Error& err) {
-    EXPECT_EQ(std::string(err.what()).rfind("c.toml:4, c.toml:2: key 'algo.lows'", 0), 0u)
-        << err.what();
-  }
+  std::string msg = ErrorOf([&] { s.Validate(); });
+  ASSERT_FALSE(msg.empty()) << "no error";
+  EXPECT_EQ(msg.rfind("c.toml:4, c.toml:2: key 'algo.lows'", 0), 0u) << msg;
   s.SetAssignment("algo.lows=[5, 1]");
-  try {
-    s.Validate();
-    FAIL() << "no error";
-  } catch (const Error& err) {
-    EXPECT_EQ(std::string(err.what()).rfind("--set algo.lows=[5, 1], c.toml:2: ", 0), 0u)
-        << err.what();
-  }
+  msg = ErrorOf([&] { s.Validate(); });
+  ASSERT_FALSE(msg.empty()) << "no error";
+  EXPECT_EQ(msg.rfind("--set algo.lows=[5, 1], c.toml:2: ", 0), 0u) << msg;
 }
 
 TEST(Schema, HelpListsEveryKeyWithDefault) {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 
 namespace qpole {
 namespace {
@@ -21,23 +22,19 @@ TEST(CsvTest, BadOrMissingCellsAreNanOrAnErrorNamingRowAndColumn) {
   const auto c = ReadCsvColumns(text, {"y"}, "t.csv");
   ASSERT_EQ(c[0].size(), 4u);
   for (double v : c[0]) EXPECT_TRUE(std::isnan(v));
-  try {
+  const std::string msg = ErrorOf([&] {
     ReadCsvColumns(text, {"x", "y"}, "t.csv", CsvCells::kStrict);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "t.csv: row 1, column 'y': not a number");
-  }
+  });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_EQ(msg, "t.csv: row 1, column 'y': not a number");
 }
 
 TEST(CsvTest, NoHeaderOrMissingColumnIsAnError) {
   EXPECT_THROW(ReadCsvColumns("", {"a"}, "t.csv"), Error);
   EXPECT_THROW(ReadCsvColumns("a,b", {"a"}, "t.csv"), Error);
-  try {
-    ReadCsvColumns("a,b\n1,2\n", {"c"}, "t.csv");
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(), "t.csv: no 'c' column");
-  }
+  const std::string msg = ErrorOf([] { ReadCsvColumns("a,b\n1,2\n", {"c"}, "t.csv"); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_EQ(msg, "t.csv: no 'c' column");
   EXPECT_TRUE(ReadCsvColumns("a\n", {"a"}, "t.csv")[0].empty());
 }
 

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "core/error_testing.h"
+
 namespace qpole {
 namespace {
 
@@ -44,14 +46,10 @@ class IoTest : public ::testing::Test {
   void ExpectRejected(const fs::path& p, const std::string& needle,
                       std::string_view magic = "QPOLETST",
                       uint32_t version = 3) {
-    try {
-      ReadChecksummedFile(p, magic, version);
-      ADD_FAILURE() << "accepted a damaged file, expected '" << needle << "'";
-    } catch (const Error& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
-      EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-    }
+    const std::string msg = ErrorOf([&] { ReadChecksummedFile(p, magic, version); });
+    EXPECT_FALSE(msg.empty()) << "accepted a damaged file, expected '" << needle << "'";
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
   }
 
   fs::path dir_;
@@ -67,23 +65,17 @@ TEST_F(IoTest, AtomicWriteLeavesOnlyTheTarget) {
 
 TEST_F(IoTest, AtomicWriteFailureLeavesNothingAndNamesThePath) {
   const fs::path p = dir_ / "missing_dir" / "out.txt";
-  try {
-    WriteFileAtomic(p, "x");
-    ADD_FAILURE() << "wrote into a missing directory";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { WriteFileAtomic(p, "x"); });
+  EXPECT_FALSE(msg.empty()) << "wrote into a missing directory";
+  EXPECT_NE(msg.find(p.string()), std::string::npos);
   EXPECT_TRUE(Entries().empty());
 }
 
 TEST_F(IoTest, ReadFileErrorsNameThePath) {
   EXPECT_THROW(ReadFile(dir_ / "nope"), Error);
-  try {
-    ReadFile(dir_);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("directory"), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { ReadFile(dir_); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("directory"), std::string::npos);
 }
 
 TEST(Crc32cTest, KnownValues) {
@@ -209,14 +201,9 @@ TEST(BinaryWriterTest, RngStateWrittenWithoutMemoryContents) {
   std::string bad = b;
   bad[32] = 7;
   BinaryReader rb(bad, "rng");
-  try {
-    rb.Get<Pcg64::State>();
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("rng: corrupt (flag byte 7)"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string msg = ErrorOf([&] { rb.Get<Pcg64::State>(); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("rng: corrupt (flag byte 7)"), std::string::npos) << msg;
 }
 
 TEST(BinaryWriterTest, LittleEndianOnDisk) {
@@ -243,12 +230,9 @@ TEST(BinaryReaderTest, HugeCountsRejectedBeforeAllocating) {
   }
   {
     BinaryReader r(w.buffer(), "blob");
-    try {
-      r.GetVector<double>(4);
-      ADD_FAILURE();
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("blob: corrupt"), std::string::npos);
-    }
+    const std::string msg = ErrorOf([&] { r.GetVector<double>(4); });
+    EXPECT_FALSE(msg.empty());
+    EXPECT_NE(msg.find("blob: corrupt"), std::string::npos);
   }
   BinaryWriter e;
   e.PutArray<float>(nullptr, 0);
@@ -286,12 +270,9 @@ TEST_F(IoTest, AtomicWriteFsyncFailureLeaksNothing) {
   internal::fsync_for_io = failing_fsync;
   const int before = OpenDescriptors();
   for (int i = 0; i < 20; ++i) {
-    try {
-      WriteFileAtomic(p, "contents");
-      ADD_FAILURE() << "fsync failure ignored";
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos);
-    }
+    const std::string msg = ErrorOf([&] { WriteFileAtomic(p, "contents"); });
+    EXPECT_FALSE(msg.empty()) << "fsync failure ignored";
+    EXPECT_NE(msg.find(p.string()), std::string::npos);
   }
   internal::fsync_for_io = saved;
   EXPECT_EQ(OpenDescriptors(), before);
@@ -338,12 +319,9 @@ TEST_F(IoTest, AtomicWriteRemovesTempFilesOfDeadProcesses) {
 
 TEST_F(IoTest, MissingCheckpointNamesThePath) {
   const fs::path p = dir_ / "absent.bin";
-  try {
-    ReadChecksummedFile(p, "QPOLETST", 3);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(p.string()), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { ReadChecksummedFile(p, "QPOLETST", 3); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_NE(msg.find(p.string()), std::string::npos);
 }
 
 TEST(BinaryReaderTest, CorruptVectorLengthRejected) {
@@ -351,12 +329,9 @@ TEST(BinaryReaderTest, CorruptVectorLengthRejected) {
   w.Put<uint64_t>(uint64_t{1} << 60);  // claims 2^60 doubles
   w.Put<double>(1.0);
   BinaryReader r(w.buffer(), "blob");
-  try {
-    r.GetVector<double>();
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("blob: corrupt"), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { r.GetVector<double>(); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("blob: corrupt"), std::string::npos);
 }
 
 // An empty vector's data() may be null, and memcpy with a null pointer is

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 
 namespace qpole {
 namespace {
@@ -292,14 +293,10 @@ TEST(CartPoleStepTest, ObservationIsFloat32CastOfState) {
 // the value.
 void ExpectRejected(const CartPoleConfig& config, const std::string& field,
                     const std::string& value) {
-  try {
-    Validate(config);
-    ADD_FAILURE() << field << " = " << value << " was accepted";
-  } catch (const Error& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(field), std::string::npos) << msg;
-    EXPECT_NE(msg.find(value), std::string::npos) << msg;
-  }
+  const std::string msg = ErrorOf([&] { Validate(config); });
+  EXPECT_FALSE(msg.empty()) << field << " = " << value << " was accepted";
+  EXPECT_NE(msg.find(field), std::string::npos) << msg;
+  EXPECT_NE(msg.find(value), std::string::npos) << msg;
   EXPECT_THROW(CartPole{config}, Error) << field;
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 #include "env/cartpole.h"
 
@@ -126,14 +127,10 @@ class GoldenModifiedTest : public ::testing::Test {
   }
   void ExpectParseError(const std::string& text, const std::string& needle) {
     const fs::path p = Write(text);
-    try {
-      VerifyGoldenFile(p);
-      ADD_FAILURE() << "accepted a malformed file; expected '" << needle << "'";
-    } catch (const Error& e) {
-      const std::string msg = e.what();
-      EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
-      EXPECT_NE(msg.find(needle), std::string::npos) << msg;
-    }
+    const std::string msg = ErrorOf([&] { VerifyGoldenFile(p); });
+    EXPECT_FALSE(msg.empty()) << "accepted a malformed file; expected '" << needle << "'";
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
   }
 
   fs::path dir_;
@@ -283,13 +280,9 @@ TEST_F(GoldenModifiedTest, RefusesToCheckNothingAndUnknownFields) {
 }
 
 TEST(GoldenVerifierTest, MissingFileNamesIt) {
-  try {
-    VerifyGoldenFile("/nonexistent/golden.json");
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/golden.json"),
-              std::string::npos);
-  }
+  const std::string msg = ErrorOf([] { VerifyGoldenFile("/nonexistent/golden.json"); });
+  EXPECT_FALSE(msg.empty()) << "no error";
+  EXPECT_NE(msg.find("/nonexistent/golden.json"), std::string::npos);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 
 namespace qpole {
 namespace {
@@ -90,12 +91,9 @@ TEST(VectorCartPoleTest, RejectsBadActionsAndStepBeforeReset) {
   EXPECT_THROW(vec.Step(actions, obs.data(), r.data(), te, tr), Error);
   vec.Reset(uint64_t{0}, obs.data());
   int64_t bad[2] = {1, 2};
-  try {
-    vec.Step(bad, obs.data(), r.data(), te, tr);
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("actions[1] = 2"), std::string::npos) << e.what();
-  }
+  const std::string msg = ErrorOf([&] { vec.Step(bad, obs.data(), r.data(), te, tr); });
+  ASSERT_FALSE(msg.empty()) << "no error";
+  EXPECT_NE(msg.find("actions[1] = 2"), std::string::npos) << msg;
   EXPECT_THROW(VectorCartPole(0, CartPoleConfig{}), Error);
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 
 namespace qpole {
@@ -233,12 +234,9 @@ TEST(EvalCurveTest, ReadsEvalCsvAndRefusesMalformedFiles) {
   EXPECT_DOUBLE_EQ(EvalCurveAuc(c), 260.75);
   EXPECT_TRUE(std::isnan(EvalCurveAuc(EvalCurve{})));
   WriteFileAtomic(file, "env_steps,episodes,eval_mean,eval_std\n500,10,x,3\n");
-  try {
-    ReadEvalCurve(file);
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("malformed row '500,10,x,3'"), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { ReadEvalCurve(file); });
+  EXPECT_FALSE(msg.empty()) << "no error";
+  EXPECT_NE(msg.find("malformed row '500,10,x,3'"), std::string::npos);
   WriteFileAtomic(file, "steps,mean\n1,2\n");
   EXPECT_THROW(ReadEvalCurve(file), Error);
   fs::remove(file);

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 
 namespace qpole {
@@ -104,13 +105,9 @@ TEST_F(ReproduceTest, SeedsAndOnly) {
   EXPECT_EQ(r.studies[0].sweep.trained, 6u);
   EXPECT_FALSE(fs::exists(dir_ / "out/first"));
   o.only = {"third"};
-  try {
-    RunReproduction(o);
-    ADD_FAILURE() << "no error for an unknown study";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("no study named 'third'"), std::string::npos)
-        << e.what();
-  }
+  const std::string msg = ErrorOf([&] { RunReproduction(o); });
+  EXPECT_FALSE(msg.empty()) << "no error for an unknown study";
+  EXPECT_NE(msg.find("no study named 'third'"), std::string::npos) << msg;
 }
 
 TEST_F(ReproduceTest, RefusesBadInputBeforeRunningAnything) {

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 #include "nn/mlp.h"
 #include "replay/replay_buffer.h"
@@ -76,12 +77,7 @@ class RunTest : public ::testing::Test {
     return TrainRun(bound, opt);
   }
   std::string ResumeError(const std::string& name, std::vector<std::string> sets) {
-    try {
-      Resume(name, std::move(sets));
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
+    return ErrorOf([&] { Resume(name, std::move(sets)); });
   }
 
   static inline int episodes_left_ = 0;
@@ -183,13 +179,10 @@ TEST(EpisodeRows, ReadsReturnAndStepsAndRefusesShortRows) {
   EXPECT_EQ(rows[1].ret, 9.5);
   EXPECT_EQ(rows[1].total_steps, 30);
   EXPECT_EQ(rows[1].text, "2,9.5,9,0.9,1,0,30\n");
-  try {
-    ParseEpisodeRows(h + "1,21,21,1,1,0,21\n2,9.5\n", 5, "e.csv");
-    ADD_FAILURE() << "a short row was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'e.csv' row 2 (line 3): 2 cells"), std::string::npos)
-        << e.what();
-  }
+  const std::string msg =
+      ErrorOf([&] { ParseEpisodeRows(h + "1,21,21,1,1,0,21\n2,9.5\n", 5, "e.csv"); });
+  EXPECT_FALSE(msg.empty()) << "a short row was accepted";
+  EXPECT_NE(msg.find("'e.csv' row 2 (line 3): 2 cells"), std::string::npos) << msg;
 }
 
 TEST_F(RunTest, ResumeMayChangeBudgetAndOutputKeys) {
@@ -211,16 +204,14 @@ TEST_F(RunTest, ResumeMayChangeBudgetAndOutputKeys) {
 
 TEST_F(RunTest, UncappedEpisodesAreRefusedBeforeAnythingIsWritten) {
   BoundRunConfig bound;
-  try {
-    bound.Load(Config("tabular"), {"env.max_episode_steps=0"});
-    ADD_FAILURE() << "accepted env.max_episode_steps = 0";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--set env.max_episode_steps=0: key "
-                                         "'env.max_episode_steps': 0 is out of range; allowed: "
-                                         "an integer >= 1"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string msg =
+      ErrorOf([&] { bound.Load(Config("tabular"), {"env.max_episode_steps=0"}); });
+  EXPECT_FALSE(msg.empty()) << "accepted env.max_episode_steps = 0";
+  EXPECT_NE(msg.find("--set env.max_episode_steps=0: key "
+                     "'env.max_episode_steps': 0 is out of range; allowed: "
+                     "an integer >= 1"),
+            std::string::npos)
+      << msg;
   // A caller that fills the RunConfig itself is refused by TrainRun.
   BoundRunConfig direct;
   direct.Load(Config("tabular"), {});
@@ -290,15 +281,13 @@ TEST(EvalCsv, ParsesAndRefusesMalformedRows) {
   EXPECT_THROW(ParseEvalCsv("env_steps,episodes,eval_mean,eval_std\n100,7,x,3\n"), Error);
   EXPECT_THROW(ParseEvalCsv("env_steps,episodes,eval_mean,eval_std\n100,7\n"), Error);
   EXPECT_THROW(ParseEvalCsv("env_steps,mean\n1,2\n"), Error);
-  try {
+  const std::string msg = ErrorOf([] {
     ParseEvalCsv("env_steps,episodes,eval_mean,eval_std\n100,7,21.5,3\n200,12,5e999,0\n",
                  "run/eval.csv");
-    ADD_FAILURE() << "an out-of-range cell was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'run/eval.csv' row 2 (line 3), column 'eval_mean'"),
-              std::string::npos)
-        << e.what();
-  }
+  });
+  EXPECT_FALSE(msg.empty()) << "an out-of-range cell was accepted";
+  EXPECT_NE(msg.find("'run/eval.csv' row 2 (line 3), column 'eval_mean'"), std::string::npos)
+      << msg;
 }
 
 // --- every numeric key refuses inf and nan -----------------------------------
@@ -316,11 +305,7 @@ TEST(RunConfigKeys, EveryNumericKeyRefusesNonFiniteValues) {
         const size_t comma = v.find(',');
         text = "[" + text + (comma == std::string::npos ? "]" : v.substr(comma));
       }
-      try {
-        s.SetFromText(key, text);
-        ADD_FAILURE() << key << " accepted " << text;
-      } catch (const Error&) {
-      }
+      EXPECT_THROW(s.SetFromText(key, text), Error) << key << " accepted " << text;
       EXPECT_EQ(s.ValueText(key), v) << key;
     }
     ++numeric;
@@ -340,12 +325,7 @@ class CraftedCheckpointTest : public RunTest {
     const fs::path p = dir_ / "crafted.bin";
     WriteChecksummedFile(p, "QPOLETAB", 1, w.buffer());
     BoundRunConfig bound;
-    try {
-      LoadPolicy(bound.config(), p);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
+    return ErrorOf([&] { LoadPolicy(bound.config(), p); });
   }
   std::string LoadDqn(const std::function<void(BinaryWriter&)>& fill) {
     BinaryWriter w;
@@ -354,12 +334,7 @@ class CraftedCheckpointTest : public RunTest {
     WriteChecksummedFile(p, "QPOLEDQN", DqnVersion(), w.buffer());
     BoundRunConfig bound;
     bound.config().algo = "dqn";
-    try {
-      LoadPolicy(bound.config(), p);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "";
+    return ErrorOf([&] { LoadPolicy(bound.config(), p); });
   }
   static void Shape(BinaryWriter& w, std::vector<int64_t> bins) {
     w.PutVector(bins);
@@ -510,15 +485,12 @@ TEST(MlpLoad, RefusesAnotherShapeWhenOneIsRequired) {
   BinaryReader any(w.buffer(), "net");
   EXPECT_EQ(Mlp<float>::Load(any).layer_sizes(), (std::vector<int>{4, 8, 1}));
   BinaryReader two(w.buffer(), "net");
-  try {
-    Mlp<float>::Load(two, 4, 2);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("net: network has 4 inputs and 1 outputs, "
-                                         "expected 4 and 2"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string msg = ErrorOf([&] { Mlp<float>::Load(two, 4, 2); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("net: network has 4 inputs and 1 outputs, "
+                     "expected 4 and 2"),
+            std::string::npos)
+      << msg;
 }
 
 // Replay state with an action outside CartPole's two, or a non-finite reward.
@@ -538,14 +510,9 @@ TEST(ReplayLoad, RefusesImpossibleTransitions) {
   std::memcpy(bad.data() + actions + 4, &five, 4);
   UniformReplay target(8, 4);
   BinaryReader r(bad, "replay");
-  try {
-    target.Load(r);
-    ADD_FAILURE() << "accepted action 5";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("corrupt replay buffer (transition 1)"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string msg = ErrorOf([&] { target.Load(r); });
+  EXPECT_FALSE(msg.empty()) << "accepted action 5";
+  EXPECT_NE(msg.find("corrupt replay buffer (transition 1)"), std::string::npos) << msg;
   BinaryReader ok(good, "replay");
   target.Load(ok);
   EXPECT_EQ(target.size(), 5u);

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/random.h"
 
 namespace qpole {
@@ -40,12 +41,8 @@ class StudyTest : public ::testing::Test {
   // "FILE:LINE" of line `line` of the file LoadError writes.
   std::string At(int line) const { return (dir_ / "bad.toml").string() + ":" + std::to_string(line); }
   std::string LoadError(const std::string& text, const StudyOptions& opt = {}) {
-    try {
-      Study::Load(Write("bad.toml", text), opt);
-    } catch (const Error& e) {
-      return e.what();
-    }
-    return "(no error)";
+    const std::string msg = ErrorOf([&] { Study::Load(Write("bad.toml", text), opt); });
+    return msg.empty() ? "(no error)" : msg;
   }
 
   fs::path dir_, base_;
@@ -286,12 +283,9 @@ TEST_F(StudyTest, BadInputIsAClearError) {
   too_many.seeds = 4;
   e = LoadError(Header("seed_list = [1, 2]\n"), too_many);
   EXPECT_TRUE(has(e, "lists only 2 seeds")) << e;
-  try {
-    Study::Load(dir_ / "none.toml");
-    ADD_FAILURE();
-  } catch (const Error& err) {
-    EXPECT_TRUE(has(err.what(), "does not exist"));
-  }
+  const std::string msg = ErrorOf([&] { Study::Load(dir_ / "none.toml"); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_TRUE(has(msg, "does not exist"));
 }
 
 // Every shipped study loads, in full and in --quick mode, and its points'

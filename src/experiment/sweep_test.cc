@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
 
@@ -199,13 +200,10 @@ TEST_F(SweepTest, ADifferentStudyIsRefusedAndNothingIsTouched) {
   const std::string summary = Read(out / "summary.json");
   auto expect_refused = [&](const fs::path& file, const std::string& why) {
     Study other = Study::Load(file);
-    try {
-      Sweep(other, out, 2);
-      ADD_FAILURE() << "no error for " << file;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("holds a different study"), std::string::npos);
-      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
-    }
+    const std::string msg = ErrorOf([&] { Sweep(other, out, 2); });
+    EXPECT_FALSE(msg.empty()) << "no error for " << file;
+    EXPECT_NE(msg.find("holds a different study"), std::string::npos);
+    EXPECT_NE(msg.find(why), std::string::npos) << msg;
     EXPECT_EQ(Read(out / "study.json"), study_json);
     EXPECT_EQ(Read(out / "summary.json"), summary);
     EXPECT_EQ(std::distance(fs::directory_iterator(out / "runs"), fs::directory_iterator()), 8);
@@ -267,13 +265,10 @@ TEST_F(SweepTest, NonStudyDirectoryAndIndexOutOfRangeAreRefused) {
   EXPECT_THROW(Sweep(s, dir_ / "busy", 1), Error);
   EXPECT_EQ(Read(dir_ / "busy/notes.txt"), "mine");
   EXPECT_FALSE(fs::exists(dir_ / "busy/study.json"));
-  try {
-    Sweep(s, dir_ / "fresh", 1, 8);
-    ADD_FAILURE();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--index 8 is out of range"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("0 to 7"), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { Sweep(s, dir_ / "fresh", 1, 8); });
+  EXPECT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("--index 8 is out of range"), std::string::npos);
+  EXPECT_NE(msg.find("0 to 7"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "fresh"));
 }
 

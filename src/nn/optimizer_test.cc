@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 
 namespace qpole {
 namespace {
@@ -190,13 +191,9 @@ TEST(ClipGradientNormTest, ScalesLikeTorchClipGradNorm) {
 TEST(OptimizerConfigTest, ValidateNamesTheBadKey) {
   AdamConfig a;
   a.beta1 = 1.0;
-  try {
-    a.Validate();
-    FAIL() << "beta1 = 1 accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("adam.beta1"), std::string::npos)
-        << e.what();
-  }
+  const std::string msg = ErrorOf([&] { a.Validate(); });
+  ASSERT_FALSE(msg.empty()) << "beta1 = 1 accepted";
+  EXPECT_NE(msg.find("adam.beta1"), std::string::npos) << msg;
   a = AdamConfig{};
   a.learning_rate = -1;
   EXPECT_THROW(Adam<float>(3, a), Error);

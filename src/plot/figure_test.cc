@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 
 namespace qpole {
@@ -306,15 +307,10 @@ TEST_F(FigureTest, GnuplotFailureLeavesNoOutput) {
   const fs::path out = dir_ / "out";
   FigureOptions options;
   options.gnuplot = fake.string();
-  try {
-    WriteFigure(TwoSeriesFigure(), out, "curve", options);
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("undefined variable: boom"),
-              std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find("exit status 1"), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { WriteFigure(TwoSeriesFigure(), out, "curve", options); });
+  ASSERT_FALSE(msg.empty()) << "expected an Error";
+  EXPECT_NE(msg.find("undefined variable: boom"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("exit status 1"), std::string::npos);
   EXPECT_TRUE(fs::is_empty(out));
 }
 
@@ -337,13 +333,9 @@ TEST_F(FigureTest, FailureKeepsPreviousOutputIntact) {
 TEST_F(FigureTest, MissingGnuplotIsAClearError) {
   FigureOptions options;
   options.gnuplot = "qpole-no-such-gnuplot";
-  try {
-    WriteFigure(TwoSeriesFigure(), dir_, "curve", options);
-    FAIL() << "expected an Error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not installed"), std::string::npos)
-        << e.what();
-  }
+  const std::string msg = ErrorOf([&] { WriteFigure(TwoSeriesFigure(), dir_, "curve", options); });
+  ASSERT_FALSE(msg.empty()) << "expected an Error";
+  EXPECT_NE(msg.find("not installed"), std::string::npos) << msg;
   EXPECT_TRUE(fs::is_empty(dir_));
 }
 

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 #include "render/animation.h"
 #include "render/cartpole_frame.h"
@@ -128,12 +129,9 @@ TEST(AnimationTest, WritesHtmlSvgAndRejectsUnknownFormats) {
   const std::string svg = ReadFile(dir / "a.svg");
   EXPECT_NE(svg.find("animateTransform"), std::string::npos);
   EXPECT_NE(svg.find("EP 1  STEP 0  RETURN 0  ACTION R"), std::string::npos);
-  try {
-    WriteAnimation(eps, config, dir / "a.png");
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(".gif, .mp4, .html or .svg"), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { WriteAnimation(eps, config, dir / "a.png"); });
+  ASSERT_FALSE(msg.empty()) << "no error";
+  EXPECT_NE(msg.find(".gif, .mp4, .html or .svg"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir / "a.png"));
   if (!FindOnPath("ffmpeg").empty()) {
     WriteAnimation(eps, config, dir / "a.gif");

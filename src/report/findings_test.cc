@@ -13,6 +13,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "experiment/study.h"
 
 namespace qpole {
@@ -389,13 +390,11 @@ TEST(ParseConfigValuesTest, FlattensAndNamesTheOriginOfInvalidToml) {
   const SettingValues v = ParseConfigValues("[dqn]\nhidden = [24, 24]\n[env]\ngravity = 9.8\n");
   EXPECT_EQ(v.at("dqn.hidden").ToString(), "[24, 24]");
   EXPECT_EQ(v.at("env.gravity").ToString(), "9.8");
-  try {
-    ParseConfigValues("[dqn]\nhidden = = 3\n", "s/study.json (point p01 config)");
-    ADD_FAILURE() << "invalid TOML was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("s/study.json (point p01 config):2:", 0), 0u) << e.what();
-    EXPECT_NE(std::string(e.what()).find("invalid TOML"), std::string::npos) << e.what();
-  }
+  const std::string msg = ErrorOf(
+      [] { ParseConfigValues("[dqn]\nhidden = = 3\n", "s/study.json (point p01 config)"); });
+  EXPECT_FALSE(msg.empty()) << "invalid TOML was accepted";
+  EXPECT_EQ(msg.rfind("s/study.json (point p01 config):2:", 0), 0u) << msg;
+  EXPECT_NE(msg.find("invalid TOML"), std::string::npos) << msg;
 }
 
 TEST(LoadClaimsTest, BadInputIsAnErrorNamingFileLineAndKey) {
@@ -405,12 +404,9 @@ TEST(LoadClaimsTest, BadInputIsAnErrorNamingFileLineAndKey) {
     for (size_t at; (at = needle.find('@')) != std::string::npos;) {
       needle.replace(at, 1, f.string());
     }
-    try {
-      LoadClaims(f);
-      ADD_FAILURE() << "no error for: " << body;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    const std::string msg = ErrorOf([&] { LoadClaims(f); });
+    EXPECT_FALSE(msg.empty()) << "no error for: " << body;
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
   };
   const std::string head = "[[claim]]\nid = \"a\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"auc\"\n";
   // Unknown key.

@@ -13,6 +13,7 @@
 #include <set>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
@@ -251,14 +252,11 @@ TEST_F(StudyFiguresTest, ADamagedCurveFileNamesTheFileAndColumn) {
   text.replace(at, 14, "env_steps_mead");
   WriteFileAtomic(curve, text);
   const StudySpec& spec = *config_->Find("tab");
-  try {
-    DrawStudyFigures(d, spec, PointLabels(spec, d), *dir_ / "figures" / "tab_damaged");
-    ADD_FAILURE() << "a curve file without env_steps_mean was drawn";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("'" + curve.string() + "': no 'env_steps_mean' column"),
-              std::string::npos)
-        << e.what();
-  }
+  const std::string msg = ErrorOf(
+      [&] { DrawStudyFigures(d, spec, PointLabels(spec, d), *dir_ / "figures" / "tab_damaged"); });
+  EXPECT_FALSE(msg.empty()) << "a curve file without env_steps_mean was drawn";
+  EXPECT_NE(msg.find("'" + curve.string() + "': no 'env_steps_mean' column"), std::string::npos)
+      << msg;
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <regex>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
@@ -78,12 +79,9 @@ TEST(LoadReportConfigTest, BadInputIsAnErrorNamingFileLineAndKey) {
     for (size_t at; (at = needle.find('@')) != std::string::npos;) {
       needle.replace(at, 1, f.string());
     }
-    try {
-      LoadReportConfig(f);
-      ADD_FAILURE() << "no error for: " << body;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
+    const std::string msg = ErrorOf([&] { LoadReportConfig(f); });
+    EXPECT_FALSE(msg.empty()) << "no error for: " << body;
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
   };
   const std::string fig = "[[study]]\nname = \"a\"\n[[study.figure]]\n";  // lines 1-3
   // Bad value.

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/error_testing.h"
 #include "core/io.h"
 
 namespace qpole {
@@ -191,19 +192,13 @@ TEST(TabularTrainer, CorruptCheckpointIsDetected) {
   std::string flipped = data;
   flipped[data.size() / 2] ^= 0x10;
   WriteFileAtomic(dir / "flipped.bin", flipped);
-  try {
-    LoadTabularPolicy(dir / "flipped.bin");
-    FAIL() << "flipped byte not detected";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
-  }
+  std::string msg = ErrorOf([&] { LoadTabularPolicy(dir / "flipped.bin"); });
+  ASSERT_FALSE(msg.empty()) << "flipped byte not detected";
+  EXPECT_NE(msg.find("checksum"), std::string::npos) << msg;
   WriteFileAtomic(dir / "short.bin", data.substr(0, data.size() - 9));
-  try {
-    LoadTabularPolicy(dir / "short.bin");
-    FAIL() << "truncation not detected";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
-  }
+  msg = ErrorOf([&] { LoadTabularPolicy(dir / "short.bin"); });
+  ASSERT_FALSE(msg.empty()) << "truncation not detected";
+  EXPECT_NE(msg.find("truncated"), std::string::npos) << msg;
   EXPECT_THROW(LoadTabularPolicy(dir / "missing.bin"), Error);
 }
 
@@ -213,12 +208,9 @@ TEST(TabularConfig, CrossFieldChecksNameTheKeys) {
   Describe(c, s);
   s.SetAssignment("tabular.lows=[0, -10, -0.4, -10]");
   s.SetAssignment("tabular.highs=[0, 10, 0.4, 10]");
-  try {
-    s.Validate();
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("tabular.lows"), std::string::npos);
-  }
+  const std::string msg = ErrorOf([&] { s.Validate(); });
+  ASSERT_FALSE(msg.empty());
+  EXPECT_NE(msg.find("tabular.lows"), std::string::npos);
   EXPECT_THROW(s.SetAssignment("tabular.alpha=0"), Error);
   EXPECT_THROW(s.SetAssignment("tabular.gamma=1.5"), Error);
   EXPECT_THROW(s.SetAssignment("tabular.bins=[20, 0, 20, 50]"), Error);
