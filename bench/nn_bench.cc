@@ -241,17 +241,37 @@ void BM_PredictOneColumnBatch(benchmark::State& state) {
 }
 BENCHMARK(BM_PredictOneColumnBatch)->ComputeStatistics("min", Min);
 
+// For a benchmark's lifetime: the NN kernel `kernel` in use and the
+// benchmark labelled with its name, or the benchmark skipped when this CPU
+// cannot run it (ok() false); the kernel in use before is restored at the
+// end.
+class ForcedKernel {
+ public:
+  ForcedKernel(benchmark::State& state, NnKernel kernel)
+      : before_(ActiveNnKernel()), ok_(NnKernelSupported(kernel)) {
+    if (!ok_) {
+      state.SkipWithError("kernel not supported by this CPU");
+      return;
+    }
+    SetNnKernel(kernel);
+    state.SetLabel(std::string(NnKernelName(kernel)));
+  }
+  ~ForcedKernel() { SetNnKernel(before_); }
+  ForcedKernel(const ForcedKernel&) = delete;
+  ForcedKernel& operator=(const ForcedKernel&) = delete;
+  bool ok() const { return ok_; }
+
+ private:
+  NnKernel before_;
+  bool ok_;
+};
+
 // ExpArray on 408 softmax-range inputs (8 samples of 51 atoms), on each
 // kernel (0 generic, 1 avx2, 2 avx512); kernels this CPU cannot run are
 // skipped.
 void BM_ExpArray(benchmark::State& state) {
-  const NnKernel kernel = static_cast<NnKernel>(state.range(0));
-  if (!NnKernelSupported(kernel)) {
-    state.SkipWithError("kernel not supported by this CPU");
-    return;
-  }
-  const NnKernel before = ActiveNnKernel();
-  SetNnKernel(kernel);
+  const ForcedKernel forced(state, static_cast<NnKernel>(state.range(0)));
+  if (!forced.ok()) return;
   Pcg64 rng(13);
   std::vector<float> x(408), y(408);
   for (float& v : x) v = static_cast<float>(rng.Uniform(-20, 0));
@@ -259,9 +279,7 @@ void BM_ExpArray(benchmark::State& state) {
     ExpArray(x.data(), static_cast<std::ptrdiff_t>(x.size()), y.data());
     benchmark::DoNotOptimize(y.data());
   }
-  state.SetLabel(std::string(NnKernelName(kernel)));
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(x.size()));
-  SetNnKernel(before);
 }
 BENCHMARK(BM_ExpArray)->DenseRange(0, 2)->ComputeStatistics("min", Min);
 
@@ -269,19 +287,12 @@ BENCHMARK(BM_ExpArray)->DenseRange(0, 2)->ComputeStatistics("min", Min);
 // give the same bits. Arguments: kernel (0 generic, 1 avx2, 2 avx512),
 // hidden width. Kernels this CPU cannot run are skipped.
 void BM_DqnUpdateOnKernel(benchmark::State& state) {
-  const NnKernel kernel = static_cast<NnKernel>(state.range(0));
-  if (!NnKernelSupported(kernel)) {
-    state.SkipWithError("kernel not supported by this CPU");
-    return;
-  }
-  const NnKernel before = ActiveNnKernel();
-  SetNnKernel(kernel);
+  const ForcedKernel forced(state, static_cast<NnKernel>(state.range(0)));
+  if (!forced.ok()) return;
   const int width = static_cast<int>(state.range(1));
   UpdateFixture f({4, width, width, 2});
   for (auto _ : state) benchmark::DoNotOptimize(f.Update());
-  state.SetLabel(std::string(NnKernelName(kernel)));
   state.SetItemsProcessed(state.iterations());
-  SetNnKernel(before);
 }
 BENCHMARK(BM_DqnUpdateOnKernel)
     ->ArgsProduct({{2, 1, 0}, {24, 64, 256}})
