@@ -29,9 +29,8 @@ namespace qpole::internal {
 // e^x lies near a float rounding boundary (the midpoint of two floats).
 // Those elements (about 1 in 65,000), and those outside [kMin, kMax] (where
 // a result could be a subnormal or infinite float) or NaN, take the scalar
-// Exp. Checked against it bit for bit on every float in [kMin, kMax] (all
-// 2.1 x 10^9 of them, src/nn/exp_array_exhaustive.cc) and in
-// exp_array_test.cc.
+// Exp. Checked against it bit for bit on all 2^32 floats
+// (src/nn/exp_array_exhaustive.cc, run by hand) and in exp_array_test.cc.
 namespace exp_float {
 
 constexpr double kMin = -87.0, kMax = 88.0;  // e^x a normal float
@@ -98,17 +97,17 @@ constexpr int64_t kMidpointMargin = int64_t{1} << 12;
 
 }  // namespace exp_float
 
-// Blocks of kExpBlock elements: the branch-free path on all of them, with a
-// flag for any element it cannot round (see exp_float), then, only when the
-// flag is set, the scalar Exp for those elements; then the store (so that
-// x may be out).
-// Whether exp_float::Exp cannot round e^v (see there), v = x.
+// Whether exp_float::Exp's rounding of e^v is in doubt (near) or v is
+// outside its range (or NaN): then the scalar Exp decides.
 [[gnu::always_inline]] static inline int InDoubt(double v, bool near) {
   // | rather than ||: no branch, so that the loop runs in vector lanes.
   return static_cast<int>(near) | static_cast<int>(!(v >= exp_float::kMin)) |
          static_cast<int>(!(v <= exp_float::kMax));
 }
 
+// Blocks of kExpBlock elements: the branch-free path on all of them, with a
+// flag for any element in doubt, then, only when the flag is set, the
+// scalar Exp for those elements; then the store (so that x may be out).
 template <int kBlock>
 [[gnu::always_inline]] static inline void ExpBlock(const float* x, int m, float* out) {
   float res[kBlock];
