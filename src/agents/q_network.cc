@@ -121,11 +121,10 @@ void QNetwork::QValuesOne(std::span<const float> obs, float* q) {
     for (int a = 0; a < na; ++a) q[a] = y[a];
     return;
   }
-  for (int a = 0; a < na; ++a) {
-    float* col = y + a * nz;
-    Softmax(col, nz, col);
-    q[a] = ExpectedValue(spec_.support, static_cast<const float*>(col));
-  }
+  // Every action's block at once, as QValues does: the same bits as
+  // Softmax and ExpectedValue action by action.
+  SoftmaxBlocks(y, nz, na);
+  ExpectedValues(spec_.support, static_cast<const float*>(y), na, q);
 }
 
 void QNetwork::ResampleNoise(Pcg64& rng) {
