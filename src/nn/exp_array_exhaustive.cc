@@ -4,10 +4,12 @@
 // scalar Exp. Too slow for the test suite (about a minute on 2 cores); run
 // by hand after changing nn/kernels/exp_array_body.h or core's Exp:
 //   build/src/nn/exp_array_exhaustive [threads]
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <thread>
 #include <vector>
 

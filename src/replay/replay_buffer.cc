@@ -231,7 +231,7 @@ void PrioritizedReplay::Sample(int batch_size, Pcg64& rng,
   for (int i = 0; i < batch_size; ++i) {
     const size_t slot = slots_[i];
     ring_.CopyTo(slot, i, out);
-    masses_[i] = tree_.Get(slot) / p_min;
+    masses_[i] = tree_.Get(slot) / p_min;  // the masses are used up: reuse them
   }
   // (N P(i))^-beta / (N P_min)^-beta = (p_i / p_min)^-beta.
   PowArray(masses_.data(), -beta_, batch_size, masses_.data());

@@ -34,24 +34,14 @@ class SumTree {
 
   // Sets leaf i to p. A leaf set to 0 counts as empty: it is left out of
   // Min() and never found by Find. REQUIRES: i < size(); p >= 0, finite.
-  void Set(size_t i, double p) {
-    QPOLE_CHECK_LT(i, n_);
-    QPOLE_CHECK(p >= 0.0 && std::isfinite(p));
-    size_t j = leaves_ + i;
-    sum_[j] = p;
-    min_[j] = p > 0.0 ? p : kInf;
-    for (j /= 2; j >= 1; j /= 2) {
-      sum_[j] = sum_[2 * j] + sum_[2 * j + 1];
-      min_[j] = std::min(min_[2 * j], min_[2 * j + 1]);
-    }
-  }
+  void Set(size_t i, double p) { SetMany(&i, &p, 1); }
 
   // Set(i[c], p[c]) for c < count, in order (a repeated leaf keeps its last
   // value): the leaves first, then their ancestors level by level, each
   // recomputed once its children are final. The nodes end as count Set
-  // calls leave them (each is left + right of its final children), but
-  // the recomputations of one level are independent, not a chain through
-  // the shared upper nodes. REQUIRES: as Set, for every pair.
+  // calls one after another leave them (each is left + right of its final
+  // children), but the recomputations of one level are independent, not a
+  // chain through the shared upper nodes. REQUIRES: as Set, for every pair.
   void SetMany(const size_t* i, const double* p, size_t count) {
     path_.resize(count);
     for (size_t c = 0; c < count; ++c) {
