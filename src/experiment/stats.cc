@@ -335,11 +335,54 @@ std::vector<double> ProbabilityOfImprovementResamples(const ScoreMatrix& x,
   CheckOptions(options);
   Pcg64 rng = MakeStream(options.seed, Stream::kBootstrap, options.stream_index);
   std::vector<double> statistics(static_cast<size_t>(options.resamples));
-  std::vector<double> bx, by;
+  const size_t tasks = x.tasks(), nx = x.runs(), ny = y.runs();
+  // Per task, the distinct values of x and y together, sorted; each run's
+  // value as its rank there. A resample then needs only how many of y's draws
+  // fall at each rank: with c[r] those counts and below[r] = c[0] + ... +
+  // c[r-1], x's draw of rank r adds 2 * below[r] + c[r] to twice U. That is
+  // O(runs + distinct values) per resample instead of O(runs^2), with the
+  // same integer twice U, hence the same bits, as PoiOfBuffers.
+  std::vector<std::vector<uint32_t>> x_rank(tasks), y_rank(tasks);
+  std::vector<size_t> distinct(tasks);
+  for (size_t t = 0; t < tasks; ++t) {
+    std::vector<double> all(x.Task(t).begin(), x.Task(t).end());
+    all.insert(all.end(), y.Task(t).begin(), y.Task(t).end());
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    distinct[t] = all.size();
+    auto rank_of = [&](double v) {
+      return static_cast<uint32_t>(std::lower_bound(all.begin(), all.end(), v) - all.begin());
+    };
+    for (double v : x.Task(t)) x_rank[t].push_back(rank_of(v));
+    for (double v : y.Task(t)) y_rank[t].push_back(rank_of(v));
+  }
+  std::vector<uint32_t> x_draws(tasks * nx);
+  std::vector<uint64_t> counts;
+  std::vector<std::vector<uint64_t>> y_counts(tasks);
+  const double pairs = 2.0 * static_cast<double>(nx * ny);
   for (double& statistic : statistics) {
-    StratifiedResample(x, rng, bx);
-    StratifiedResample(y, rng, by);
-    statistic = PoiOfBuffers(bx, x.runs(), by, y.runs(), x.tasks());
+    // The draws in StratifiedResample's order: x's runs task by task, then y's.
+    for (size_t t = 0; t < tasks; ++t) {
+      for (size_t i = 0; i < nx; ++i) x_draws[t * nx + i] = x_rank[t][rng.UniformInt(nx)];
+    }
+    double sum = 0.0;
+    for (size_t t = 0; t < tasks; ++t) {
+      y_counts[t].assign(distinct[t], 0);
+      for (size_t j = 0; j < ny; ++j) ++y_counts[t][y_rank[t][rng.UniformInt(ny)]];
+    }
+    for (size_t t = 0; t < tasks; ++t) {
+      // below[r] in place: counts[r] = 2 * (y draws below rank r) + (at r).
+      counts.assign(distinct[t], 0);
+      uint64_t below = 0;
+      for (size_t r = 0; r < distinct[t]; ++r) {
+        counts[r] = 2 * below + y_counts[t][r];
+        below += y_counts[t][r];
+      }
+      uint64_t twice_u = 0;
+      for (size_t i = 0; i < nx; ++i) twice_u += counts[x_draws[t * nx + i]];
+      sum += static_cast<double>(twice_u) / pairs;
+    }
+    statistic = sum / static_cast<double>(tasks);
   }
   return statistics;
 }
@@ -534,6 +577,44 @@ double StudentTQuantile(double p, double dof) {
     }
   }
   return 0.5 * (lo + hi);
+}
+
+}  // namespace qpole
+
+namespace qpole {
+
+double NormalQuantile(double p) {
+  QPOLE_CHECK(p > 0.0 && p < 1.0);
+  // Acklam's rational approximations of the central region and the tails.
+  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02,
+                                 -2.759285104469687e+02, 1.383577518672690e+02,
+                                 -3.066479806614716e+01, 2.506628277459239e+00};
+  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02,
+                                 -1.556989798598866e+02, 6.680131188771972e+01,
+                                 -1.328068155288572e+01};
+  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01,
+                                 -2.400758277161838e+00, -2.549732539343734e+00,
+                                 4.374664141464968e+00,  2.938163982698783e+00};
+  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01,
+                                 2.445134137142996e+00, 3.754408661907416e+00};
+  constexpr double kLow = 0.02425;
+  if (p < kLow || p > 1.0 - kLow) {
+    const double q = std::sqrt(-2.0 * Log(p < kLow ? p : 1.0 - p));
+    const double x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
+                     ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
+    return p < kLow ? x : -x;
+  }
+  const double q = p - 0.5;
+  const double r = q * q;
+  return (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
+         (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
+}
+
+double PocockTypeSpending(double alpha, double t) {
+  QPOLE_CHECK(alpha > 0.0 && alpha < 1.0);
+  QPOLE_CHECK(t >= 0.0 && t <= 1.0);
+  constexpr double kEMinusOne = 1.71828182845904523536;
+  return alpha * Log(1.0 + kEMinusOne * t);
 }
 
 }  // namespace qpole

@@ -147,8 +147,10 @@ Estimate ProbabilityOfImprovementCi(const ScoreMatrix& x, const ScoreMatrix& y,
 
 // The options.resamples bootstrap statistics behind
 // ProbabilityOfImprovementCi (the same draws, in draw order), so that one set
-// of resamples can give intervals at several confidence levels.
-// REQUIRES: as for ProbabilityOfImprovementCi.
+// of resamples can give intervals at several confidence levels. Costs
+// O(runs + distinct values) per resample (counts of y's draws by rank), with
+// the same bits as pairwise counting.
+// REQUIRES: as for ProbabilityOfImprovementCi, and no NaN score.
 std::vector<double> ProbabilityOfImprovementResamples(const ScoreMatrix& x,
                                                       const ScoreMatrix& y,
                                                       const BootstrapOptions& options = {});
@@ -243,6 +245,18 @@ struct CurveBand {
 // 0 < confidence < 1.
 CurveBand MeanBand(std::span<const std::vector<double>> curves,
                    double confidence = 0.95);
+
+// Quantile p of the standard normal distribution: Acklam's rational
+// approximation (relative error below 1.2e-9), from + - * /, sqrt and qpole's
+// Log, so the same bits on every CPU. For estimates (seeds a decision would
+// need), not for verdicts. REQUIRES: 0 < p < 1.
+double NormalQuantile(double p);
+
+// Lan and DeMets (1983, "Discrete sequential boundaries for clinical
+// trials", Biometrika 70: 659-663)'s Pocock-type alpha-spending function: the
+// error rate spent by information fraction t, alpha * ln(1 + (e - 1) t), 0 at
+// t = 0 and alpha at t = 1. REQUIRES: 0 < alpha < 1, 0 <= t <= 1.
+double PocockTypeSpending(double alpha, double t);
 
 // Quantile p of Student's t distribution with `dof` degrees of freedom,
 // by bisection on the CDF (regularised incomplete beta function); accurate to

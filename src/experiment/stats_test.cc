@@ -344,6 +344,55 @@ TEST(StatsTest, ProbabilityOfImprovementResamplesGiveItsInterval) {
   EXPECT_LT(wider.upper - wider.lower, 1.0);
 }
 
+TEST(StatsTest, ProbabilityOfImprovementResamplesEqualPairwiseCountingBitForBit) {
+  // The rank-count resampler against the pairwise count on the same draws:
+  // ties, infinities (censored runs), two tasks, unequal sizes.
+  Pcg64 gen(11);
+  std::vector<std::vector<double>> xr, yr;
+  for (int i = 0; i < 13; ++i) {
+    const double v = std::floor(gen.NextDouble() * 6);
+    xr.push_back({v, i % 5 == 0 ? INFINITY : v * 2});
+  }
+  for (int i = 0; i < 9; ++i) {
+    const double v = std::floor(gen.NextDouble() * 6);
+    yr.push_back({v, i % 4 == 0 ? -INFINITY : v});
+  }
+  const ScoreMatrix x = ScoreMatrix::FromRows(xr), y = ScoreMatrix::FromRows(yr);
+  BootstrapOptions o;
+  o.resamples = 500;
+  o.seed = 3;
+  const std::vector<double> fast = ProbabilityOfImprovementResamples(x, y, o);
+  // The same draws by hand: x's runs task by task, then y's.
+  Pcg64 rng = MakeStream(o.seed, Stream::kBootstrap, o.stream_index);
+  for (int r = 0; r < o.resamples; ++r) {
+    std::vector<std::vector<double>> bx(x.runs(), std::vector<double>(2)),
+        by(y.runs(), std::vector<double>(2));
+    for (size_t t = 0; t < 2; ++t) {
+      for (size_t i = 0; i < x.runs(); ++i) bx[i][t] = x.at(rng.UniformInt(x.runs()), t);
+    }
+    for (size_t t = 0; t < 2; ++t) {
+      for (size_t i = 0; i < y.runs(); ++i) by[i][t] = y.at(rng.UniformInt(y.runs()), t);
+    }
+    const double slow =
+        ProbabilityOfImprovement(ScoreMatrix::FromRows(bx), ScoreMatrix::FromRows(by));
+    ASSERT_EQ(fast[r], slow) << "resample " << r;
+  }
+}
+
+TEST(StatsTest, NormalQuantileMatchesTables) {
+  EXPECT_NEAR(NormalQuantile(0.975), 1.959963984540054, 1e-8);
+  EXPECT_NEAR(NormalQuantile(0.95), 1.644853626951472, 1e-8);
+  EXPECT_NEAR(NormalQuantile(0.001), -3.090232306167813, 1e-8);
+  EXPECT_EQ(NormalQuantile(0.5), 0.0);
+}
+
+TEST(StatsTest, PocockTypeSpendingSpendsAlphaByTheEnd) {
+  EXPECT_EQ(PocockTypeSpending(0.05, 0.0), 0.0);
+  EXPECT_NEAR(PocockTypeSpending(0.05, 1.0), 0.05, 1e-16);
+  EXPECT_NEAR(PocockTypeSpending(0.05, 0.5), 0.05 * std::log(1 + (std::exp(1.0) - 1) / 2),
+              1e-15);
+}
+
 TEST(StatsTest, DefaultResamplesAreAtLeastTenThousand) {
   EXPECT_GE(BootstrapOptions{}.resamples, 10000);
 }
