@@ -9,6 +9,7 @@
 #include "experiment/progress.h"
 #include "experiment/reproduce.h"
 #include "experiment/sweep.h"
+#include "report/decide.h"
 #include "report/study_report.h"
 
 namespace qpole {
@@ -21,15 +22,16 @@ bool ReproduceKeepGoing() { return !reproduce_interrupted; }
 
 
 void PrintReport(const ReportResult& r) {
-  size_t counts[4] = {0, 0, 0, 0};
+  size_t counts[5] = {0, 0, 0, 0, 0};
   for (const auto& v : r.verdicts) ++counts[static_cast<int>(v.verdict)];
   std::printf("report: %s\n", r.html.c_str());
-  std::printf("  %zu studies, %zu figures; %zu claims: %zu hold, %zu do not hold, %zu "
-              "inconclusive, %zu not measured\n",
+  std::printf("  %zu studies, %zu figures; %zu claims: %zu hold, %zu do not hold, %zu no "
+              "meaningful difference, %zu inconclusive, %zu not measured\n",
               r.studies, r.figures, r.verdicts.size(), counts[0], counts[1], counts[2],
-              counts[3]);
+              counts[3], counts[4]);
   for (const auto& v : r.verdicts) {
-    std::printf("  %-16s %s: %s\n", VerdictName(v.verdict).c_str(), v.claim_id.c_str(),
+    std::printf("  %-24s %-6s %s: %s\n", VerdictName(v.verdict).c_str(),
+                v.seeds ? (std::to_string(v.seeds) + "s").c_str() : "", v.claim_id.c_str(),
                 v.text.c_str());
   }
   std::printf("  findings: %s\n", r.findings.c_str());
@@ -63,6 +65,17 @@ ReportCommands::ReportCommands(CLI::App& app) {
   reproduce_->add_option("--studies", studies_,
                          "directory of study files (default configs/studies)");
   reproduce_->add_option("--only", only_, "run only these studies (by name)")->delimiter(',');
+  reproduce_->add_option("--claims", reproduce_claims_,
+                         "the claims to judge (and with --decide, to decide; default "
+                         "configs/claims.toml)");
+  reproduce_->add_flag("--decide", decide_,
+                       "choose the seeds by the data: run each study at --seeds (default 10), "
+                       "then double them at planned looks while one of its claims is "
+                       "undecided, up to --max-seeds (group-sequential error control)");
+  reproduce_->add_option("--max-seeds", max_seeds_,
+                         "with --decide: the cap on seeds per configuration (default " +
+                             std::to_string(kDefaultMaxSeeds) + ")")
+      ->check(CLI::PositiveNumber);
   reproduce_->add_flag("--quiet,-q", quiet_, "no progress display");
   reproduce_->footer(
       "\nRe-running the same command skips finished runs, so an interrupted reproduction\n"
@@ -91,7 +104,16 @@ int ReportCommands::Reproduce(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) o.command += " " + ShellQuote(argv[i]);
   // Resolve the report's configs before hours of runs, so a missing file
   // fails now.
-  ReportOptions ro = ProjectReportOptions("", "");
+  ReportOptions ro = ProjectReportOptions("", reproduce_claims_);
+  if (max_seeds_ > 0 && !decide_) throw Error("--max-seeds is given without --decide");
+  if (decide_) {
+    if (seeds_ <= 0) o.seeds = 10;
+    const LookPlan plan =
+        DecidePlan(static_cast<size_t>(o.seeds),
+                   max_seeds_ > 0 ? static_cast<size_t>(max_seeds_) : kDefaultMaxSeeds);
+    o.looks = plan.seeds;
+    o.undecided = UndecidedCheck(LoadClaims(ro.claims), plan);
+  }
   std::signal(SIGINT, OnReproduceSignal);
   std::signal(SIGTERM, OnReproduceSignal);
   o.keep_going = ReproduceKeepGoing;

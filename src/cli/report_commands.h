@@ -3,7 +3,8 @@
 //
 //   qpole report DIR [--report-config FILE] [--claims FILE]
 //   qpole reproduce [--out DIR] [--seeds N] [--jobs N] [--quick]
-//                   [--studies DIR] [--only NAME,...] [-q]
+//                   [--studies DIR] [--only NAME,...] [--claims FILE]
+//                   [--decide [--max-seeds N]] [-q]
 //
 // configs/report.toml, configs/claims.toml and configs/studies/ are looked
 // up in the current directory first, then in the source tree qpole was built
@@ -49,6 +50,9 @@ class ReportCommands {
   bool quick_ = false;
   std::string studies_;
   std::vector<std::string> only_;
+  std::string reproduce_claims_;
+  bool decide_ = false;
+  int64_t max_seeds_ = 0;
   bool quiet_ = false;
 };
 

@@ -10,6 +10,8 @@
 #include "experiment/progress.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
+#include "report/decide.h"
+#include "report/study_report.h"
 
 namespace qpole {
 namespace {
@@ -37,6 +39,17 @@ SweepCommands::SweepCommands(CLI::App& app) : app_(&app) {
                    "only it) and run nothing");
   sweep_->add_option("--index", index_, "run only run I (see --list); no aggregate")
       ->check(CLI::NonNegativeNumber);
+  sweep_->add_flag("--decide", decide_,
+                   "choose the seeds by the data: run --seeds (default 10) per point, then "
+                   "double them at planned looks while a claim about the study is undecided, "
+                   "up to --max-seeds; then judge the claims (report.html in the study "
+                   "directory)");
+  sweep_->add_option("--max-seeds", max_seeds_,
+                     "with --decide: the cap on seeds per point (default " +
+                         std::to_string(kDefaultMaxSeeds) + ")")
+      ->check(CLI::PositiveNumber);
+  sweep_->add_option("--claims", claims_,
+                     "with --decide: the claims to decide (default configs/claims.toml)");
   sweep_->add_flag("--quiet,-q", quiet_, "no progress display");
   sweep_->footer(
       "\nRe-running the same command skips finished runs and redoes unfinished ones.\n"
@@ -76,6 +89,15 @@ int SweepCommands::Sweep() {
   std::signal(SIGINT, OnSweepSignal);
   std::signal(SIGTERM, OnSweepSignal);
   opt.keep_going = SweepKeepGoing;
+  if (!decide_ && (max_seeds_ > 0 || !claims_.empty())) {
+    throw Error(std::string(max_seeds_ > 0 ? "--max-seeds" : "--claims") +
+                " is given without --decide");
+  }
+  if (decide_ && (list_ || index_ >= 0)) {
+    throw Error("--decide chooses its runs look by look; it cannot be combined with --list or "
+                "--index (run a fixed number of seeds with --seeds for those)");
+  }
+  if (decide_) return Decide(study, opt);
   SweepResult r = RunSweep(study, opt);
   if (r.stopped) {
     std::fprintf(stderr,
@@ -95,6 +117,48 @@ int SweepCommands::Sweep() {
     std::string list;
     for (const std::string& f : r.failed) list += "\n  " + f;
     throw NumericalError(std::to_string(r.failed.size()) +
+                         " run(s) stopped on a numerical fault (their directories are left "
+                         "unfinished):" + list);
+  }
+  return 0;
+}
+
+int SweepCommands::Decide(const Study& study, const SweepOptions& opt) {
+  const size_t first = seeds_ > 0 ? static_cast<size_t>(seeds_) : 10;
+  const LookPlan plan = DecidePlan(
+      first, max_seeds_ > 0 ? static_cast<size_t>(max_seeds_) : kDefaultMaxSeeds);
+  ReportOptions ro = ProjectReportOptions("", claims_);
+  std::vector<Claim> claims = LoadClaims(ro.claims);
+  std::erase_if(claims, [&](const Claim& c) { return c.study != study.name(); });
+  if (claims.empty()) {
+    throw Error("no claim in '" + ro.claims.string() + "' is about study '" + study.name() +
+                "', so there is nothing to decide; give --claims FILE or run without --decide");
+  }
+  StudyOptions so;
+  so.quick = quick_;
+  const LooksResult r =
+      RunSweepLooks(study.file(), so, opt, plan.seeds, UndecidedCheck(claims, plan));
+  if (r.sweep.stopped) {
+    std::fprintf(stderr, "interrupted at look %zu (%zu seeds per point); rerun the same command "
+                 "to continue\n", r.looks_run, r.seeds);
+    return 130;
+  }
+  std::printf("study %s: %zu point(s); %zu look(s), %zu seed(s) per point; %zu run(s) trained, "
+              "%zu already finished (%s)\n",
+              study.name().c_str(), study.points().size(), r.looks_run, r.seeds, r.sweep.trained,
+              r.sweep.skipped, FormatDuration(r.sweep.wall_seconds).c_str());
+  ro.progress = !quiet_;
+  const ReportResult report = WriteReport(opt.out_dir, ro);
+  for (const auto& v : report.verdicts) {
+    std::printf("  %-24s %4zu seeds  %s: %s\n", VerdictName(v.verdict).c_str(), v.seeds,
+                v.claim_id.c_str(), v.text.c_str());
+  }
+  std::printf("  report:   %s\n  findings: %s\n", report.html.c_str(),
+              report.findings.c_str());
+  if (!r.sweep.failed.empty()) {
+    std::string list;
+    for (const std::string& f : r.sweep.failed) list += "\n  " + f;
+    throw NumericalError(std::to_string(r.sweep.failed.size()) +
                          " run(s) stopped on a numerical fault (their directories are left "
                          "unfinished):" + list);
   }

@@ -2,7 +2,7 @@
 // experiment/aggregate.h).
 //
 //   qpole sweep STUDY [--out DIR] [--jobs N] [--seeds N] [--quick]
-//                     [--list | --index I] [-q]
+//                     [--list | --index I] [--decide [--max-seeds N] [--claims FILE]] [-q]
 //   qpole aggregate DIR
 #ifndef QPOLE_CLI_SWEEP_COMMANDS_H_
 #define QPOLE_CLI_SWEEP_COMMANDS_H_
@@ -12,6 +12,9 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "experiment/study.h"
+#include "experiment/sweep.h"
 
 namespace qpole {
 
@@ -29,6 +32,8 @@ class SweepCommands {
 
  private:
   int Sweep();
+  // --decide: the study look by look, then its report.
+  int Decide(const Study& study, const SweepOptions& options);
   int Aggregate();
 
   CLI::App* app_;
@@ -41,6 +46,9 @@ class SweepCommands {
   bool quick_ = false;
   bool list_ = false;
   int64_t index_ = -1;
+  bool decide_ = false;
+  int64_t max_seeds_ = 0;
+  std::string claims_;
   bool quiet_ = false;
   std::string aggregate_dir_;
 };

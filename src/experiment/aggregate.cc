@@ -76,7 +76,10 @@ RunMetric ReadMetricFrom(const Json& j, const std::string& metric) {
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
-  if (node->is_null()) return m;  // NaN is written as null
+  if (node->is_null()) {  // NaN and infinities are written as null
+    m.diverged = true;
+    return m;
+  }
   if (!node->is_number()) {
     throw Error("summary.json: metric '" + metric + "' is not a number");
   }

@@ -60,6 +60,9 @@ struct RunMetric {
   bool present = false;  // false: the run's summary has no such field
   bool reached = true;   // censored metrics: false when never reached
   double value = 0.0;    // meaningful when present && reached
+  // The field is there but null: the value was NaN or infinite (the run
+  // diverged), which summary.json writes as null. present is then false.
+  bool diverged = false;
 };
 
 // Reads `metric` from the text of a run's summary.json. Throws Error when the

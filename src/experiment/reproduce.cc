@@ -140,6 +140,7 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
   record["seeds"] = options.seeds;
   record["command"] = options.command;
   record["studies_dir"] = options.studies_dir.string();
+  if (!options.looks.empty()) record["decide"] = {{"looks", options.looks}};
   Json list = Json::array();
   for (const Study& s : studies) {
     list.push_back({{"name", s.name()},
@@ -170,10 +171,18 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
     outcome.dir = sw.out_dir;
     outcome.points = s.points().size();
     outcome.seeds = s.seeds();
-    outcome.sweep = RunSweep(s, sw);
+    if (options.looks.empty()) {
+      outcome.sweep = RunSweep(s, sw);
+    } else {
+      QPOLE_CHECK(options.undecided != nullptr);
+      const LooksResult looks = RunSweepLooks(s.file(), so, sw, options.looks, options.undecided);
+      outcome.sweep = looks.sweep;
+      outcome.seeds = looks.seeds;
+    }
     for (const std::string& f : outcome.sweep.failed) result.failed.push_back(s.name() + "/" + f);
     timing_studies.push_back({{"name", s.name()},
                               {"wall_seconds", outcome.sweep.wall_seconds},
+                              {"seeds", outcome.seeds},
                               {"runs_trained", outcome.sweep.trained},
                               {"runs_already_finished", outcome.sweep.skipped}});
     const bool stopped = outcome.sweep.stopped;

@@ -19,6 +19,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,12 @@ struct ReproduceOptions {
   // As SweepOptions::keep_going: returning false stops after the current
   // episodes; the next reproduction continues.
   bool (*keep_going)() = nullptr;
+  // Seeds chosen by the data (--decide): non-empty, each study runs look by
+  // look at these seeds per point (RunSweepLooks), going on to the next look
+  // only while undecided(study directory) is true; `seeds` is then looks[0].
+  // reproduce.json records the looks.
+  std::vector<size_t> looks;
+  std::function<bool(const std::filesystem::path&)> undecided;
 };
 
 // The options `qpole reproduce` and Python's qpole.reproduce() start from,
@@ -71,7 +78,7 @@ struct StudyOutcome {
   std::filesystem::path file;  // the study file
   std::filesystem::path dir;   // its study directory
   size_t points = 0;
-  size_t seeds = 0;
+  size_t seeds = 0;  // seeds per point of its last look
   SweepResult sweep;
 };
 

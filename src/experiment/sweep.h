@@ -25,6 +25,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -96,6 +97,25 @@ std::vector<std::string> ListRuns(const Study& study,
 // of another study (both before anything is written), or the first I/O error
 // of a run (after the other threads have stopped).
 SweepResult RunSweep(const Study& study, const SweepOptions& options);
+
+// Seeds chosen by the data (--decide): sweeps the study file at looks[0]
+// seeds per point, then, while `undecided(options.out_dir)` returns true,
+// at each next look's seeds. Runs are numbered seed-major, so seeds 0..n-1
+// are the same runs at every look and a look only adds runs; which looks run
+// depends only on what `undecided` says, never on time or the machine.
+// Rerunning after an interruption skips every finished run and calls
+// `undecided` again, so it reaches the same looks.
+struct LooksResult {
+  SweepResult sweep;     // selected, skipped and trained summed over the looks
+  size_t seeds = 0;      // seeds per point of the last look run
+  size_t looks_run = 0;  // looks swept (from 1)
+};
+// Throws Error as Study::Load and RunSweep do, and for a study whose seeds
+// come from seed_list (its seeds are fixed). REQUIRES: looks non-empty and
+// increasing, options.index unset.
+LooksResult RunSweepLooks(const std::filesystem::path& study_file, const StudyOptions& study,
+                          const SweepOptions& options, const std::vector<size_t>& looks,
+                          const std::function<bool(const std::filesystem::path&)>& undecided);
 
 }  // namespace qpole
 

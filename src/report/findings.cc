@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -10,6 +11,7 @@
 
 #include "config/toml_doc.h"
 #include "core/error.h"
+#include "core/io.h"
 #include "core/random.h"
 #include "experiment/aggregate.h"
 
@@ -18,14 +20,17 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
 std::string Fmt(double v) { return FormatShort(v); }
 
 std::string Interval(const Estimate& e) { return "[" + Fmt(e.lower) + ", " + Fmt(e.upper) + "]"; }
 
-// "98.3%": a confidence level to one decimal.
+// "98.3%": a confidence level to one decimal (two below 1%, as 99.95%).
 std::string Percent(double confidence) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f%%", 100.0 * confidence);
+  const double pct = 100.0 * confidence;
+  std::snprintf(buf, sizeof buf, pct > 99.9 && pct < 100.0 ? "%.2f%%" : "%.1f%%", pct);
   return buf;
 }
 
@@ -38,22 +43,25 @@ std::vector<double> Oriented(const std::vector<double>& values, bool higher_is_b
   return out;
 }
 
-Estimate Improvement(const PointSample& x, const PointSample& y, bool higher_is_better,
-                     const BootstrapOptions& options) {
-  const std::vector<double> xs = Oriented(x.values, higher_is_better);
-  const std::vector<double> ys = Oriented(y.values, higher_is_better);
-  return ProbabilityOfImprovementCi(ScoreMatrix::SingleTask(xs), ScoreMatrix::SingleTask(ys),
-                                    options);
-}
-
 bool AllFinite(const std::vector<double>& v) {
   return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
+std::string Join(const std::vector<std::string>& v) {
+  std::string s;
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
+  return s;
+}
+
 // "label: mean 12.3 [10.1, 14.5], n = 10", or for censored values the median
-// and how many runs reached.
+// and how many runs reached, or for diverged runs the median and their count.
 std::string Describe(const PointSample& s, const BootstrapOptions& options) {
   const size_t n = s.values.size();
+  if (s.diverged > 0) {
+    const double median = Median(s.values);
+    return s.label + ": median " + Fmt(median) + ", n = " + std::to_string(n) + " (" +
+           std::to_string(s.diverged) + " diverged: metric not finite, counted as the worst)";
+  }
   if (!AllFinite(s.values)) {
     size_t reached = 0;
     for (double v : s.values) reached += std::isfinite(v) ? 1 : 0;
@@ -80,6 +88,12 @@ bool TooFewRuns(const std::vector<const PointSample*>& samples, Finding& f) {
   return false;
 }
 
+size_t FewestRuns(const std::vector<PointSample>& samples) {
+  size_t n = SIZE_MAX;
+  for (const PointSample& s : samples) n = std::min(n, s.values.size());
+  return n == SIZE_MAX ? 0 : n;
+}
+
 std::string PString(const Comparison& c) {
   return "P(" + c.label + ") = " + Fmt(c.probability.point) + " " + Interval(c.probability);
 }
@@ -92,19 +106,19 @@ struct HolmTest {
   int decided = 0;    // +1: significantly above the null value, -1: below, 0: not decided
 };
 
-// Holm's step-down (Holm 1979) at kFamilyAlpha over the tests "statistic i
-// equals `null_value`", test i given by its observed statistic points[i] and
-// its bootstrap resamples[i]: p-values by BootstrapPValue, test i judged by
-// its percentile interval at 1 - (its Holm level); in rank order, and once
-// one is not significant, none of higher rank is.
+// Holm's step-down (Holm 1979) at `alpha` over the tests "statistic i equals
+// `null_value`", test i given by its observed statistic points[i] and its
+// bootstrap resamples[i]: p-values by BootstrapPValue, test i judged by its
+// percentile interval at 1 - (its Holm level); in rank order, and once one is
+// not significant, none of higher rank is.
 std::vector<HolmTest> HolmStepDown(const std::vector<double>& points,
                                    const std::vector<std::vector<double>>& resamples,
-                                   double null_value) {
+                                   double null_value, double alpha) {
   QPOLE_CHECK_EQ(points.size(), resamples.size());
   const size_t m = points.size();
   std::vector<double> p_values(m);
   for (size_t i = 0; i < m; ++i) p_values[i] = BootstrapPValue(resamples[i], null_value);
-  const std::vector<HolmStep> steps = HolmLevels(p_values, kFamilyAlpha);
+  const std::vector<HolmStep> steps = HolmLevels(p_values, alpha);
   std::vector<HolmTest> tests(m);
   std::vector<size_t> by_rank(m);
   for (size_t i = 0; i < m; ++i) {
@@ -126,16 +140,126 @@ std::vector<HolmTest> HolmStepDown(const std::vector<double>& points,
   return tests;
 }
 
+// One equivalence test (two one-sided tests, Schuirmann 1987) of a family
+// judged by Holm's step-down procedure.
+struct EquivalenceTest {
+  HolmStep step;
+  double p_value = 1.0;  // max of the one-sided bootstrap p-values
+  Estimate interval;     // the percentile interval at 1 - 2 step.level
+  bool equivalent = false;
+};
+
+// The fraction of `statistics` at or beyond `bound` on one side (equal ones
+// count half): the one-sided bootstrap p-value of "statistic beyond bound".
+double OneSidedPValue(std::span<const double> statistics, double bound, bool below) {
+  uint64_t twice = 0;
+  for (double v : statistics) {
+    if (below ? v < bound : v > bound) {
+      twice += 2;
+    } else if (v == bound) {
+      ++twice;
+    }
+  }
+  return static_cast<double>(twice) / (2.0 * static_cast<double>(statistics.size()));
+}
+
+// Holm's step-down at `alpha` over the equivalence tests "statistic i lies in
+// (low, high)": test i's p-value is the larger of its two one-sided bootstrap
+// p-values, and it shows equivalence when its percentile interval at 1 - 2
+// (its Holm level) lies inside (low, high); in rank order, none after the
+// first that does not.
+std::vector<EquivalenceTest> HolmEquivalence(const std::vector<double>& points,
+                                             const std::vector<std::vector<double>>& resamples,
+                                             double low, double high, double alpha) {
+  QPOLE_CHECK_EQ(points.size(), resamples.size());
+  const size_t m = points.size();
+  std::vector<double> p_values(m);
+  for (size_t i = 0; i < m; ++i) {
+    p_values[i] = std::max(OneSidedPValue(resamples[i], low, /*below=*/true),
+                           OneSidedPValue(resamples[i], high, /*below=*/false));
+  }
+  const std::vector<HolmStep> steps = HolmLevels(p_values, alpha);
+  std::vector<EquivalenceTest> tests(m);
+  std::vector<size_t> by_rank(m);
+  for (size_t i = 0; i < m; ++i) {
+    tests[i].step = steps[i];
+    tests[i].p_value = p_values[i];
+    tests[i].interval = PercentileIntervalOf(points[i], resamples[i], 1.0 - 2.0 * steps[i].level);
+    by_rank[steps[i].rank] = i;
+  }
+  for (size_t r = 0; r < m; ++r) {
+    EquivalenceTest& t = tests[by_rank[r]];
+    if (t.interval.lower > low && t.interval.upper < high) {
+      t.equivalent = true;
+    } else {
+      break;
+    }
+  }
+  return tests;
+}
+
+// The standard error behind a percentile interval at `confidence`, read as a
+// normal interval.
+double StandardErrorOf(const Estimate& e, double confidence) {
+  return (e.upper - e.lower) / (2.0 * NormalQuantile((1.0 + confidence) / 2.0));
+}
+
+// Seeds per point at which z * se (se scaling as 1 / sqrt(seeds)) shrinks to
+// `distance`: n (z se / distance)^2; +inf when distance <= 0.
+double SeedsFor(size_t n, double se, double distance, double z) {
+  if (!(distance > 0) || !(se >= 0)) return kInf;
+  const double ratio = z * se / distance;
+  return std::max(static_cast<double>(n), static_cast<double>(n) * ratio * ratio);
+}
+
+// The estimate a finding stores: nullopt when no decision is in reach.
+std::optional<double> Needed(double seeds) {
+  if (!std::isfinite(seeds)) return std::nullopt;
+  return std::ceil(seeds);
+}
+
+// Resamples of the mean (and of the standard deviation, ddof 1) of `values`:
+// each draws values.size() runs uniformly with replacement from
+// MakeStream(seed, kBootstrap, stream), as StratifiedBootstrapCi does, so the
+// means are the bits of its statistics.
+void MeanResamples(const std::vector<double>& values, const BootstrapOptions& b, uint64_t stream,
+                   std::vector<double>& means, std::vector<double>& sds) {
+  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
+  const size_t n = values.size();
+  means.assign(static_cast<size_t>(b.resamples), 0.0);
+  sds.assign(static_cast<size_t>(b.resamples), 0.0);
+  std::vector<double> drawn(n);
+  for (size_t r = 0; r < means.size(); ++r) {
+    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
+    means[r] = Mean(drawn);
+    sds[r] = n > 1 ? StdDev(drawn) : 0.0;
+  }
+}
+
+// (mean - threshold) / sd, with 0 / 0 = 0 and x / 0 = +-1e300 (finite, so
+// that interpolated quantiles never meet inf - inf).
+double Standardized(double mean, double sd, double threshold) {
+  const double diff = mean - threshold;
+  if (sd > 0) return diff / sd;
+  return diff == 0 ? 0.0 : (diff > 0 ? 1e300 : -1e300);
+}
+
 // best: samples[index] against all others (higher_is_better as given); worst
-// is best with the orientation flipped. The k - 1 comparisons are one family:
-// Holm's step-down procedure at kFamilyAlpha, each comparison judged by its
-// percentile interval at 1 - (its Holm level), from one set of resamples.
+// is best with the orientation flipped. The k - 1 superiority tests are one
+// family and the k - 1 equivalence tests another, each under Holm's
+// step-down at options.alpha, from one set of resamples per comparison.
 Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
-                     bool higher_is_better, const BootstrapOptions& bootstrap, bool best) {
+                     bool higher_is_better, const JudgeOptions& options, bool best) {
   QPOLE_CHECK_LT(index, samples.size());
   QPOLE_CHECK_GE(samples.size(), size_t{2});
+  QPOLE_CHECK(options.alpha > 0 && options.alpha < 0.5);
   Finding f;
-  BootstrapOptions b = bootstrap;
+  f.alpha = options.alpha;
+  const ClaimKind kind = best ? ClaimKind::kBest : ClaimKind::kWorst;
+  const double margin = MarginFor(kind, options.margin);
+  f.margin = DescribeMargin(kind, options.margin);
+  f.seeds = FewestRuns(samples);
+  BootstrapOptions b = options.bootstrap;
   for (const PointSample& s : samples) {
     QPOLE_CHECK(!s.values.empty());
     f.measured.push_back(Describe(s, b));
@@ -157,9 +281,11 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
     resamples.push_back(ProbabilityOfImprovementResamples(mx, my, b));
     ++b.stream_index;
   }
-  const std::vector<HolmTest> tests = HolmStepDown(points, resamples, 0.5);
+  const std::vector<HolmTest> tests = HolmStepDown(points, resamples, 0.5, options.alpha);
+  const std::vector<EquivalenceTest> equiv =
+      HolmEquivalence(points, resamples, 0.5 - margin, 0.5 + margin, options.alpha);
   const size_t m = others.size();
-  std::vector<std::string> beaten_by, unclear;  // labels with P's interval
+  std::vector<std::string> beaten_by, unclear, equivalent;  // labels with P's interval
   double min_lower = 1.0;
   for (size_t i = 0; i < m; ++i) {
     const size_t j = others[i];
@@ -168,6 +294,10 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
     c.confidence = 1.0 - tests[i].step.level;
     c.p_value = tests[i].p_value;
     c.probability = tests[i].interval;
+    c.equivalence = equiv[i].interval;
+    c.equivalence_confidence = 1.0 - 2.0 * equiv[i].step.level;
+    c.equivalence_p_value = equiv[i].p_value;
+    c.equivalent = equiv[i].equivalent;
     const std::string with_p = samples[j].label + " (P = " + Fmt(c.probability.point) + " " +
                                Interval(c.probability) + ")";
     if (tests[i].decided < 0) {
@@ -175,36 +305,59 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
     } else if (tests[i].decided == 0) {
       unclear.push_back(with_p);
     }
+    if (c.equivalent) {
+      equivalent.push_back(samples[j].label + " (P = " + Fmt(c.probability.point) + ", " +
+                           Percent(c.equivalence_confidence) + " interval " +
+                           Interval(c.equivalence) + ")");
+    }
     min_lower = std::min(min_lower, c.probability.lower);
-    f.comparison_lines.push_back(PString(c) + " (" + Percent(c.confidence) +
-                                 " interval: Holm step " + std::to_string(tests[i].step.rank + 1) +
-                                 " of " + std::to_string(m) + ")");
+    f.comparison_lines.push_back(
+        PString(c) + " (" + Percent(c.confidence) + " interval: Holm step " +
+        std::to_string(tests[i].step.rank + 1) + " of " + std::to_string(m) + "); equivalence " +
+        Percent(c.equivalence_confidence) + " interval " + Interval(c.equivalence) +
+        (c.equivalent ? " inside" : " not inside") + " the margin");
     f.comparisons.push_back(c);
   }
-  auto join = [](const std::vector<std::string>& v) {
-    std::string s;
-    for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
-    return s;
-  };
   const std::string& me = samples[index].label;
   std::vector<const PointSample*> all;
   for (const PointSample& s : samples) all.push_back(&s);
   if (TooFewRuns(all, f)) return f;
   if (!beaten_by.empty()) {
     f.verdict = Verdict::kDoesNotHold;
-    f.reason = best ? me + " is significantly worse than " + join(beaten_by)
-                    : me + " is significantly better than " + join(beaten_by);
+    f.reason = best ? me + " is significantly worse than " + Join(beaten_by)
+                    : me + " is significantly better than " + Join(beaten_by);
+  } else if (!equivalent.empty()) {
+    f.verdict = Verdict::kNoDifference;
+    f.reason = me + " is equivalent to " + Join(equivalent) + ": no meaningful difference (" +
+               f.margin + "), so it is not meaningfully " + (best ? "better" : "worse") +
+               " than every other point";
   } else if (!unclear.empty()) {
     f.verdict = Verdict::kInconclusive;
     f.reason = "no other point is significantly " + std::string(best ? "better" : "worse") +
-               " than " + me + ", but its difference from " + join(unclear) +
+               " than " + me + ", but its difference from " + Join(unclear) +
                " is not significant (Holm-adjusted interval contains 1/2, or an earlier step "
-               "was not significant)";
+               "was not significant), nor shown negligible";
   } else {
     f.verdict = Verdict::kHolds;
     f.reason = me + std::string(verb) + "each of the " + std::to_string(m) +
                " other points significantly (Holm-adjusted intervals; lowest lower end " +
                Fmt(min_lower) + " > 1/2)";
+  }
+  if (f.verdict == Verdict::kInconclusive) {
+    // The nearest decision at the observed effects, one test per comparison
+    // at kFamilyAlpha / (k - 1) (Bonferroni).
+    const double a = kFamilyAlpha / static_cast<double>(m);
+    const double z2 = NormalQuantile(1.0 - a / 2.0), z1 = NormalQuantile(1.0 - a);
+    double holds = 0, refuted = kInf, negligible = kInf;
+    for (size_t i = 0; i < m; ++i) {
+      const Comparison& c = f.comparisons[i];
+      const double se = StandardErrorOf(c.probability, c.confidence);
+      const double effect = c.probability.point - 0.5;
+      holds = effect > 0 ? std::max(holds, SeedsFor(f.seeds, se, effect, z2)) : kInf;
+      if (effect < 0) refuted = std::min(refuted, SeedsFor(f.seeds, se, -effect, z2));
+      negligible = std::min(negligible, SeedsFor(f.seeds, se, margin - std::fabs(effect), z1));
+    }
+    f.seeds_needed = Needed(std::min({holds, refuted, negligible}));
   }
   return f;
 }
@@ -258,8 +411,41 @@ std::string VerdictName(Verdict verdict) {
   switch (verdict) {
     case Verdict::kHolds: return "holds";
     case Verdict::kDoesNotHold: return "does not hold";
+    case Verdict::kNoDifference: return "no meaningful difference";
     case Verdict::kInconclusive: return "inconclusive";
     case Verdict::kNotMeasured: return "not measured";
+  }
+  return "";
+}
+
+double MarginFor(ClaimKind kind, const std::optional<double>& margin) {
+  if (margin) return *margin;
+  switch (kind) {
+    case ClaimKind::kBest:
+    case ClaimKind::kWorst:
+    case ClaimKind::kBetter: return kProbabilityMargin;
+    case ClaimKind::kRatio: return kRatioMargin;
+    case ClaimKind::kAbove: return kStandardizedMargin;
+  }
+  return kProbabilityMargin;
+}
+
+std::string DescribeMargin(ClaimKind kind, const std::optional<double>& margin) {
+  const double m = MarginFor(kind, margin);
+  const std::string source = margin ? " (the claim's margin)" : "";
+  switch (kind) {
+    case ClaimKind::kBest:
+    case ClaimKind::kWorst:
+    case ClaimKind::kBetter:
+      return "P(X > Y) within 1/2 +- " + Fmt(m) +
+             (margin ? source : " (Vargha and Delaney 2000: A = 0.56 is a small effect)");
+    case ClaimKind::kRatio:
+      return "ratio within [1/" + Fmt(1 + m) + ", " + Fmt(1 + m) + "]" +
+             (margin ? source : " (a " + Fmt(100 * m) + "% difference of means)");
+    case ClaimKind::kAbove:
+      return margin ? "mean within the threshold +- " + Fmt(m) + source
+                    : "(mean - threshold) / sd within +- " + Fmt(m) +
+                          " (Cohen's small effect d = 0.2)";
   }
   return "";
 }
@@ -270,7 +456,8 @@ std::vector<Claim> LoadClaims(const fs::path& file) {
   root.AllowKeys({"claim"});
   static const std::vector<std::string> kKeys = {
       "id",    "text",  "figure", "study",     "metric",    "better",     "kind",
-      "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note", "among"};
+      "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note", "among",
+      "margin"};
   std::vector<Claim> claims;
   std::set<std::string> ids;
   for (const TomlTable& t : root.GetTableArray("claim", 1)) {
@@ -294,6 +481,7 @@ std::vector<Claim> LoadClaims(const fs::path& file) {
     c.ratio_low = t.GetDouble("ratio_low").value_or(c.ratio);
     c.ratio_high = t.GetDouble("ratio_high").value_or(c.ratio);
     c.threshold = t.GetDouble("threshold").value_or(0.0);
+    c.margin = t.GetDouble("margin");
     c.note = t.GetString("note").value_or("");
     if (t.Has("among")) {
       for (const TomlTable& sel : t.GetTableArray("among", 2)) c.among.push_back(Selector(sel));
@@ -319,6 +507,22 @@ std::vector<Claim> LoadClaims(const fs::path& file) {
                  FormatDouble(c.ratio) + ", " + FormatDouble(c.ratio_high),
              "0 < ratio_low <= ratio <= ratio_high");
     }
+    if (c.kind == ClaimKind::kRatio && !t.Has("ratio_low") && !t.Has("ratio_high")) {
+      t.Fail(t.Has("ratio") ? "ratio" : "kind",
+             "a ratio claim without ratio_low and ratio_high (its range would be the single "
+             "value " + FormatDouble(c.ratio) + ", which no interval can lie inside)",
+             "ratio_low and ratio_high around ratio, e.g. ratio_low = 1.5, ratio_high = 2.5");
+    }
+    if (c.margin) {
+      const bool probability = c.kind == ClaimKind::kBest || c.kind == ClaimKind::kWorst ||
+                               c.kind == ClaimKind::kBetter;
+      if (!(*c.margin > 0) || (probability && !(*c.margin < 0.5))) {
+        t.Fail("margin", FormatDouble(*c.margin) + " is out of range",
+               probability ? "a number in (0, 0.5): the largest |P(X > Y) - 1/2| that counts as "
+                             "no meaningful difference"
+                           : "a number > 0");
+      }
+    }
     if ((c.kind == ClaimKind::kRatio || c.kind == ClaimKind::kAbove) &&
         IsCensoredMetric(c.metric)) {
       t.Fail("metric", "'" + c.metric + "' is censored (a run may never reach it)",
@@ -330,53 +534,87 @@ std::vector<Claim> LoadClaims(const fs::path& file) {
 }
 
 Finding JudgeBest(const std::vector<PointSample>& samples, size_t index, bool higher_is_better,
-                  const BootstrapOptions& bootstrap) {
-  return JudgeExtreme(samples, index, higher_is_better, bootstrap, true);
+                  const JudgeOptions& options) {
+  return JudgeExtreme(samples, index, higher_is_better, options, true);
 }
 
 Finding JudgeWorst(const std::vector<PointSample>& samples, size_t index,
-                   bool higher_is_better, const BootstrapOptions& bootstrap) {
-  return JudgeExtreme(samples, index, higher_is_better, bootstrap, false);
+                   bool higher_is_better, const JudgeOptions& options) {
+  return JudgeExtreme(samples, index, higher_is_better, options, false);
 }
 
 Finding JudgeBetter(const PointSample& point, const PointSample& other, bool higher_is_better,
-                    const BootstrapOptions& bootstrap) {
+                    const JudgeOptions& options) {
   QPOLE_CHECK(!point.values.empty() && !other.values.empty());
+  QPOLE_CHECK(options.alpha > 0 && options.alpha < 0.5);
   Finding f;
-  BootstrapOptions b = bootstrap;
+  f.alpha = options.alpha;
+  const double margin = MarginFor(ClaimKind::kBetter, options.margin);
+  f.margin = DescribeMargin(ClaimKind::kBetter, options.margin);
+  f.seeds = std::min(point.values.size(), other.values.size());
+  BootstrapOptions b = options.bootstrap;
   f.measured.push_back(Describe(point, b));
   ++b.stream_index;
   f.measured.push_back(Describe(other, b));
   ++b.stream_index;
+  const ScoreMatrix mx = ScoreMatrix::SingleTask(Oriented(point.values, higher_is_better));
+  const ScoreMatrix my = ScoreMatrix::SingleTask(Oriented(other.values, higher_is_better));
+  const double p = ProbabilityOfImprovement(mx, my);
+  const std::vector<double> resamples = ProbabilityOfImprovementResamples(mx, my, b);
   Comparison c;
   c.label = point.label + " better than " + other.label;
-  c.probability = Improvement(point, other, higher_is_better, b);
-  f.comparison_lines.push_back(PString(c));
+  c.confidence = 1.0 - options.alpha;
+  c.probability = PercentileIntervalOf(p, resamples, c.confidence);
+  c.p_value = BootstrapPValue(resamples, 0.5);
+  c.equivalence_confidence = 1.0 - 2.0 * options.alpha;
+  c.equivalence = PercentileIntervalOf(p, resamples, c.equivalence_confidence);
+  c.equivalence_p_value = std::max(OneSidedPValue(resamples, 0.5 - margin, true),
+                                   OneSidedPValue(resamples, 0.5 + margin, false));
+  c.equivalent = c.equivalence.lower > 0.5 - margin && c.equivalence.upper < 0.5 + margin;
+  f.comparison_lines.push_back(PString(c) + " (" + Percent(c.confidence) +
+                               " interval); equivalence " + Percent(c.equivalence_confidence) +
+                               " interval " + Interval(c.equivalence));
   f.comparisons.push_back(c);
   if (TooFewRuns({&point, &other}, f)) return f;
-  if (c.probability.lower > 0.5) {
-    f.verdict = Verdict::kHolds;
-    f.reason = point.label + " is significantly better than " + other.label + " (P = " +
-               Fmt(c.probability.point) + " " + Interval(c.probability) + ", above 1/2)";
-  } else if (c.probability.upper < 0.5) {
+  const std::string pi = "P = " + Fmt(c.probability.point) + " " + Interval(c.probability);
+  if (c.probability.upper < 0.5) {
     f.verdict = Verdict::kDoesNotHold;
-    f.reason = other.label + " is significantly better than " + point.label + " (P = " +
-               Fmt(c.probability.point) + " " + Interval(c.probability) + ", below 1/2)";
+    f.reason = other.label + " is significantly better than " + point.label + " (" + pi +
+               ", below 1/2)";
+  } else if (c.equivalent) {
+    f.verdict = Verdict::kNoDifference;
+    f.reason = "no meaningful difference: the " + Percent(c.equivalence_confidence) +
+               " interval of P, " + Interval(c.equivalence) + ", lies inside the margin (" +
+               f.margin + ")";
+  } else if (c.probability.lower > 0.5) {
+    f.verdict = Verdict::kHolds;
+    f.reason = point.label + " is significantly better than " + other.label + " (" + pi +
+               ", above 1/2)";
   } else {
     f.verdict = Verdict::kInconclusive;
-    f.reason = "the difference is not significant (P = " + Fmt(c.probability.point) + " " +
-               Interval(c.probability) + " contains 1/2)";
+    f.reason = "the difference is neither significant (" + pi +
+               " contains 1/2) nor shown negligible (" + f.margin + ")";
+    const double se = StandardErrorOf(c.probability, c.confidence);
+    const double effect = std::fabs(p - 0.5);
+    f.seeds_needed = Needed(std::min(
+        SeedsFor(f.seeds, se, effect, NormalQuantile(1.0 - kFamilyAlpha / 2.0)),
+        SeedsFor(f.seeds, se, margin - effect, NormalQuantile(1.0 - kFamilyAlpha))));
   }
   return f;
 }
 
 Finding JudgeRatio(const PointSample& point, const PointSample& other, double ratio_low,
-                   double ratio_high, const BootstrapOptions& bootstrap) {
+                   double ratio_high, const JudgeOptions& options) {
   QPOLE_CHECK(!point.values.empty() && !other.values.empty());
   QPOLE_CHECK(AllFinite(point.values) && AllFinite(other.values));
   QPOLE_CHECK_LE(ratio_low, ratio_high);
+  QPOLE_CHECK(options.alpha > 0 && options.alpha < 0.5);
   Finding f;
-  BootstrapOptions b = bootstrap;
+  f.alpha = options.alpha;
+  const double margin = MarginFor(ClaimKind::kRatio, options.margin);
+  f.margin = DescribeMargin(ClaimKind::kRatio, options.margin);
+  f.seeds = std::min(point.values.size(), other.values.size());
+  BootstrapOptions b = options.bootstrap;
   f.measured.push_back(Describe(point, b));
   ++b.stream_index;
   f.measured.push_back(Describe(other, b));
@@ -393,15 +631,28 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
     QPOLE_CHECK(sb > 0);
     r = (sa / static_cast<double>(na)) / (sb / static_cast<double>(nb));
   }
-  f.ratio.point = Mean(point.values) / Mean(other.values);
-  f.ratio.lower = Quantile(ratios, (1 - b.confidence) / 2);
-  f.ratio.upper = Quantile(ratios, (1 + b.confidence) / 2);
-  f.measured.push_back("ratio of means " + Fmt(f.ratio.point) + " " + Interval(f.ratio));
+  const double point_ratio = Mean(point.values) / Mean(other.values);
+  f.ratio = PercentileIntervalOf(point_ratio, ratios, 1.0 - options.alpha);
+  const double band_low = 1.0 / (1.0 + margin), band_high = 1.0 + margin;
+  // Equivalence with "no difference" refutes the claim only when the claimed
+  // range excludes that band.
+  const bool band_applies = ratio_low > band_high || ratio_high < band_low;
+  const Estimate eq = PercentileIntervalOf(point_ratio, ratios, 1.0 - 2.0 * options.alpha);
+  const bool equivalent = band_applies && eq.lower > band_low && eq.upper < band_high;
+  f.measured.push_back("ratio of means " + Fmt(f.ratio.point) + " " + Interval(f.ratio) +
+                       (options.alpha == kFamilyAlpha ? std::string()
+                                                      : " (" + Percent(1.0 - options.alpha) +
+                                                            " interval)"));
   const std::string band = "[" + Fmt(ratio_low) + ", " + Fmt(ratio_high) + "]";
   const bool meets = f.ratio.lower <= ratio_high && f.ratio.upper >= ratio_low;
   const bool inside = f.ratio.lower >= ratio_low && f.ratio.upper <= ratio_high;
   if (TooFewRuns({&point, &other}, f)) return f;
-  if (!meets) {
+  if (equivalent) {
+    f.verdict = Verdict::kNoDifference;
+    f.reason = "no meaningful difference: the ratio's " + Percent(1.0 - 2.0 * options.alpha) +
+               " interval " + Interval(eq) + " lies inside the margin (" + f.margin +
+               "), far from the claimed " + band;
+  } else if (!meets) {
     f.verdict = Verdict::kDoesNotHold;
     f.reason = "the ratio's interval " + Interval(f.ratio) + " lies outside " + band;
   } else if (inside) {
@@ -411,53 +662,77 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
     f.verdict = Verdict::kInconclusive;
     f.reason = "the ratio's interval " + Interval(f.ratio) + " overlaps " + band +
                " but does not lie inside it";
+    const double se = StandardErrorOf(f.ratio, 1.0 - options.alpha);
+    const double z2 = NormalQuantile(1.0 - kFamilyAlpha / 2.0);
+    const double r = point_ratio;
+    double need = r >= ratio_low && r <= ratio_high
+                      ? SeedsFor(f.seeds, se, std::min(r - ratio_low, ratio_high - r), z2)
+                      : SeedsFor(f.seeds, se, r < ratio_low ? ratio_low - r : r - ratio_high, z2);
+    if (band_applies && r > band_low && r < band_high) {
+      need = std::min(need, SeedsFor(f.seeds, se, std::min(r - band_low, band_high - r),
+                                     NormalQuantile(1.0 - kFamilyAlpha)));
+    }
+    f.seeds_needed = Needed(need);
   }
   return f;
 }
 
 Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
-                   const BootstrapOptions& bootstrap) {
+                   const JudgeOptions& options) {
   QPOLE_CHECK(!samples.empty());
+  QPOLE_CHECK(options.alpha > 0 && options.alpha < 0.5);
   Finding f;
-  BootstrapOptions b = bootstrap;
+  f.alpha = options.alpha;
+  const bool in_units = options.margin.has_value();
+  const double margin = MarginFor(ClaimKind::kAbove, options.margin);
+  f.margin = DescribeMargin(ClaimKind::kAbove, options.margin);
+  f.seeds = FewestRuns(samples);
+  BootstrapOptions b = options.bootstrap;
   const size_t m = samples.size();
-  // The mean's interval at each point: with one point the 95% interval (the
-  // summary's where given); with several, one family judged by Holm's
-  // step-down at kFamilyAlpha, each point's interval at 1 - its Holm level.
-  std::vector<Estimate> intervals;
+  // Superiority: the mean's interval at each point. One point at the family
+  // level: the 95% interval (the summary's where given); several: one family
+  // judged by Holm's step-down at alpha. Equivalence: the standardised
+  // distance (or the distance in units), another family.
+  std::vector<Estimate> intervals(m);
   std::vector<int> decided(m, 0);
   std::vector<std::string> levels(m);
+  std::vector<double> points, eq_points;
+  std::vector<std::vector<double>> mean_resamples, eq_resamples;
+  const uint64_t first_stream = b.stream_index;
   for (const PointSample& s : samples) {
     QPOLE_CHECK(!s.values.empty() && AllFinite(s.values));
     f.measured.push_back(Describe(s, b));
-    if (m == 1) {
-      const Estimate e = s.mean ? *s.mean : StratifiedBootstrapCi(s.values, Aggregate::kMean, b);
-      intervals.push_back(e);
-      decided[0] = e.lower > threshold ? 1 : e.upper < threshold ? -1 : 0;
-    }
     ++b.stream_index;
   }
-  if (m > 1) {
-    QPOLE_CHECK_GE(b.resamples, 1);
-    std::vector<double> points;
-    std::vector<std::vector<double>> resamples;
-    for (const PointSample& s : samples) {
-      // The stratified bootstrap of the mean (one task): each resample draws
-      // n runs uniformly with replacement.
-      Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, b.stream_index++);
-      const size_t n = s.values.size();
-      std::vector<double> means(static_cast<size_t>(b.resamples));
-      for (double& mean : means) {
-        double sum = 0;
-        for (size_t i = 0; i < n; ++i) sum += s.values[rng.UniformInt(n)];
-        mean = sum / static_cast<double>(n);
-      }
-      points.push_back(Mean(s.values));
-      resamples.push_back(std::move(means));
+  for (size_t i = 0; i < m; ++i) {
+    const PointSample& s = samples[i];
+    // One point: the stream of its own 95% interval (StratifiedBootstrapCi's
+    // draws); several: streams after the points' own, as before.
+    const uint64_t stream = m == 1 ? first_stream : b.stream_index++;
+    std::vector<double> means, sds;
+    MeanResamples(s.values, b, stream, means, sds);
+    const double mean = Mean(s.values);
+    const double sd = s.values.size() > 1 ? StdDev(s.values) : 0.0;
+    std::vector<double> eq(means.size());
+    for (size_t r = 0; r < means.size(); ++r) {
+      eq[r] = in_units ? means[r] - threshold : Standardized(means[r], sds[r], threshold);
     }
-    const std::vector<HolmTest> tests = HolmStepDown(points, resamples, threshold);
+    points.push_back(mean);
+    eq_points.push_back(in_units ? mean - threshold : Standardized(mean, sd, threshold));
+    mean_resamples.push_back(std::move(means));
+    eq_resamples.push_back(std::move(eq));
+  }
+  if (m == 1) {
+    const PointSample& s = samples[0];
+    intervals[0] = s.mean && options.alpha == kFamilyAlpha
+                       ? *s.mean
+                       : PercentileIntervalOf(points[0], mean_resamples[0], 1.0 - options.alpha);
+    decided[0] = intervals[0].lower > threshold ? 1 : intervals[0].upper < threshold ? -1 : 0;
+  } else {
+    const std::vector<HolmTest> tests =
+        HolmStepDown(points, mean_resamples, threshold, options.alpha);
     for (size_t i = 0; i < m; ++i) {
-      intervals.push_back(tests[i].interval);
+      intervals[i] = tests[i].interval;
       decided[i] = tests[i].decided;
       const double confidence = 1.0 - tests[i].step.level;
       levels[i] = ", " + Percent(confidence) + " interval: Holm step " +
@@ -467,7 +742,9 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
                                    levels[i].substr(2) + ")");
     }
   }
-  std::vector<std::string> below, unclear;
+  const std::vector<EquivalenceTest> equiv =
+      HolmEquivalence(eq_points, eq_resamples, -margin, margin, options.alpha);
+  std::vector<std::string> below, unclear, equivalent;
   for (size_t i = 0; i < m; ++i) {
     const std::string at =
         m == 1 ? samples[i].label
@@ -476,6 +753,13 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
       below.push_back(at);
     } else if (decided[i] == 0) {
       unclear.push_back(at);
+    }
+    if (equiv[i].equivalent) {
+      equivalent.push_back(samples[i].label + " (" +
+                           (in_units ? "mean - threshold " : "(mean - threshold) / sd ") +
+                           Fmt(eq_points[i]) + ", " +
+                           Percent(1.0 - 2.0 * equiv[i].step.level) + " interval " +
+                           Interval(equiv[i].interval) + ")");
     }
   }
   const std::string t = Fmt(threshold);
@@ -488,10 +772,30 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
   if (!below.empty()) {
     f.verdict = Verdict::kDoesNotHold;
     f.reason = "the mean's interval" + adjusted + " lies below " + t + " for " + below.front();
+  } else if (!equivalent.empty()) {
+    f.verdict = Verdict::kNoDifference;
+    f.reason = "no meaningful difference from " + t + " at " + equivalent.front() + " (" +
+               f.margin + ")";
   } else if (!unclear.empty()) {
     f.verdict = Verdict::kInconclusive;
     f.reason = "the mean's interval" + adjusted + " contains " + t + " for " + unclear.front() +
-               (m > 1 ? " (or an earlier Holm step was not significant)" : "");
+               (m > 1 ? " (or an earlier Holm step was not significant)" : "") +
+               ", and it is not shown to be within the margin";
+    const double a = kFamilyAlpha / static_cast<double>(m);
+    const double z2 = NormalQuantile(1.0 - a / 2.0), z1 = NormalQuantile(1.0 - a);
+    double holds = 0, refuted = kInf, negligible = kInf;
+    for (size_t i = 0; i < m; ++i) {
+      const double se = StandardErrorOf(PercentileIntervalOf(points[i], mean_resamples[i], 0.95),
+                                        0.95);
+      const double effect = points[i] - threshold;
+      holds = effect > 0 ? std::max(holds, SeedsFor(f.seeds, se, effect, z2)) : kInf;
+      if (effect < 0) refuted = std::min(refuted, SeedsFor(f.seeds, se, -effect, z2));
+      const double se_eq =
+          StandardErrorOf(PercentileIntervalOf(eq_points[i], eq_resamples[i], 0.95), 0.95);
+      negligible =
+          std::min(negligible, SeedsFor(f.seeds, se_eq, margin - std::fabs(eq_points[i]), z1));
+    }
+    f.seeds_needed = Needed(std::min({holds, refuted, negligible}));
   } else {
     f.verdict = Verdict::kHolds;
     f.reason = "the mean's interval" + adjusted + " lies above " + t +
@@ -501,8 +805,11 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
 }
 
 Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* study,
-                   const std::vector<std::string>& point_labels) {
+                   const std::vector<std::string>& point_labels, size_t seed_limit,
+                   double alpha, size_t look) {
   Finding f;
+  f.alpha = alpha;
+  f.margin = DescribeMargin(claim.kind, claim.margin);
   if (!study) {
     f.reason = "study '" + claim.study + "' was not run";
     return f;
@@ -518,9 +825,23 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
     if (!p) f.reason = "no single point of '" + claim.study + "' has " + describe(sel);
     return p;
   };
+  const bool rank_based = claim.kind == ClaimKind::kBest || claim.kind == ClaimKind::kWorst ||
+                          claim.kind == ClaimKind::kBetter;
   auto sample = [&](size_t p) -> std::optional<PointSample> {
     const PointData& point = study->points[p];
-    PointSample s{point_labels[p], PointMetricValues(point, claim.metric)};
+    const PointMetric pm = PointMetricSample(point, claim.metric, seed_limit);
+    PointSample s{point_labels[p], pm.values};
+    s.diverged = pm.diverged;
+    if (pm.diverged > 0 && !rank_based) {
+      f.reason = std::to_string(pm.diverged) + " run(s) of " + point_labels[p] +
+                 " diverged (metric '" + claim.metric + "' not finite), which a " +
+                 ClaimKindName(claim.kind) + " claim, built on means, cannot use";
+      return std::nullopt;
+    }
+    // A diverged run is the worst outcome of a rank-based comparison.
+    for (size_t i = 0; i < pm.diverged; ++i) {
+      s.values.push_back(claim.higher_is_better ? -kInf : kInf);
+    }
     if (s.values.empty()) {
       f.reason = "no finished run of " + point_labels[p] + " has metric '" + claim.metric + "'";
       return std::nullopt;
@@ -529,7 +850,7 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
     const nlohmann::ordered_json& m = point.summary.contains("metrics")
                                           ? point.summary.at("metrics")
                                           : nlohmann::ordered_json();
-    if (m.is_object() && m.contains(claim.metric)) {
+    if (pm.diverged == 0 && m.is_object() && m.contains(claim.metric)) {
       const nlohmann::ordered_json& e = m.at(claim.metric);
       if (e.value("n", size_t{0}) == s.values.size() && e.contains("mean") &&
           e.at("mean").is_number() && e.contains("mean_ci") && e.at("mean_ci").is_array() &&
@@ -540,9 +861,12 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
     }
     return s;
   };
-  BootstrapOptions b;
-  b.seed = kFindingsBootstrapSeed;
-  b.stream_index = static_cast<uint64_t>(claim_index) << 16;
+  JudgeOptions o;
+  o.alpha = alpha;
+  o.margin = claim.margin;
+  o.bootstrap.seed = kFindingsBootstrapSeed;
+  o.bootstrap.stream_index = (static_cast<uint64_t>(claim_index) << 16) +
+                             (static_cast<uint64_t>(look) << 10);
 
   switch (claim.kind) {
     case ClaimKind::kBest:
@@ -587,8 +911,8 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
         all.push_back(*s);
       }
       Finding judged = claim.kind == ClaimKind::kBest
-                           ? JudgeBest(all, index, claim.higher_is_better, b)
-                           : JudgeWorst(all, index, claim.higher_is_better, b);
+                           ? JudgeBest(all, index, claim.higher_is_better, o)
+                           : JudgeWorst(all, index, claim.higher_is_better, o);
       if (!left_out.empty()) {
         judged.reason += " (not in the study, so not compared: " + left_out + ")";
       }
@@ -598,21 +922,21 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
     case ClaimKind::kRatio: {
       auto p = find(claim.point);
       if (!p) return f;
-      auto o = find(claim.other);
-      if (!o) return f;
+      auto o2 = find(claim.other);
+      if (!o2) return f;
       auto sp = sample(*p);
       if (!sp) return f;
-      auto so = sample(*o);
+      auto so = sample(*o2);
       if (!so) return f;
       if (claim.kind == ClaimKind::kBetter) {
-        return JudgeBetter(*sp, *so, claim.higher_is_better, b);
+        return JudgeBetter(*sp, *so, claim.higher_is_better, o);
       }
       if (!AllFinite(sp->values) || !AllFinite(so->values) ||
           std::any_of(so->values.begin(), so->values.end(), [](double v) { return v <= 0; })) {
         f.reason = "a ratio needs finite values and a positive denominator in every run";
         return f;
       }
-      return JudgeRatio(*sp, *so, claim.ratio_low, claim.ratio_high, b);
+      return JudgeRatio(*sp, *so, claim.ratio_low, claim.ratio_high, o);
     }
     case ClaimKind::kAbove: {
       std::vector<PointSample> samples;
@@ -635,10 +959,104 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
           return f;
         }
       }
-      return JudgeAbove(samples, claim.threshold, b);
+      return JudgeAbove(samples, claim.threshold, o);
     }
   }
   return f;
+}
+
+uint64_t ClaimStreamIndex(const Claim& claim) { return Crc32c(claim.id); }
+
+LookPlan DoublingLookPlan(size_t first, size_t max_seeds, double alpha) {
+  QPOLE_CHECK_GE(first, size_t{1});
+  QPOLE_CHECK_LE(first, max_seeds);
+  QPOLE_CHECK(alpha > 0 && alpha < 1);
+  LookPlan plan;
+  plan.alpha = alpha;
+  for (size_t n = first; n < max_seeds; n *= 2) plan.seeds.push_back(n);
+  plan.seeds.push_back(max_seeds);
+  const double last = static_cast<double>(max_seeds);
+  double spent = 0;
+  for (size_t k = 0; k < plan.seeds.size(); ++k) {
+    const double now = k + 1 == plan.seeds.size()
+                           ? alpha
+                           : PocockTypeSpending(alpha, static_cast<double>(plan.seeds[k]) / last);
+    plan.levels.push_back(now - spent);
+    spent = now;
+  }
+  return plan;
+}
+
+LookPlan FixedSeedPlan(size_t seeds, double alpha) {
+  LookPlan plan;
+  plan.alpha = alpha;
+  plan.seeds = {seeds};
+  plan.levels = {alpha};
+  return plan;
+}
+
+std::string DescribePlan(const LookPlan& plan) {
+  if (plan.seeds.size() <= 1) {
+    return "fixed seeds: one look at the seeds run, each verdict at level " +
+           Fmt(plan.alpha) + " (not chosen by the data)";
+  }
+  std::string looks, levels;
+  for (size_t k = 0; k < plan.seeds.size(); ++k) {
+    looks += (k ? ", " : "") + std::to_string(plan.seeds[k]);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", plan.levels[k]);
+    levels += (k ? ", " : "") + std::string(buf);
+  }
+  return "seeds chosen by the data: looks at " + looks +
+         " seeds per point; a study gets the next look's seeds only while one of its claims "
+         "is undecided; each look judges at its share of alpha = " + Fmt(plan.alpha) +
+         " spent by Lan and DeMets (1983)'s Pocock-type function alpha ln(1 + (e - 1) t) "
+         "(levels " + levels + "), so by Bonferroni's inequality over the looks each kind of "
+         "wrong verdict has probability at most " + Fmt(plan.alpha);
+}
+
+size_t StudySeeds(const StudyData& study) {
+  if (!study.study.is_object() || !study.study.contains("seeds") ||
+      !study.study.at("seeds").is_number_unsigned()) {
+    return 0;
+  }
+  return study.study.at("seeds").get<size_t>();
+}
+
+Finding JudgeSequential(const LookPlan& plan, size_t looks_available,
+                        const std::function<Finding(size_t look)>& judge_at) {
+  const size_t looks = plan.seeds.size();
+  QPOLE_CHECK_GE(looks, size_t{2});
+  QPOLE_CHECK_EQ(plan.levels.size(), looks);
+  QPOLE_CHECK(looks_available >= 1 && looks_available <= looks);
+  Finding last;
+  for (size_t k = 0; k < looks_available; ++k) {
+    Finding f = judge_at(k);
+    f.look = k + 1;
+    f.looks = looks;
+    if (f.verdict != Verdict::kInconclusive) return f;
+    last = std::move(f);
+    if (k + 1 < looks) last.seeds_needed.reset();
+  }
+  return last;
+}
+
+Finding JudgeClaimSequential(const Claim& claim, size_t claim_index, const StudyData* study,
+                             const std::vector<std::string>& point_labels,
+                             const LookPlan& plan) {
+  QPOLE_CHECK(!plan.seeds.empty());
+  QPOLE_CHECK_EQ(plan.seeds.size(), plan.levels.size());
+  if (plan.seeds.size() == 1) {
+    return JudgeClaim(claim, claim_index, study, point_labels, SIZE_MAX, plan.levels[0], 0);
+  }
+  size_t available = 1;
+  if (study) {
+    const size_t have = StudySeeds(*study);
+    while (available < plan.seeds.size() && have >= plan.seeds[available]) ++available;
+  }
+  return JudgeSequential(plan, available, [&](size_t k) {
+    return JudgeClaim(claim, claim_index, study, point_labels, plan.seeds[k], plan.levels[k], k);
+  });
 }
 
 std::vector<std::string> VerdictRules() {
@@ -647,34 +1065,50 @@ std::vector<std::string> VerdictRules() {
       "Every interval is a stratified bootstrap percentile interval (Agarwal et al. 2021) of " +
           resamples + " resamples, 95% unless stated, with a fixed seed, so the verdicts are "
           "reproducible. A point's mean interval is the one in its study's summary.json.",
+      "Four verdicts: holds; does not hold (the opposite is significant); no meaningful "
+      "difference (the effect is shown to lie inside the claim's equivalence margin: two "
+      "one-sided tests, Schuirmann 1987, Lakens 2017: the 1 - 2 alpha interval inside the "
+      "margin); inconclusive (none of these at the seeds run).",
       "\"X beats Y\" is judged by the probability of improvement P(X > Y): the chance that a "
       "random run of X scores better than a random run of Y (ties count 1/2). X significantly "
       "beats Y when the interval of P(X > Y) lies above 1/2; Y significantly beats X when it "
-      "lies below 1/2.",
-      "best: the point is compared with each of the k - 1 other points at once, so the "
-      "family-wise error is controlled by Holm-Bonferroni (Holm 1979) at 5%: comparisons are "
-      "ranked by bootstrap p-value, the r-th (from 1) is judged by its interval at confidence "
-      "1 - 0.05 / (k - r), and once one is not significant none after it is. Holds when the "
-      "point significantly beats every other point; does not hold when some other point "
-      "significantly beats it; inconclusive otherwise. worst: the same with the roles swapped.",
-      "better: holds when the first point significantly beats the second; does not hold when "
-      "the second significantly beats the first; inconclusive otherwise.",
-      "ratio: from the interval of mean(first) / mean(second) (independent resamples): holds "
-      "only when the interval lies inside the claimed range; does not hold when it lies "
-      "outside it; inconclusive when it overlaps the range without lying inside.",
-      "above: holds when the interval of the mean lies above the threshold (at every point "
-      "when the claim names none); does not hold when it lies below at some point; "
-      "inconclusive otherwise. At one point that is the 95% interval; at k > 1 points the k "
-      "tests are one family, judged by Holm-Bonferroni at 5% as for best: ranked by "
-      "bootstrap p-value, the r-th (from 1) by its interval at confidence 1 - 0.05 / "
-      "(k - r + 1), and once one is neither above nor below, none after it is decided.",
+      "lies below 1/2. The default margin is |P - 1/2| < 0.06: Vargha and Delaney (2000) call "
+      "A = 0.56 a small effect.",
+      "best: the point is compared with each of the k - 1 other points at once, so each family "
+      "of k - 1 tests (superiority, equivalence) is held at 5% by Holm-Bonferroni (Holm 1979): "
+      "tests are ranked by bootstrap p-value, the r-th (from 1) is judged at level "
+      "0.05 / (k - r), and once one is not significant none after it is. Does not hold when "
+      "some other point significantly beats the point; no meaningful difference when the "
+      "point is equivalent to some other point (then it is not meaningfully better than all "
+      "of them); holds when it significantly beats every other point; inconclusive otherwise. "
+      "worst: the same with the roles swapped.",
+      "better: does not hold when the second point significantly beats the first; no "
+      "meaningful difference when they are equivalent; holds when the first significantly "
+      "beats the second; inconclusive otherwise.",
+      "ratio: from the interval of mean(first) / mean(second) (independent resamples): no "
+      "meaningful difference when its 1 - 2 alpha interval lies inside [1/1.1, 1.1] (default "
+      "margin 10%; only for a claimed range that excludes it); holds when the interval lies "
+      "inside the claimed range; does not hold when it lies outside it; inconclusive "
+      "otherwise.",
+      "above: does not hold when the mean's interval lies below the threshold at some point; "
+      "no meaningful difference when the mean is equivalent to the threshold at some point "
+      "(by default |mean - threshold| / sd < 0.2, Cohen's small effect, which Vargha and "
+      "Delaney map to A = 0.56; a claim may give a margin in the metric's units); holds when "
+      "it lies above at every point (every point of the study when the claim names none); "
+      "inconclusive otherwise. At k > 1 points each family of k tests is judged by "
+      "Holm-Bonferroni as for best.",
       "Episodes to reach a 100-episode average (episodes_to_195/475) count a run that never "
-      "reached it as infinitely slow.",
+      "reached it as infinitely slow. A run whose metric is not finite (it diverged) counts "
+      "as the worst run in best, worst and better, and leaves ratio and above claims not "
+      "measured; the measured lines count such runs.",
       "Every verdict needs at least " + std::to_string(kMinRunsForVerdict) +
           " runs at each compared point; with fewer it is inconclusive (a percentile "
           "bootstrap of 2 or 3 runs is overconfident).",
-      "Inconclusive means: not decided at this number of seeds; more seeds (--seeds) may "
-      "decide it.",
+      "With seeds chosen by the data (--decide), each look judges every undecided claim at "
+      "that look's share of alpha; a verdict, once reached, is kept, and the seeds it took "
+      "are shown. For a claim still inconclusive at the last look, the seeds a decision "
+      "would need are estimated from the observed effect and spread (normal approximation, "
+      "one test at 5%): an estimate, not a promise.",
   };
 }
 

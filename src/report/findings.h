@@ -2,47 +2,74 @@
 // verdicts from a study's runs.
 //
 // A claim compares grid points of one study on one metric. Verdicts are
-// decided by 95% intervals, never by point estimates alone:
+// decided by intervals, never by point estimates alone, and a claim gets one
+// of four verdicts: it holds; it does not hold (the opposite is
+// significant); no meaningful difference (the effect is shown to be smaller
+// than the claim's equivalence margin: two one-sided tests, Schuirmann 1987,
+// Lakens 2017); or inconclusive (none of these at this number of seeds).
+//
+// Each judgement is made at a level alpha (kFamilyAlpha with fixed seeds; a
+// look's share of it with --decide, see JudgeClaimSequential). For every
+// comparison:
 //   "X beats Y" uses the probability of improvement P(X > Y) (Agarwal et al.
 //   2021, Sec. 4.3; ties count 1/2, "lower is better" metrics are negated)
-//   with its stratified bootstrap interval [lo, hi]:
-//     X significantly beats Y        when lo > 1/2
-//     Y significantly beats X        when hi < 1/2
-//   best   holds when the point significantly beats every other point; does
-//          not hold when some other point significantly beats it; otherwise
-//          inconclusive. Its k - 1 comparisons are one family (Holm 1979,
-//          family-wise error kFamilyAlpha): ranked by bootstrap p-value, the
-//          r-th (0-based) is judged by its interval at confidence
-//          1 - kFamilyAlpha / (k - 1 - r), and once one is not significant
-//          none after it is.
+//   with its stratified bootstrap percentile interval:
+//     X significantly beats Y   when the 1 - alpha interval lies above 1/2
+//     Y significantly beats X   when it lies below 1/2
+//     X and Y are equivalent    when the 1 - 2 alpha interval lies inside
+//                               (1/2 - m, 1/2 + m), m the margin (default
+//                               kProbabilityMargin: Vargha and Delaney 2000
+//                               call A = 0.56 a small effect)
+//   best   does not hold when some other point significantly beats the point;
+//          else no meaningful difference when the point is equivalent to some
+//          other point (it cannot then be meaningfully better than all: one
+//          equivalent point refutes "best", whichever point it is); else holds
+//          when the point significantly beats every other point; otherwise
+//          inconclusive. Its k - 1 superiority tests are one family and its
+//          k - 1 equivalence tests another, each judged by Holm's step-down
+//          (Holm 1979) at alpha: ranked by bootstrap p-value, the r-th
+//          (0-based) at level alpha / (k - 1 - r), none after the first that
+//          is not significant.
 //   worst  the same with the roles swapped.
-//   better holds when `point` significantly beats `other`; does not hold when
-//          `other` significantly beats `point`; otherwise inconclusive.
-//   ratio  from the bootstrap interval [lo, hi] of mean(point) / mean(other)
-//          (both resampled independently): holds only when [lo, hi] lies
-//          inside [ratio_low, ratio_high]; does not hold when it misses
-//          [ratio_low, ratio_high]; otherwise inconclusive.
-//   above  from the bootstrap interval [lo, hi] of the mean at the point (at
-//          every point when none is given): holds when lo > threshold (at
-//          every point); does not hold when hi < threshold (at some point);
-//          otherwise inconclusive. With k > 1 points the k tests are one
-//          family, judged by Holm's step-down as best's are: ranked by
-//          bootstrap p-value of "mean = threshold", the r-th (0-based) by its
-//          interval at 1 - kFamilyAlpha / (k - r), none decided after the
-//          first that is neither above nor below. One point: its 95% interval
-//          (the summary's where given).
+//   better the same with one comparison: does not hold, no meaningful
+//          difference, holds, inconclusive, in that order of precedence.
+//   ratio  from the bootstrap interval of mean(point) / mean(other) (both
+//          resampled independently): no meaningful difference when its
+//          1 - 2 alpha interval lies inside [1 / (1 + m), 1 + m] (default m
+//          kRatioMargin; only for a claimed range that excludes that band);
+//          else holds when the 1 - alpha interval lies inside [ratio_low,
+//          ratio_high], does not hold when it misses that range; otherwise
+//          inconclusive.
+//   above  per point, the bootstrap interval of the mean against the
+//          threshold, and for equivalence that of the standardised distance
+//          (mean - threshold) / sd inside (-m, m) (default m
+//          kStandardizedMargin, Cohen's small d, which Vargha and Delaney map
+//          to A = 0.56), or of mean - threshold inside (-m, m) when the claim
+//          sets `margin` (in the metric's units). Does not hold when the mean
+//          lies significantly below the threshold at some point; else no
+//          meaningful difference when it is equivalent to the threshold at
+//          some point; else holds when it lies significantly above at every
+//          point; otherwise inconclusive. With k > 1 points the k tests of
+//          each kind are one family under Holm's step-down at alpha. One point
+//          with alpha = kFamilyAlpha: the 95% interval of the summary where
+//          given.
 // Every verdict needs at least kMinRunsForVerdict runs at each point it
 // compares: with fewer, a percentile bootstrap is overconfident (two runs
 // each that never overlap give the interval [1, 1]), so the verdict is
 // inconclusive whatever the intervals say.
 // Censored metrics (episodes_to_*): a run that never reached the threshold
 // counts as +inf, which the probability of improvement handles by rank; they
-// may not be used with ratio or above.
+// may not be used with ratio or above. A run whose metric is not finite (it
+// diverged: summary.json holds null) counts as the worst outcome in a
+// rank-based comparison (best, worst, better) and makes a mean-based one
+// (ratio, above) not measured; the measured lines count such runs.
 #ifndef QPOLE_REPORT_FINDINGS_H_
 #define QPOLE_REPORT_FINDINGS_H_
 
 #include <cstdint>
+#include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,6 +101,11 @@ struct Claim {
   std::vector<SettingValues> among;
   double ratio = 2.0, ratio_low = 2.0, ratio_high = 2.0;  // ratio
   double threshold = 0.0;                                 // above
+  // The equivalence margin (`margin` in claims.toml): best/worst/better the
+  // largest |P(X > Y) - 1/2| that counts as no difference; ratio the largest
+  // |ratio - 1| (as [1 / (1 + m), 1 + m]); above the largest |mean -
+  // threshold|, in the metric's units. nullopt: the kind's default.
+  std::optional<double> margin;
   std::string note;
 };
 
@@ -82,23 +114,30 @@ struct Claim {
 // duplicate id, an unknown kind or `better`, a kind that lacks `point` or
 // `other`, `among` on a kind other than best/worst or with fewer than two
 // points, or a ratio range that does not hold ratio_low <= ratio <=
-// ratio_high with ratio_low > 0.
+// ratio_high with ratio_low > 0, a ratio claim that gives `ratio` without a
+// range (a single value can never hold), or a margin that is not positive
+// (best/worst/better: in (0, 0.5)).
 std::vector<Claim> LoadClaims(const std::filesystem::path& file);
 
-enum class Verdict { kHolds, kDoesNotHold, kInconclusive, kNotMeasured };
+enum class Verdict { kHolds, kDoesNotHold, kNoDifference, kInconclusive, kNotMeasured };
 
-// "holds", "does not hold", "inconclusive", "not measured".
+// "holds", "does not hold", "no meaningful difference", "inconclusive",
+// "not measured".
 std::string VerdictName(Verdict verdict);
 
 // The values of one point: its label and one value per finished run (+inf
 // for a censored metric never reached).
 struct PointSample {
   std::string label;
+  // One value per run; a diverged run's value is the worst outcome (-inf, or
+  // +inf where lower is better) and is counted in `diverged`.
   std::vector<double> values;
   // The mean with its interval as the study's summary.json has it, shown
   // instead of a fresh bootstrap so the report quotes one interval per point
   // and metric; nullopt: bootstrapped here.
   std::optional<Estimate> mean = std::nullopt;
+  // Runs whose metric was not finite (included in values as the worst).
+  size_t diverged = 0;
 };
 
 // One pairwise comparison behind a verdict.
@@ -106,11 +145,36 @@ struct Comparison {
   std::string label;     // "α = 0.5 vs α = 0.1"
   Estimate probability;  // P(first beats second) with the interval judged
   double confidence = 0.95;  // that interval's level (Holm-adjusted for best/worst)
-  double p_value = 1.0;      // two-sided bootstrap p-value of P = 1/2 (best/worst)
+  double p_value = 1.0;      // two-sided bootstrap p-value of P = 1/2
+  // The equivalence test: the interval at equivalence_confidence (1 - 2 x its
+  // Holm level), its p-value (the larger of the two one-sided ones against
+  // 1/2 -+ margin), and whether it showed equivalence.
+  Estimate equivalence;
+  double equivalence_confidence = 0.9;
+  double equivalence_p_value = 1.0;
+  bool equivalent = false;
 };
 
-// Family-wise error rate of the comparisons behind one best/worst verdict.
+// Family-wise error rate of the comparisons behind one verdict, for each kind
+// of wrong decision, over all looks.
 inline constexpr double kFamilyAlpha = 0.05;
+
+// Default equivalence margins (see the file comment and Claim::margin).
+inline constexpr double kProbabilityMargin = 0.06;    // |P(X > Y) - 1/2|
+inline constexpr double kRatioMargin = 0.1;           // ratio in [1/1.1, 1.1]
+inline constexpr double kStandardizedMargin = 0.2;    // |mean - threshold| / sd
+
+// How one verdict is judged.
+struct JudgeOptions {
+  double alpha = kFamilyAlpha;   // the level of this judgement, in (0, 1/2)
+  std::optional<double> margin;  // the claim's margin; nullopt: the default
+  BootstrapOptions bootstrap;    // resamples, seed and first stream index
+};
+
+// The margin a claim of `kind` is judged with, and how the report states it
+// ("P(X > Y) within 1/2 +- 0.06 (Vargha and Delaney 2000)").
+double MarginFor(ClaimKind kind, const std::optional<double>& margin);
+std::string DescribeMargin(ClaimKind kind, const std::optional<double>& margin);
 
 // Fewer runs than this at a compared point make any verdict inconclusive.
 inline constexpr size_t kMinRunsForVerdict = 5;
@@ -127,34 +191,103 @@ struct Finding {
   std::vector<std::string> comparison_lines;
   Estimate ratio;     // kind ratio
   std::string reason;  // one sentence: why this verdict
+  double alpha = kFamilyAlpha;  // the level the verdict was judged at
+  std::string margin;           // the equivalence margin, as DescribeMargin states it
+  size_t seeds = 0;             // runs per compared point (the fewest) it used
+  // Sequential judgements (JudgeClaimSequential): the look (from 1) that
+  // gave the verdict, or the last one judged, of `looks` planned; 0 with
+  // fixed seeds.
+  size_t look = 0;
+  size_t looks = 0;
+  // Inconclusive at the last planned look: an estimate of the seeds per point
+  // a decision would need at the observed effect and spread (normal
+  // approximation, one test at kFamilyAlpha); nullopt otherwise or when no
+  // decision is in reach at the observed effect.
+  std::optional<double> seeds_needed;
 };
 
-// Verdicts on plain samples (the rules in the file comment). `bootstrap`
-// gives the seed and first stream index; each interval uses its own stream
-// index from there. REQUIRES: index (and other) < samples.size(), every
-// sample non-empty, samples.size() >= 2 for best/worst.
+// Verdicts on plain samples (the rules in the file comment).
+// options.bootstrap gives the seed and first stream index; each interval uses
+// its own stream index from there. REQUIRES: index (and other) <
+// samples.size(), every sample non-empty and free of NaN, samples.size() >= 2
+// for best/worst, 0 < options.alpha < 1/2.
 Finding JudgeBest(const std::vector<PointSample>& samples, size_t index,
-                  bool higher_is_better, const BootstrapOptions& bootstrap);
+                  bool higher_is_better, const JudgeOptions& options);
 Finding JudgeWorst(const std::vector<PointSample>& samples, size_t index,
-                   bool higher_is_better, const BootstrapOptions& bootstrap);
+                   bool higher_is_better, const JudgeOptions& options);
 Finding JudgeBetter(const PointSample& point, const PointSample& other,
-                    bool higher_is_better, const BootstrapOptions& bootstrap);
+                    bool higher_is_better, const JudgeOptions& options);
 // REQUIRES: finite values, mean(other) > 0 and so for every resample (all
 // other.values > 0).
 Finding JudgeRatio(const PointSample& point, const PointSample& other, double ratio_low,
-                   double ratio_high, const BootstrapOptions& bootstrap);
+                   double ratio_high, const JudgeOptions& options);
 // REQUIRES: finite values.
 Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
-                   const BootstrapOptions& bootstrap);
+                   const JudgeOptions& options);
 
 // Judges `claim` on `study` (nullptr: the study was not run, kNotMeasured),
 // each point's values read from its runs' summary.json (PointMetricValues).
 // Also kNotMeasured, with the reason, when a point is not found, a point has
 // no finished run with the metric, or a ratio's denominator is not positive.
 // The bootstrap seed is fixed (kFindingsBootstrapSeed); `claim_index`
-// separates the streams of different claims.
+// separates the streams of different claims (ClaimStreamIndex).
+// Only runs with seed index < seed_limit count (SIZE_MAX: every finished
+// run), and the judgement is at level `alpha`; `look` (0-based) separates the
+// bootstrap streams of the looks of one claim.
 Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* study,
-                   const std::vector<std::string>& point_labels);
+                   const std::vector<std::string>& point_labels,
+                   size_t seed_limit = SIZE_MAX, double alpha = kFamilyAlpha,
+                   size_t look = 0);
+
+// A group-sequential plan: the seeds per point at each planned look, and the
+// level of each look. Each look's tests are made at that look's increment of
+// the alpha spent by Lan and DeMets (1983)'s Pocock-type spending function
+// alpha(t) = alpha ln(1 + (e - 1) t), t = seeds / the last look's seeds; by
+// Bonferroni's inequality over the looks, the chance of any wrong decision
+// of a kind is then at most alpha over all looks, whatever the correlation
+// between them (conservative: the exact boundaries integrate the joint
+// normal law of the looks' statistics, which a bootstrap does not give).
+struct LookPlan {
+  std::vector<size_t> seeds;   // increasing; the last is the cap
+  std::vector<double> levels;  // per look, summing to alpha
+  double alpha = kFamilyAlpha;
+};
+
+// Looks at first, 2 first, 4 first, ... while below max_seeds, then
+// max_seeds. REQUIRES: 1 <= first <= max_seeds, 0 < alpha < 1.
+LookPlan DoublingLookPlan(size_t first, size_t max_seeds, double alpha = kFamilyAlpha);
+// One look at `seeds` at level alpha: the fixed-seed judgement.
+LookPlan FixedSeedPlan(size_t seeds, double alpha = kFamilyAlpha);
+// The rule as one sentence for the report.
+std::string DescribePlan(const LookPlan& plan);
+
+// The look-by-look rule on any judgement: judge_at(k) judges look k (0-based)
+// on the runs with seed index < plan.seeds[k] at level plan.levels[k]; the
+// first verdict that is not inconclusive is returned, with look = k + 1 and
+// looks = plan.seeds.size(). Only the first `looks_available` looks are
+// judged; seeds_needed is kept only from the last planned look.
+// REQUIRES: plan.seeds.size() > 1, 1 <= looks_available <= plan.seeds.size().
+Finding JudgeSequential(const LookPlan& plan, size_t looks_available,
+                        const std::function<Finding(size_t look)>& judge_at);
+
+// Judges `claim` look by look: at look k on the runs with seed index <
+// plan.seeds[k] at plan.levels[k], and stops at the first verdict that is
+// not inconclusive (its `look` says which). Looks whose seeds the study does
+// not have yet (study.json's "seeds" below plan.seeds[k]) are not judged:
+// the result is then the last judged look's, inconclusive. Inconclusive at
+// the last planned look gets seeds_needed. With a one-look plan this is
+// JudgeClaim at that level.
+Finding JudgeClaimSequential(const Claim& claim, size_t claim_index, const StudyData* study,
+                             const std::vector<std::string>& point_labels,
+                             const LookPlan& plan);
+
+// Seeds per point a study has: study.json's "seeds" (0 when absent).
+size_t StudySeeds(const StudyData& study);
+
+// The claim_index a report passes for `claim`: CRC-32C of its id, so that a
+// claim's bootstrap streams do not depend on its place in the claims file or
+// on which claims are judged with it.
+uint64_t ClaimStreamIndex(const Claim& claim);
 
 // The seed of every findings bootstrap, so verdicts are reproducible.
 inline constexpr uint64_t kFindingsBootstrapSeed = 20231215;

@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/error_testing.h"
+#include "core/random.h"
 #include "experiment/study.h"
 
 namespace qpole {
@@ -29,10 +30,10 @@ std::vector<double> Range(double start, double step, int n) {
   return v;
 }
 
-BootstrapOptions Boot() {
-  BootstrapOptions b;
-  b.seed = 7;
-  return b;
+JudgeOptions Boot() {
+  JudgeOptions o;
+  o.bootstrap.seed = 7;
+  return o;
 }
 
 TEST(JudgeBestTest, ClearWinnerHolds) {
@@ -138,8 +139,12 @@ TEST(JudgeRatioTest, ThreeOutcomes) {
   EXPECT_NEAR(f.ratio.point, 2.0, 0.05);
   EXPECT_LT(f.ratio.lower, f.ratio.point);
   EXPECT_GT(f.ratio.upper, f.ratio.point);
-  // The same as the base: ratio about 1, far from [1.5, 2.5].
+  // The same as the base: ratio 1, far from [1.5, 2.5] and inside the
+  // equivalence band [1/1.1, 1.1].
   EXPECT_EQ(JudgeRatio({"same", Range(100, 1, 10)}, base, 1.5, 2.5, Boot()).verdict,
+            Verdict::kNoDifference);
+  // 1.3 times the base: outside the claimed range and outside the band.
+  EXPECT_EQ(JudgeRatio({"more", Range(135, 1.3, 10)}, base, 1.5, 2.5, Boot()).verdict,
             Verdict::kDoesNotHold);
   // Very noisy numerator: the interval meets [1.5, 2.5] and contains 1.
   std::vector<double> noisy = {10, 400, 20, 350, 30, 300, 15, 380, 25, 60};
@@ -450,6 +455,218 @@ TEST(LoadClaimsTest, BadInputIsAnErrorNamingFileLineAndKey) {
   expect_error("", "@:1: key 'claim': missing; allowed: an array of at least 1 tables");
   expect_error("[[claim]\n", "@:1:");
   expect_error("[[claim]\n", "invalid TOML");
+}
+
+// Samples shaped like returns with a known probability of improvement: 500
+// with probability `solved`, else 500 u^2 (report/verdict_simulation.h).
+std::vector<double> Returns(uint64_t seed, double solved, size_t n) {
+  Pcg64 rng = MakeStream(seed, Stream::kAgent, 0);
+  std::vector<double> v;
+  for (size_t i = 0; i < n; ++i) {
+    const bool tie = rng.NextDouble() < solved;
+    const double u = rng.NextDouble();
+    v.push_back(tie ? 500.0 : 500.0 * u * u);
+  }
+  return v;
+}
+
+TEST(JudgeBetterTest, PValueComesFromTheSameResamples) {
+  // A clear win: every resample has P = 1, so the p-value of P = 1/2 is 0.
+  Finding f = JudgeBetter({"hi", Range(100, 1, 10)}, {"lo", Range(0, 1, 10)}, true, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kHolds);
+  EXPECT_EQ(f.comparisons[0].p_value, 0.0);
+  // Overlapping: a p-value well away from 0 and below 1.
+  Finding g = JudgeBetter({"a", Range(1, 1, 10)}, {"b", Range(1.5, 1, 10)}, true, Boot());
+  EXPECT_GT(g.comparisons[0].p_value, 0.2);
+  EXPECT_LE(g.comparisons[0].p_value, 1.0);
+}
+
+TEST(JudgeBetterTest, EquivalentSamplesShowNoMeaningfulDifference) {
+  // Two large samples from one distribution: P about 1/2 with a narrow
+  // interval, inside 1/2 +- 0.06.
+  PointSample a{"a", Returns(1, 0.3, 600)}, b{"b", Returns(2, 0.3, 600)};
+  Finding f = JudgeBetter(a, b, true, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kNoDifference) << f.reason;
+  EXPECT_TRUE(f.comparisons[0].equivalent);
+  EXPECT_NEAR(f.comparisons[0].equivalence_confidence, 0.9, 1e-12);
+  EXPECT_NE(f.margin.find("Vargha and Delaney"), std::string::npos);
+  // The same samples at 10 runs each are too few to show it.
+  PointSample a10{"a", Returns(1, 0.3, 10)}, b10{"b", Returns(2, 0.3, 10)};
+  Finding g = JudgeBetter(a10, b10, true, Boot());
+  EXPECT_EQ(g.verdict, Verdict::kInconclusive) << g.reason;
+  ASSERT_TRUE(g.seeds_needed.has_value());
+  EXPECT_GT(*g.seeds_needed, 10.0);
+  // A tighter margin than the data can show: inconclusive again.
+  JudgeOptions tight = Boot();
+  tight.margin = 0.005;
+  EXPECT_EQ(JudgeBetter(a, b, true, tight).verdict, Verdict::kInconclusive);
+  // A real effect (A = 0.65) is not equivalent: it holds.
+  PointSample c{"c", Returns(3, 0.6, 600)};
+  EXPECT_EQ(JudgeBetter(c, b, true, Boot()).verdict, Verdict::kHolds);
+}
+
+TEST(JudgeBestTest, EquivalentToAnotherPointIsNoMeaningfulDifference) {
+  // The named point is like the second (A = 1/2) and both beat the third: it
+  // is not the best, and not worse either.
+  std::vector<PointSample> s = {{"x", Returns(1, 0.5, 700)},
+                                {"y", Returns(2, 0.5, 700)},
+                                {"z", Range(0, 0.1, 700)}};
+  Finding f = JudgeBest(s, 0, true, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kNoDifference) << f.reason;
+  EXPECT_NE(f.reason.find("equivalent to y"), std::string::npos) << f.reason;
+  EXPECT_TRUE(f.comparisons[0].equivalent);
+  EXPECT_FALSE(f.comparisons[1].equivalent);
+  // Some point significantly better wins over equivalence with another.
+  std::vector<PointSample> t = {{"x", Returns(1, 0.5, 700)},
+                                {"y", Returns(2, 0.5, 700)},
+                                {"w", Range(600, 0.1, 700)}};
+  EXPECT_EQ(JudgeBest(t, 0, true, Boot()).verdict, Verdict::kDoesNotHold);
+}
+
+TEST(JudgeRatioTest, RatioNearOneIsNoMeaningfulDifference) {
+  PointSample a{"a", Returns(1, 0.3, 800)}, b{"b", Returns(2, 0.3, 800)};
+  for (double& v : a.values) v += 100;  // means about 240: a 10% band is +-24
+  for (double& v : b.values) v += 100;
+  Finding f = JudgeRatio(a, b, 1.5, 2.5, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kNoDifference) << f.reason;
+  // A claimed range that includes 1 has no such reading.
+  EXPECT_NE(JudgeRatio(a, b, 0.8, 1.25, Boot()).verdict, Verdict::kNoDifference);
+}
+
+TEST(JudgeAboveTest, MeanAtTheThresholdIsNoMeaningfulDifference) {
+  // 400 values with mean 0 and sd about 1: |d| < 0.2 is shown.
+  std::vector<double> v;
+  for (int i = 0; i < 400; ++i) v.push_back((i % 2 ? 1.0 : -1.0) * (0.5 + (i % 7) * 0.1));
+  Finding f = JudgeAbove({{"flat", v}}, 0.0, Boot());
+  EXPECT_EQ(f.verdict, Verdict::kNoDifference) << f.reason;
+  // With a margin in units too tight for the data: inconclusive.
+  JudgeOptions o = Boot();
+  o.margin = 0.001;
+  EXPECT_EQ(JudgeAbove({{"flat", v}}, 0.0, o).verdict, Verdict::kInconclusive);
+  // Clearly above stays "holds".
+  EXPECT_EQ(JudgeAbove({{"pos", Range(4, 0.2, 10)}}, 0.0, Boot()).verdict, Verdict::kHolds);
+}
+
+TEST(JudgeClaimTest, DivergedRunsCountAsTheWorstAndAreCounted) {
+  StudyData d = HandMadeStudy();
+  // Two runs of alpha = 0.5, the best point, diverged: null metrics.
+  d.points[1].run_summaries[0]["final_avg_return"] = nullptr;
+  d.points[1].run_summaries[1]["final_avg_return"] = nullptr;
+  Claim best = MakeClaim(ClaimKind::kBest, "final_avg_return", 0.5);
+  Finding f = JudgeClaim(best, 0, &d, kLabels);
+  EXPECT_NE(f.measured[1].find("2 diverged"), std::string::npos) << f.measured[1];
+  // Counted as the worst, 2 of its 8 runs now lose to every run of alpha = 0.1.
+  EXPECT_LT(f.comparisons[0].probability.point, 1.0);
+  EXPECT_NEAR(f.comparisons[0].probability.point, 0.75, 1e-12);
+  // A mean-based claim cannot use them.
+  Claim above = MakeClaim(ClaimKind::kAbove, "final_avg_return", 0.5);
+  above.threshold = 10;
+  Finding g = JudgeClaim(above, 0, &d, kLabels);
+  EXPECT_EQ(g.verdict, Verdict::kNotMeasured);
+  EXPECT_NE(g.reason.find("2 run(s) of α = 0.5 diverged"), std::string::npos) << g.reason;
+}
+
+TEST(JudgeClaimTest, SeedLimitUsesOnlyTheFirstSeeds) {
+  const StudyData d = HandMadeStudy();
+  Claim c = MakeClaim(ClaimKind::kBest, "final_avg_return", 0.5);
+  EXPECT_EQ(JudgeClaim(c, 0, &d, kLabels, 5).seeds, 5u);
+  EXPECT_EQ(JudgeClaim(c, 0, &d, kLabels).seeds, 8u);
+  // Fewer than kMinRunsForVerdict: inconclusive.
+  EXPECT_EQ(JudgeClaim(c, 0, &d, kLabels, 4).verdict, Verdict::kInconclusive);
+}
+
+TEST(LookPlanTest, DoublingLooksSpendAlphaByThePocockTypeFunction) {
+  const LookPlan plan = DoublingLookPlan(10, 320);
+  EXPECT_EQ(plan.seeds, (std::vector<size_t>{10, 20, 40, 80, 160, 320}));
+  double sum = 0;
+  for (size_t k = 0; k < plan.levels.size(); ++k) {
+    EXPECT_GT(plan.levels[k], 0.0);
+    sum += plan.levels[k];
+    // Cumulative spending: alpha ln(1 + (e - 1) t).
+    const double t = static_cast<double>(plan.seeds[k]) / 320.0;
+    EXPECT_NEAR(sum, 0.05 * std::log(1 + (std::exp(1.0) - 1) * t), 1e-15);
+  }
+  EXPECT_NEAR(sum, 0.05, 1e-15);
+  // A cap that is not a doubling of the first look is the last look.
+  EXPECT_EQ(DoublingLookPlan(10, 50).seeds, (std::vector<size_t>{10, 20, 40, 50}));
+  EXPECT_EQ(FixedSeedPlan(10).levels, (std::vector<double>{0.05}));
+}
+
+TEST(JudgeSequentialTest, StopsAtTheFirstDecidedLookAndKeepsIt) {
+  const LookPlan plan = DoublingLookPlan(10, 80);
+  // A clear effect decides at the first look.
+  std::vector<double> hi = Range(100, 1, 80), lo = Range(0, 1, 80);
+  std::vector<size_t> judged;
+  auto judge = [&](const std::vector<double>& x, const std::vector<double>& y) {
+    return [&, x, y](size_t k) {
+      judged.push_back(k);
+      const size_t n = plan.seeds[k];
+      JudgeOptions o = Boot();
+      o.alpha = plan.levels[k];
+      o.bootstrap.stream_index = k << 10;
+      return JudgeBetter({"x", {x.begin(), x.begin() + n}}, {"y", {y.begin(), y.begin() + n}},
+                         true, o);
+    };
+  };
+  Finding f = JudgeSequential(plan, plan.seeds.size(), judge(hi, lo));
+  EXPECT_EQ(f.verdict, Verdict::kHolds);
+  EXPECT_EQ(f.look, 1u);
+  EXPECT_EQ(f.looks, 4u);
+  EXPECT_EQ(f.seeds, 10u);
+  EXPECT_EQ(judged, (std::vector<size_t>{0}));
+  // A moderate effect (A about 0.74) needs more looks; each look judges only
+  // its first seeds, and the verdict says which look decided.
+  judged.clear();
+  Finding g = JudgeSequential(plan, plan.seeds.size(),
+                              judge(Returns(5, 0.75, 80), Returns(6, 0.27, 80)));
+  EXPECT_EQ(g.verdict, Verdict::kHolds) << g.reason;
+  EXPECT_GT(g.look, 1u);
+  EXPECT_EQ(g.seeds, plan.seeds[g.look - 1]);
+  EXPECT_EQ(judged.size(), g.look);
+  // No effect (the same runs on both sides: P = 1/2 at every look) at a cap
+  // too small to show equivalence: inconclusive at the last look, with an
+  // estimate of the seeds a decision needs.
+  Finding h = JudgeSequential(plan, plan.seeds.size(),
+                              judge(Returns(7, 0.3, 80), Returns(7, 0.3, 80)));
+  EXPECT_EQ(h.verdict, Verdict::kInconclusive);
+  EXPECT_EQ(h.look, 4u);
+  ASSERT_TRUE(h.seeds_needed.has_value());
+  EXPECT_GT(*h.seeds_needed, 80.0);
+  // Only the looks available are judged; no estimate before the cap.
+  Finding i = JudgeSequential(plan, 2, judge(Returns(7, 0.3, 80), Returns(7, 0.3, 80)));
+  EXPECT_EQ(i.look, 2u);
+  EXPECT_FALSE(i.seeds_needed.has_value());
+}
+
+TEST(LoadClaimsTest, MarginAndRatioRangeAreChecked) {
+  const std::string head = "[[claim]]\nid = \"a\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"auc\"\n";
+  auto error_of = [](const std::string& body) {
+    const fs::path f = WriteTemp("claims_margin.toml", body);
+    return ErrorOf([&] { LoadClaims(f); });
+  };
+  // A ratio claim with only `ratio` could never hold.
+  std::string msg = error_of(head + "kind = \"ratio\"\npoint = { x = 1 }\nother = { x = 2 }\n"
+                                    "ratio = 2.0\n");
+  EXPECT_NE(msg.find("key 'claim[1].ratio': a ratio claim without ratio_low and ratio_high"),
+            std::string::npos)
+      << msg;
+  // A probability margin must lie in (0, 0.5).
+  msg = error_of(head + "kind = \"best\"\npoint = { x = 1 }\nmargin = 0.7\n");
+  EXPECT_NE(msg.find("key 'claim[1].margin': 0.7 is out of range; allowed: a number in (0, 0.5)"),
+            std::string::npos)
+      << msg;
+  msg = error_of(head + "kind = \"above\"\nmargin = -1\n");
+  EXPECT_NE(msg.find("key 'claim[1].margin': -1.0 is out of range; allowed: a number > 0"),
+            std::string::npos)
+      << msg;
+  const fs::path ok = WriteTemp("claims_margin_ok.toml",
+                                head + "kind = \"better\"\npoint = { x = 1 }\nother = { x = 2 }\n"
+                                       "margin = 0.1\n");
+  const std::vector<Claim> claims = LoadClaims(ok);
+  ASSERT_EQ(claims.size(), 1u);
+  EXPECT_EQ(claims[0].margin, 0.1);
+  EXPECT_NE(DescribeMargin(ClaimKind::kBetter, claims[0].margin).find("the claim's margin"),
+            std::string::npos);
 }
 
 // The shipped claims name shipped studies, and every selector picks exactly

@@ -224,6 +224,36 @@ std::vector<double> PointMetricValues(const PointData& point, const std::string&
   return out;
 }
 
+std::optional<size_t> RunSeedIndex(const std::string& run_id) {
+  const size_t at = run_id.rfind("-s");
+  if (at == std::string::npos || at + 2 >= run_id.size()) return std::nullopt;
+  size_t index = 0;
+  const char* first = run_id.data() + at + 2;
+  const char* last = run_id.data() + run_id.size();
+  auto r = std::from_chars(first, last, index);
+  if (r.ec != std::errc() || r.ptr != last) return std::nullopt;
+  return index;
+}
+
+PointMetric PointMetricSample(const PointData& point, const std::string& metric,
+                              size_t seed_limit) {
+  PointMetric out;
+  for (size_t i = 0; i < point.run_summaries.size(); ++i) {
+    if (seed_limit != SIZE_MAX) {
+      const std::optional<size_t> seed =
+          i < point.run_ids.size() ? RunSeedIndex(point.run_ids[i]) : std::nullopt;
+      if (!seed || *seed >= seed_limit) continue;
+    }
+    const RunMetric m = ReadMetric(point.run_summaries[i].dump(), metric);
+    if (m.diverged) {
+      ++out.diverged;
+    } else if (m.present) {
+      out.values.push_back(m.reached ? m.value : std::numeric_limits<double>::infinity());
+    }
+  }
+  return out;
+}
+
 std::string FormatShort(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   if (std::isnan(v)) return "nan";

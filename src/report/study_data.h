@@ -93,6 +93,19 @@ std::optional<double> RunMetricValue(const nlohmann::ordered_json& run_summary,
 // order (+inf for a censored metric never reached).
 std::vector<double> PointMetricValues(const PointData& point, const std::string& metric);
 
+// The seed index of a run id "p03-s007" (7); nullopt for another form.
+std::optional<size_t> RunSeedIndex(const std::string& run_id);
+
+// A point's values of `metric` for the claims: the finished runs with seed
+// index < seed_limit, in seed order; a run whose metric is not finite (null
+// in its summary.json) counted in `diverged` and not in `values`.
+struct PointMetric {
+  std::vector<double> values;
+  size_t diverged = 0;
+};
+PointMetric PointMetricSample(const PointData& point, const std::string& metric,
+                              size_t seed_limit);
+
 // A number as the report prints it: about four significant digits, no
 // exponent for ordinary magnitudes ("1234", "195.3", "12.35", "0.0123"),
 // "inf"/"-inf"/"nan" for non-finite values.

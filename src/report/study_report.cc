@@ -19,6 +19,7 @@
 #include "experiment/sweep.h"
 #include "report/study_data.h"
 #include "report/animation.h"
+#include "report/decide.h"
 #include "report/study_figures.h"
 
 #ifndef QPOLE_GIT_COMMIT
@@ -104,6 +105,7 @@ td.num { text-align: right; white-space: nowrap; font-variant-numeric: tabular-n
 .holds { background: #dafbe1; color: #116329; border: 1px solid #4ac26b; }
 .does-not-hold { background: #ffebe9; color: #a40e26; border: 1px solid #ff8182; }
 .inconclusive { background: #fff8c5; color: #7d4e00; border: 1px solid #d4a72c; }
+.no-difference { background: #ddf4ff; color: #0a3069; border: 1px solid #54aeff; }
 .not-measured { background: #eaeef2; color: #57606a; border: 1px solid #afb8c1; }
 figure { margin: 1em 0 1.6em; }
 figure img { max-width: 100%; height: auto; border: 1px solid #eaeef2; }
@@ -139,6 +141,7 @@ std::string VerdictClass(Verdict v) {
   switch (v) {
     case Verdict::kHolds: return "holds";
     case Verdict::kDoesNotHold: return "does-not-hold";
+    case Verdict::kNoDifference: return "no-difference";
     case Verdict::kInconclusive: return "inconclusive";
     case Verdict::kNotMeasured: return "not-measured";
   }
@@ -204,6 +207,9 @@ struct StudySection {
   std::vector<DrawnFigure> figures;
   std::optional<Json> timing;  // the study's timing.json
   double run_seconds = 0;      // sum of the runs' wall times
+  // How its claims are judged: decide.json's looks, else fixed seeds.
+  LookPlan plan;
+  bool decided_by_data = false;
 };
 
 std::string SweepCommand(const StudyData& d) {
@@ -267,6 +273,14 @@ Json FindingJson(const Claim& c, const Finding& f) {
   j["kind"] = ClaimKindName(c.kind);
   j["verdict"] = VerdictName(f.verdict);
   j["reason"] = f.reason;
+  j["alpha"] = f.alpha;
+  j["margin"] = f.margin;
+  j["seeds"] = f.seeds;
+  if (f.looks > 0) {
+    j["look"] = f.look;
+    j["looks"] = f.looks;
+  }
+  if (f.seeds_needed) j["seeds_needed_estimate"] = *f.seeds_needed;
   j["measured"] = f.measured;
   Json comps = Json::array();
   for (const Comparison& cmp : f.comparisons) {
@@ -274,7 +288,12 @@ Json FindingJson(const Claim& c, const Finding& f) {
                      {"probability_of_improvement", cmp.probability.point},
                      {"ci", Json::array({cmp.probability.lower, cmp.probability.upper})},
                      {"confidence", cmp.confidence},
-                     {"p_value", cmp.p_value}});
+                     {"p_value", cmp.p_value},
+                     {"equivalence_ci",
+                      Json::array({cmp.equivalence.lower, cmp.equivalence.upper})},
+                     {"equivalence_confidence", cmp.equivalence_confidence},
+                     {"equivalence_p_value", cmp.equivalence_p_value},
+                     {"equivalent", cmp.equivalent}});
   }
   j["comparisons"] = comps;
   if (c.kind == ClaimKind::kRatio && f.verdict != Verdict::kNotMeasured) {
@@ -402,6 +421,12 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
     s.figures = DrawStudyFigures(s.data, *s.spec, s.labels, d / "figures", options.figure);
     for (const DrawnFigure& f : s.figures) result.figures += f.drawn ? 1 : 0;
     s.timing = ReadJsonIfExists(d / "timing.json");
+    if (std::optional<LookPlan> plan = ReadDecidePlan(d)) {
+      s.plan = *plan;
+      s.decided_by_data = true;
+    } else {
+      s.plan = FixedSeedPlan(StudySeeds(s.data));
+    }
     for (const PointData& p : s.data.points) {
       for (const std::string& run : p.run_ids) {
         if (auto t = ReadJsonIfExists(d / "runs" / run / "timing.json")) {
@@ -426,9 +451,11 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
     for (const StudySection& sec : sections) {
       if (sec.data.name == c.study) s = &sec;
     }
-    Finding f = s ? JudgeClaim(c, i, &s->data, s->labels) : JudgeClaim(c, i, nullptr, {});
+    Finding f = s ? JudgeClaimSequential(c, ClaimStreamIndex(c), &s->data, s->labels, s->plan)
+                  : JudgeClaim(c, ClaimStreamIndex(c), nullptr, {});
     findings_json.push_back(FindingJson(c, f));
-    result.verdicts.push_back({c.id, c.text, f.verdict});
+    result.verdicts.push_back(
+        {c.id, c.text, f.verdict, f.verdict == Verdict::kNotMeasured ? size_t{0} : f.seeds});
     findings.push_back(std::move(f));
   }
   Json fj;
@@ -444,7 +471,17 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
                      {"point_means", "from each study's summary.json (its bootstrap seed)"},
                      {"best_worst", "Holm-Bonferroni over the k - 1 comparisons, family-wise "
                                     "alpha = " + FormatShort(kFamilyAlpha) +
-                                    "; each comparison's confidence is stated"}};
+                                    "; each comparison's confidence is stated"},
+                     {"stream", "per claim: CRC-32C of its id << 16, plus look << 10"}};
+  Json rules = Json::array();
+  for (const StudySection& sec : sections) {
+    rules.push_back({{"study", sec.data.name},
+                     {"seeds_chosen_by_data", sec.decided_by_data},
+                     {"rule", DescribePlan(sec.plan)},
+                     {"looks", sec.plan.seeds},
+                     {"levels", sec.plan.levels}});
+  }
+  fj["seeds"] = rules;
   fj["claims"] = findings_json;
   result.findings = dir / "findings.json";
   WriteFileAtomic(result.findings, fj.dump(2) + "\n");
@@ -492,16 +529,26 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
 
   // Findings table.
   h += "<h2 id=\"findings\">Findings</h2>\n";
-  size_t counts[4] = {0, 0, 0, 0};
+  bool any_decided_by_data = false;
+  for (const StudySection& sec : sections) any_decided_by_data |= sec.decided_by_data;
+  size_t counts[5] = {0, 0, 0, 0, 0};
   for (const Finding& f : findings) ++counts[static_cast<int>(f.verdict)];
   if (claims.empty()) {
     h += "<p>No claim of the seed report concerns this study.</p>\n";
   } else {
     h += "<p>" + std::to_string(claims.size()) + " claims: " + std::to_string(counts[0]) +
          " hold, " + std::to_string(counts[1]) + " do not hold, " + std::to_string(counts[2]) +
-         " inconclusive at this number of seeds" +
-         (counts[3] ? ", " + std::to_string(counts[3]) + " not measured" : std::string()) +
+         " no meaningful difference, " + std::to_string(counts[3]) +
+         (any_decided_by_data ? " inconclusive at the seed cap"
+                              : " inconclusive at this number of seeds") +
+         (counts[4] ? ", " + std::to_string(counts[4]) + " not measured" : std::string()) +
          ".</p>\n";
+    h += "<p class=\"small\">Seeds: " +
+         Esc(any_decided_by_data ? "chosen by the data (--decide); each verdict below says how "
+                                   "many seeds per point it took and at which look."
+                                 : "fixed (each study ran the seeds it was given; rerun with "
+                                   "--decide to let the data choose them).") +
+         "</p>\n";
     h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">the report's claim</th>"
          "<th>report's figure</th><th style=\"width:38%\">what qpole measured (95% intervals)"
          "</th><th style=\"width:24%\">verdict</th></tr>\n";
@@ -523,14 +570,34 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
         for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
         h += "</ul></details>";
       }
+      std::string seeds_line;
+      if (f.verdict != Verdict::kNotMeasured) {
+        seeds_line = std::to_string(f.seeds) + " seeds per point";
+        if (f.looks > 0) {
+          seeds_line += ", look " + std::to_string(f.look) + " of " + std::to_string(f.looks);
+        }
+        seeds_line += "; level " + FormatShort(f.alpha) + "; margin " + f.margin;
+        if (f.seeds_needed) {
+          seeds_line += "; a decision would need about " + FormatShort(*f.seeds_needed) +
+                        " seeds per point (an estimate at the observed effect and spread)";
+        }
+      }
       h += "</td><td><span class=\"verdict " + VerdictClass(f.verdict) + "\">" +
            Esc(VerdictName(f.verdict)) + "</span><br><span class=\"small\">" + Esc(f.reason) +
-           "</span></td></tr>\n";
+           "</span>" +
+           (seeds_line.empty() ? std::string()
+                               : "<br><span class=\"small\">" + Esc(seeds_line) + "</span>") +
+           "</td></tr>\n";
     }
     h += "</table>\n";
   }
   h += "<h3>How the verdicts are decided</h3>\n<ul>\n";
   for (const std::string& r : VerdictRules()) h += "<li>" + Esc(r) + "</li>\n";
+  {
+    std::set<std::string> plans;
+    for (const StudySection& sec : sections) plans.insert(DescribePlan(sec.plan));
+    for (const std::string& p : plans) h += "<li>Seeds: " + Esc(p) + ".</li>\n";
+  }
   h += "</ul>\n<p class=\"small\">The same verdicts, with every interval, are in "
        "<code>findings.json</code>.</p>\n";
 

@@ -56,6 +56,7 @@ struct ReportResult {
     std::string claim_id;
     std::string text;
     qpole::Verdict verdict;
+    size_t seeds = 0;  // seeds per point the verdict took (0: not measured)
   };
   std::vector<Verdict> verdicts;   // in claims file order
 };

@@ -1,0 +1,85 @@
+#include "report/decide.h"
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/error.h"
+#include "core/io.h"
+#include "report/study_data.h"
+
+namespace qpole {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr char kDecideJson[] = "decide.json";
+constexpr char kFormat[] = "qpole-decide/1";
+
+}  // namespace
+
+LookPlan DecidePlan(size_t first, size_t max_seeds) {
+  if (first < kMinRunsForVerdict) {
+    throw Error("--seeds " + std::to_string(first) + " with --decide: the first look needs at "
+                "least " + std::to_string(kMinRunsForVerdict) + " seeds per point (no verdict "
+                "is made on fewer)");
+  }
+  if (max_seeds < first) {
+    throw Error("--max-seeds " + std::to_string(max_seeds) + " is below the first look's " +
+                std::to_string(first) + " seeds; allowed: an integer >= " +
+                std::to_string(first));
+  }
+  return DoublingLookPlan(first, max_seeds, kFamilyAlpha);
+}
+
+std::optional<LookPlan> ReadDecidePlan(const fs::path& study_dir) {
+  const fs::path file = study_dir / kDecideJson;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  try {
+    const Json j = Json::parse(ReadFile(file));
+    if (j.value("format", "") != kFormat) throw Error("");
+    const size_t first = j.at("first_seeds").get<size_t>();
+    const size_t max_seeds = j.at("max_seeds").get<size_t>();
+    const double alpha = j.at("alpha").get<double>();
+    if (first < 1 || max_seeds < first || !(alpha > 0 && alpha < 0.5)) throw Error("");
+    return DoublingLookPlan(first, max_seeds, alpha);
+  } catch (const std::exception&) {
+    throw Error("'" + file.string() + "' is not a qpole decide file (format " + kFormat +
+                " with first_seeds, max_seeds and alpha); rerun the sweep with --decide or "
+                "delete it");
+  }
+}
+
+void WriteDecidePlan(const fs::path& study_dir, const LookPlan& plan) {
+  Json j;
+  j["format"] = kFormat;
+  j["rule"] = DescribePlan(plan);
+  j["first_seeds"] = plan.seeds.front();
+  j["max_seeds"] = plan.seeds.back();
+  j["alpha"] = plan.alpha;
+  j["looks"] = plan.seeds;
+  j["levels"] = plan.levels;
+  const std::string text = j.dump(2) + "\n";
+  std::error_code ec;
+  const fs::path file = study_dir / kDecideJson;
+  if (fs::exists(file, ec) && ReadFile(file) == text) return;
+  WriteFileAtomic(file, text);
+}
+
+std::function<bool(const fs::path&)> UndecidedCheck(std::vector<Claim> claims, LookPlan plan) {
+  return [claims = std::move(claims), plan = std::move(plan)](const fs::path& dir) {
+    WriteDecidePlan(dir, plan);
+    const StudyData data = LoadStudyData(dir);
+    std::vector<std::string> labels;
+    for (const PointData& p : data.points) labels.push_back(p.label);
+    for (const Claim& c : claims) {
+      if (c.study != data.name) continue;
+      const Finding f = JudgeClaimSequential(c, ClaimStreamIndex(c), &data, labels, plan);
+      if (f.verdict == Verdict::kInconclusive && f.look < f.looks) return true;
+    }
+    return false;
+  };
+}
+
+}  // namespace qpole

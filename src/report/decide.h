@@ -1,0 +1,48 @@
+// Seeds chosen by the data: `qpole sweep --decide` and `qpole reproduce
+// --decide` run a study look by look (experiment/sweep.h RunSweepLooks) and
+// add seeds only while one of its claims is undecided, judged by the
+// group-sequential rule of report/findings.h (LookPlan).
+//
+// A study directory run this way holds decide.json: the plan (first look,
+// cap, alpha and the seeds of every look), written before each look is
+// judged and the same bytes however often the run was interrupted. `qpole
+// report` reads it to judge the study's claims look by look; a directory
+// without it was run at fixed seeds.
+#ifndef QPOLE_REPORT_DECIDE_H_
+#define QPOLE_REPORT_DECIDE_H_
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "report/findings.h"
+
+namespace qpole {
+
+// The default cap on seeds per point of --decide.
+inline constexpr size_t kDefaultMaxSeeds = 320;
+
+// The plan of --decide with `first` seeds at the first look and `max_seeds`
+// as the cap (DoublingLookPlan). Throws Error naming the option when first is
+// 0, max_seeds < first, or first < kMinRunsForVerdict (no look could decide).
+LookPlan DecidePlan(size_t first, size_t max_seeds);
+
+// decide.json of a study directory: nullopt when there is none (fixed
+// seeds). Throws Error naming the file when it is malformed.
+std::optional<LookPlan> ReadDecidePlan(const std::filesystem::path& study_dir);
+void WriteDecidePlan(const std::filesystem::path& study_dir, const LookPlan& plan);
+
+// The check RunSweepLooks calls after each look of a study: writes the plan
+// to the study directory's decide.json, loads the directory and returns true
+// while some claim about that study (claims whose `study` is its name) is
+// inconclusive under JudgeClaimSequential with seeds still to come (the last
+// look judged is below the cap). A study without claims is decided at its
+// first look.
+std::function<bool(const std::filesystem::path&)> UndecidedCheck(std::vector<Claim> claims,
+                                                                 LookPlan plan);
+
+}  // namespace qpole
+
+#endif  // QPOLE_REPORT_DECIDE_H_
