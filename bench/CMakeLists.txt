@@ -8,3 +8,6 @@ foreach(src ${QPOLE_BENCHES})
   target_link_libraries(${name} PRIVATE qpole_all benchmark::benchmark)
 endforeach()
 target_compile_definitions(train_bench PRIVATE QPOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Not a Google Benchmark program: the verdict rules' error rates by simulation.
+add_executable(verdict_sim verdict_sim.cc)
+target_link_libraries(verdict_sim PRIVATE qpole_all)

@@ -1,0 +1,68 @@
+// The verdict rules' error rates by simulation (report/verdict_simulation.h):
+// for each standard case, the rates of each verdict over --studies simulated
+// studies with seeds chosen by the data, and the mean seeds per point used.
+// Prints a Markdown table (the README's). Not a test: the test suite runs the
+// same code at a small size (verdict_simulation_test.cc).
+//
+//   build/bench/verdict_sim [--studies 1000] [--first 10] [--max-seeds 320]
+//                           [--resamples 10000] [--threads 2] [--seed 1]
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "report/verdict_simulation.h"
+
+int main(int argc, char** argv) {
+  qpole::SimulationOptions o;
+  o.threads = 2;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string flag = argv[i];
+    const long long v = std::atoll(argv[i + 1]);
+    if (v <= 0) {
+      std::fprintf(stderr, "verdict_sim: %s %s: allowed: a positive integer\n", argv[i],
+                   argv[i + 1]);
+      return 2;
+    }
+    if (flag == "--studies") {
+      o.studies = static_cast<size_t>(v);
+    } else if (flag == "--first") {
+      o.first_seeds = static_cast<size_t>(v);
+    } else if (flag == "--max-seeds") {
+      o.max_seeds = static_cast<size_t>(v);
+    } else if (flag == "--resamples") {
+      o.resamples = static_cast<int>(v);
+    } else if (flag == "--threads") {
+      o.threads = static_cast<int>(v);
+    } else if (flag == "--seed") {
+      o.seed = static_cast<uint64_t>(v);
+    } else {
+      std::fprintf(stderr, "verdict_sim: unknown option '%s'; allowed: --studies, --first, "
+                   "--max-seeds, --resamples, --threads, --seed\n", argv[i]);
+      return 2;
+    }
+  }
+  std::printf("%zu simulated studies per case; looks at %zu, doubling, up to %zu seeds per "
+              "point; %d bootstrap resamples\n\n",
+              o.studies, o.first_seeds, o.max_seeds, o.resamples);
+  std::printf("| case | holds | does not hold | no meaningful difference | inconclusive | mean "
+              "seeds per point |\n|---|---|---|---|---|---|\n");
+  for (const qpole::SimulationCase& c : qpole::StandardSimulationCases()) {
+    const auto start = std::chrono::steady_clock::now();
+    const qpole::SimulationResult r = qpole::SimulateVerdicts(c, o);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    auto cell = [&](size_t count) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%.3f +- %.3f", r.Rate(count), r.StandardError(count));
+      return std::string(buf);
+    };
+    std::printf("| %s | %s | %s | %s | %s | %.1f |\n", c.name.c_str(), cell(r.holds).c_str(),
+                cell(r.does_not_hold).c_str(), cell(r.no_difference).c_str(),
+                cell(r.inconclusive).c_str(), r.mean_seeds);
+    std::fprintf(stderr, "verdict_sim: %s: %.1f s\n", c.name.c_str(), seconds);
+    std::fflush(stdout);
+  }
+  return 0;
+}
