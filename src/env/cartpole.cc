@@ -93,13 +93,25 @@ Observation CartPole::Reset(uint64_t seed) {
 }
 
 Observation CartPole::Reset() {
+  return Reset(config_.reset_low, config_.reset_high);
+}
+
+Observation CartPole::Reset(double low, double high) {
+  QPOLE_CHECK(std::isfinite(low) && std::isfinite(high) &&
+              std::isfinite(high - low) && low <= high);
   // self.state = self.np_random.uniform(low=low, high=high, size=(4,))
-  for (double& v : state_)
-    v = rng_.Uniform(config_.reset_low, config_.reset_high);
+  for (double& v : state_) v = rng_.Uniform(low, high);
   steps_beyond_terminated_.reset();
   elapsed_steps_ = 0;  // TimeLimit.reset
   return {static_cast<float>(state_[0]), static_cast<float>(state_[1]),
           static_cast<float>(state_[2]), static_cast<float>(state_[3])};
+}
+
+void CartPole::set_episode_counters(
+    int64_t elapsed_steps, std::optional<int64_t> steps_beyond_terminated) {
+  QPOLE_CHECK_GE(elapsed_steps, int64_t{0});
+  elapsed_steps_ = elapsed_steps;
+  steps_beyond_terminated_ = steps_beyond_terminated;
 }
 
 StepResult CartPole::Step(int action) {

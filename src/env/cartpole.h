@@ -79,9 +79,13 @@ class CartPole {
   Observation Reset(uint64_t seed);
   // env.reset(): continues the current generator, as Gymnasium's np_random
   // does. Before any seeded reset the generator is Pcg64(SeedSequence(0))
-  // (Gymnasium would seed it from OS entropy), so a fresh env's Reset()
-  // equals Reset(0).
+  // (Gymnasium would seed it from OS entropy; the Python env does, by
+  // setting the generator first), so a fresh env's Reset() equals Reset(0).
   Observation Reset();
+  // env.reset(options={"low": low, "high": high}): as Reset(), each state
+  // variable uniform in [low, high) instead of the config's range.
+  // REQUIRES: low, high and high - low finite, low <= high.
+  Observation Reset(double low, double high);
 
   // env.step(action), action in {0, 1}. REQUIRES: Reset() was called.
   // After termination further steps return reward 0.0 (or -1 with
@@ -92,6 +96,15 @@ class CartPole {
   // Overwrites the state (as writing env.unwrapped.state does).
   void set_state(const State& state) { state_ = state; }
   int64_t elapsed_steps() const { return elapsed_steps_; }
+  // Gymnasium's steps_beyond_terminated: nullopt until the episode
+  // terminated, then the number of steps taken after that.
+  std::optional<int64_t> steps_beyond_terminated() const {
+    return steps_beyond_terminated_;
+  }
+  // Restores the episode counters; with set_state and set_rng_state, the
+  // whole env (for pickling). REQUIRES: elapsed_steps >= 0.
+  void set_episode_counters(int64_t elapsed_steps,
+                            std::optional<int64_t> steps_beyond_terminated);
   const CartPoleConfig& config() const { return config_; }
 
   // Generator state, for checkpoints.

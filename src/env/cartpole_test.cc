@@ -116,6 +116,45 @@ TEST(CartPoleResetTest, ResetRangeFollowsConfig) {
   }
 }
 
+TEST(CartPoleResetTest, ResetWithBoundsDrawsInThem) {
+  // Gymnasium's reset(options={"low": -0.3, "high": 0.1}).
+  CartPole env;
+  env.Reset(7);
+  const Observation obs = env.Reset(-0.3, 0.1);
+  Pcg64 rng(7);
+  for (size_t i = 0; i < 4; ++i) rng.NextDouble();  // Reset(7)'s draws
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(env.state()[i], -0.3 + (0.1 - -0.3) * rng.NextDouble());
+    EXPECT_EQ(obs[i], static_cast<float>(env.state()[i]));
+  }
+  env.Reset(0.25, 0.25);  // low == high is allowed, as in numpy
+  for (double v : env.state()) EXPECT_EQ(v, 0.25);
+}
+
+TEST(CartPoleResetTest, EpisodeCountersRestoreTheEnv) {
+  // state + rng_state + episode counters: a copy continues bit for bit.
+  CartPoleConfig config;
+  config.max_episode_steps = 5;
+  CartPole env(config);
+  env.Reset(3);
+  env.set_state({3.0, 0.0, 0.0, 0.0});
+  env.Step(0);  // terminated
+  env.Step(0);  // one step beyond
+  ASSERT_EQ(env.steps_beyond_terminated().value_or(-1), 1);
+  CartPole copy(config);
+  copy.set_state(env.state());
+  copy.set_rng_state(env.rng_state());
+  copy.set_episode_counters(env.elapsed_steps(), env.steps_beyond_terminated());
+  for (int t = 0; t < 4; ++t) {
+    const StepResult a = env.Step(1), b = copy.Step(1);
+    EXPECT_EQ(a.reward, b.reward);
+    EXPECT_EQ(a.truncated, b.truncated) << "step " << t;
+  }
+  ExpectSameBits(env.state(), copy.state(), "restored copy");
+  EXPECT_EQ(env.Reset(), copy.Reset());
+  EXPECT_FALSE(copy.steps_beyond_terminated().has_value());
+}
+
 TEST(CartPoleResetTest, RngStateRoundTrips) {
   CartPole env;
   env.Reset(123);

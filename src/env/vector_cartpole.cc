@@ -97,6 +97,15 @@ void VectorCartPole::Reset(const std::vector<std::optional<uint64_t>>& seeds, fl
   was_reset_ = true;
 }
 
+void VectorCartPole::Reset(float* obs, double low, double high) {
+  for (int64_t i = 0; i < num_envs(); ++i) {
+    const Observation o = envs_[i].Reset(low, high);
+    std::copy(o.begin(), o.end(), obs + 4 * i);
+    prev_done_[i] = 0;
+  }
+  was_reset_ = true;
+}
+
 void VectorCartPole::StepRange(int64_t begin, int64_t end,
                                const int64_t* actions, float* obs,
                                double* reward, bool* terminated,

@@ -43,6 +43,11 @@ class VectorCartPole {
   // nullopt (Gymnasium's reset(seed=[...])). REQUIRES: seeds.size() ==
   // num_envs().
   void Reset(const std::vector<std::optional<uint64_t>>& seeds, float* obs);
+  // Resets every sub-environment continuing its generator (reseed one first
+  // with env(i).set_rng_state), each state variable uniform in [low, high)
+  // (Gymnasium's reset options; autoresets keep the config's range, as
+  // SyncVectorEnv's do). REQUIRES: as CartPole::Reset(low, high).
+  void Reset(float* obs, double low, double high);
 
   // One step of every sub-environment. actions: num_envs values in {0, 1}
   // (ignored for sub-environments being autoreset). Writes num_envs rows of

@@ -82,6 +82,21 @@ TEST(VectorCartPoleTest, UnseededResetContinuesEachGenerator) {
   EXPECT_NE(a, b);
 }
 
+TEST(VectorCartPoleTest, ResetWithBoundsEqualsScalarResets) {
+  VectorCartPole vec(3, CartPoleConfig{}, 1);
+  std::vector<float> obs(12);
+  for (int64_t i = 0; i < 3; ++i) vec.env(i).set_rng_state(Pcg64(uint64_t(20 + i)).GetState());
+  vec.Reset(obs.data(), -0.2, 0.3);
+  EXPECT_TRUE(vec.was_reset());
+  for (int64_t i = 0; i < 3; ++i) {
+    CartPole env;
+    env.Reset(20 + i);
+    env.set_rng_state(Pcg64(uint64_t(20 + i)).GetState());
+    const Observation o = env.Reset(-0.2, 0.3);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(obs[4 * i + k], o[k]);
+  }
+}
+
 TEST(VectorCartPoleTest, RejectsBadActionsAndStepBeforeReset) {
   VectorCartPole vec(2, CartPoleConfig{}, 1);
   std::vector<float> obs(8);
