@@ -41,6 +41,7 @@ std::string Progress::Line(double fraction, const std::string& text) const {
 
 void Progress::Update(double fraction, const std::string& text) {
   if (!enabled_) return;
+  fraction_ = fraction;
   auto now = std::chrono::steady_clock::now();
   double since = std::chrono::duration<double>(now - last_).count();
   if (tty_) {
@@ -59,6 +60,16 @@ void Progress::Finish(const std::string& text) {
   if (!enabled_) return;
   if (tty_) std::fprintf(stderr, "\r\033[K");
   std::fprintf(stderr, "%s\n", Line(1.0, text).c_str());
+  std::fflush(stderr);
+}
+
+void Progress::Stop(const std::string& text) {
+  if (!enabled_) return;
+  if (tty_) std::fprintf(stderr, "\r\033[K");
+  char pct[32];
+  std::snprintf(pct, sizeof pct, "%5.1f%%", 100 * fraction_);
+  std::fprintf(stderr, "%s  %s  elapsed %s\n", pct, text.c_str(),
+               FormatDuration(ElapsedSeconds()).c_str());
   std::fflush(stderr);
 }
 

@@ -18,8 +18,11 @@ class Progress {
   // Shows `text` with the fraction done and an ETA. Cheap to call often:
   // redraws at most 10 times a second.
   void Update(double fraction, const std::string& text);
-  // Prints the final state and a newline.
+  // Prints the final state (100%) and a newline.
   void Finish(const std::string& text);
+  // Prints `text` at the fraction last given to Update (a run stopped early
+  // is not done), without an ETA, and a newline.
+  void Stop(const std::string& text);
   double ElapsedSeconds() const;
 
  private:
@@ -29,6 +32,7 @@ class Progress {
   double plain_interval_s_;
   std::chrono::steady_clock::time_point start_, last_;
   bool drawn_ = false;
+  double fraction_ = 0.0;  // the last fraction given to Update
 };
 
 // "1.2 s", "3 min 05 s".

@@ -381,7 +381,7 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   result.total_steps = trainer->total_steps();
   result.wall_seconds = progress.ElapsedSeconds();
   if (stopped) {
-    progress.Finish("stopped; checkpoint written to " + (dir / kCheckpoint).string() +
+    progress.Stop("stopped; checkpoint written to " + (dir / kCheckpoint).string() +
                     " (continue with --resume)");
     return result;
   }

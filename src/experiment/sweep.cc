@@ -355,7 +355,11 @@ SweepResult RunSweep(const Study& study, const SweepOptions& opt) {
   std::sort(result.failed.begin(), result.failed.end());
   result.stopped = stop && result.trained + result.failed.size() < pending.size();
   if (!pending.empty()) {
-    progress.Finish(status() + (result.stopped ? ", stopped" : ""));
+    if (result.stopped) {
+      progress.Stop(status() + ", stopped");
+    } else {
+      progress.Finish(status());
+    }
   }
 
   if (!opt.index && !result.stopped) {
