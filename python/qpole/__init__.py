@@ -16,6 +16,7 @@ from __future__ import annotations
 
 from . import _compat
 from ._qpole import Error, NumericalError
+from ._compat import ResetNeeded
 from .env import CartPole, ENV_DEFAULTS
 from . import vector
 from .runs import Policy, Run, load, train
@@ -26,7 +27,7 @@ HAVE_GYMNASIUM = _compat.HAVE_GYMNASIUM
 __version__ = "0.1.0"
 
 __all__ = [
-    "CartPole", "ENV_DEFAULTS", "Error", "HAVE_GYMNASIUM", "NumericalError", "Policy", "Run",
+    "CartPole", "ENV_DEFAULTS", "Error", "HAVE_GYMNASIUM", "NumericalError", "Policy", "ResetNeeded", "Run",
     "Study", "aggregate", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "vector",
 ]
 

@@ -13,6 +13,10 @@ try:  # gymnasium is optional (Debian does not package it)
     EnvBase = gymnasium.Env
     HAVE_GYMNASIUM = True
 
+    class ResetNeeded(gymnasium.error.ResetNeeded, RuntimeError):
+        """step() before reset(): gymnasium.error.ResetNeeded (what Gymnasium's
+        OrderEnforcing raises), and a RuntimeError."""
+
     def warn(message: str) -> None:
         gymnasium.logger.warn(message)
 
@@ -48,6 +52,9 @@ except ImportError:  # pragma: no cover - exercised by the no-gymnasium test
         """Stand-in for gymnasium.vector.VectorEnv."""
 
     HAVE_GYMNASIUM = False
+
+    class ResetNeeded(RuntimeError):  # type: ignore[no-redef]
+        """step() before reset() (gymnasium.error.ResetNeeded with gymnasium)."""
 
     def warn(message: str) -> None:
         warnings.warn(message, stacklevel=3)

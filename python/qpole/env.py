@@ -1,5 +1,5 @@
-"""qpole.CartPole: Gymnasium 1.4.0's CartPole-v1 (with its TimeLimit), computed
-in C++, bit for bit equal to gymnasium.envs.classic_control.CartPoleEnv."""
+"""qpole.CartPole: Gymnasium 1.4.0's CartPoleEnv computed in C++, bit for bit
+equal to gymnasium.envs.classic_control.CartPoleEnv."""
 
 from __future__ import annotations
 
@@ -7,26 +7,64 @@ from typing import Any
 
 import numpy as np
 
+from . import _args
 from . import _compat
 from . import _qpole
 
-# Keyword arguments and defaults (CartPole-v1's).
-ENV_DEFAULTS: dict[str, Any] = dict(_qpole.validate_env_config({}))
+# Keyword arguments and defaults: CartPoleEnv's (no time limit in the class;
+# gymnasium.make adds CartPole-v1's TimeLimit of 500).
+ENV_DEFAULTS: dict[str, Any] = dict(_qpole.validate_env_config({}), max_episode_steps=None)
+
+_qpole.set_reset_needed(_compat.ResetNeeded)
+
+
+def _reset_bounds(options: dict | None, low: float, high: float) -> tuple[float, float]:
+    """Gymnasium's reset options (utils.maybe_parse_reset_bounds): "low" and
+    "high" replace the default range; anything else is refused."""
+    if options is None:
+        return low, high
+    if not isinstance(options, dict):
+        raise _qpole.Error(f"options = {options!r}, must be None or a dict with 'low' and/or 'high'")
+    unknown = sorted(str(k) for k in options if k not in ("low", "high"))
+    if unknown:
+        raise _qpole.Error(f"options = {options!r}: unknown key(s) {', '.join(map(repr, unknown))}; "
+                           "CartPole takes 'low' and 'high'")
+    if "low" in options:
+        low = _args.number("options['low']", options["low"])
+    if "high" in options:
+        high = _args.number("options['high']", options["high"])
+    if not (np.isfinite(low) and np.isfinite(high) and np.isfinite(high - low)):
+        raise _qpole.Error(f"options: low = {low!r}, high = {high!r}, must be finite (and high - low finite)")
+    if low > high:
+        raise _qpole.Error(f"options: low = {low!r} > high = {high!r}, must satisfy low <= high")
+    return low, high
 
 
 class CartPole(_compat.EnvBase):
-    """CartPole with the Gymnasium 1.x API.
+    """CartPole with the Gymnasium 1.x API: Gymnasium's CartPoleEnv computed in
+    C++, bit for bit.
 
     Every parameter of qpole's env config is a keyword argument: ``gravity``,
     ``masscart``, ``masspole``, ``length`` (half the pole), ``force_mag``,
     ``tau``, ``kinematics_integrator`` ("euler" or "semi-implicit euler"),
-    ``theta_threshold_radians``, ``x_threshold``, ``max_episode_steps``
-    (truncation; ``None`` or 0: no limit; default 500 as CartPole-v1's
-    TimeLimit), ``reset_low``/``reset_high`` and ``sutton_barto_reward``.
+    ``theta_threshold_radians``, ``x_threshold``, ``max_episode_steps``,
+    ``reset_low``/``reset_high`` and ``sutton_barto_reward``.
     A bad value raises ``qpole.Error`` (a ``ValueError``) naming it.
 
+    Time limit: like CartPoleEnv, the class has none by default
+    (``max_episode_steps=None``), so ``TimeLimit(qpole.CartPole(), N)``
+    truncates at N as for CartPoleEnv, and ``gymnasium.make("qpole/CartPole-v1")``
+    adds CartPole-v1's TimeLimit of 500. ``max_episode_steps=N`` truncates
+    inside the class instead (without gymnasium, the way to get CartPole-v1).
+
+    Randomness: as gymnasium.Env, the generator is seeded from OS entropy
+    (``np.random.SeedSequence()``) at the first reset without a seed;
+    ``np_random`` is a live ``np.random.Generator``: drawing from it advances
+    the env's generator. Pickling and ``copy.deepcopy`` keep the whole state
+    (physics, generator, counters): the copy continues bit for bit.
+
     ``render_mode="rgb_array"``: ``render()`` returns a 400 x 600 x 3 uint8
-    frame in Gymnasium's geometry, drawn in C++.
+    frame in Gymnasium's geometry, drawn in C++ (None before any reset).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
@@ -37,13 +75,13 @@ class CartPole(_compat.EnvBase):
                 f"render_mode = {render_mode!r}, must be None or 'rgb_array' ('human' is not supported)"
             )
         self.render_mode = render_mode
-        self._core = _qpole.CartPoleCore(params)
-        self._core.warn = _compat.warn
-        # The bound C++ method directly: no Python frame per step.
-        self.step = self._core.step
+        params.setdefault("max_episode_steps", None)
+        self._make_core(params)
         config = self._core.config
         for k, v in config.items():
             setattr(self, k, v)
+        if not self.max_episode_steps:
+            self.max_episode_steps = None
         self.total_mass = self.masspole + self.masscart
         self.polemass_length = self.masspole * self.length
         high = np.array(
@@ -52,21 +90,39 @@ class CartPole(_compat.EnvBase):
         )
         self.observation_space = _compat.spaces.Box(-high, high, dtype=np.float32)
         self.action_space = _compat.spaces.Discrete(2)
-        self._np_random_seed = None
+        # The generator: the C++ one until np_random hands out a numpy
+        # Generator, which is then the env's generator until a seeded reset.
+        self._generator: np.random.Generator | None = None
+        self._np_random_seed: int | None = None  # None: not seeded yet
+
+    def _make_core(self, params: dict) -> None:
+        self._core = _qpole.CartPoleCore(params)
+        self._core.warn = _compat.warn
+        # The bound C++ method directly: no Python frame per step.
+        self.step = self._core.step
 
     # -- Gymnasium API ------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
-        """Returns (obs, info). ``seed`` reseeds the generator as Gymnasium's
-        ``reset(seed)`` does (numpy's SeedSequence + PCG64, exactly); without
-        it the generator continues. Before any seed the generator is seed 0's."""
-        if options:
-            raise _qpole.Error(
-                f"options = {options!r}: qpole.CartPole takes no reset options; "
-                "give reset_low/reset_high to the constructor"
-            )
-        obs = self._core.reset(seed)
+        """Returns (obs, info). ``seed`` (an integer >= 0, any size) reseeds
+        the generator as Gymnasium's ``reset(seed)`` does (numpy's
+        SeedSequence + PCG64, exactly); without it the generator continues
+        (seeded from OS entropy the first time). ``options``: ``{"low": l,
+        "high": h}`` draws the state uniform in [l, h) (default: reset_low,
+        reset_high), as Gymnasium's CartPole."""
+        low, high = _reset_bounds(options, self.reset_low, self.reset_high)
         if seed is not None:
-            self._np_random_seed = int(seed)
+            seed = _args.integer("seed", seed, minimum=0, allow_none=True)
+            self._generator = None
+            obs = self._core.reset(seed, low, high)
+            self._np_random_seed = seed
+        elif self._generator is not None:
+            obs = self._core.start_episode(self._generator.uniform(low=low, high=high, size=(4,)))
+        elif self._np_random_seed is None:
+            entropy = int(np.random.SeedSequence().entropy)
+            obs = self._core.reset(entropy, low, high)
+            self._np_random_seed = entropy
+        else:
+            obs = self._core.reset(None, low, high)
         return obs, {}
 
     def step(self, action):  # replaced per instance by the C++ method
@@ -74,11 +130,15 @@ class CartPole(_compat.EnvBase):
         return self._core.step(action)
 
     def render(self):
+        """A (400, 600, 3) uint8 frame; None without a render mode (with a
+        warning) or before the first reset, as Gymnasium's CartPole."""
         if self.render_mode is None:
             _compat.warn(
                 "You are calling render method without specifying any render mode. "
                 'You can specify the render_mode at initialization, e.g. qpole.CartPole(render_mode="rgb_array")'
             )
+            return None
+        if not self._core.has_state:
             return None
         return self._core.render()
 
@@ -88,7 +148,8 @@ class CartPole(_compat.EnvBase):
     # -- state and generator -------------------------------------------------
     @property
     def state(self) -> np.ndarray:
-        """(x, x_dot, theta, theta_dot) as float64 (a copy); assignable."""
+        """(x, x_dot, theta, theta_dot) as float64 (a copy). Assignable; the env
+        can then step without a reset, as Gymnasium's."""
         return self._core.state
 
     @state.setter
@@ -97,28 +158,36 @@ class CartPole(_compat.EnvBase):
 
     @property
     def np_random(self) -> np.random.Generator:
-        """A numpy Generator in the env's current generator state (a snapshot:
-        drawing from it does not advance the env; assign one to set it)."""
-        state, inc, has_uint32, uinteger = self._core.rng_state()
-        bg = np.random.PCG64()
-        bg.state = {
-            "bit_generator": "PCG64",
-            "state": {"state": state, "inc": inc},
-            "has_uint32": int(has_uint32),
-            "uinteger": uinteger,
-        }
-        return np.random.Generator(bg)
+        """The env's generator, live: a numpy Generator (PCG64) that reset()
+        draws from, so drawing from it advances the env. The same object until
+        a seeded reset replaces it, as in gymnasium.Env. Assign a Generator to
+        replace it (np_random_seed then reads -1)."""
+        if self._generator is None:
+            if self._np_random_seed is None:
+                seq = np.random.SeedSequence()
+                self._np_random_seed = int(seq.entropy)
+                self._generator = np.random.Generator(np.random.PCG64(seq))
+            else:
+                state, inc, has_uint32, uinteger = self._core.rng_state()
+                bg = np.random.PCG64()
+                bg.state = {
+                    "bit_generator": "PCG64",
+                    "state": {"state": state, "inc": inc},
+                    "has_uint32": int(has_uint32),
+                    "uinteger": uinteger,
+                }
+                self._generator = np.random.Generator(bg)
+        return self._generator
 
     @np_random.setter
     def np_random(self, value: np.random.Generator) -> None:
-        s = value.bit_generator.state
-        if s.get("bit_generator") != "PCG64":
-            raise _qpole.Error(f"np_random: a {s.get('bit_generator')} generator, must be PCG64")
-        self._core.set_rng_state(s["state"]["state"], s["state"]["inc"], bool(s["has_uint32"]), s["uinteger"])
+        if not isinstance(value, np.random.Generator):
+            raise _qpole.Error(f"np_random = {value!r}, must be a numpy.random.Generator")
+        self._generator = value
         self._np_random_seed = -1
 
     # gymnasium.Env keeps its generator in _np_random (its env checker reads
-    # it): here it is the same view of the C++ generator.
+    # it): here it is np_random.
     @property
     def _np_random(self) -> np.random.Generator:
         return self.np_random
@@ -130,8 +199,11 @@ class CartPole(_compat.EnvBase):
 
     @property
     def np_random_seed(self) -> int:
-        """The seed of the last seeded reset (-1 when unknown), as Gymnasium's."""
-        return -1 if self._np_random_seed is None else self._np_random_seed
+        """The seed of the last seeded reset (the OS entropy when the env
+        seeded itself; -1 after np_random was assigned), as Gymnasium's."""
+        if self._np_random_seed is None:
+            self.np_random  # seeds from OS entropy, as gymnasium.Env does
+        return self._np_random_seed
 
     @property
     def elapsed_steps(self) -> int:
@@ -140,14 +212,27 @@ class CartPole(_compat.EnvBase):
     def __repr__(self):
         return f"<qpole.CartPole{'' if self.spec is None else ' ' + str(self.spec.id)}>"
 
+    # -- pickling: the whole state, so that a copy continues bit for bit ------
     def __getstate__(self):
-        raise TypeError("qpole.CartPole cannot be pickled; create it again in the other process")
+        d = dict(self.__dict__)
+        core = d.pop("_core")
+        d.pop("step", None)
+        d["_core_state"] = (core.config, core.state, core.rng_state(), core.episode())
+        return d
+
+    def __setstate__(self, d):
+        d = dict(d)
+        config, state, rng, episode = d.pop("_core_state")
+        self.__dict__.update(d)
+        self._make_core(config)
+        self._core.state = state
+        self._core.set_rng_state(*rng)
+        self._core.set_episode(*episode)
 
 
 def _gymnasium_entry(**kwargs):
     """gymnasium.make's entry point: the time limit is gymnasium's TimeLimit
     (the registered max_episode_steps), as for Gymnasium's own CartPole."""
-    kwargs.setdefault("max_episode_steps", None)
     return CartPole(**kwargs)
 
 

@@ -7,9 +7,11 @@ from typing import Any
 
 import numpy as np
 
+from . import _args
 from . import _compat
 from . import _qpole
 from .env import CartPole as _ScalarCartPole
+from .env import _reset_bounds
 
 __all__ = ["CartPole"]
 
@@ -17,14 +19,23 @@ __all__ = ["CartPole"]
 class CartPole(_compat.VectorEnvBase):
     """``num_envs`` independent CartPoles.
 
-    * ``reset(seed=s)`` seeds sub-environment i with ``s + i`` (a list seeds
-      each; ``None`` continues each generator), so sub-environment i follows
-      ``qpole.CartPole().reset(seed=s + i)`` bit for bit.
+    * ``reset(seed=s)`` seeds sub-environment i with ``s + i`` (a Python
+      int: no wrapping at 2**64; a list seeds each; ``None`` continues each
+      generator), so sub-environment i follows
+      ``qpole.CartPole().reset(seed=s + i)`` bit for bit. A sub-environment
+      never seeded is seeded from OS entropy at its first reset, as each of
+      SyncVectorEnv's envs is. ``options={"low": l, "high": h}`` as the
+      scalar env's (autoresets keep the default range, as SyncVectorEnv's).
     * Next-step autoreset: the ``step`` after sub-environment i terminated or
       was truncated resets it (its action is ignored) and returns the reset
       observation with reward 0 and both flags false.
-    * Observations (num_envs, 4) float32, rewards float64, terminated and
-      truncated bool: fresh arrays each step, written by C++ directly.
+    * Actions: an integer array (or list of ints) of num_envs values in
+      {0, 1}; floats, strings and out-of-range values raise ``qpole.Error``,
+      as the scalar env does.
+    * Observations (num_envs, 4) float32, rewards float32 (as Gymnasium's
+      ``make_vec("CartPole-v1")``), terminated and truncated bool: fresh
+      arrays each step, written by C++ directly.
+    * ``max_episode_steps`` defaults to 500, as Gymnasium's CartPoleVectorEnv.
     * Batches of 1024 or more are split over ``threads`` worker threads
       (default: one per core) with the GIL released; results do not depend on
       the thread count.
@@ -37,9 +48,10 @@ class CartPole(_compat.VectorEnvBase):
     def __init__(self, num_envs: int = 1, render_mode: str | None = None, threads: int = 0, **params: Any):
         if render_mode is not None and render_mode != "rgb_array":
             raise _qpole.Error(f"render_mode = {render_mode!r}, must be None or 'rgb_array'")
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
-            raise _qpole.Error(f"num_envs = {num_envs!r}, must be an integer >= 1")
-        self._core = _qpole.VectorCartPoleCore(int(num_envs), params, int(threads))
+        num_envs = _args.integer("num_envs", num_envs, minimum=1)
+        threads = _args.integer("threads", threads, minimum=0)
+        params.setdefault("max_episode_steps", 500)
+        self._core = _qpole.VectorCartPoleCore(num_envs, params, threads)
         self.step = self._core.step
         self.num_envs = int(num_envs)
         self.render_mode = render_mode
@@ -56,16 +68,27 @@ class CartPole(_compat.VectorEnvBase):
             self.metadata = dict(self.metadata, autoreset_mode="next_step")
         for k, v in self._core.config.items():
             setattr(self, k, v)
+        if not self.max_episode_steps:
+            self.max_episode_steps = None
         self.closed = False
+        # Sub-environments not seeded yet: seeded from OS entropy at their
+        # first reset without a seed.
+        self._unseeded = np.ones(self.num_envs, dtype=bool)
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
         """Returns (obs (num_envs, 4), info {})."""
-        if options:
-            raise _qpole.Error(f"options = {options!r}: qpole.vector.CartPole takes no reset options")
-        return self._core.reset(seed), {}
+        low, high = _reset_bounds(options, self.reset_low, self.reset_high)
+        if self._unseeded.any() and (seed is None or isinstance(seed, (list, tuple))):
+            seeds = [None] * self.num_envs if seed is None else list(seed)
+            if len(seeds) == self.num_envs:  # else the core refuses it
+                seed = [int(np.random.SeedSequence().entropy) if s is None and fresh else s
+                        for s, fresh in zip(seeds, self._unseeded)]
+        obs = self._core.reset(seed, low, high)
+        self._unseeded[:] = False
+        return obs, {}
 
     def step(self, actions):  # replaced per instance by the C++ method
-        """actions: num_envs integers in {0, 1}. Returns (obs, rewards,
+        """actions: num_envs integers in {0, 1}. Returns (obs, rewards float32,
         terminated, truncated, info)."""
         return self._core.step(actions)
 

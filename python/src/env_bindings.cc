@@ -6,7 +6,9 @@
 
 #include <cstring>
 #include <optional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "bindings.h"
 #include "core/error.h"
@@ -39,7 +41,14 @@ CartPoleConfig ConfigFromDict(const py::dict& d) {
     else if (key == "x_threshold") c.x_threshold = number();
     else if (key == "reset_low") c.reset_low = number();
     else if (key == "reset_high") c.reset_high = number();
-    else if (key == "sutton_barto_reward") c.sutton_barto_reward = v.cast<bool>();
+    else if (key == "sutton_barto_reward") {
+      // Python and numpy booleans only: "no" or 0 is a mistake, not False.
+      const py::object numpy_bool = py::module_::import("numpy").attr("bool_");
+      if (!PyBool_Check(v.ptr()) && PyObject_IsInstance(v.ptr(), numpy_bool.ptr()) != 1) {
+        throw Error("sutton_barto_reward = " + std::string(py::repr(v)) + ", must be True or False");
+      }
+      c.sutton_barto_reward = PyObject_IsTrue(v.ptr()) == 1;
+    }
     else if (key == "max_episode_steps") {
       if (v.is_none()) {
         c.max_episode_steps = 0;
@@ -82,15 +91,56 @@ py::dict ConfigToDict(const CartPoleConfig& c) {
   return d;
 }
 
-uint64_t SeedFromPython(py::handle seed) {
-  if (!PyLong_Check(seed.ptr()) && !PyIndex_Check(seed.ptr())) {
-    throw Error("seed = " + std::string(py::repr(seed)) + ", must be an integer in [0, 2**64)");
+// A seed: a Python int >= 0 or anything with __index__ (numpy integers), of
+// any size, as numpy's SeedSequence takes it. `name` is the argument's name
+// in the message.
+py::int_ SeedFromPython(py::handle seed, const std::string& name = "seed") {
+  if (PyBool_Check(seed.ptr()) || (!PyLong_Check(seed.ptr()) && !PyIndex_Check(seed.ptr()))) {
+    throw Error(name + " = " + std::string(py::repr(seed)) + ", must be None or an integer >= 0");
   }
   py::int_ s = py::reinterpret_steal<py::int_>(PyNumber_Index(seed.ptr()));
-  if (py::int_(0) > s || s >= py::int_(py::module_::import("builtins").attr("pow")(2, 64))) {
-    throw Error("seed = " + std::string(py::str(s)) + ", must be an integer in [0, 2**64)");
+  if (!s) throw py::error_already_set();
+  if (py::int_(0) > s) {
+    throw Error(name + " = " + std::string(py::str(s)) + ", must be None or an integer >= 0");
   }
-  return s.cast<uint64_t>();
+  return s;
+}
+
+// numpy's _coerce_to_uint32_array of a non-negative int: 32-bit words, least
+// significant first (0 is {0}).
+std::vector<uint32_t> SeedWords(const py::int_& seed) {
+  std::vector<uint32_t> words;
+  py::object v = seed;
+  const py::int_ mask(0xffffffffu), zero(0);
+  do {
+    words.push_back(v.attr("__and__")(mask).cast<uint32_t>());
+    v = v.attr("__rshift__")(32);
+  } while (v.attr("__gt__")(zero).cast<bool>());
+  return words;
+}
+
+// Pcg64(SeedSequence(seed)) for any non-negative integer seed, as
+// np.random.PCG64(np.random.SeedSequence(seed)).
+Pcg64::State SeededState(const py::int_& seed) {
+  const std::vector<uint32_t> words = SeedWords(seed);
+  return Pcg64(SeedSequence(std::span<const uint32_t>(words))).GetState();
+}
+
+Observation ToObs(const State& s) {
+  return {static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2]),
+          static_cast<float>(s[3])};
+}
+
+// The error step() raises before reset(): qpole.ResetNeeded (set by the
+// Python layer; RuntimeError until then).
+py::object& ResetNeededType() {
+  static py::object* type = new py::object(py::reinterpret_borrow<py::object>(PyExc_RuntimeError));
+  return *type;
+}
+
+[[noreturn]] void ThrowResetNeeded(const char* what) {
+  PyErr_SetString(ResetNeededType().ptr(), what);
+  throw py::error_already_set();
 }
 
 py::array_t<float> ObsArray(const Observation& o) {
@@ -132,29 +182,35 @@ class PyCartPole {
  public:
   explicit PyCartPole(const py::dict& kwargs) : env_(ConfigFromDict(kwargs)) {}
 
-  py::array_t<float> Reset(py::object seed) {
-    reset_ = true;
-    steps_beyond_terminated_ = false;
-    return ObsArray(seed.is_none() ? env_.Reset() : env_.Reset(SeedFromPython(seed)));
+  // reset(seed=seed) (None: continue the generator) with the state drawn
+  // uniform in [low, high).
+  py::array_t<float> Reset(py::object seed, double low, double high) {
+    if (!seed.is_none()) env_.set_rng_state(SeededState(SeedFromPython(seed)));
+    has_state_ = true;
+    return ObsArray(env_.Reset(low, high));
+  }
+
+  // A new episode from `state` (drawn by the Python layer from a numpy
+  // Generator it handed out): counters reset as Reset() does.
+  py::array_t<float> StartEpisode(py::array_t<double, py::array::c_style | py::array::forcecast> s) {
+    SetState(s);
+    env_.set_episode_counters(0, std::nullopt);
+    return ObsArray(ToObs(env_.state()));
   }
 
   py::tuple Step(py::handle action) {
-    if (!reset_) {
-      PyErr_SetString(PyExc_RuntimeError, "Cannot call env.step() before calling env.reset()");
-      throw py::error_already_set();
-    }
+    if (!has_state_) ThrowResetNeeded("Cannot call env.step() before calling env.reset()");
     bool ok;
     const long a = ActionValue(action, &ok);
     if (!ok || (a != 0 && a != 1)) BadAction(action);
+    const std::optional<int64_t> beyond = env_.steps_beyond_terminated();
     const StepResult r = env_.Step(static_cast<int>(a));
-    if (r.terminated) {
-      if (steps_beyond_terminated_ && !warn_.is_none()) {
-        warn_(
-            "You are calling 'step()' even though this environment has already returned "
-            "terminated = True. You should always call 'reset()' once you receive "
-            "'terminated = True' -- any further steps are undefined behavior.");
-      }
-      steps_beyond_terminated_ = true;
+    // Gymnasium warns on the first step after termination only.
+    if (r.terminated && beyond == int64_t{0} && !warn_.is_none()) {
+      warn_(
+          "You are calling 'step()' even though this environment has already returned "
+          "terminated = True. You should always call 'reset()' once you receive "
+          "'terminated = True' -- any further steps are undefined behavior.");
     }
     py::tuple t(5);
     t[0] = ObsArray(r.obs);
@@ -170,11 +226,14 @@ class PyCartPole {
     std::memcpy(a.mutable_data(), env_.state().data(), sizeof(double) * 4);
     return a;
   }
+  // Writing the state (env.unwrapped.state = ...) makes the env steppable,
+  // as in Gymnasium, whose step() needs only a state.
   void SetState(py::array_t<double, py::array::c_style | py::array::forcecast> s) {
     if (s.size() != 4) throw Error("state must have 4 values (x, x_dot, theta, theta_dot), got " + std::to_string(s.size()));
     State st;
     std::memcpy(st.data(), s.data(), sizeof(double) * 4);
     env_.set_state(st);
+    has_state_ = true;
   }
 
   // (state, inc, has_uint32, uinteger): numpy's PCG64 bit_generator.state.
@@ -198,6 +257,19 @@ class PyCartPole {
     env_.set_rng_state(s);
   }
 
+  // (elapsed_steps, steps_beyond_terminated or None, has_state): with state
+  // and rng_state, everything pickling needs.
+  py::tuple Episode() const {
+    const std::optional<int64_t> beyond = env_.steps_beyond_terminated();
+    return py::make_tuple(env_.elapsed_steps(), beyond ? py::object(py::int_(*beyond)) : py::object(py::none()),
+                          has_state_);
+  }
+  void SetEpisode(int64_t elapsed, std::optional<int64_t> beyond, bool has_state) {
+    if (elapsed < 0 || (beyond && *beyond < 0)) throw Error("episode counters must be >= 0");
+    env_.set_episode_counters(elapsed, beyond);
+    has_state_ = has_state;
+  }
+
   py::array_t<uint8_t> Render() const {
     Image img = [&] {
       py::gil_scoped_release release;
@@ -207,8 +279,8 @@ class PyCartPole {
   }
 
   CartPole env_;
-  bool reset_ = false;
-  bool steps_beyond_terminated_ = false;
+  // False until reset() or a state assignment: step() then raises.
+  bool has_state_ = false;
   py::object warn_ = py::none();
 };
 
@@ -217,50 +289,76 @@ class PyVectorCartPole {
   PyVectorCartPole(int64_t num_envs, const py::dict& kwargs, int threads)
       : env_(num_envs, ConfigFromDict(kwargs), threads) {}
 
-  py::array_t<float> Reset(py::object seed) {
+  // reset(seed=...): an int seeds sub-environment i with seed + i (as a
+  // Python int, no wrapping), a list or tuple seeds each (None: continue);
+  // states uniform in [low, high).
+  py::array_t<float> Reset(py::object seed, double low, double high) {
     const int64_t n = env_.num_envs();
     py::array_t<float> obs({n, int64_t{4}});
-    if (seed.is_none()) {
-      env_.Reset(std::nullopt, obs.mutable_data());
-    } else if (PyLong_Check(seed.ptr()) || PyIndex_Check(seed.ptr())) {
-      env_.Reset(SeedFromPython(seed), obs.mutable_data());
-    } else {
+    if (PyList_Check(seed.ptr()) || PyTuple_Check(seed.ptr())) {
       py::sequence seq = py::reinterpret_borrow<py::sequence>(seed);
       if (static_cast<int64_t>(py::len(seq)) != n) {
         throw Error("seed: a list of " + std::to_string(py::len(seq)) + " seeds for " +
                     std::to_string(n) + " environments; give one per environment, an int or None");
       }
-      std::vector<std::optional<uint64_t>> seeds;
-      for (py::handle s : seq) {
-        seeds.push_back(s.is_none() ? std::nullopt : std::optional<uint64_t>(SeedFromPython(s)));
+      std::vector<std::optional<Pcg64::State>> states;
+      for (int64_t i = 0; i < n; ++i) {
+        py::object s = seq[i];
+        states.push_back(s.is_none() ? std::nullopt
+                                     : std::optional<Pcg64::State>(SeededState(
+                                           SeedFromPython(s, "seed[" + std::to_string(i) + "]"))));
       }
-      env_.Reset(seeds, obs.mutable_data());
+      for (int64_t i = 0; i < n; ++i) {
+        if (states[i]) env_.env(i).set_rng_state(*states[i]);
+      }
+    } else if (!seed.is_none()) {
+      if (PyBool_Check(seed.ptr()) || (!PyLong_Check(seed.ptr()) && !PyIndex_Check(seed.ptr()))) {
+        throw Error("seed = " + std::string(py::repr(seed)) + ", must be None, an integer >= 0 or a list of " +
+                    std::to_string(n) + " of those");
+      }
+      const py::int_ first = SeedFromPython(seed);
+      for (int64_t i = 0; i < n; ++i) {
+        env_.env(i).set_rng_state(SeededState(py::int_(first.attr("__add__")(py::int_(i)))));
+      }
     }
+    env_.Reset(obs.mutable_data(), low, high);
     return obs;
   }
 
   py::tuple Step(py::handle actions_in) {
     const int64_t n = env_.num_envs();
-    auto actions = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(actions_in);
-    if (!actions) {
+    if (!env_.was_reset()) ThrowResetNeeded("Cannot call step() before calling reset()");
+    // As the scalar env: integers only (no floats, strings or NaN cast to one).
+    py::array any = py::array::ensure(actions_in);
+    const char kind = any ? any.dtype().kind() : 'O';
+    if (!any || (kind != 'i' && kind != 'u')) {
       PyErr_Clear();
-      throw Error("actions = " + std::string(py::repr(actions_in)) +
-                  ", must be an array of " + std::to_string(n) + " integers in {0, 1}");
+      throw Error("actions = " + std::string(py::repr(actions_in)) + ", must be " + std::to_string(n) +
+                  " integers in {0, 1} (an integer array of shape (" + std::to_string(n) + ",))");
     }
+    auto actions = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(any);
+    if (!actions) throw py::error_already_set();
     if (actions.ndim() != 1 || actions.shape(0) != n) {
       throw Error("actions has shape " + std::string(py::str(py::object(actions.attr("shape")))) +
                   ", must be (" + std::to_string(n) + ",)");
     }
     py::array_t<float> obs({n, int64_t{4}});
-    py::array_t<double> reward(n);
+    // float32 rewards, as Gymnasium's make_vec("CartPole-v1") gives (exact:
+    // they are 0, 1 or -1).
+    py::array_t<float> reward(n);
     py::array_t<bool> terminated(n), truncated(n);
+    reward_buffer_.resize(static_cast<size_t>(n));
+    auto step = [&] {
+      env_.Step(actions.data(), obs.mutable_data(), reward_buffer_.data(),
+                terminated.mutable_data(), truncated.mutable_data());
+      float* r = reward.mutable_data();
+      for (int64_t i = 0; i < n; ++i) r[i] = static_cast<float>(reward_buffer_[i]);
+    };
     if (n >= VectorCartPole::kMinEnvsPerThread) {
       py::gil_scoped_release release;
-      env_.Step(actions.data(), obs.mutable_data(), reward.mutable_data(),
-                terminated.mutable_data(), truncated.mutable_data());
+      step();
     } else {
-      env_.Step(actions.data(), obs.mutable_data(), reward.mutable_data(),
-                terminated.mutable_data(), truncated.mutable_data());
+      step();
     }
     py::tuple t(5);
     t[0] = std::move(obs);
@@ -288,6 +386,7 @@ class PyVectorCartPole {
   }
 
   VectorCartPole env_;
+  std::vector<double> reward_buffer_;
 };
 
 }  // namespace
@@ -295,24 +394,30 @@ class PyVectorCartPole {
 void BindEnv(py::module_& m) {
   py::class_<PyCartPole>(m, "CartPoleCore")
       .def(py::init<const py::dict&>(), py::arg("config"))
-      .def("reset", &PyCartPole::Reset, py::arg("seed") = py::none())
+      .def("reset", &PyCartPole::Reset, py::arg("seed"), py::arg("low"), py::arg("high"))
+      .def("start_episode", &PyCartPole::StartEpisode, py::arg("state"))
       .def("step", &PyCartPole::Step, py::arg("action"))
       .def("render", &PyCartPole::Render)
       .def_property("state", &PyCartPole::GetState, &PyCartPole::SetState)
       .def("rng_state", &PyCartPole::RngState)
       .def("set_rng_state", &PyCartPole::SetRngState)
+      .def("episode", &PyCartPole::Episode)
+      .def("set_episode", &PyCartPole::SetEpisode)
+      .def_property_readonly("has_state", [](const PyCartPole& e) { return e.has_state_; })
       .def_property_readonly("elapsed_steps", [](const PyCartPole& e) { return e.env_.elapsed_steps(); })
       .def_property_readonly("config", [](const PyCartPole& e) { return ConfigToDict(e.env_.config()); })
       .def_readwrite("warn", &PyCartPole::warn_);
   py::class_<PyVectorCartPole>(m, "VectorCartPoleCore")
       .def(py::init<int64_t, const py::dict&, int>(), py::arg("num_envs"), py::arg("config"),
            py::arg("threads") = 0)
-      .def("reset", &PyVectorCartPole::Reset, py::arg("seed") = py::none())
+      .def("reset", &PyVectorCartPole::Reset, py::arg("seed"), py::arg("low"), py::arg("high"))
       .def("step", &PyVectorCartPole::Step, py::arg("actions"))
       .def("render", &PyVectorCartPole::Render)
       .def_property_readonly("state", &PyVectorCartPole::GetState)
       .def_property_readonly("num_envs", [](const PyVectorCartPole& e) { return e.env_.num_envs(); })
       .def_property_readonly("config", [](const PyVectorCartPole& e) { return ConfigToDict(e.env_.config()); });
+  m.def("set_reset_needed", [](py::object type) { ResetNeededType() = std::move(type); },
+        "Sets the exception type step() raises before reset().");
   m.def("validate_env_config", [](const py::dict& d) { return ConfigToDict(ConfigFromDict(d)); },
         "Validates CartPole keyword arguments; returns the full parameter dict.");
 }

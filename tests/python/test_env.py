@@ -51,6 +51,7 @@ def test_golden_trajectories_bit_for_bit():
             sutton_barto_reward=case["sutton_barto_reward"],
             reset_low=case["init_range"][0],
             reset_high=case["init_range"][1],
+            max_episode_steps=500,  # the recordings' TimeLimit (gymnasium.make("CartPole-v1"))
         )
         env.reset(seed=case["id"])
         env.state = case["initial_state"]
@@ -87,7 +88,7 @@ def test_large_seeds_and_bad_seeds():
 
 
 def test_truncation_at_500_and_configurable():
-    env = qpole.CartPole()
+    env = qpole.CartPole(max_episode_steps=500)  # CartPole-v1's limit (the class has none by default)
     env.reset(seed=0)
     t = 0
     while True:
@@ -119,7 +120,7 @@ def test_step_after_termination_warns_and_gives_zero_reward():
 
 def test_errors_name_the_value():
     env = qpole.CartPole()
-    with pytest.raises(RuntimeError, match="before calling env.reset"):
+    with pytest.raises(qpole.ResetNeeded, match="before calling env.reset"):
         env.step(0)
     env.reset(seed=0)
     with pytest.raises(ValueError, match="action = 2"):

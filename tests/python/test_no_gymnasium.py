@@ -45,6 +45,23 @@ with warnings.catch_warnings(record=True) as w:
         pass
     env.step(1)
 assert any("terminated = True" in str(m.message) for m in w)
+# Issue 18's behaviours hold without gymnasium too.
+assert not np.array_equal(qpole.CartPole().reset()[0], qpole.CartPole().reset()[0])
+s1 = [int(x) for x in qpole.vector.CartPole(8).action_space.sample()] + [int(qpole.CartPole().action_space.sample()) for _ in range(32)]
+s2 = [int(x) for x in qpole.vector.CartPole(8).action_space.sample()] + [int(qpole.CartPole().action_space.sample()) for _ in range(32)]
+assert s1 != s2
+import pickle
+e = qpole.CartPole(); e.reset(seed=4); e.step(1)
+twin = pickle.loads(pickle.dumps(e))
+assert [twin.step(0)[0].tobytes() for _ in range(5)] == [e.step(0)[0].tobytes() for _ in range(5)]
+assert e.np_random is e.np_random
+try:
+    qpole.CartPole().step(0)
+    raise AssertionError("no error")
+except qpole.ResetNeeded as err:
+    assert isinstance(err, RuntimeError)
+v.reset(seed=0)
+assert v.step(np.array([0, 1, 0]))[1].dtype == np.float32
 print("ok without gymnasium")
 """
 

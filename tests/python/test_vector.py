@@ -40,7 +40,7 @@ def test_vector_equals_scalar_with_autoreset(n, threads):
     for a, (o, r, te, tr) in zip(actions, ref):
         obs, rew, term, trunc, info = venv.step(a)
         assert obs.dtype == np.float32 and obs.shape == (n, 4)
-        assert rew.dtype == np.float64 and term.dtype == np.bool_ and trunc.dtype == np.bool_
+        assert rew.dtype == np.float32 and term.dtype == np.bool_ and trunc.dtype == np.bool_
         np.testing.assert_array_equal(obs, o)
         np.testing.assert_array_equal(rew, r)
         np.testing.assert_array_equal(term, te)
@@ -64,7 +64,7 @@ def test_reset_seed_lists_and_unseeded():
 
 def test_vector_errors_and_spaces():
     venv = qpole.vector.CartPole(4)
-    with pytest.raises(ValueError, match="before reset"):
+    with pytest.raises(qpole.ResetNeeded, match="before calling reset"):
         venv.step(np.zeros(4, dtype=np.int64))
     venv.reset(seed=0)
     with pytest.raises(ValueError, match=r"actions\[2\] = 5"):
