@@ -13,6 +13,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
+from . import _args
 from . import _qpole
 from ._tables import read_csv
 
@@ -26,25 +27,49 @@ def _forward_stderr() -> bool:
         return True
 
 
-def _format_value(v: Any) -> str:
-    if isinstance(v, bool):
+def _toml_value(key: str, v: Any, top: bool) -> str:
+    """A set= value as the text after "key=" on the CLI: bools, numbers (Python
+    or numpy), lists/tuples/1-d arrays of them; a str as it is (the CLI's
+    text), quoted inside a list."""
+    if isinstance(v, (bool, np.bool_)):
         return "true" if v else "false"
-    if isinstance(v, float):
-        return repr(v)
-    return str(v)
+    if isinstance(v, (int, np.integer)):
+        return str(int(v))
+    if isinstance(v, (float, np.floating)):
+        f = float(v)
+        return "nan" if f != f else ("inf" if f == float("inf") else "-inf" if f == float("-inf") else repr(f))
+    if isinstance(v, str):
+        return v if top else json.dumps(v)
+    if isinstance(v, (list, tuple)) or (isinstance(v, np.ndarray) and v.ndim == 1):
+        return "[" + ", ".join(_toml_value(key, x, False) for x in v) + "]"
+    raise _qpole.Error(f"set[{key!r}] = {v!r}, must be a bool, a number, a string or a list of those")
 
 
-def _set_list(set: Mapping[str, Any] | list[str] | None) -> list[str]:
+def _set_list(set: Mapping[str, Any] | list[str] | str | None) -> list[str]:
+    """set= as the CLI's --set arguments: a mapping {key: value}, one
+    "key=value" string, or a list/tuple of them."""
     if set is None:
         return []
+    if isinstance(set, str):
+        set = [set]
     if isinstance(set, Mapping):
-        return [f"{k}={_format_value(v)}" for k, v in set.items()]
-    return [str(s) for s in set]
+        out = []
+        for k, v in set.items():
+            if not isinstance(k, str):
+                raise _qpole.Error(f"set: key {k!r}, must be a config key string such as 'dqn.gamma'")
+            out.append(f"{k}={_toml_value(k, v, True)}")
+        return out
+    if isinstance(set, (list, tuple)):
+        for s in set:
+            if not isinstance(s, str) or "=" not in s:
+                raise _qpole.Error(f"set: item {s!r}, must be a 'key=value' string (or give set a dict)")
+        return list(set)
+    raise _qpole.Error(f"set = {set!r}, must be None, a dict {{key: value}}, a 'key=value' string or a list of them")
 
 
 def train(
     config: str | os.PathLike | None = None,
-    set: Mapping[str, Any] | list[str] | None = None,
+    set: Mapping[str, Any] | list[str] | str | None = None,
     seed: int | None = None,
     out: str | os.PathLike | None = None,
     *,
@@ -54,31 +79,52 @@ def train(
     """Trains an agent and writes a run directory; returns its ``Run``.
 
     The same as ``qpole train CONFIG --set k=v ... --seed N --out OUT``:
-    ``set`` maps config keys to values (or is a list of "key=value"), ``out``
-    defaults to ``runs/<config>-seed<N>``. ``resume=True`` continues the
-    unfinished run in ``out`` (``resume=RUN_DIR`` also works) exactly as
-    ``qpole train --resume``. The progress display goes to stderr (or to the
-    notebook). Ctrl-C stops after writing a checkpoint and raises
-    ``KeyboardInterrupt``. A bad key or value raises ``qpole.Error`` with the
-    CLI's message.
+    ``set`` maps config keys to values (bools, numbers, numpy scalars,
+    lists or tuples), or is one "key=value" string or a list of them;
+    ``out`` defaults to ``runs/<config>-seed<N>``. ``resume=True``
+    continues the unfinished run in ``out`` (``resume=RUN_DIR`` also works)
+    exactly as ``qpole train --resume``; with ``set``, as ``--resume --set``,
+    it may change the run's budget and output keys (any other change is
+    refused). The progress display goes to stderr (or to the notebook).
+    Ctrl-C stops after writing a checkpoint and raises ``KeyboardInterrupt``.
+    A bad argument, key or value raises ``qpole.Error`` naming it (for keys,
+    the CLI's message).
     """
-    if resume:
-        run_dir = out if resume is True else resume
-        if run_dir is None:
-            raise _qpole.Error("resume=True needs out=RUN_DIR (the unfinished run)")
-        if config is not None or set or seed is not None:
-            raise _qpole.Error("resume takes the run directory's own config.toml; do not give config, set or seed with it")
-        r = _qpole.train("", [], None, "", os.fspath(run_dir), quiet, _forward_stderr())
+    sets = _set_list(set)
+    seed = _args.integer("seed", seed, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
+    quiet = _args.boolean("quiet", quiet)
+    out = _args.path("out", out, allow_none=True)
+    if resume is not False:
+        if resume is True:
+            if out is None:
+                raise _qpole.Error("resume=True needs out=RUN_DIR (the unfinished run)")
+            run_dir = out
+        else:
+            run_dir = _args.path("resume", resume)
+            if out is not None and os.path.abspath(out) != os.path.abspath(run_dir):
+                raise _qpole.Error(f"resume = {run_dir!r} and out = {out!r}: give the run directory once")
+        if config is not None:
+            raise _qpole.Error(f"config = {config!r}: resume takes the run directory's own config.toml; "
+                               "do not give config with it (set may change its budget and output keys)")
+        r = _qpole.train("", sets, seed, "", run_dir, quiet, _forward_stderr())
     else:
         if config is None:
             raise _qpole.Error("train needs a config file, e.g. configs/seed/dqn.toml")
-        r = _qpole.train(os.fspath(config), _set_list(set), seed, "" if out is None else os.fspath(out), "", quiet, _forward_stderr())
+        config = _args.path("config", config)
+        r = _qpole.train(config, sets, seed, "" if out is None else out, "", quiet, _forward_stderr())
     return Run(r["dir"])
 
 
 def load(run_dir: str | os.PathLike) -> "Run":
     """Opens a run directory written by ``qpole train`` or ``qpole.train``."""
-    return Run(run_dir)
+    return Run(_args.path("run_dir", run_dir))
+
+
+def _observations(obs) -> np.ndarray:
+    try:
+        return np.asarray(obs, dtype=np.float32)
+    except (TypeError, ValueError):
+        raise _qpole.Error(f"obs = {obs!r}, must be an observation (4,) or a batch (N, 4) of numbers") from None
 
 
 class Policy:
@@ -86,7 +132,8 @@ class Policy:
     a batch (N, 4) -> int64 (N,); ``q_values(obs)`` -> (2,) or (N, 2)."""
 
     def __init__(self, run_dir: str | os.PathLike, final: bool = False):
-        self._core = _qpole.Policy(Path(run_dir), final)
+        run_dir = _args.path("run_dir", run_dir)
+        self._core = _qpole.Policy(Path(run_dir), _args.boolean("final", final))
         self.run_dir = Path(run_dir)
 
     @property
@@ -99,26 +146,36 @@ class Policy:
         return self._core.num_actions
 
     def act(self, obs):
-        return self._core.act(obs)
+        """Greedy action(s); raises ``qpole.Error`` for a NaN observation (a
+        network would give an arbitrary action)."""
+        return self._core.act(_observations(obs))
 
     def __call__(self, obs):
-        return self._core.act(obs)
+        return self.act(obs)
 
     def q_values(self, obs) -> np.ndarray:
-        return self._core.q_values(obs)
+        return self._core.q_values(_observations(obs))
 
     def evaluate(self, episodes: int | None = None, seed: int | None = None) -> dict:
         """Greedy evaluation as ``qpole eval`` (the run's eval settings by default):
         dict with episodes, seed, mean, std, min, max, returns."""
+        episodes = _args.integer("episodes", episodes, minimum=1, allow_none=True, maximum=_args.INT64_MAX)
+        seed = _args.integer("seed", seed, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
         return self._core.evaluate(episodes, seed)
 
     def record(self, episodes: int = 1, seed: int | None = None) -> list[dict]:
         """Greedy episodes: per episode, states (T+1, 4), actions (T,), returns (T,)."""
+        episodes = _args.integer("episodes", episodes, minimum=1, maximum=_args.INT32_MAX)
+        seed = _args.integer("seed", seed, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
         return self._core.record(episodes, seed, "", 50)
 
     def render(self, out: str | os.PathLike, episodes: int = 1, seed: int | None = None, fps: int = 50) -> list[dict]:
         """Writes an animation as ``qpole render`` does (.gif, .mp4, .html, .svg)."""
-        return self._core.record(episodes, seed, os.fspath(out), fps)
+        out = _args.path("out", out)
+        episodes = _args.integer("episodes", episodes, minimum=1, maximum=_args.INT32_MAX)
+        seed = _args.integer("seed", seed, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
+        fps = _args.integer("fps", fps, minimum=1, maximum=_args.INT32_MAX)
+        return self._core.record(episodes, seed, out, fps)
 
     def __repr__(self):
         return f"<qpole.Policy {self.which} of {self.run_dir}>"
@@ -168,6 +225,8 @@ class Run:
 
     def table(self, name: str, as_frame: bool | None = None):
         """Any CSV of the run (e.g. "targets.csv"); ``as_frame=False`` for numpy."""
+        if not isinstance(name, str):
+            raise _qpole.Error(f"name = {name!r}, must be the name of a CSV file in the run directory")
         return self._table(name, as_frame)
 
     def policy(self, final: bool = False) -> Policy:

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import _args
 from . import _qpole
 from ._tables import read_csv
 from .runs import Run, _forward_stderr
@@ -26,13 +27,19 @@ def sweep(
 ) -> "Study":
     """Runs a study file as ``qpole sweep STUDY --out OUT --jobs N`` does
     (resumable; the same bytes for any ``jobs``); returns the ``Study``."""
-    r = _qpole.sweep(os.fspath(study), "" if out is None else os.fspath(out), int(jobs), int(seeds), bool(quick), index, quiet, _forward_stderr())
+    study = _args.path("study", study)
+    out = _args.path("out", out, allow_none=True)
+    jobs = _args.integer("jobs", jobs, minimum=0, maximum=_args.INT32_MAX)
+    seeds = _args.integer("seeds", seeds, minimum=0, maximum=_args.INT64_MAX)
+    index = _args.integer("index", index, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
+    r = _qpole.sweep(study, "" if out is None else out, jobs, seeds, _args.boolean("quick", quick), index,
+                     _args.boolean("quiet", quiet), _forward_stderr())
     return Study(r["dir"])
 
 
 def aggregate(study_dir: str | os.PathLike) -> dict:
     """``qpole aggregate DIR``: summary.csv/json and curves/ of finished runs."""
-    return _qpole.aggregate(Path(study_dir))
+    return _qpole.aggregate(Path(_args.path("study_dir", study_dir)))
 
 
 def reproduce(
@@ -48,18 +55,26 @@ def reproduce(
 ) -> dict:
     """``qpole reproduce``: every study of configs/studies/ into ``out`` and,
     unless ``report=False``, report.html. Returns what ran (dict)."""
+    out = _args.path("out", out, allow_none=True)
+    seeds = _args.integer("seeds", seeds, minimum=0, maximum=_args.INT64_MAX)
+    jobs = _args.integer("jobs", jobs, minimum=0, maximum=_args.INT32_MAX)
+    studies = _args.path("studies", studies, allow_none=True)
+    quick, report, quiet = (_args.boolean("quick", quick), _args.boolean("report", report),
+                            _args.boolean("quiet", quiet))
+    if only is not None and (not isinstance(only, (list, tuple)) or not all(isinstance(x, str) for x in only)):
+        raise _qpole.Error(f"only = {only!r}, must be None or a list of study names")
     command = "qpole.reproduce(" + ", ".join(
         f"{k}={v!r}" for k, v in dict(out=out, seeds=seeds, jobs=jobs, quick=quick, only=only).items() if v
     ) + ")"
     return _qpole.reproduce(
-        "" if out is None else os.fspath(out), int(seeds), int(jobs), bool(quick), list(only or []),
-        "" if studies is None else os.fspath(studies), bool(report), quiet, _forward_stderr(), command,
+        "" if out is None else out, seeds, jobs, quick, list(only or []),
+        "" if studies is None else studies, report, quiet, _forward_stderr(), command,
     )
 
 
 def load_study(study_dir: str | os.PathLike) -> "Study":
     """Opens a study directory written by ``qpole sweep``."""
-    return Study(study_dir)
+    return Study(_args.path("study_dir", study_dir))
 
 
 class Study:

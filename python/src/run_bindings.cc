@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
 
@@ -30,13 +31,17 @@ py::dict TrainImpl(const std::string& config, const std::vector<std::string>& se
   BoundRunConfig bound;
   RunOptions opt;
   if (!resume.empty()) {
-    if (!config.empty() || !sets.empty() || seed) {
-      throw Error("resume takes the run directory's own config.toml; do not give config, set "
-                  "or seed with it");
+    // As `qpole train --resume RUN_DIR --set ...`: the overrides may change
+    // budget and output keys; TrainRun refuses any other change.
+    if (!config.empty()) {
+      throw Error("resume takes the run directory's own config.toml; do not give config with it "
+                  "(set may change its budget and output keys, see 'qpole keys')");
     }
+    std::vector<std::string> all = sets;
+    if (seed) all.push_back("run.seed=" + std::to_string(*seed));
     opt.out_dir = resume;
     opt.resume = true;
-    LoadRunConfig(opt.out_dir, bound);
+    LoadRunConfig(opt.out_dir, bound, all);
   } else {
     if (config.empty()) throw Error("train needs a config file (or resume=RUN_DIR)");
     if (seed && *seed < 0) throw Error("seed = " + std::to_string(*seed) + ", must be >= 0");
@@ -79,6 +84,7 @@ class PyPolicy {
 
   // One observation (4,) -> int; a batch (N, 4) -> int64 array (N,).
   py::object Act(ObsArray obs) {
+    RequireNoNan(obs);
     if (IsSingle(obs)) return py::int_(policy_->Act(Row(obs.data())));
     const int64_t n = BatchSize(obs);
     py::array_t<int64_t> out(n);
@@ -94,6 +100,7 @@ class PyPolicy {
   // (4,) -> (num_actions,); (N, 4) -> (N, num_actions), float64.
   py::array_t<double> QValues(ObsArray obs) {
     const int a = policy_->num_actions();
+    RequireNoNan(obs);
     if (IsSingle(obs)) {
       py::array_t<double> out(a);
       policy_->QValues(Row(obs.data()), out.mutable_data());
@@ -173,6 +180,18 @@ class PyPolicy {
 
  private:
   static bool IsSingle(const ObsArray& obs) { return obs.ndim() == 1 && obs.shape(0) == 4; }
+  // Every policy refuses NaN, as the tabular one's discretiser does: a
+  // network would return an arbitrary action for it.
+  static void RequireNoNan(const ObsArray& obs) {
+    const float* p = obs.data();
+    for (py::ssize_t i = 0; i < obs.size(); ++i) {
+      if (std::isnan(p[i])) {
+        const py::ssize_t row = i / 4;
+        throw Error("observation " + (obs.ndim() == 1 ? std::string() : std::to_string(row) + " ") +
+                    "component " + std::to_string(i % 4) + " is NaN: a policy needs a real observation");
+      }
+    }
+  }
   // N of an (N, 4) batch; throws Error naming the shape otherwise.
   static int64_t BatchSize(const ObsArray& obs) {
     if (obs.ndim() != 2 || obs.shape(1) != 4) {
