@@ -122,12 +122,13 @@ def test_errors_carry_the_cli_message(tmp_path):
         qpole.load(tmp_path)
 
 
-def test_ctrl_c_writes_a_checkpoint_and_resume_continues_exactly(tmp_path):
-    sets = {"dqn.episodes": 1000, "output.figures": False, "eval.episodes": 2}
+def interrupted_run(run_dir: Path, sets: dict, seed: int):
+    """Starts qpole.train in a subprocess, sends Ctrl-C once it has started,
+    and returns its stderr (the progress display) once it stopped."""
     code = f"""
 import qpole
 try:
-    qpole.train({DQN!r}, set={sets!r}, seed=1, out={str(tmp_path / 'py')!r})
+    qpole.train({DQN!r}, set={sets!r}, seed={seed}, out={str(run_dir)!r})
 except KeyboardInterrupt:
     print("KeyboardInterrupt raised")
 """
@@ -135,19 +136,48 @@ except KeyboardInterrupt:
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                          text=True, env=env)
     deadline = time.time() + 120
-    while not (tmp_path / "py" / "config.toml").exists() and time.time() < deadline:
+    while not (run_dir / "config.toml").exists() and time.time() < deadline:
         time.sleep(0.05)
     time.sleep(0.3)
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=120)
     if "KeyboardInterrupt raised" not in out:
         pytest.fail(f"no KeyboardInterrupt: stdout {out!r} stderr {err[-2000:]!r}")
-    assert (tmp_path / "py" / "checkpoint.bin").exists()
-    assert not (tmp_path / "py" / "summary.json").exists(), "the run finished before the signal"
+    assert (run_dir / "checkpoint.bin").exists()
+    assert not (run_dir / "summary.json").exists(), "the run finished before the signal"
+    return err
+
+
+def test_ctrl_c_writes_a_checkpoint_and_resume_continues_exactly(tmp_path):
+    sets = {"dqn.episodes": 1000, "output.figures": False, "eval.episodes": 2}
+    err = interrupted_run(tmp_path / "py", sets, seed=1)
+    # The progress line of a stopped run says how far it got, not 100%.
+    stopped = [line for line in err.splitlines() if "stopped" in line]
+    assert len(stopped) == 1, err[-2000:]
+    done = len(qpole.load(tmp_path / "py").table("episodes.csv", as_frame=False))
+    assert 0 < done < 1000
+    assert stopped[0].lstrip().startswith(f"{100 * done / 1000:.1f}%"), (stopped[0], done)
     run = qpole.train(resume=True, out=tmp_path / "py", quiet=True)
     assert run.finished
     cli("train", DQN, "--set", "dqn.episodes=1000", "--set", "output.figures=false",
         "--set", "eval.episodes=2", "--seed", "1", "--out", str(tmp_path / "cli"), "-q")
+    assert_same_bytes(tmp_path / "py", tmp_path / "cli")
+
+
+def test_resume_with_set_raises_the_budget_as_the_cli_does(tmp_path):
+    import shutil
+
+    sets = {"dqn.episodes": 1000, "output.figures": False, "eval.episodes": 2}
+    interrupted_run(tmp_path / "py", sets, seed=2)
+    # A change that is not a budget is refused with the CLI's message.
+    with pytest.raises(qpole.Error, match="cannot resume run .*dqn.gamma"):
+        qpole.train(resume=tmp_path / "py", set={"dqn.gamma": 0.5})
+    with pytest.raises(qpole.Error, match="do not give config with it"):
+        qpole.train(DQN, resume=True, out=tmp_path / "py")
+    shutil.copytree(tmp_path / "py", tmp_path / "cli")
+    run = qpole.train(resume=True, out=tmp_path / "py", set={"dqn.episodes": 1040}, quiet=True)
+    assert run.finished and len(run.table("episodes.csv", as_frame=False)) == 1040
+    cli("train", "--resume", str(tmp_path / "cli"), "--set", "dqn.episodes=1040", "-q")
     assert_same_bytes(tmp_path / "py", tmp_path / "cli")
 
 
