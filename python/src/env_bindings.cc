@@ -99,7 +99,10 @@ py::int_ SeedFromPython(py::handle seed, const std::string& name = "seed") {
     throw Error(name + " = " + std::string(py::repr(seed)) + ", must be None or an integer >= 0");
   }
   py::int_ s = py::reinterpret_steal<py::int_>(PyNumber_Index(seed.ptr()));
-  if (!s) throw py::error_already_set();
+  if (!s) {  // e.g. an array of several values: __index__ exists but fails
+    PyErr_Clear();
+    throw Error(name + " = " + std::string(py::repr(seed)) + ", must be None or an integer >= 0");
+  }
   if (py::int_(0) > s) {
     throw Error(name + " = " + std::string(py::str(s)) + ", must be None or an integer >= 0");
   }
@@ -116,6 +119,22 @@ std::vector<uint32_t> SeedWords(const py::int_& seed) {
     words.push_back(v.attr("__and__")(mask).cast<uint32_t>());
     v = v.attr("__rshift__")(32);
   } while (v.attr("__gt__")(zero).cast<bool>());
+  return words;
+}
+
+// seed + i in the same words, carrying into a new most significant word
+// where needed (Python's int arithmetic: 2**64 - 1 + 1 is 2**64, not 0).
+std::vector<uint32_t> PlusWords(std::vector<uint32_t> words, uint64_t i) {
+  uint64_t carry = i;
+  for (size_t k = 0; k < words.size() && carry != 0; ++k) {
+    const uint64_t sum = uint64_t{words[k]} + (carry & 0xffffffffu);
+    words[k] = static_cast<uint32_t>(sum);
+    carry = (carry >> 32) + (sum >> 32);
+  }
+  while (carry != 0) {
+    words.push_back(static_cast<uint32_t>(carry));
+    carry >>= 32;
+  }
   return words;
 }
 
@@ -316,9 +335,10 @@ class PyVectorCartPole {
         throw Error("seed = " + std::string(py::repr(seed)) + ", must be None, an integer >= 0 or a list of " +
                     std::to_string(n) + " of those");
       }
-      const py::int_ first = SeedFromPython(seed);
+      const std::vector<uint32_t> first = SeedWords(SeedFromPython(seed));
       for (int64_t i = 0; i < n; ++i) {
-        env_.env(i).set_rng_state(SeededState(py::int_(first.attr("__add__")(py::int_(i)))));
+        const std::vector<uint32_t> words = PlusWords(first, static_cast<uint64_t>(i));
+        env_.env(i).set_rng_state(Pcg64(SeedSequence(std::span<const uint32_t>(words))).GetState());
       }
     }
     env_.Reset(obs.mutable_data(), low, high);

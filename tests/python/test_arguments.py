@@ -44,6 +44,7 @@ def bad_calls(runs):
         ("seed = 1.5", lambda: venv.reset(seed=1.5)),
         ("seed = '1'", lambda: venv.reset(seed="1")),
         ("seed[1] = 'a'", lambda: venv.reset(seed=[0, "a"])),
+        ("seed = array([1, 2])", lambda: venv.reset(seed=np.array([1, 2]))),
         ("threads = 'x'", lambda: qpole.vector.CartPole(2, threads="x")),
         ("num_envs = 2.0", lambda: qpole.vector.CartPole(2.0)),
         ("episodes = '3'", lambda: policy.evaluate(episodes="3")),

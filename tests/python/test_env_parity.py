@@ -96,6 +96,10 @@ def test_vector_seed_plus_i_does_not_wrap_at_2_64():
     np.testing.assert_array_equal(obs[0], numpy_reset(2**64 - 1).astype(np.float32))
     np.testing.assert_array_equal(obs[1], numpy_reset(2**64).astype(np.float32))
     assert not np.array_equal(obs[1], numpy_reset(0).astype(np.float32))
+    # Crossing 2**32 and 2**64 inside one batch carries as Python ints do.
+    for first in (2**32 - 2, 2**64 - 3):
+        rows = qpole.vector.CartPole(5).reset(seed=first)[0]
+        np.testing.assert_array_equal(rows, np.stack([numpy_reset(first + i) for i in range(5)]).astype(np.float32))
     env = qpole.CartPole()
     np.testing.assert_array_equal(env.reset(seed=2**64)[0], obs[1])
     env.reset(seed=2**100 + 3)
