@@ -36,6 +36,8 @@ class CartPole(_compat.VectorEnvBase):
       ``make_vec("CartPole-v1")``), terminated and truncated bool: fresh
       arrays each step, written by C++ directly.
     * ``max_episode_steps`` defaults to 500, as Gymnasium's CartPoleVectorEnv.
+    * Pickling and ``copy.deepcopy`` keep every sub-environment's state,
+      generator and counters and the pending autoresets.
     * Batches of 1024 or more are split over ``threads`` worker threads
       (default: one per core) with the GIL released; results do not depend on
       the thread count.
@@ -51,6 +53,7 @@ class CartPole(_compat.VectorEnvBase):
         num_envs = _args.integer("num_envs", num_envs, minimum=1)
         threads = _args.integer("threads", threads, minimum=0)
         params.setdefault("max_episode_steps", 500)
+        self._threads = threads
         self._core = _qpole.VectorCartPoleCore(num_envs, params, threads)
         self.step = self._core.step
         self.num_envs = int(num_envs)
@@ -109,3 +112,19 @@ class CartPole(_compat.VectorEnvBase):
 
     def __repr__(self):
         return f"<qpole.vector.CartPole num_envs={self.num_envs}>"
+
+    # -- pickling: every sub-environment's whole state and pending autoresets
+    def __getstate__(self):
+        d = dict(self.__dict__)
+        core = d.pop("_core")
+        d.pop("step", None)
+        d["_core_state"] = (core.config, core.snapshot())
+        return d
+
+    def __setstate__(self, d):
+        d = dict(d)
+        config, snapshot = d.pop("_core_state")
+        self.__dict__.update(d)
+        self._core = _qpole.VectorCartPoleCore(self.num_envs, config, self._threads)
+        self.step = self._core.step
+        self._core.restore(snapshot)

@@ -303,6 +303,34 @@ class PyCartPole {
   py::object warn_ = py::none();
 };
 
+// One CartPole's whole state for pickling: (state, rng words, elapsed_steps,
+// steps_beyond_terminated or None), and its inverse.
+py::tuple EnvSnapshot(const CartPole& env) {
+  const Pcg64::State r = env.rng_state();
+  const std::optional<int64_t> beyond = env.steps_beyond_terminated();
+  return py::make_tuple(py::make_tuple(env.state()[0], env.state()[1], env.state()[2], env.state()[3]),
+                        py::make_tuple(r.state_hi, r.state_lo, r.inc_hi, r.inc_lo, r.has_uint32, r.uinteger),
+                        env.elapsed_steps(), beyond ? py::object(py::int_(*beyond)) : py::object(py::none()));
+}
+
+void RestoreEnv(CartPole& env, const py::tuple& t) {
+  if (t.size() != 4) throw Error("a pickled sub-environment has " + std::to_string(t.size()) + " fields, must be 4");
+  const py::tuple s = t[0].cast<py::tuple>(), r = t[1].cast<py::tuple>();
+  env.set_state({s[0].cast<double>(), s[1].cast<double>(), s[2].cast<double>(), s[3].cast<double>()});
+  Pcg64::State rng;
+  rng.state_hi = r[0].cast<uint64_t>();
+  rng.state_lo = r[1].cast<uint64_t>();
+  rng.inc_hi = r[2].cast<uint64_t>();
+  rng.inc_lo = r[3].cast<uint64_t>();
+  rng.has_uint32 = r[4].cast<bool>();
+  rng.uinteger = r[5].cast<uint32_t>();
+  env.set_rng_state(rng);
+  const int64_t elapsed = t[2].cast<int64_t>();
+  const std::optional<int64_t> beyond = t[3].is_none() ? std::nullopt : std::optional<int64_t>(t[3].cast<int64_t>());
+  if (elapsed < 0 || (beyond && *beyond < 0)) throw Error("a pickled sub-environment's counters must be >= 0");
+  env.set_episode_counters(elapsed, beyond);
+}
+
 class PyVectorCartPole {
  public:
   PyVectorCartPole(int64_t num_envs, const py::dict& kwargs, int threads)
@@ -405,6 +433,28 @@ class PyVectorCartPole {
     return frames;
   }
 
+  // ([sub-env snapshots], [autoreset pending], was_reset): for pickling.
+  py::tuple Snapshot() {
+    py::list envs, pending;
+    for (int64_t i = 0; i < env_.num_envs(); ++i) {
+      envs.append(EnvSnapshot(env_.env(i)));
+      pending.append(env_.autoreset_pending(i));
+    }
+    return py::make_tuple(envs, pending, env_.was_reset());
+  }
+  void Restore(const py::tuple& t) {
+    const py::list envs = t[0].cast<py::list>(), pending = t[1].cast<py::list>();
+    if (static_cast<int64_t>(envs.size()) != env_.num_envs() || pending.size() != envs.size()) {
+      throw Error("a pickled vector env of " + std::to_string(envs.size()) + " sub-environments, this one has " +
+                  std::to_string(env_.num_envs()));
+    }
+    for (int64_t i = 0; i < env_.num_envs(); ++i) {
+      RestoreEnv(env_.env(i), envs[i].cast<py::tuple>());
+      env_.set_autoreset_pending(i, pending[i].cast<bool>());
+    }
+    env_.set_was_reset(t[2].cast<bool>());
+  }
+
   VectorCartPole env_;
   std::vector<double> reward_buffer_;
 };
@@ -434,6 +484,8 @@ void BindEnv(py::module_& m) {
       .def("step", &PyVectorCartPole::Step, py::arg("actions"))
       .def("render", &PyVectorCartPole::Render)
       .def_property_readonly("state", &PyVectorCartPole::GetState)
+      .def("snapshot", &PyVectorCartPole::Snapshot)
+      .def("restore", &PyVectorCartPole::Restore)
       .def_property_readonly("num_envs", [](const PyVectorCartPole& e) { return e.env_.num_envs(); })
       .def_property_readonly("config", [](const PyVectorCartPole& e) { return ConfigToDict(e.env_.config()); });
   m.def("set_reset_needed", [](py::object type) { ResetNeededType() = std::move(type); },

@@ -61,6 +61,10 @@ class VectorCartPole {
   bool autoreset_pending(int64_t i) const { return prev_done_[i] != 0; }
   CartPole& env(int64_t i) { return envs_[i]; }
   bool was_reset() const { return was_reset_; }
+  // Restore what Step() needs beyond each env(i) (for pickling): whether
+  // env i resets at the next Step(), and whether Reset() was called.
+  void set_autoreset_pending(int64_t i, bool pending) { prev_done_[i] = pending; }
+  void set_was_reset(bool was_reset) { was_reset_ = was_reset; }
 
   // Per-thread share below which a batch is not split.
   static constexpr int64_t kMinEnvsPerThread = 512;

@@ -97,6 +97,33 @@ TEST(VectorCartPoleTest, ResetWithBoundsEqualsScalarResets) {
   }
 }
 
+TEST(VectorCartPoleTest, RestoredCopyContinuesWithItsAutoresets) {
+  CartPoleConfig config;
+  config.max_episode_steps = 3;
+  VectorCartPole vec(2, config, 1), copy(2, config, 1);
+  std::vector<float> obs(8), obs2(8);
+  std::vector<double> r(2), r2(2);
+  bool te[2], tr[2], te2[2], tr2[2];
+  int64_t actions[2] = {1, 0};
+  vec.Reset(uint64_t{5}, obs.data());
+  for (int t = 0; t < 3; ++t) vec.Step(actions, obs.data(), r.data(), te, tr);
+  ASSERT_TRUE(vec.autoreset_pending(0) && vec.autoreset_pending(1));  // truncated
+  for (int64_t i = 0; i < 2; ++i) {
+    copy.env(i).set_state(vec.env(i).state());
+    copy.env(i).set_rng_state(vec.env(i).rng_state());
+    copy.env(i).set_episode_counters(vec.env(i).elapsed_steps(),
+                                     vec.env(i).steps_beyond_terminated());
+    copy.set_autoreset_pending(i, vec.autoreset_pending(i));
+  }
+  copy.set_was_reset(vec.was_reset());
+  for (int t = 0; t < 5; ++t) {
+    vec.Step(actions, obs.data(), r.data(), te, tr);
+    copy.Step(actions, obs2.data(), r2.data(), te2, tr2);
+    EXPECT_EQ(obs, obs2) << "step " << t;
+    EXPECT_EQ(r, r2) << "step " << t;
+  }
+}
+
 TEST(VectorCartPoleTest, RejectsBadActionsAndStepBeforeReset) {
   VectorCartPole vec(2, CartPoleConfig{}, 1);
   std::vector<float> obs(8);

@@ -180,6 +180,23 @@ def test_pickled_env_continues_bit_for_bit(how):
     assert rollout(twin, 300, rng_seed=5) == rollout(env, 300, rng_seed=5)
 
 
+@pytest.mark.parametrize("how", ["pickle", "deepcopy"])
+def test_pickled_vector_env_continues_bit_for_bit(how):
+    venv = qpole.vector.CartPole(3, max_episode_steps=15)
+    venv.reset(seed=21)
+    rng = np.random.default_rng(1)
+    while True:  # stop where a sub-environment's autoreset is pending
+        _, _, te, tr, _ = venv.step(rng.integers(0, 2, size=3))
+        if np.any(te | tr):
+            break
+    twin = pickle.loads(pickle.dumps(venv)) if how == "pickle" else copy.deepcopy(venv)
+    for _ in range(60):
+        a = rng.integers(0, 2, size=3)
+        for x, y in zip(venv.step(a)[:4], twin.step(a)[:4]):
+            np.testing.assert_array_equal(x, y)
+    np.testing.assert_array_equal(venv.reset()[0], twin.reset()[0])  # the generators continue alike
+
+
 def test_pickling_keeps_termination_state_and_a_handed_out_generator():
     env = qpole.CartPole()
     env.reset(seed=2)
