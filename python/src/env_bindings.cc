@@ -376,16 +376,24 @@ class PyVectorCartPole {
   py::tuple Step(py::handle actions_in) {
     const int64_t n = env_.num_envs();
     if (!env_.was_reset()) ThrowResetNeeded("Cannot call step() before calling reset()");
-    // As the scalar env: integers only (no floats, strings or NaN cast to one).
-    py::array any = py::array::ensure(actions_in);
-    const char kind = any ? any.dtype().kind() : 'O';
-    if (!any || (kind != 'i' && kind != 'u')) {
-      PyErr_Clear();
-      throw Error("actions = " + std::string(py::repr(actions_in)) + ", must be " + std::to_string(n) +
-                  " integers in {0, 1} (an integer array of shape (" + std::to_string(n) + ",))");
-    }
-    auto actions = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(any);
-    if (!actions) throw py::error_already_set();
+    using Int64Array = py::array_t<int64_t, py::array::c_style | py::array::forcecast>;
+    // (Not default-constructed: an empty array_t allocates a numpy array.)
+    const Int64Array actions = [&]() -> Int64Array {
+      if (py::isinstance<py::array_t<int64_t, py::array::c_style>>(actions_in)) {
+        return py::reinterpret_borrow<Int64Array>(actions_in);  // the common case: no copy
+      }
+      // As the scalar env: integers only (no floats, strings or NaN cast to one).
+      py::array any = py::array::ensure(actions_in);
+      const char kind = any ? any.dtype().kind() : 'O';
+      if (!any || (kind != 'i' && kind != 'u')) {
+        PyErr_Clear();
+        throw Error("actions = " + std::string(py::repr(actions_in)) + ", must be " + std::to_string(n) +
+                    " integers in {0, 1} (an integer array of shape (" + std::to_string(n) + ",))");
+      }
+      Int64Array cast = Int64Array::ensure(any);
+      if (!cast) throw py::error_already_set();
+      return cast;
+    }();
     if (actions.ndim() != 1 || actions.shape(0) != n) {
       throw Error("actions has shape " + std::string(py::str(py::object(actions.attr("shape")))) +
                   ", must be (" + std::to_string(n) + ",)");
