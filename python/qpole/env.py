@@ -154,7 +154,13 @@ class CartPole(_compat.EnvBase):
 
     @state.setter
     def state(self, value) -> None:
-        self._core.state = value
+        try:
+            state = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise _qpole.Error(f"state = {value!r}, must be 4 numbers (x, x_dot, theta, theta_dot)") from None
+        if state.shape != (4,):
+            raise _qpole.Error(f"state = {value!r} has shape {state.shape}, must be 4 numbers (x, x_dot, theta, theta_dot)")
+        self._core.state = state
 
     @property
     def np_random(self) -> np.random.Generator:

@@ -41,6 +41,8 @@ def bad_calls(runs):
         ("gravity = 'x'", lambda: qpole.CartPole(gravity="x")),
         ("max_episode_steps = 1.5", lambda: qpole.CartPole(max_episode_steps=1.5)),
         ("seed = 1.5", lambda: env.reset(seed=1.5)),
+        ("state = 'abc'", lambda: setattr(env, "state", "abc")),
+        ("state = [1, 2]", lambda: setattr(env, "state", [1, 2])),
         ("seed = 1.5", lambda: venv.reset(seed=1.5)),
         ("seed = '1'", lambda: venv.reset(seed="1")),
         ("seed[1] = 'a'", lambda: venv.reset(seed=[0, "a"])),
