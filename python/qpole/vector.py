@@ -96,10 +96,13 @@ class CartPole(_compat.VectorEnvBase):
         return self._core.step(actions)
 
     def render(self):
-        """A tuple of num_envs frames (400, 600, 3) uint8, or None without a render mode."""
+        """A tuple of num_envs frames (400, 600, 3) uint8 (of None before the
+        first reset, as SyncVectorEnv's), or None without a render mode."""
         if self.render_mode is None:
             _compat.warn("You are calling render method without specifying any render mode.")
             return None
+        if not self._core.was_reset:
+            return (None,) * self.num_envs
         return self._core.render()
 
     @property

@@ -492,6 +492,7 @@ void BindEnv(py::module_& m) {
       .def("step", &PyVectorCartPole::Step, py::arg("actions"))
       .def("render", &PyVectorCartPole::Render)
       .def_property_readonly("state", &PyVectorCartPole::GetState)
+      .def_property_readonly("was_reset", [](PyVectorCartPole& e) { return e.env_.was_reset(); })
       .def("snapshot", &PyVectorCartPole::Snapshot)
       .def("restore", &PyVectorCartPole::Restore)
       .def_property_readonly("num_envs", [](const PyVectorCartPole& e) { return e.env_.num_envs(); })

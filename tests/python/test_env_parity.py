@@ -364,6 +364,10 @@ def test_render_before_reset_is_none():
     assert env.render() is None
     env.reset(seed=0)
     assert env.render().shape == (400, 600, 3)
+    venv = qpole.vector.CartPole(2, render_mode="rgb_array")
+    assert venv.render() == (None, None)  # as SyncVectorEnv: each env's render() before reset
+    venv.reset(seed=0)
+    assert [f.shape for f in venv.render()] == [(400, 600, 3)] * 2
     set_only = qpole.CartPole(render_mode="rgb_array")
     set_only.state = [0.0, 0.0, 0.1, 0.0]
     assert set_only.render().shape == (400, 600, 3)
