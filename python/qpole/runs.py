@@ -94,7 +94,7 @@ def train(
     seed = _args.integer("seed", seed, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
     quiet = _args.boolean("quiet", quiet)
     out = _args.path("out", out, allow_none=True)
-    if resume is not False:
+    if resume is not False and resume is not None:
         if resume is True:
             if out is None:
                 raise _qpole.Error("resume=True needs out=RUN_DIR (the unfinished run)")

@@ -20,7 +20,9 @@ def runs(tmp_path_factory):
     d = tmp_path_factory.mktemp("arg_runs")
     dqn = qpole.train(DQN, set={"dqn.episodes": 3, "output.figures": False, "eval.episodes": 1},
                       out=d / "dqn", quiet=True)
-    tab = qpole.train(TABULAR, set={"tabular.episodes": 5, "output.figures": False}, out=d / "tab", quiet=True)
+    # resume=None means no resume, as the default False does.
+    tab = qpole.train(TABULAR, set={"tabular.episodes": 5, "output.figures": False}, out=d / "tab", quiet=True,
+                      resume=None)
     return d, dqn, tab
 
 
