@@ -87,7 +87,7 @@ def main():
 
     steps = int(200_000 * scale)
     # qpole's own time limit and Gymnasium's TimeLimit (as gymnasium.make adds it).
-    report("scalar (Python loop)", "qpole", steps, best_of(scalar_loop(qpole.CartPole(), steps), args.repeats), "steps")
+    report("scalar (Python loop)", "qpole", steps, best_of(scalar_loop(qpole.CartPole(max_episode_steps=500), steps), args.repeats), "steps")
     if gymnasium:
         g = gymnasium.wrappers.TimeLimit(CartPoleEnv(), 500)
         report("scalar (Python loop)", "gymnasium", steps, best_of(scalar_loop(g, steps), args.repeats), "steps")
