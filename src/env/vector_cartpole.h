@@ -63,7 +63,9 @@ class VectorCartPole {
   bool was_reset() const { return was_reset_; }
   // Restore what Step() needs beyond each env(i) (for pickling): whether
   // env i resets at the next Step(), and whether Reset() was called.
-  void set_autoreset_pending(int64_t i, bool pending) { prev_done_[i] = pending; }
+  void set_autoreset_pending(int64_t i, bool pending) {
+    prev_done_[i] = pending;
+  }
   void set_was_reset(bool was_reset) { was_reset_ = was_reset; }
 
   // Per-thread share below which a batch is not split.
