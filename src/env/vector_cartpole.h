@@ -43,6 +43,11 @@ class VectorCartPole {
   // nullopt (Gymnasium's reset(seed=[...])). REQUIRES: seeds.size() ==
   // num_envs().
   void Reset(const std::vector<std::optional<uint64_t>>& seeds, float* obs);
+  // Resets every sub-environment continuing its generator (reseed one first
+  // with env(i).set_rng_state), each state variable uniform in [low, high)
+  // (Gymnasium's reset options; autoresets keep the config's range, as
+  // SyncVectorEnv's do). REQUIRES: as CartPole::Reset(low, high).
+  void Reset(float* obs, double low, double high);
 
   // One step of every sub-environment. actions: num_envs values in {0, 1}
   // (ignored for sub-environments being autoreset). Writes num_envs rows of
@@ -56,6 +61,12 @@ class VectorCartPole {
   bool autoreset_pending(int64_t i) const { return prev_done_[i] != 0; }
   CartPole& env(int64_t i) { return envs_[i]; }
   bool was_reset() const { return was_reset_; }
+  // Restore what Step() needs beyond each env(i) (for pickling): whether
+  // env i resets at the next Step(), and whether Reset() was called.
+  void set_autoreset_pending(int64_t i, bool pending) {
+    prev_done_[i] = pending;
+  }
+  void set_was_reset(bool was_reset) { was_reset_ = was_reset; }
 
   // Per-thread share below which a batch is not split.
   static constexpr int64_t kMinEnvsPerThread = 512;
