@@ -8,6 +8,12 @@ if(QPOLE_BUILD_TESTS)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
 endif()
 if(QPOLE_BUILD_TESTS)
+  # Seeds chosen by the data: sweep and reproduce --decide, kill -9 and resume.
+  add_test(NAME decide_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/decide_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(decide_test PROPERTIES TIMEOUT 600)
+endif()
+if(QPOLE_BUILD_TESTS)
   add_test(NAME readme_test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/readme_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
 endif()

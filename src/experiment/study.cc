@@ -102,12 +102,13 @@ bool ValidName(const std::string& s) {
   return true;
 }
 
+// `prefix` and i in at least min_width digits, more only when count - 1 has
+// more digits: so adding seeds below 10^min_width keeps every id (and so
+// every run directory) as it was.
 std::string PaddedIndex(char prefix, size_t i, size_t count, int min_width) {
-  int width = min_width;
-  for (size_t n = count > 0 ? count - 1 : 0, p = 1; n / p >= 10; p *= 10) {
-    if (++width > 19) break;
-  }
-  width = std::max(width, min_width);
+  int digits = 1;
+  for (size_t n = count > 0 ? count - 1 : 0; n >= 10 && digits < 20; n /= 10) ++digits;
+  const int width = std::max(digits, min_width);
   char buf[32];
   std::snprintf(buf, sizeof buf, "%c%0*zu", prefix, width, i);
   return buf;

@@ -97,7 +97,9 @@ struct StudyRun {
   size_t point = 0;
   size_t seed_index = 0;
   int64_t seed = 0;       // the run's run.seed
-  std::string id;         // "p03-s007": the run directory's name
+  std::string id;         // "p03-s007": the run directory's name; at least two
+                          // digits of point and three of seed, more only past
+                          // 100 points or 1,000 seeds, so adding seeds keeps ids
 };
 
 // How a study file is read.

@@ -29,6 +29,11 @@ LookPlan DecidePlan(size_t first, size_t max_seeds) {
                 std::to_string(first) + " seeds; allowed: an integer >= " +
                 std::to_string(first));
   }
+  if (max_seeds > kMaxDecideSeeds) {
+    throw Error("--max-seeds " + std::to_string(max_seeds) + " is out of range; allowed: at "
+                "most " + std::to_string(kMaxDecideSeeds) + " (run ids have three digits of "
+                "seed up to there, so that every look keeps the runs of the ones before)");
+  }
   return DoublingLookPlan(first, max_seeds, kFamilyAlpha);
 }
 

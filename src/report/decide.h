@@ -21,12 +21,15 @@
 
 namespace qpole {
 
-// The default cap on seeds per point of --decide.
+// The default cap on seeds per point of --decide, and the largest allowed
+// (run ids keep three digits of seed index below it: experiment/study.h).
 inline constexpr size_t kDefaultMaxSeeds = 320;
+inline constexpr size_t kMaxDecideSeeds = 1000;
 
 // The plan of --decide with `first` seeds at the first look and `max_seeds`
 // as the cap (DoublingLookPlan). Throws Error naming the option when first is
-// 0, max_seeds < first, or first < kMinRunsForVerdict (no look could decide).
+// 0, max_seeds < first or > kMaxDecideSeeds, or first < kMinRunsForVerdict
+// (no look could decide).
 LookPlan DecidePlan(size_t first, size_t max_seeds);
 
 // decide.json of a study directory: nullopt when there is none (fixed
