@@ -384,10 +384,20 @@ EpisodeStats DqnTrainer::RunEpisode() {
       st.truncated = step.truncated;
       break;
     }
+    if (stop_) {
+      // The evaluation at this step reached stop_at_eval_return: training
+      // ends here, not at the episode's end. The open n-step windows are
+      // never stored (nothing trains on them any more).
+      nstep_.Clear();
+      st.unfinished = true;
+      break;
+    }
     obs = step.obs;
   }
-  exploration_.AfterEpisode();
-  ++episodes_done_;
+  if (!st.unfinished) {
+    exploration_.AfterEpisode();
+    ++episodes_done_;
+  }
   st.total_steps = total_steps_;
   const double nu = static_cast<double>(std::max<int64_t>(ep_updates_, 1));
   st.extra = {static_cast<double>(ep_updates_), ep_updates_ ? ep_loss_ / nu : 0.0,

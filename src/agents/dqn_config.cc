@@ -85,7 +85,7 @@ void Describe(DqnConfig& c, Schema& s) {
   s.AddInt("dqn.eval_seed", &c.eval_seed, Range::AtLeast(0),
            "seed of each evaluation's first reset");
   s.AddDouble("dqn.stop_at_eval_return", &c.stop_at_eval_return, Range::AtLeast(0),
-              "stop training once an evaluation reaches this mean return (0: never)");
+              "stop training at the evaluation that reaches this mean return (0: never)");
   s.AddBool("dqn.dueling", &c.dueling,
             "dueling head: Q = V + A - mean over actions of A (Wang et al. 2016), "
             "per atom with distributional");

@@ -67,7 +67,8 @@ struct DqnConfig {
   int64_t eval_every = 0;
   int64_t eval_episodes = 10;
   int64_t eval_seed = 7919;
-  // Stop once a periodic evaluation reaches this mean return (0: never).
+  // Stop training at the periodic evaluation that reaches this mean return,
+  // at its env step, mid-episode if need be (0: never).
   double stop_at_eval_return = 0.0;
 
   // Rainbow's network components (Hessel et al. 2018), all off by default.

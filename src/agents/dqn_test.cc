@@ -86,6 +86,20 @@ DqnConfig Small() {
   return c;
 }
 
+// Prioritised 3-step DQN that stops at its first evaluation, at step 130,
+// inside an episode.
+DqnConfig PerNStepForStop() {
+  DqnConfig c = Small();
+  c.episodes = 0;
+  c.total_steps = 5000;
+  c.replay = "prioritized";
+  c.n_step = 3;
+  c.eval_every = 130;
+  c.eval_episodes = 2;
+  c.stop_at_eval_return = 1.0;
+  return c;
+}
+
 std::vector<float> Params(const DqnTrainer& t) {
   auto p = t.online().parameters();
   return {p.begin(), p.end()};
@@ -239,6 +253,78 @@ TEST(DqnTrainer, PeriodicEvaluationKeepsBest) {
   EvalResult r = EvaluatePolicy([&](const Observation& o) { return t.BestGreedyAction(o); },
                                 CartPoleConfig{}, 3, 7919);
   EXPECT_EQ(r.mean, best);  // the same episodes as the evaluation that kept it
+}
+
+// dqn.stop_at_eval_return ends training at the evaluation that reaches it,
+// mid-episode: no further step or update, and the cut episode is not counted.
+// Before the fix the episode ran on to its end, updating at every step.
+TEST(DqnTrainer, EarlyStopEndsTrainingAtTheStoppingEvaluation) {
+  for (int64_t n_step : {1, 3}) {
+    SCOPED_TRACE("n_step " + std::to_string(n_step));
+    DqnConfig c = Small();
+    c.episodes = 0;
+    c.total_steps = 5000;
+    c.n_step = n_step;
+    c.eval_every = 50;
+    c.eval_episodes = 1;
+    c.stop_at_eval_return = 1.0;  // every evaluation scores at least 1
+    DqnTrainer t(c, {}, 5);
+    std::vector<EpisodeStats> rows;
+    while (!t.Finished()) rows.push_back(t.RunEpisode());
+    ASSERT_EQ(t.evaluations().size(), 1u);
+    const EvalPoint& stop = t.evaluations()[0];
+    EXPECT_EQ(stop.env_steps, 50);
+    EXPECT_EQ(t.total_steps(), 50);
+    // One update per step from learning_starts (32) on, up to step 50.
+    EXPECT_EQ(t.updates(), 50 - c.learning_starts + 1);
+    // Step 50 falls inside an episode on this seed: that episode is cut.
+    ASSERT_TRUE(rows.back().unfinished);
+    EXPECT_FALSE(rows.back().terminated || rows.back().truncated);
+    EXPECT_EQ(rows.back().total_steps, 50);
+    EXPECT_EQ(t.episodes_done(), static_cast<int64_t>(rows.size()) - 1);
+    EXPECT_EQ(t.episodes_done(), stop.episodes);
+    int64_t steps = 0;
+    for (const EpisodeStats& r : rows) steps += r.length;
+    EXPECT_EQ(steps, 50);
+    // A run that stopped saves a checkpoint (the n-step window is empty).
+    fs::path dir = TempDir("early_stop");
+    t.SaveCheckpoint(dir / "ckpt.bin");
+    auto r = DqnTrainer::Resume(c, {}, 5, dir / "ckpt.bin");
+    EXPECT_TRUE(r->Finished());
+    EXPECT_EQ(r->total_steps(), 50);
+  }
+}
+
+// A run that stops early, checkpointed before the stop and resumed, stops
+// at the same step with the same logs and networks.
+TEST(DqnTrainer, EarlyStopResumesExactly) {
+  fs::path dir = TempDir("early_stop_resume");
+  DqnConfig c = PerNStepForStop();
+  DqnTrainer full(c, {}, 9);
+  std::vector<EpisodeStats> rows;
+  while (!full.Finished()) rows.push_back(full.RunEpisode());
+  ASSERT_TRUE(rows.back().unfinished);
+  ASSERT_GT(rows.size(), 3u);
+  DqnTrainer first(c, {}, 9);
+  for (int i = 0; i < 3; ++i) first.RunEpisode();
+  first.SaveCheckpoint(dir / "ckpt.bin");
+  auto resumed = DqnTrainer::Resume(c, {}, 9, dir / "ckpt.bin");
+  for (size_t i = 3; i < rows.size(); ++i) {
+    EpisodeStats s = resumed->RunEpisode();
+    ASSERT_EQ(s.ret, rows[i].ret) << i;
+    ASSERT_EQ(s.length, rows[i].length) << i;
+    ASSERT_EQ(s.extra, rows[i].extra) << i;
+    ASSERT_EQ(s.unfinished, rows[i].unfinished) << i;
+  }
+  EXPECT_TRUE(resumed->Finished());
+  EXPECT_EQ(resumed->total_steps(), full.total_steps());
+  EXPECT_EQ(resumed->episodes_done(), full.episodes_done());
+  EXPECT_EQ(resumed->updates(), full.updates());
+  EXPECT_EQ(Params(*resumed), Params(full));
+  EXPECT_EQ(resumed->LogFiles(), full.LogFiles());
+  resumed->SaveCheckpoint(dir / "a.bin");
+  full.SaveCheckpoint(dir / "b.bin");
+  EXPECT_EQ(ReadFile(dir / "a.bin"), ReadFile(dir / "b.bin"));
 }
 
 TEST(DqnConfig, ValidationNamesKeys) {

@@ -163,6 +163,46 @@ TEST(Rainbow, GreedyActionsUseMeanWeightsAndDoNotDisturbTraining) {
   EXPECT_EQ(p->Act(s), a.GreedyAction(s));
 }
 
+// Periodic greedy evaluation of noisy networks (dqn.eval_every, with the
+// mean weights) leaves training untouched: it draws from no training stream
+// (noise, exploration, replay, the environment) and leaves no weights or
+// noise behind, so every episode, update and final weight is the same as in
+// a run that never evaluates. Evaluations fall mid-episode (every 37 steps)
+// and between the updates' noise draws.
+TEST(Rainbow, NoisyEvaluationLeavesTrainingUntouched) {
+  DqnConfig symmetric = Rainbow();
+  symmetric.double_q = "symmetric";  // two acting networks, both noisy
+  symmetric.target = "online";
+  DqnConfig noisy_only;
+  noisy_only.episodes = 20;
+  noisy_only.hidden = {16};
+  noisy_only.buffer_size = 500;
+  noisy_only.batch_size = 16;
+  noisy_only.learning_starts = 32;
+  noisy_only.noisy = true;
+  for (DqnConfig c : {Rainbow(), symmetric, noisy_only}) {
+    SCOPED_TRACE(c.double_q + (c.distributional ? " C51" : ""));
+    c.episodes = 12;
+    c.eval_episodes = 2;  // also the summary's rollouts: the same in both
+    DqnConfig evaluated = c;
+    evaluated.eval_every = 37;
+    DqnTrainer a(c, {}, 6), b(evaluated, {}, 6);
+    while (!a.Finished()) {
+      ASSERT_FALSE(b.Finished());
+      const EpisodeStats x = a.RunEpisode(), y = b.RunEpisode();
+      ASSERT_EQ(x.ret, y.ret) << x.episode;
+      ASSERT_EQ(x.length, y.length) << x.episode;
+      ASSERT_EQ(x.extra, y.extra) << x.episode;
+    }
+    EXPECT_TRUE(b.Finished());
+    ASSERT_GT(b.evaluations().size(), 3u);
+    EXPECT_GT(a.updates(), 0);
+    EXPECT_EQ(a.updates(), b.updates());
+    EXPECT_EQ(Params(a), Params(b));
+    EXPECT_EQ(a.SummaryMetrics(), b.SummaryMetrics());
+  }
+}
+
 TEST(Rainbow, MeanWeightsDifferFromNoisyOnes) {
   QNetworkSpec spec;
   spec.trunk = {4, 8};

@@ -345,6 +345,9 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
       write_logs();
       throw;
     }
+    // An early stop inside an episode ends training without a finished
+    // episode: no row (its steps count in the summary's env_steps).
+    if (s.unfinished) break;
     rows.push_back(CsvRow(s));
     returns.push_back(s.ret);
     steps.push_back(s.total_steps);

@@ -271,6 +271,38 @@ TEST_F(RunTest, SummaryEvaluatesTheKeptNetworkAndSaysWhich) {
   EXPECT_FALSE(j.contains("eval_final"));
 }
 
+// --- item: an early stop ends the run at the evaluation that reached it -------
+
+// The summary's env_steps is the stopping evaluation's step and its episodes
+// the finished episodes before it, as eval.csv's last row says; the episode
+// the stop cut has no row. Stopped before that and resumed, the run writes
+// the same bytes.
+TEST_F(RunTest, EarlyStopEndsAtTheEvaluationAndResumesExactly) {
+  const fs::path cfg = Config("dqn", "total_steps = 5000\neval_every = 100\n"
+                                     "eval_episodes = 1\nstop_at_eval_return = 1.0\n");
+  const std::vector<std::string> no_episode_budget = {"dqn.episodes=0"};
+  const RunResult full = Train(cfg, "full", 0, no_episode_budget);
+  ASSERT_TRUE(full.finished);
+  EXPECT_EQ(full.total_steps, 100);
+  const auto j = nlohmann::json::parse(ReadFile(dir_ / "full" / "summary.json"));
+  EXPECT_EQ(j["env_steps"], 100);
+  const std::vector<GreedyEvalPoint> evals =
+      ParseEvalCsv(ReadFile(dir_ / "full" / "eval.csv"), "eval.csv");
+  ASSERT_EQ(evals.size(), 1u);
+  EXPECT_EQ(j["episodes"].get<double>(), evals[0].episodes);
+  const std::vector<EpisodeRow> rows =
+      ParseEpisodeRows(ReadFile(dir_ / "full" / "episodes.csv"), 1000, "episodes.csv");
+  ASSERT_EQ(static_cast<int64_t>(rows.size()), j["episodes"].get<int64_t>());
+  ASSERT_GT(rows.size(), 2u);
+  EXPECT_LT(rows.back().total_steps, 100);  // step 100 is inside an episode
+
+  ASSERT_FALSE(Train(cfg, "cut", 2, no_episode_budget).finished);
+  ASSERT_TRUE(Resume("cut").finished);
+  for (const char* f : {"summary.json", "eval.csv", "episodes.csv", "checkpoint.bin"}) {
+    EXPECT_EQ(ReadFile(dir_ / "cut" / f), ReadFile(dir_ / "full" / f)) << f;
+  }
+}
+
 TEST(EvalCsv, ParsesAndRefusesMalformedRows) {
   const auto p = ParseEvalCsv("env_steps,episodes,eval_mean,eval_std\n100,7,21.5,3\n200,12,500,0\n");
   ASSERT_EQ(p.size(), 2u);

@@ -61,6 +61,8 @@ class NStepWindow {
     }
   }
   bool empty() const { return steps_.empty(); }
+  // Drops the open windows unemitted (training stopped inside an episode).
+  void Clear() { steps_.clear(); }
 
  private:
   struct Step {

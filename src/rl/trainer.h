@@ -25,6 +25,11 @@ struct EpisodeStats {
   bool truncated = false;
   int64_t total_steps = 0;  // environment steps since the run began
   std::vector<double> extra;  // values for Trainer::ExtraColumns()
+  // Training stopped inside this episode (an early stop at an evaluation,
+  // dqn.stop_at_eval_return): its steps were taken and trained on, but it
+  // did not end, so it is no episode: episodes_done() does not count it and
+  // the run loop writes no episodes.csv row for it.
+  bool unfinished = false;
 };
 
 class Trainer {
@@ -37,7 +42,9 @@ class Trainer {
   virtual bool Finished() const = 0;
   // Fraction of the budget spent, in [0, 1] (for progress and ETA).
   virtual double Progress() const = 0;
-  // Runs one training episode. REQUIRES: !Finished().
+  // Runs one training episode, or the part of one up to the step where
+  // training stops early (then `unfinished` is set and Finished() is true).
+  // REQUIRES: !Finished().
   virtual EpisodeStats RunEpisode() = 0;
   virtual int64_t episodes_done() const = 0;
   virtual int64_t total_steps() const = 0;
