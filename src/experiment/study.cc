@@ -166,7 +166,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
 
   // [study]
   study.AllowKeys({"name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds",
-                   "metrics", "keep_checkpoints"});
+                   "metrics", "keep_checkpoints", "sequential"});
   const std::string plain_name = "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'";
   s.name_ = study.RequireString("name");
   if (!ValidName(s.name_)) {
@@ -188,6 +188,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   s.base_text_ = ReadFile(s.base_);
   s.seed_ = static_cast<uint64_t>(study.GetInt("seed", Range::AtLeast(0)).value_or(0));
   s.keep_checkpoints_ = study.GetBool("keep_checkpoints").value_or(s.keep_checkpoints_);
+  s.sequential_ = study.GetBool("sequential").value_or(s.sequential_);
 
   const bool has_list = study.Has("seed_list");
   const std::string seeds_allowed = "either 'study.seeds' (a count) or 'study.seed_list', not both";

@@ -13,6 +13,9 @@
 //   metrics = ["final_avg_return"]    # optional; default StandardMetrics()
 //   keep_checkpoints = false          # delete each finished run's checkpoint.bin
 //                                     # (default true; a tabular one is 16 MB)
+//   sequential = false                # --decide runs it at its first look only
+//                                     # (fixed seeds; default true), for studies
+//                                     # whose runs cost too much for more looks
 //
 //   [set]                             # config keys applied to every run
 //   output.figures = false
@@ -152,6 +155,8 @@ class Study {
   // false: a sweep deletes checkpoint.bin of each run it finishes (the run
   // can then no longer be evaluated or resumed).
   bool keep_checkpoints() const { return keep_checkpoints_; }
+  // false: seeds chosen by the data (RunSweepLooks) stop at the first look.
+  bool sequential() const { return sequential_; }
   // [set] (and, with --quick, [quick]) as (key, TOML text), in file order.
   const std::vector<std::pair<std::string, std::string>>& settings() const {
     return settings_;
@@ -182,6 +187,7 @@ class Study {
   uint64_t seed_ = 0;
   bool quick_ = false;
   bool keep_checkpoints_ = true;
+  bool sequential_ = true;
   std::vector<int64_t> seed_list_;
   std::vector<std::string> metrics_;
   std::vector<std::pair<std::string, std::string>> settings_;

@@ -407,7 +407,9 @@ LooksResult RunSweepLooks(const fs::path& study_file, const StudyOptions& study,
     result.sweep.wall_seconds += r.wall_seconds;
     result.seeds = looks[k];
     result.looks_run = k + 1;
-    if (r.stopped || !undecided(options.out_dir)) break;
+    // A study that is not sequential keeps its first look's seeds: fixed
+    // seeds, judged as such (no decide plan is recorded for it).
+    if (r.stopped || !s.sequential() || !undecided(options.out_dir)) break;
   }
   return result;
 }

@@ -100,7 +100,8 @@ SweepResult RunSweep(const Study& study, const SweepOptions& options);
 
 // Seeds chosen by the data (--decide): sweeps the study file at looks[0]
 // seeds per point, then, while `undecided(options.out_dir)` returns true,
-// at each next look's seeds. Runs are numbered seed-major, so seeds 0..n-1
+// at each next look's seeds. A study with `sequential = false` stops at the
+// first look without calling `undecided`. Runs are numbered seed-major, so seeds 0..n-1
 // are the same runs at every look and a look only adds runs; which looks run
 // depends only on what `undecided` says, never on time or the machine.
 // Rerunning after an interruption skips every finished run and calls
