@@ -20,7 +20,7 @@ qpole_test(run_test SOURCES run_test.cc LIBS qpole_run)
 
 # Reproducing the seed report: every study of configs/studies/ into one directory.
 add_library(qpole_reproduce reproduce.cc)
-target_link_libraries(qpole_reproduce PUBLIC qpole_sweep qpole_core nlohmann_json::nlohmann_json)
+target_link_libraries(qpole_reproduce PUBLIC qpole_sweep qpole_core nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(qpole_reproduce PRIVATE QPOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(qpole_all INTERFACE qpole_reproduce)
 qpole_test(reproduce_test SOURCES reproduce_test.cc LIBS qpole_reproduce)

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -131,6 +132,26 @@ TEST_F(ReproduceTest, RefusesBadInputBeforeRunningAnything) {
       << "\"\nseeds = 2\n[axes]\n\"tabular.alpah\" = [0.1]\n";
   EXPECT_THROW(RunReproduction(Options()), Error);
   EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// An installed qpole has no source tree: configs/ lies beside its code (the
+// Python module's shared object or the executable), found before the source
+// tree and after the current directory.
+TEST(ResolveProjectPathTest, LooksBesideTheRunningCodeBeforeTheSourceTree) {
+  const fs::path exe_dir = fs::read_symlink("/proc/self/exe").parent_path();
+  const std::vector<fs::path> dirs = CodeDirectories();
+  ASSERT_NE(std::find(dirs.begin(), dirs.end(), exe_dir), dirs.end());
+  const fs::path probe = "reproduce_test_probe_dir";
+  fs::create_directories(exe_dir / probe / "studies");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(testing::TempDir());
+  EXPECT_EQ(ResolveProjectPath(probe / "studies"), exe_dir / probe / "studies");
+  // The current directory still comes first.
+  fs::create_directories(probe / "studies");
+  EXPECT_EQ(ResolveProjectPath(probe / "studies"), probe / "studies");
+  fs::remove_all(probe);
+  fs::current_path(cwd);
+  fs::remove_all(exe_dir / probe);
 }
 
 TEST(ResolveProjectPathTest, FallsBackToTheSourceTree) {
