@@ -15,6 +15,7 @@ except ImportError:  # pandas is optional
 
 
 def have_pandas() -> bool:
+    """Whether pandas is importable (tables are then DataFrames)."""
     return _pd is not None
 
 

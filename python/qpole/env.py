@@ -74,6 +74,8 @@ class CartPole(_compat.EnvBase):
         return self._core.step(action)
 
     def render(self):
+        """The current state drawn as a (400, 600, 3) uint8 frame with
+        ``render_mode="rgb_array"``; warns and returns None without a render mode."""
         if self.render_mode is None:
             _compat.warn(
                 "You are calling render method without specifying any render mode. "
@@ -83,6 +85,7 @@ class CartPole(_compat.EnvBase):
         return self._core.render()
 
     def close(self):
+        """Does nothing (the env holds no resources); there for the Gymnasium API."""
         pass
 
     # -- state and generator -------------------------------------------------
@@ -135,6 +138,7 @@ class CartPole(_compat.EnvBase):
 
     @property
     def elapsed_steps(self) -> int:
+        """Steps since the last reset (what ``max_episode_steps`` truncates on)."""
         return self._core.elapsed_steps
 
     def __repr__(self):

@@ -96,15 +96,21 @@ class Policy:
 
     @property
     def num_actions(self) -> int:
+        """The number of actions (2 for CartPole)."""
         return self._core.num_actions
 
     def act(self, obs):
+        """The greedy action: an int for one observation (4,), an int64 array
+        (N,) for a batch (N, 4)."""
         return self._core.act(obs)
 
     def __call__(self, obs):
+        """``policy(obs)``: the same as ``act(obs)``."""
         return self._core.act(obs)
 
     def q_values(self, obs) -> np.ndarray:
+        """The network's action values, float64: (num_actions,) for one
+        observation, (N, num_actions) for a batch."""
         return self._core.q_values(obs)
 
     def evaluate(self, episodes: int | None = None, seed: int | None = None) -> dict:
@@ -136,15 +142,18 @@ class Run:
 
     @property
     def config(self) -> dict:
+        """The run's resolved config.toml as a dict (sections as nested dicts)."""
         with open(self.dir / "config.toml", "rb") as f:
             return tomllib.load(f)
 
     @property
     def finished(self) -> bool:
+        """Whether the run finished (it wrote summary.json)."""
         return (self.dir / "summary.json").is_file()
 
     @property
     def summary(self) -> dict:
+        """summary.json as a dict; raises ``qpole.Error`` for an unfinished run."""
         path = self.dir / "summary.json"
         if not path.is_file():
             raise _qpole.Error(f"{path} does not exist: the run is unfinished (resume it with qpole.train(resume=True, out=...))")
@@ -159,6 +168,7 @@ class Run:
 
     @property
     def episodes(self):
+        """episodes.csv: one row per training episode."""
         return self._table("episodes.csv", None)
 
     @property

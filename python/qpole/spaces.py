@@ -12,6 +12,9 @@ import numpy as np
 
 
 class Space:
+    """The base of the spaces: a shape, a dtype and a generator seeded as
+    gymnasium seeds its spaces."""
+
     def __init__(self, shape, dtype, seed=None):
         self._shape = None if shape is None else tuple(shape)
         self.dtype = None if dtype is None else np.dtype(dtype)
@@ -21,10 +24,12 @@ class Space:
 
     @property
     def shape(self):
+        """The shape of an element, a tuple (``()`` for Discrete)."""
         return self._shape
 
     @property
     def np_random(self) -> np.random.Generator:
+        """The space's generator (seeded from OS entropy on first use when unseeded)."""
         if self._np_random is None:
             self.seed()
         return self._np_random
@@ -38,6 +43,7 @@ class Space:
         return [int(seq.entropy)]
 
     def __contains__(self, x) -> bool:
+        """``x in space``: the same as ``contains(x)``."""
         return self.contains(x)
 
 
@@ -52,11 +58,13 @@ class Discrete(Space):
         super().__init__((), np.int64, seed)
 
     def sample(self, mask=None, probability=None) -> np.int64:
+        """A uniform draw from {start, ..., start + n - 1} (masks need gymnasium)."""
         if mask is not None or probability is not None:
             raise NotImplementedError("qpole.spaces.Discrete.sample: mask/probability need gymnasium")
         return self.start + self.np_random.integers(self.n)
 
     def contains(self, x) -> bool:
+        """Whether ``x`` is an integer (or 0-d integer array) in the range."""
         if isinstance(x, (int, np.integer)):
             v = int(x)
         elif isinstance(x, np.ndarray) and x.shape == () and np.issubdtype(x.dtype, np.integer):
@@ -86,6 +94,7 @@ class Box(Space):
         super().__init__(shape, dtype, seed)
 
     def is_bounded(self, manner: str = "both") -> bool:
+        """Whether every bound is finite: ``manner`` "both", "below" or "above"."""
         below = bool(np.all(np.isfinite(self.low)))
         above = bool(np.all(np.isfinite(self.high)))
         return {"both": below and above, "below": below, "above": above}[manner]
@@ -108,6 +117,7 @@ class Box(Space):
         return out.astype(self.dtype)
 
     def contains(self, x) -> bool:
+        """Whether ``x`` has the box's shape, casts to its dtype and lies within the bounds."""
         if not isinstance(x, np.ndarray):
             try:
                 x = np.asarray(x, dtype=self.dtype)
@@ -142,11 +152,13 @@ class MultiDiscrete(Space):
         super().__init__(self.nvec.shape, dtype, seed)
 
     def sample(self, mask=None, probability=None) -> np.ndarray:
+        """One uniform draw per component (masks need gymnasium)."""
         if mask is not None or probability is not None:
             raise NotImplementedError("qpole.spaces.MultiDiscrete.sample: masks need gymnasium")
         return (self.np_random.random(self.nvec.shape) * self.nvec).astype(self.dtype) + self.start
 
     def contains(self, x) -> bool:
+        """Whether ``x`` is an integer array of the space's shape within every component's range."""
         if isinstance(x, (list, tuple)):
             x = np.array(x)
         return bool(

@@ -74,15 +74,19 @@ class Study:
 
     @property
     def info(self) -> dict:
+        """study.json as a dict: the study's name, points and seeds."""
         with open(self.dir / "study.json") as f:
             return json.load(f)
 
     @property
     def name(self) -> str:
+        """The study's name (from study.json)."""
         return self.info["name"]
 
     @property
     def summary(self):
+        """summary.csv (one row per point) as a DataFrame with pandas, else a
+        numpy structured array; raises ``qpole.Error`` before ``aggregate``."""
         path = self.dir / "summary.csv"
         if not path.is_file():
             raise _qpole.Error(f"{path} does not exist: run qpole.aggregate({str(self.dir)!r})")
@@ -90,6 +94,7 @@ class Study:
 
     @property
     def summary_json(self) -> dict:
+        """summary.json of the study as a dict."""
         with open(self.dir / "summary.json") as f:
             return json.load(f)
 
@@ -102,6 +107,7 @@ class Study:
         return out
 
     def runs(self) -> list[Run]:
+        """The finished runs of the study, in directory order."""
         return [Run(p) for p in sorted((self.dir / "runs").glob("*")) if (p / "summary.json").is_file()]
 
     def __repr__(self):

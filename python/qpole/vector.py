@@ -82,6 +82,7 @@ class CartPole(_compat.VectorEnvBase):
         return self._core.state
 
     def close(self, **kwargs):
+        """Marks the env closed (it holds no resources); there for the Gymnasium API."""
         self.closed = True
 
     def __repr__(self):
