@@ -21,13 +21,19 @@ from . import vector
 from .runs import Policy, Run, load, train
 from .studies import Study, aggregate, load_study, reproduce, sweep
 from ._tables import read_csv
+from ._data import configs_dir
 
 HAVE_GYMNASIUM = _compat.HAVE_GYMNASIUM
 __version__ = "0.1.0"
 
+Error.__doc__ = """A bad argument, config key or value, or file (a ``ValueError``): the
+message names it, the value and what is allowed, as the CLI's do."""
+NumericalError.__doc__ = """A run stopped on a numerical fault (a NaN or infinite value; a
+``qpole.Error``); its directory is left unfinished."""
+
 __all__ = [
     "CartPole", "ENV_DEFAULTS", "Error", "HAVE_GYMNASIUM", "NumericalError", "Policy", "Run",
-    "Study", "aggregate", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "vector",
+    "Study", "aggregate", "configs_dir", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "vector",
 ]
 
 

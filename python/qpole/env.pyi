@@ -1,0 +1,75 @@
+# Type stubs of qpole.env (python/qpole/env.py). The stubs describe qpole's
+# own API; at run time, with gymnasium importable, CartPole is also a
+# gymnasium.Env and its spaces are gymnasium.spaces (same attributes).
+from typing import Any, ClassVar, Literal
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .spaces import Box, Discrete
+
+ENV_DEFAULTS: dict[str, Any]
+
+class CartPole:
+    metadata: ClassVar[dict[str, Any]]
+    render_mode: Literal["rgb_array"] | None
+    spec: Any
+    observation_space: Box
+    action_space: Discrete
+    gravity: float
+    masscart: float
+    masspole: float
+    length: float
+    force_mag: float
+    tau: float
+    kinematics_integrator: str
+    theta_threshold_radians: float
+    x_threshold: float
+    max_episode_steps: int
+    reset_low: float
+    reset_high: float
+    sutton_barto_reward: bool
+    total_mass: float
+    polemass_length: float
+    def __init__(
+        self,
+        render_mode: Literal["rgb_array"] | None = ...,
+        *,
+        gravity: float = ...,
+        masscart: float = ...,
+        masspole: float = ...,
+        length: float = ...,
+        force_mag: float = ...,
+        tau: float = ...,
+        kinematics_integrator: Literal["euler", "semi-implicit euler"] = ...,
+        theta_threshold_radians: float = ...,
+        x_threshold: float = ...,
+        max_episode_steps: int | None = ...,
+        reset_low: float = ...,
+        reset_high: float = ...,
+        sutton_barto_reward: bool = ...,
+    ) -> None: ...
+    def reset(
+        self, *, seed: int | None = ..., options: dict[str, Any] | None = ...
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]: ...
+    def step(
+        self, action: int | np.integer[Any]
+    ) -> tuple[NDArray[np.float32], float, bool, bool, dict[str, Any]]: ...
+    def render(self) -> NDArray[np.uint8] | None: ...
+    def close(self) -> None: ...
+    @property
+    def unwrapped(self) -> CartPole: ...
+    @property
+    def state(self) -> NDArray[np.float64]: ...
+    @state.setter
+    def state(self, value: ArrayLike) -> None: ...
+    @property
+    def np_random(self) -> np.random.Generator: ...
+    @np_random.setter
+    def np_random(self, value: np.random.Generator) -> None: ...
+    @property
+    def np_random_seed(self) -> int: ...
+    @property
+    def elapsed_steps(self) -> int: ...
+    def __enter__(self) -> CartPole: ...
+    def __exit__(self, *args: object) -> bool: ...

@@ -1,0 +1,63 @@
+# Type stubs of qpole.vector (python/qpole/vector.py); with gymnasium
+# importable, CartPole is also a gymnasium.vector.VectorEnv at run time.
+from typing import Any, ClassVar, Literal, Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from .spaces import Box, Discrete, MultiDiscrete
+
+__all__ = ["CartPole"]
+
+class CartPole:
+    metadata: dict[str, Any]
+    render_mode: Literal["rgb_array"] | None
+    num_envs: int
+    closed: bool
+    single_observation_space: Box
+    single_action_space: Discrete
+    observation_space: Box
+    action_space: MultiDiscrete
+    gravity: float
+    masscart: float
+    masspole: float
+    length: float
+    force_mag: float
+    tau: float
+    kinematics_integrator: str
+    theta_threshold_radians: float
+    x_threshold: float
+    max_episode_steps: int
+    reset_low: float
+    reset_high: float
+    sutton_barto_reward: bool
+    def __init__(
+        self,
+        num_envs: int = ...,
+        render_mode: Literal["rgb_array"] | None = ...,
+        threads: int = ...,
+        *,
+        gravity: float = ...,
+        masscart: float = ...,
+        masspole: float = ...,
+        length: float = ...,
+        force_mag: float = ...,
+        tau: float = ...,
+        kinematics_integrator: Literal["euler", "semi-implicit euler"] = ...,
+        theta_threshold_radians: float = ...,
+        x_threshold: float = ...,
+        max_episode_steps: int | None = ...,
+        reset_low: float = ...,
+        reset_high: float = ...,
+        sutton_barto_reward: bool = ...,
+    ) -> None: ...
+    def reset(
+        self, *, seed: int | Sequence[int | None] | None = ..., options: dict[str, Any] | None = ...
+    ) -> tuple[NDArray[np.float32], dict[str, Any]]: ...
+    def step(
+        self, actions: ArrayLike
+    ) -> tuple[NDArray[np.float32], NDArray[np.floating[Any]], NDArray[np.bool_], NDArray[np.bool_], dict[str, Any]]: ...
+    def render(self) -> tuple[NDArray[np.uint8], ...] | None: ...
+    @property
+    def state(self) -> NDArray[np.float64]: ...
+    def close(self, **kwargs: Any) -> None: ...
