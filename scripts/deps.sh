@@ -15,6 +15,11 @@ PACKAGES=(
   # pybind11 and pytest; ffmpeg encodes `qpole render` GIF/MP4 animations.
   python3-dev python3-numpy pybind11-dev python3-pybind11 python3-pytest
   ffmpeg
+  # `pip install .` and `python3 -m build --no-isolation` (setup.py,
+  # tests/packaging/install_test.sh), the stub check (mypy) and the Python
+  # API reference (docs/api, Sphinx).
+  python3-setuptools python3-wheel python3-pip python3-venv python3-build
+  mypy python3-sphinx
   # CI's standing checks (.ci/run): libFuzzer targets built with clang 14
   # (scripts/fuzz.sh), and the real cluster test (tests/cluster_test.sh):
   # a single-node SLURM with munge, and GNU parallel.
