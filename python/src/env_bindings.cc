@@ -470,11 +470,11 @@ class PyVectorCartPole {
 }  // namespace
 
 void BindEnv(py::module_& m) {
-  py::class_<PyCartPole>(m, "CartPoleCore")
+  py::class_<PyCartPole> env(m, "CartPoleCore");
+  env
       .def(py::init<const py::dict&>(), py::arg("config"))
       .def("reset", &PyCartPole::Reset, py::arg("seed"), py::arg("low"), py::arg("high"))
       .def("start_episode", &PyCartPole::StartEpisode, py::arg("state"))
-      .def("step", &PyCartPole::Step, py::arg("action"))
       .def("render", &PyCartPole::Render)
       .def_property("state", &PyCartPole::GetState, &PyCartPole::SetState)
       .def("rng_state", &PyCartPole::RngState)
@@ -485,11 +485,11 @@ void BindEnv(py::module_& m) {
       .def_property_readonly("elapsed_steps", [](const PyCartPole& e) { return e.env_.elapsed_steps(); })
       .def_property_readonly("config", [](const PyCartPole& e) { return ConfigToDict(e.env_.config()); })
       .def_readwrite("warn", &PyCartPole::warn_);
-  py::class_<PyVectorCartPole>(m, "VectorCartPoleCore")
+  py::class_<PyVectorCartPole> vector_env(m, "VectorCartPoleCore");
+  vector_env
       .def(py::init<int64_t, const py::dict&, int>(), py::arg("num_envs"), py::arg("config"),
            py::arg("threads") = 0)
       .def("reset", &PyVectorCartPole::Reset, py::arg("seed"), py::arg("low"), py::arg("high"))
-      .def("step", &PyVectorCartPole::Step, py::arg("actions"))
       .def("render", &PyVectorCartPole::Render)
       .def_property_readonly("state", &PyVectorCartPole::GetState)
       .def_property_readonly("was_reset", [](PyVectorCartPole& e) { return e.env_.was_reset(); })
@@ -497,6 +497,25 @@ void BindEnv(py::module_& m) {
       .def("restore", &PyVectorCartPole::Restore)
       .def_property_readonly("num_envs", [](const PyVectorCartPole& e) { return e.env_.num_envs(); })
       .def_property_readonly("config", [](const PyVectorCartPole& e) { return ConfigToDict(e.env_.config()); });
+  {
+    // qpole.CartPole and qpole.vector.CartPole install these bound methods as
+    // each instance's step (no Python frame per step), so help(env.step) and
+    // inspect.signature(env.step) read them: the docstrings are in CPython's
+    // text-signature form ("name(params)\n--\n\n"), which inspect parses,
+    // instead of pybind11's signature line, which it cannot. Only the
+    // docstrings change; the call is the same.
+    py::options options;
+    options.disable_function_signatures();
+    env.def("step", &PyCartPole::Step, py::arg("action"),
+            "step(self, action)\n--\n\n"
+            "Returns (obs, reward, terminated, truncated, info) after pushing left (action 0) or right "
+            "(1); raises qpole.ResetNeeded before reset().");
+    vector_env.def("step", &PyVectorCartPole::Step, py::arg("actions"),
+                   "step(self, actions)\n--\n\n"
+                   "actions: num_envs integers in {0, 1}. Returns (obs, rewards float32, terminated, "
+                   "truncated, info); a sub-environment that ended at the previous step is reset instead "
+                   "(next-step autoreset).");
+  }
   m.def("set_reset_needed", [](py::object type) { ResetNeededType() = std::move(type); },
         "Sets the exception type step() raises before reset().");
   m.def("validate_env_config", [](const py::dict& d) { return ConfigToDict(ConfigFromDict(d)); },

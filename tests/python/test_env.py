@@ -33,6 +33,22 @@ def test_types_shapes_and_spaces():
     assert env.action_space.contains(0) and not env.action_space.contains(2)
 
 
+def test_step_shows_its_signature_and_docstring():
+    # env.step is the C++ method bound per instance (no Python frame per
+    # step); inspect and help() read its signature and docstring all the same.
+    import inspect
+    import pydoc
+
+    env, venv = qpole.CartPole(), qpole.vector.CartPole(2)
+    assert list(inspect.signature(env.step).parameters) == ["action"]
+    assert list(inspect.signature(venv.step).parameters) == ["actions"]
+    assert env.step.__doc__.startswith("Returns (obs, reward, terminated, truncated, info)")
+    assert venv.step.__doc__.startswith("actions: num_envs integers")
+    assert "step(action)" in pydoc.render_doc(env.step, renderer=pydoc.plaintext)
+    env.reset(seed=0)
+    assert env.step(action=1)[1] == 1.0
+
+
 def test_reset_seed_matches_gymnasium_recordings():
     golden = json.loads(GOLDEN.read_text())
     env = qpole.CartPole()
