@@ -130,7 +130,8 @@ class CartPole(_compat.EnvBase):
         return self._core.step(action)
 
     def render(self):
-        """A (400, 600, 3) uint8 frame; None without a render mode (with a
+        """The current state drawn as a (400, 600, 3) uint8 frame with
+        ``render_mode="rgb_array"``; None without a render mode (with a
         warning) or before the first reset, as Gymnasium's CartPole."""
         if self.render_mode is None:
             _compat.warn(
@@ -143,6 +144,7 @@ class CartPole(_compat.EnvBase):
         return self._core.render()
 
     def close(self):
+        """Does nothing (the env holds no resources); there for the Gymnasium API."""
         pass
 
     # -- state and generator -------------------------------------------------
@@ -213,6 +215,7 @@ class CartPole(_compat.EnvBase):
 
     @property
     def elapsed_steps(self) -> int:
+        """Steps since the last reset (what ``max_episode_steps`` truncates on)."""
         return self._core.elapsed_steps
 
     def __repr__(self):
