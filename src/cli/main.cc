@@ -15,6 +15,7 @@
 #include "cli/render_commands.h"
 #include "cli/report_commands.h"
 #include "cli/sweep_commands.h"
+#include "cli/tune_commands.h"
 #include "core/error.h"
 #include "env/golden.h"
 #include "experiment/run.h"
@@ -177,6 +178,7 @@ int Main(int argc, char** argv) {
       ->required();
 
   SweepCommands sweep_commands(app);
+  TuneCommands tune_commands(app);
   ReportCommands report_commands(app);
   RenderCommands render_commands(app);
   // Every subcommand's --help ends by pointing to 'qpole keys', after its
@@ -204,6 +206,7 @@ int Main(int argc, char** argv) {
       return 0;
     }
     if (auto rc = sweep_commands.RunIfSelected()) return *rc;
+    if (auto rc = tune_commands.RunIfSelected()) return *rc;
     if (auto rc = report_commands.RunIfSelected(argc, argv)) return *rc;
     if (auto rc = render_commands.RunIfSelected()) return *rc;
   } catch (const NumericalError& e) {

@@ -1,0 +1,79 @@
+#include "cli/tune_commands.h"
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+#include "experiment/progress.h"
+#include "experiment/tune.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+
+std::atomic<bool> tune_interrupted{false};
+void OnTuneSignal(int) { tune_interrupted = true; }
+bool TuneKeepGoing() { return !tune_interrupted; }
+
+std::string Interval(const HeldoutResult& h) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "mean %.4g, 95%% interval [%.4g, %.4g]", h.mean, h.ci_low,
+                h.ci_high);
+  return buf;
+}
+
+}  // namespace
+
+TuneCommands::TuneCommands(CLI::App& app) {
+  tune_ = app.add_subcommand(
+      "tune", "tune a config: random search with successive halving, then a held-out check");
+  tune_->add_option("space", space_, "space file (TOML), e.g. configs/tune/dqn.toml")->required();
+  tune_->add_option("--out", out_, "tuning directory")->required();
+  tune_->add_option("--jobs,-j", jobs_, "runs in parallel (default: all cores)")
+      ->check(CLI::PositiveNumber);
+  tune_->add_flag("--quiet,-q", quiet_, "no progress display");
+  tune_->footer(
+      "\nWrites DIR/best.toml (the preset, its header recording the space, budget, seeds,\n"
+      "objective and held-out result), DIR/tune.json and DIR/report.html. Every trial run\n"
+      "is a run directory of a study DIR/rung-K. Re-running the same command keeps\n"
+      "finished runs and redoes unfinished ones; the result does not depend on --jobs.");
+}
+
+std::optional<int> TuneCommands::RunIfSelected() {
+  if (*tune_) return Tune();
+  return std::nullopt;
+}
+
+int TuneCommands::Tune() {
+  const TuneSpace space = TuneSpace::Load(space_);
+  TuneOptions opt;
+  opt.out_dir = out_;
+  opt.jobs = jobs_;
+  opt.progress = !quiet_;
+  std::signal(SIGINT, OnTuneSignal);
+  std::signal(SIGTERM, OnTuneSignal);
+  opt.keep_going = TuneKeepGoing;
+  const TuneResult r = RunTune(space, opt);
+  if (r.stopped) {
+    std::fprintf(stderr, "interrupted: rerun the same command to continue\n");
+    return 130;
+  }
+  const fs::path out = out_;
+  std::printf("tune %s: %zu trials, best %s; %zu run(s) trained, %zu already finished (%s)\n",
+              space.name().c_str(), space.trials(), r.best_id.c_str(), r.runs_trained,
+              r.runs_skipped, FormatDuration(r.wall_seconds).c_str());
+  std::printf("  held-out %s: best %s\n", space.metric().c_str(), Interval(r.best).c_str());
+  std::printf("  held-out %s: base %s\n", space.metric().c_str(), Interval(r.base).c_str());
+  std::printf("  preset: %s\n  trials: %s\n  report: %s\n", (out / "best.toml").c_str(),
+              (out / "tune.json").c_str(), (out / "report.html").c_str());
+  if (!r.failed.empty()) {
+    std::fprintf(stderr, "%zu run(s) stopped on a numerical fault and scored as failed:\n",
+                 r.failed.size());
+    for (const std::string& f : r.failed) std::fprintf(stderr, "  %s\n", f.c_str());
+  }
+  return 0;
+}
+
+}  // namespace qpole

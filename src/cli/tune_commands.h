@@ -1,0 +1,36 @@
+// The `qpole tune` subcommand (experiment/tune.h).
+//
+//   qpole tune SPACE.toml --out DIR [--jobs N] [--quiet]
+#ifndef QPOLE_CLI_TUNE_COMMANDS_H_
+#define QPOLE_CLI_TUNE_COMMANDS_H_
+
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace qpole {
+
+class TuneCommands {
+ public:
+  // Registers the subcommand on `app` (before app.parse()).
+  explicit TuneCommands(CLI::App& app);
+
+  // After app.parse(): if `tune` was chosen, runs it and returns its exit
+  // status (0, or 130 when interrupted by SIGINT/SIGTERM); otherwise nullopt.
+  // qpole::Error propagates to the caller, which reports it (exit status 2).
+  std::optional<int> RunIfSelected();
+
+ private:
+  int Tune();
+
+  CLI::App* tune_;
+  std::string space_;
+  std::string out_;
+  int jobs_ = 0;
+  bool quiet_ = false;
+};
+
+}  // namespace qpole
+
+#endif  // QPOLE_CLI_TUNE_COMMANDS_H_

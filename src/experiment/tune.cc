@@ -1,0 +1,932 @@
+#include "experiment/tune.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "config/schema.h"
+#include "config/toml_doc.h"
+#include "core/error.h"
+#include "core/io.h"
+#include "core/portable_math.h"
+#include "core/random.h"
+#include "experiment/aggregate.h"
+#include "experiment/progress.h"
+#include "experiment/run_config.h"
+#include "experiment/stats.h"
+#include "experiment/study.h"
+#include "experiment/sweep.h"
+#include "plot/figure.h"
+
+namespace qpole {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr char kFormat[] = "qpole-tune/1";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+std::string QuoteToml(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "\"";
+}
+
+// A TOML value as TOML text (numbers in shortest round-trip form). Throws
+// Error at `where` for tables and dates.
+std::string TomlText(const toml::node& node, const std::string& where, const std::string& key) {
+  if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
+  if (auto v = node.value_exact<int64_t>()) return std::to_string(*v);
+  if (auto v = node.value_exact<double>()) return FormatDouble(*v);
+  if (auto v = node.value_exact<std::string>()) return QuoteToml(*v);
+  if (const toml::array* a = node.as_array()) {
+    std::string s = "[";
+    for (size_t i = 0; i < a->size(); ++i) {
+      s += (i ? ", " : "") + TomlText(*a->get(i), where, key + "[" + std::to_string(i) + "]");
+    }
+    return s + "]";
+  }
+  ThrowKeyError(where, key, DescribeTomlValue(node) + " is not a config value",
+                "a boolean, number, string or list");
+}
+
+Json TomlToJson(const toml::node& node) {
+  if (auto v = node.value_exact<bool>()) return *v;
+  if (auto v = node.value_exact<int64_t>()) return *v;
+  if (auto v = node.value_exact<double>()) return *v;
+  if (auto v = node.value_exact<std::string>()) return *v;
+  Json j = Json::array();
+  if (const toml::array* a = node.as_array()) {
+    for (const toml::node& e : *a) j.push_back(TomlToJson(e));
+  }
+  return j;
+}
+
+Json TomlTextToJson(const std::string& text) {
+  toml::table t = toml::parse("v = " + text);
+  return TomlToJson(*t.get("v"));
+}
+
+bool ValidName(const std::string& s) {
+  if (s.empty() || s[0] == '.' || s[0] == '-') return false;
+  for (char c : s) {
+    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              c == '_' || c == '.' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// `v` rounded to 4 significant digits, or `v` itself where rounding would
+// leave [lo, hi].
+double Round4(double v, double lo, double hi) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  const double r = std::strtod(buf, nullptr);
+  return r >= lo && r <= hi ? r : v;
+}
+
+std::string JoinInts(const std::vector<int64_t>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+std::string Num(double v, const char* format = "%.6g") {
+  if (std::isnan(v)) return "n/a";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+double AggregateValues(const std::string& aggregate, const std::vector<double>& values) {
+  for (double v : values) {
+    if (std::isnan(v)) return kNaN;
+  }
+  if (values.empty()) return kNaN;
+  if (aggregate == "median") return Median(values);
+  if (aggregate == "iqm") return InterquartileMean(values);
+  return Mean(values);
+}
+
+// The metric name as a study's metrics list takes it.
+std::string StudyMetric(const std::string& metric) {
+  return metric == "eval.mean" ? "eval_mean" : metric;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Successive halving.
+
+std::vector<Rung> HalvingRungs(size_t trials, int64_t budget, size_t rungs, int64_t eta) {
+  if (trials < 1) throw Error("successive halving needs at least 1 trial");
+  if (rungs < 1) throw Error("successive halving needs at least 1 rung");
+  if (eta < 2) throw Error("successive halving needs eta >= 2, not " + std::to_string(eta));
+  std::vector<Rung> out;
+  size_t n = trials;
+  for (size_t k = 0; k < rungs; ++k) {
+    int64_t d = 1;  // eta^(rungs - 1 - k), capped once it exceeds the budget
+    for (size_t i = k + 1; i < rungs && d <= budget; ++i) d *= eta;
+    const int64_t b = budget / d;
+    if (b < 1) {
+      throw Error("rung " + std::to_string(k) + " would have a budget of 0: " +
+                  std::to_string(budget) + " / " + std::to_string(eta) + "^" +
+                  std::to_string(rungs - 1 - k) + " < 1");
+    }
+    out.push_back({std::max<size_t>(n, 1), b});
+    n /= static_cast<size_t>(eta);
+  }
+  return out;
+}
+
+std::vector<size_t> Promote(const std::vector<double>& scores, size_t keep, bool maximize) {
+  std::vector<size_t> order(scores.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    const double x = scores[a], y = scores[b];
+    if (std::isnan(x) || std::isnan(y)) return !std::isnan(x) && std::isnan(y);
+    return maximize ? x > y : x < y;
+  });
+  order.resize(std::min(keep, order.size()));
+  return order;
+}
+
+HalvingResult SuccessiveHalving(const std::vector<Rung>& rungs, bool maximize,
+                                const RungEvaluator& evaluate) {
+  QPOLE_CHECK(!rungs.empty());
+  HalvingResult r;
+  std::vector<size_t> current(rungs[0].trials);
+  for (size_t i = 0; i < current.size(); ++i) current[i] = i;
+  for (size_t k = 0; k < rungs.size(); ++k) {
+    std::vector<double> scores = evaluate(k, current);
+    QPOLE_CHECK_EQ(scores.size(), current.size());
+    r.trials.push_back(current);
+    r.scores.push_back(scores);
+    const size_t keep = k + 1 < rungs.size() ? rungs[k + 1].trials : 1;
+    std::vector<size_t> promoted;
+    for (size_t i : Promote(scores, keep, maximize)) promoted.push_back(current[i]);
+    if (k + 1 == rungs.size()) {
+      r.best = promoted.front();
+      break;
+    }
+    std::sort(promoted.begin(), promoted.end());
+    current = std::move(promoted);
+  }
+  return r;
+}
+
+// ---------------------------------------------------------------------------
+// Space files.
+
+const char* SearchKindName(SearchKey::Kind kind) {
+  switch (kind) {
+    case SearchKey::Kind::kChoice: return "choice";
+    case SearchKey::Kind::kUniform: return "uniform";
+    case SearchKey::Kind::kLogUniform: return "log_uniform";
+    case SearchKey::Kind::kInteger: return "integer";
+  }
+  return "";
+}
+
+std::string TrialId(size_t trial, size_t trials) {
+  int width = 3;
+  for (size_t n = trials > 0 ? trials - 1 : 0; n >= 1000; n /= 10) ++width;
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "t%0*zu", width, trial);
+  return buf;
+}
+
+TuneSpace TuneSpace::Load(const fs::path& file) {
+  const TomlDoc doc = TomlDoc::Load(file, "space file");
+  const std::string f = file.string();
+  const TomlTable root = doc.Root();
+  root.AllowKeys({"tune", "objective", "set", "space"});
+  const TomlTable tune = root.RequireTable("tune");
+  const TomlTable objective = root.RequireTable("objective");
+  const std::optional<TomlTable> set_table = root.GetTable("set");
+  const TomlTable space = root.RequireTable("space");
+
+  TuneSpace s;
+  s.file_ = file;
+  s.text_ = ReadFile(file);
+
+  // [tune]
+  tune.AllowKeys({"name", "base", "seed", "trials", "eta", "rungs", "steps", "budget_key",
+                  "tuning_seeds", "heldout_seeds"});
+  s.name_ = tune.RequireString("name");
+  if (!ValidName(s.name_)) {
+    tune.Fail("name", QuoteToml(s.name_) + " is not a plain name",
+              "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'");
+  }
+  s.base_as_written_ = tune.RequireString("base");
+  const fs::path base = (file.parent_path() / s.base_as_written_).lexically_normal();
+  std::error_code ec;
+  if (!fs::exists(base, ec) || fs::is_directory(base, ec)) {
+    tune.Fail("base", QuoteToml(s.base_as_written_) + " (" + base.string() + ") does not exist",
+              "a run config file, relative to the space file");
+  }
+  s.base_text_ = ReadFile(base);
+  s.seed_ = static_cast<uint64_t>(tune.GetInt("seed", Range::AtLeast(0)).value_or(0));
+  auto require_int = [&](const std::string& key, const Range& range,
+                         const std::string& allowed) {
+    std::optional<int64_t> v = tune.GetInt(key, range);
+    if (!v) tune.Fail(key, "missing (required)", allowed);
+    return *v;
+  };
+  s.trials_ = static_cast<size_t>(require_int("trials", Range::AtLeast(1), "an integer >= 1"));
+  s.eta_ = tune.GetInt("eta", Range::Closed(2, 1000)).value_or(3);
+  const int64_t rungs = require_int("rungs", Range::AtLeast(1), "an integer >= 1");
+  const int64_t steps = require_int("steps", Range::AtLeast(1), "an integer >= 1");
+  s.budget_key_ = tune.GetString("budget_key", {"dqn.total_steps", "dqn.episodes",
+                                                "tabular.episodes"})
+                      .value_or("dqn.total_steps");
+  try {
+    s.rungs_ = HalvingRungs(s.trials_, steps, static_cast<size_t>(rungs), s.eta_);
+  } catch (const Error& e) {
+    tune.Fail("rungs", std::to_string(rungs) + " rungs with steps = " + std::to_string(steps) +
+                           ": " + e.what(),
+              "a rung count whose first budget, steps / eta^(rungs - 1), is >= 1");
+  }
+  auto read_seeds = [&](const std::string& key) {
+    if (!tune.Has(key)) tune.Fail(key, "missing (required)", "a list of distinct integers >= 0");
+    std::vector<int64_t> list = *tune.GetIntList(key, Range::AtLeast(0), 1);
+    for (size_t i = 0; i < list.size(); ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        if (list[i] == list[j]) {
+          tune.Fail(key, "names seed " + std::to_string(list[i]) + " twice",
+                    "distinct integers >= 0");
+        }
+      }
+    }
+    return list;
+  };
+  s.tuning_seeds_ = read_seeds("tuning_seeds");
+  s.heldout_seeds_ = read_seeds("heldout_seeds");
+  for (int64_t v : s.heldout_seeds_) {
+    if (std::find(s.tuning_seeds_.begin(), s.tuning_seeds_.end(), v) != s.tuning_seeds_.end()) {
+      tune.Fail("heldout_seeds",
+                "seed " + std::to_string(v) + " is also a tuning seed (" +
+                    tune.Where("tuning_seeds") +
+                    "): a held-out evaluation must use seeds that tuning never saw",
+                "seeds disjoint from 'tune.tuning_seeds'");
+    }
+  }
+
+  // [objective]
+  objective.AllowKeys({"metric", "direction", "aggregate"});
+  s.metric_ = objective.RequireString("metric");
+  const std::string metric_allowed =
+      "a plain metric of a run's summary.json: final_avg_return, best_avg_return, auc, "
+      "eval_mean, or a dotted field such as eval.mean or eval_final.mean";
+  if (IsCensoredMetric(s.metric_)) {
+    objective.Fail("metric",
+                   "'" + s.metric_ + "' is a time to a threshold, undefined for runs that "
+                   "never reach it, so it cannot rank trials",
+                   metric_allowed);
+  }
+  {
+    const auto& standard = StandardMetrics();
+    const std::string m = StudyMetric(s.metric_);
+    if (std::find(standard.begin(), standard.end(), m) == standard.end()) {
+      const std::string near = NearestKey(m, standard);
+      if (!near.empty() || m.empty()) {
+        objective.Fail("metric",
+                       "unknown metric '" + s.metric_ + "'" +
+                           (near.empty() ? "" : "; did you mean '" + near + "'?"),
+                       metric_allowed);
+      }
+    }
+  }
+  s.maximize_ = objective.RequireString("direction", {"maximize", "minimize"}) == "maximize";
+  s.aggregate_ = objective.GetString("aggregate", {"mean", "median", "iqm"}).value_or("mean");
+
+  BoundRunConfig probe;
+  const Schema& schema = probe.schema();
+  auto check_key = [&](const std::string& key, const std::string& where,
+                       const std::string& shown) {
+    if (!schema.HasKey(key)) {
+      const std::string near = NearestKey(key, schema.Keys());
+      ThrowKeyError(where, shown,
+                    "unknown config key '" + key + "'" +
+                        (near.empty() ? "" : " (did you mean '" + near + "'?)"),
+                    "the run config's keys ('qpole keys' lists them)");
+    }
+    if (key == "run.seed") {
+      ThrowKeyError(where, shown, "run.seed is set from 'tune.tuning_seeds' and 'tune.heldout_seeds'",
+                    "any run config key but run.seed and the budget key");
+    }
+    if (key == s.budget_key_) {
+      ThrowKeyError(where, shown,
+                    "the budget key '" + key + "' is set by successive halving (see 'tune.steps')",
+                    "any run config key but run.seed and the budget key");
+    }
+  };
+
+  // [set]
+  if (set_table) {
+    for (const TomlTable::Leaf& leaf : set_table->Leaves()) {
+      check_key(leaf.key, leaf.where, "set." + leaf.key);
+      s.settings_.emplace_back(leaf.key, TomlText(*leaf.node, leaf.where, leaf.key));
+      s.setting_where_.push_back(leaf.where);
+    }
+  }
+
+  // [space]: each leaf is KEY.<distribution>.
+  const std::string dist_allowed =
+      "KEY = { choice = [v1, v2, ...] }, { uniform = [low, high] }, "
+      "{ log_uniform = [low, high] } (0 < low) or { integer = [low, high] } (inclusive)";
+  for (const TomlTable::Leaf& leaf : space.Leaves()) {
+    const std::string shown = "space." + leaf.key;
+    const size_t dot = leaf.key.rfind('.');
+    const std::string dist = dot == std::string::npos ? "" : leaf.key.substr(dot + 1);
+    SearchKey k;
+    if (dist == "choice") {
+      k.kind = SearchKey::Kind::kChoice;
+    } else if (dist == "uniform") {
+      k.kind = SearchKey::Kind::kUniform;
+    } else if (dist == "log_uniform") {
+      k.kind = SearchKey::Kind::kLogUniform;
+    } else if (dist == "integer") {
+      k.kind = SearchKey::Kind::kInteger;
+    } else {
+      ThrowKeyError(leaf.where, shown, "not a distribution ('" + dist + "')", dist_allowed);
+    }
+    k.key = leaf.key.substr(0, dot);
+    k.where = leaf.where;
+    check_key(k.key, leaf.where, shown);
+    for (const SearchKey& other : s.keys_) {
+      if (other.key == k.key) {
+        ThrowKeyError(leaf.where, shown,
+                      "'" + k.key + "' is searched twice (also at " + other.where + ")",
+                      "one distribution per key");
+      }
+    }
+    for (size_t i = 0; i < s.settings_.size(); ++i) {
+      if (s.settings_[i].first == k.key) {
+        ThrowKeyError(leaf.where, shown,
+                      "'" + k.key + "' is also set in [set] (" + s.setting_where_[i] + ")",
+                      "a key either searched or set, not both");
+      }
+    }
+    BoundRunConfig one;
+    if (k.kind == SearchKey::Kind::kChoice) {
+      const toml::array* a = leaf.node->as_array();
+      if (!a || a->empty()) {
+        ThrowKeyError(leaf.where, shown, DescribeTomlValue(*leaf.node) + " is not a non-empty list",
+                      "a non-empty list of distinct values, e.g. [32, 64, 128]");
+      }
+      for (size_t i = 0; i < a->size(); ++i) {
+        std::string text = TomlText(*a->get(i), leaf.where, shown + "[" + std::to_string(i) + "]");
+        if (std::find(k.choices.begin(), k.choices.end(), text) != k.choices.end()) {
+          ThrowKeyError(leaf.where, shown, "the list has " + text + " twice",
+                        "a non-empty list of distinct values");
+        }
+        one.schema().SetFromText(k.key, text, leaf.where);
+        k.choices.push_back(std::move(text));
+      }
+    } else if (k.kind == SearchKey::Kind::kInteger) {
+      std::vector<int64_t> b = ReadTomlIntList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
+      if (b[0] >= b[1]) {
+        ThrowKeyError(leaf.where, shown, JoinInts(b) + " is not an interval with low < high",
+                      "[low, high] with low < high (both included)");
+      }
+      k.int_low = b[0];
+      k.int_high = b[1];
+      one.schema().SetFromText(k.key, std::to_string(b[0]), leaf.where);
+      one.schema().SetFromText(k.key, std::to_string(b[1]), leaf.where);
+    } else {
+      std::vector<double> b =
+          ReadTomlDoubleList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
+      const bool log = k.kind == SearchKey::Kind::kLogUniform;
+      if (b[0] >= b[1] || (log && b[0] <= 0)) {
+        ThrowKeyError(leaf.where, shown,
+                      "[" + FormatDouble(b[0]) + ", " + FormatDouble(b[1]) +
+                          "] is not an interval with " + (log ? "0 < low < high" : "low < high"),
+                      log ? "[low, high] with 0 < low < high" : "[low, high] with low < high");
+      }
+      k.low = b[0];
+      k.high = b[1];
+      one.schema().SetFromText(k.key, FormatDouble(b[0]), leaf.where);
+      one.schema().SetFromText(k.key, FormatDouble(b[1]), leaf.where);
+    }
+    s.keys_.push_back(std::move(k));
+  }
+  if (s.keys_.empty()) {
+    ThrowKeyError(space.Where(), "space", "no key to search", dist_allowed);
+  }
+
+  // Every trial's config, and the base's at the full budget, built and
+  // finalized now, so that a bad combination is reported before anything runs.
+  for (size_t t = 0; t <= s.trials_; ++t) {
+    const bool is_base = t == s.trials_;
+    try {
+      s.ResolvedConfig(is_base ? std::vector<std::string>{} : s.Sample(t),
+                       s.rungs_.back().budget);
+    } catch (const NumericalError&) {
+      throw;
+    } catch (const Error& e) {
+      throw Error(f + ", " + (is_base ? std::string("the base config")
+                                      : "trial " + TrialId(t, s.trials_) + " (" +
+                                            s.TrialInlineTable(t) + ")") +
+                  ": " + e.what());
+    }
+  }
+  return s;
+}
+
+std::vector<std::string> TuneSpace::Sample(size_t trial) const {
+  const std::array<uint64_t, 2> key = {1, trial};
+  Pcg64 rng(SeedSequence(seed_, key));
+  std::vector<std::string> values;
+  for (const SearchKey& k : keys_) {
+    switch (k.kind) {
+      case SearchKey::Kind::kChoice:
+        values.push_back(k.choices[rng.UniformInt(k.choices.size())]);
+        break;
+      case SearchKey::Kind::kInteger: {
+        const uint64_t span = static_cast<uint64_t>(k.int_high - k.int_low) + 1;
+        values.push_back(std::to_string(k.int_low + static_cast<int64_t>(rng.UniformInt(span))));
+        break;
+      }
+      case SearchKey::Kind::kUniform: {
+        const double v = std::clamp(rng.Uniform(k.low, k.high), k.low, k.high);
+        values.push_back(FormatDouble(Round4(v, k.low, k.high)));
+        break;
+      }
+      case SearchKey::Kind::kLogUniform: {
+        const double lo = Log(k.low), hi = Log(k.high);
+        const double v = std::clamp(Exp(lo + (hi - lo) * rng.NextDouble()), k.low, k.high);
+        values.push_back(FormatDouble(Round4(v, k.low, k.high)));
+        break;
+      }
+    }
+  }
+  return values;
+}
+
+std::string TuneSpace::TrialInlineTable(size_t trial) const {
+  const std::vector<std::string> values = Sample(trial);
+  std::string s;
+  for (size_t i = 0; i < keys_.size(); ++i) {
+    s += (i ? ", " : "") + QuoteToml(keys_[i].key) + " = " + values[i];
+  }
+  return s;
+}
+
+std::string TuneSpace::ResolvedConfig(const std::vector<std::string>& values,
+                                      int64_t budget) const {
+  BoundRunConfig bound;
+  Schema& schema = bound.schema();
+  schema.ApplyToml(base_text_, (file_.parent_path() / base_as_written_).lexically_normal().string());
+  for (size_t i = 0; i < settings_.size(); ++i) {
+    schema.SetFromText(settings_[i].first, settings_[i].second, setting_where_[i]);
+  }
+  for (size_t i = 0; i < values.size(); ++i) {
+    schema.SetFromText(keys_[i].key, values[i], keys_[i].where);
+  }
+  schema.SetFromText(budget_key_, std::to_string(budget), file_.string() + " (tune.steps)");
+  schema.SetFromText("run.seed", "0");
+  bound.Finalize();
+  return bound.ResolvedToml();
+}
+
+// ---------------------------------------------------------------------------
+// Running a tuning.
+
+namespace {
+
+// The text of a generated study file.
+std::string StudyFileText(const TuneSpace& space, const std::string& name,
+                          const std::string& description, const std::vector<int64_t>& seeds,
+                          int64_t budget,
+                          const std::vector<std::pair<std::string, std::string>>& variants) {
+  std::string t = "# Written by qpole tune from " + space.file().string() +
+                  "; rerun 'qpole tune' rather than editing it.\n";
+  t += "[study]\n";
+  t += "name = " + QuoteToml(name) + "\n";
+  t += "description = " + QuoteToml(description) + "\n";
+  t += "base = \"../base.toml\"\n";
+  t += "seed_list = " + JoinInts(seeds) + "\n";
+  t += "metrics = [" + QuoteToml(StudyMetric(space.metric())) + "]\n";
+  t += "keep_checkpoints = false\n\n[set]\n";
+  for (const auto& [key, text] : space.settings()) t += QuoteToml(key) + " = " + text + "\n";
+  t += QuoteToml(space.budget_key()) + " = " + std::to_string(budget) + "\n\n[variants]\n";
+  for (const auto& [vname, body] : variants) t += vname + " = { " + body + " }\n";
+  return t;
+}
+
+// Runs the study in `study_file` (written first when its contents changed)
+// into `dir`; returns, per point, the metric's value for each seed (NaN for a
+// failed run). `stopped` is set when keep_going stopped it.
+struct StudyOutcome {
+  std::vector<std::vector<double>> values;  // points x seeds
+  bool stopped = false;
+};
+
+StudyOutcome RunGeneratedStudy(const TuneSpace& space, const std::string& text,
+                               const fs::path& study_file, const fs::path& dir,
+                               const TuneOptions& opt, TuneResult& result) {
+  if (!fs::exists(study_file) || ReadFile(study_file) != text) {
+    WriteFileAtomic(study_file, text);
+  }
+  const Study study = Study::Load(study_file);
+  SweepOptions so;
+  so.out_dir = dir;
+  so.jobs = opt.jobs;
+  so.progress = opt.progress;
+  so.keep_going = opt.keep_going;
+  SweepResult sr = RunSweep(study, so);
+  result.runs_trained += sr.trained;
+  result.runs_skipped += sr.skipped;
+  for (const std::string& f : sr.failed) result.failed.push_back(dir.filename().string() + "/" + f);
+  StudyOutcome out;
+  if (sr.stopped) {
+    out.stopped = true;
+    return out;
+  }
+  const size_t points = study.points().size();
+  out.values.assign(points, std::vector<double>(study.seeds(), kNaN));
+  for (const StudyRun& r : study.runs()) {
+    const fs::path summary = dir / "runs" / r.id / "summary.json";
+    std::error_code ec;
+    if (!fs::exists(summary, ec)) continue;  // a failed run
+    RunMetric m = ReadMetric(ReadFile(summary), StudyMetric(space.metric()));
+    if (!m.present) {
+      throw Error("objective metric '" + space.metric() + "' (" + space.file().string() +
+                  ", objective.metric) is not in " + summary.string());
+    }
+    out.values[r.point][r.seed_index] = m.value;
+  }
+  return out;
+}
+
+void PrepareTuneDirectory(const TuneSpace& space, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path copy = dir / "space.toml";
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw Error("output directory '" + dir.string() + "' exists and is not a directory");
+  }
+  if (fs::exists(copy, ec)) {
+    if (ReadFile(copy) != space.text()) {
+      throw Error("output directory '" + dir.string() + "' holds a tuning of another space "
+                  "file (its space.toml differs from " + space.file().string() +
+                  "); nothing was changed. Choose another --out (or delete that directory)");
+    }
+  } else if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
+    throw Error("output directory '" + dir.string() + "' is not empty and holds no space.toml, "
+                "so it is not a tuning directory; choose another --out");
+  }
+  EnsureWritableDirectory(dir);
+  EnsureWritableDirectory(dir / "studies");
+  if (!fs::exists(dir / "base.toml", ec) || ReadFile(dir / "base.toml") != space.base_text()) {
+    WriteFileAtomic(dir / "base.toml", space.base_text());
+  }
+  if (!fs::exists(copy, ec)) WriteFileAtomic(copy, space.text());
+}
+
+HeldoutResult ReadHeldout(const Json& summary, size_t point, const std::string& metric,
+                          const std::string& aggregate, const std::vector<double>& values) {
+  HeldoutResult h;
+  h.values = values;
+  h.score = AggregateValues(aggregate, values);
+  const Json& m = summary.at("points").at(point).at("metrics").at(StudyMetric(metric));
+  auto num = [](const Json& j) { return j.is_number() ? j.get<double>() : kNaN; };
+  h.mean = num(m.at("mean"));
+  if (m.at("mean_ci").is_array()) {
+    h.ci_low = num(m.at("mean_ci").at(0));
+    h.ci_high = num(m.at("mean_ci").at(1));
+  } else {
+    h.ci_low = h.ci_high = kNaN;
+  }
+  return h;
+}
+
+Json NumJson(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
+
+Json HeldoutJson(const HeldoutResult& h) {
+  Json values = Json::array();
+  for (double v : h.values) values.push_back(NumJson(v));
+  return {{"score", NumJson(h.score)},
+          {"mean", NumJson(h.mean)},
+          {"mean_ci", Json::array({NumJson(h.ci_low), NumJson(h.ci_high)})},
+          {"values", values}};
+}
+
+std::string Describe(const SearchKey& k) {
+  std::string s = std::string(SearchKindName(k.kind)) + " ";
+  if (k.kind == SearchKey::Kind::kChoice) {
+    s += "[";
+    for (size_t i = 0; i < k.choices.size(); ++i) s += (i ? ", " : "") + k.choices[i];
+    return s + "]";
+  }
+  if (k.kind == SearchKey::Kind::kInteger) {
+    return s + "[" + std::to_string(k.int_low) + ", " + std::to_string(k.int_high) + "]";
+  }
+  return s + "[" + FormatDouble(k.low) + ", " + FormatDouble(k.high) + "]";
+}
+
+std::string HeldoutLine(const TuneSpace& space, const HeldoutResult& h) {
+  std::string s = space.aggregate() == "mean" ? ""
+                                               : space.aggregate() + " " + Num(h.score) + ", ";
+  return s + "mean " + Num(h.mean) + ", 95% bootstrap interval [" + Num(h.ci_low) + ", " +
+         Num(h.ci_high) + "] over " + std::to_string(h.values.size()) + " seeds";
+}
+
+std::string BestToml(const TuneSpace& space, const TuneResult& r) {
+  const std::vector<Rung>& rungs = space.rungs();
+  const size_t best = r.halving.best;
+  std::string h;
+  h += "# Made by 'qpole tune " + space.file().string() + "': random search with successive\n";
+  h += "# halving (Li et al. 2017), the best of " + std::to_string(space.trials()) +
+       " configs drawn with seed " + std::to_string(space.seed()) + ".\n";
+  h += "# Base: " + space.base_as_written() + " (relative to the space file).\n";
+  h += "# Searched:\n";
+  for (const SearchKey& k : space.keys()) h += "#   " + k.key + ": " + Describe(k) + "\n";
+  h += "# Budget (" + space.budget_key() + ", eta " + std::to_string(space.eta()) + "):";
+  for (size_t k = 0; k < rungs.size(); ++k) {
+    h += (k ? "," : "") + std::string(" ") + std::to_string(rungs[k].trials) + " x " +
+         std::to_string(rungs[k].budget);
+  }
+  h += "\n# Tuning seeds: " + JoinInts(space.tuning_seeds()) + "\n";
+  h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
+       space.aggregate() + " over the tuning seeds of " + space.metric() + "\n";
+  const auto& last_trials = r.halving.trials.back();
+  const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
+  h += "# Best: trial " + r.best_id + ", objective " + Num(r.halving.scores.back()[at]) + " at " +
+       space.budget_key() + " = " + std::to_string(rungs.back().budget) + "\n";
+  h += "# Held-out seeds " + JoinInts(space.heldout_seeds()) + ", " + space.metric() + ":\n";
+  h += "#   this config: " + HeldoutLine(space, r.best) + "\n";
+  h += "#   base config: " + HeldoutLine(space, r.base) + "\n";
+  return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
+}
+
+// x position of a trial's value for key k's figure; choices are placed at
+// their index.
+double FigureX(const SearchKey& k, const std::string& text) {
+  if (k.kind == SearchKey::Kind::kChoice) {
+    return static_cast<double>(std::find(k.choices.begin(), k.choices.end(), text) -
+                               k.choices.begin());
+  }
+  return std::strtod(text.c_str(), nullptr);
+}
+
+std::string HtmlEscape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '&': out += "&amp;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& dir) {
+  const std::vector<Rung>& rungs = space.rungs();
+  const HalvingResult& hr = r.halving;
+  std::vector<std::vector<std::string>> values(space.trials());
+  for (size_t t = 0; t < space.trials(); ++t) values[t] = space.Sample(t);
+  std::string html =
+      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>qpole tune " +
+      HtmlEscape(space.name()) +
+      "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
+      "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #ccc;padding:2px 6px;"
+      "text-align:right}tr.best{background:#e6f4ea}img{max-width:100%}</style></head><body>\n";
+  html += "<h1>qpole tune " + HtmlEscape(space.name()) + "</h1>\n<p>Space file <code>" +
+          HtmlEscape(space.file().string()) + "</code>, base <code>" +
+          HtmlEscape(space.base_as_written()) + "</code>. Objective: " +
+          (space.maximize() ? "maximize" : "minimize") + " the " + space.aggregate() +
+          " of <code>" + HtmlEscape(space.metric()) + "</code> over tuning seeds " +
+          JoinInts(space.tuning_seeds()) + ". Successive halving (Li et al. 2017), eta " +
+          std::to_string(space.eta()) + ":";
+  for (size_t k = 0; k < rungs.size(); ++k) {
+    html += (k ? "," : "") + std::string(" ") + std::to_string(rungs[k].trials) + " trials at " +
+            HtmlEscape(space.budget_key()) + " = " + std::to_string(rungs[k].budget);
+  }
+  html += ".</p>\n<p>Best: <b>" + r.best_id + "</b>. Held-out seeds " +
+          JoinInts(space.heldout_seeds()) + ": best config " + HtmlEscape(HeldoutLine(space, r.best)) +
+          "; base config " + HtmlEscape(HeldoutLine(space, r.base)) + ".</p>\n";
+
+  // Figures: the objective against each key, one series per rung.
+  const fs::path figures = dir / "figures";
+  for (const SearchKey& k : space.keys()) {
+    Figure fig;
+    fig.title = space.metric() + " against " + k.key;
+    fig.x_label = k.key;
+    fig.y_label = space.aggregate() + " of " + space.metric() + " over tuning seeds";
+    fig.log_x = k.kind == SearchKey::Kind::kLogUniform;
+    fig.legend = LegendPosition::kOutsideRight;
+    if (k.kind == SearchKey::Kind::kChoice) {
+      for (size_t i = 0; i < k.choices.size(); ++i) {
+        fig.x_ticks.emplace_back(static_cast<double>(i), k.choices[i]);
+      }
+      fig.x_range = AxisRange{-0.5, static_cast<double>(k.choices.size()) - 0.5};
+    }
+    const size_t ki = static_cast<size_t>(&k - space.keys().data());
+    for (size_t g = 0; g < hr.trials.size(); ++g) {
+      Series s;
+      s.name = "rung " + std::to_string(g) + " (" + std::to_string(rungs[g].budget) + ")";
+      s.style = SeriesStyle::kPoints;
+      for (size_t i = 0; i < hr.trials[g].size(); ++i) {
+        if (std::isnan(hr.scores[g][i])) continue;
+        s.x.push_back(FigureX(k, values[hr.trials[g][i]][ki]));
+        s.y.push_back(hr.scores[g][i]);
+      }
+      if (!s.x.empty()) fig.series.push_back(std::move(s));
+    }
+    if (fig.series.empty()) continue;
+    WriteFigure(fig, figures, k.key);
+    html += "<h2>" + HtmlEscape(k.key) + "</h2>\n<img src=\"figures/" + HtmlEscape(k.key) +
+            ".svg\" alt=\"" + HtmlEscape(fig.title) + "\">\n";
+  }
+
+  // The trial table.
+  html += "<h2>Trials</h2>\n<table>\n<tr><th>trial</th>";
+  for (const SearchKey& k : space.keys()) html += "<th>" + HtmlEscape(k.key) + "</th>";
+  for (size_t g = 0; g < rungs.size(); ++g) {
+    html += "<th>rung " + std::to_string(g) + "<br>" + std::to_string(rungs[g].budget) + "</th>";
+  }
+  html += "</tr>\n";
+  for (size_t t = 0; t < space.trials(); ++t) {
+    html += std::string("<tr") + (t == hr.best ? " class=\"best\"" : "") + "><td>" +
+            TrialId(t, space.trials()) + "</td>";
+    for (const std::string& v : values[t]) html += "<td>" + HtmlEscape(v) + "</td>";
+    for (size_t g = 0; g < hr.trials.size(); ++g) {
+      auto it = std::find(hr.trials[g].begin(), hr.trials[g].end(), t);
+      html += "<td>" +
+              (it == hr.trials[g].end() ? std::string()
+                                        : Num(hr.scores[g][it - hr.trials[g].begin()])) +
+              "</td>";
+    }
+    html += "</tr>\n";
+  }
+  html += "</table>\n<p>Machine-readable: <code>tune.json</code>; the preset: "
+          "<code>best.toml</code>.</p>\n</body></html>\n";
+  WriteFileAtomic(dir / "report.html", html);
+}
+
+}  // namespace
+
+TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
+  const fs::path& dir = opt.out_dir;
+  PrepareTuneDirectory(space, dir);
+  Progress clock(false);
+  TuneResult result;
+  const std::vector<Rung>& rungs = space.rungs();
+  const size_t seeds = space.tuning_seeds().size();
+  // Per trial, per rung, the values over the tuning seeds.
+  std::vector<std::vector<std::vector<double>>> seed_values(
+      space.trials(), std::vector<std::vector<double>>(rungs.size()));
+
+  bool stopped = false;
+  RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) {
+    std::vector<double> scores(trials.size(), kNaN);
+    if (stopped) return scores;
+    std::vector<std::pair<std::string, std::string>> variants;
+    for (size_t t : trials) variants.emplace_back(TrialId(t, space.trials()), space.TrialInlineTable(t));
+    const std::string rung = "rung-" + std::to_string(k);
+    const std::string description =
+        "qpole tune " + space.name() + ": rung " + std::to_string(k + 1) + " of " +
+        std::to_string(rungs.size()) + ", " + std::to_string(trials.size()) + " trials at " +
+        space.budget_key() + " = " + std::to_string(rungs[k].budget);
+    if (opt.progress) {
+      std::fprintf(stderr, "%s (%zu seeds, %zu runs)\n", description.c_str(), seeds,
+                   trials.size() * seeds);
+    }
+    StudyOutcome o = RunGeneratedStudy(
+        space,
+        StudyFileText(space, space.name() + "." + rung, description, space.tuning_seeds(),
+                      rungs[k].budget, variants),
+        dir / "studies" / (rung + ".toml"), dir / rung, opt, result);
+    if (o.stopped) {
+      stopped = true;
+      return scores;
+    }
+    for (size_t i = 0; i < trials.size(); ++i) {
+      seed_values[trials[i]][k] = o.values[i];
+      scores[i] = AggregateValues(space.aggregate(), o.values[i]);
+    }
+    return scores;
+  };
+  result.halving = SuccessiveHalving(rungs, space.maximize(), evaluate);
+  if (stopped) {
+    result.stopped = true;
+    return result;
+  }
+  const size_t best = result.halving.best;
+  result.best_id = TrialId(best, space.trials());
+
+  // Held-out: the best and the base config at the full budget.
+  if (opt.progress) {
+    std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n", result.best_id.c_str(),
+                 space.heldout_seeds().size());
+  }
+  StudyOutcome held = RunGeneratedStudy(
+      space,
+      StudyFileText(space, space.name() + ".heldout",
+                    "qpole tune " + space.name() + ": best (" + result.best_id +
+                        ") and base on the held-out seeds",
+                    space.heldout_seeds(), rungs.back().budget,
+                    {{"best", space.TrialInlineTable(best)}, {"base", ""}}),
+      dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
+  if (held.stopped) {
+    result.stopped = true;
+    return result;
+  }
+  const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
+  result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
+  result.base = ReadHeldout(summary, 1, space.metric(), space.aggregate(), held.values[1]);
+
+  // tune.json
+  Json j;
+  j["format"] = kFormat;
+  j["name"] = space.name();
+  j["space"] = space.file().string();
+  j["base"] = space.base_as_written();
+  j["seed"] = space.seed();
+  j["eta"] = space.eta();
+  j["budget_key"] = space.budget_key();
+  Json jr = Json::array();
+  for (size_t k = 0; k < rungs.size(); ++k) {
+    jr.push_back({{"rung", k}, {"trials", rungs[k].trials}, {"budget", rungs[k].budget},
+                  {"study", "rung-" + std::to_string(k)}});
+  }
+  j["rungs"] = jr;
+  j["tuning_seeds"] = space.tuning_seeds();
+  j["heldout_seeds"] = space.heldout_seeds();
+  j["objective"] = {{"metric", space.metric()},
+                    {"direction", space.maximize() ? "maximize" : "minimize"},
+                    {"aggregate", space.aggregate()}};
+  Json keys = Json::array();
+  for (const SearchKey& k : space.keys()) {
+    Json jk = {{"key", k.key}, {"kind", SearchKindName(k.kind)}};
+    if (k.kind == SearchKey::Kind::kChoice) {
+      Json c = Json::array();
+      for (const std::string& v : k.choices) c.push_back(TomlTextToJson(v));
+      jk["choices"] = c;
+    } else if (k.kind == SearchKey::Kind::kInteger) {
+      jk["low"] = k.int_low;
+      jk["high"] = k.int_high;
+    } else {
+      jk["low"] = k.low;
+      jk["high"] = k.high;
+    }
+    keys.push_back(jk);
+  }
+  j["keys"] = keys;
+  Json trials = Json::array();
+  for (size_t t = 0; t < space.trials(); ++t) {
+    const std::vector<std::string> v = space.Sample(t);
+    Json values = Json::object();
+    for (size_t i = 0; i < v.size(); ++i) values[space.keys()[i].key] = TomlTextToJson(v[i]);
+    Json scores = Json::array(), per_seed = Json::array();
+    size_t last = 0;
+    for (size_t k = 0; k < rungs.size(); ++k) {
+      const auto& ts = result.halving.trials[k];
+      auto it = std::find(ts.begin(), ts.end(), t);
+      if (it == ts.end()) break;
+      last = k;
+      scores.push_back(NumJson(result.halving.scores[k][it - ts.begin()]));
+      Json sv = Json::array();
+      for (double x : seed_values[t][k]) sv.push_back(NumJson(x));
+      per_seed.push_back(sv);
+    }
+    trials.push_back({{"id", TrialId(t, space.trials())}, {"index", t}, {"values", values},
+                      {"last_rung", last}, {"scores", scores}, {"seed_values", per_seed}});
+  }
+  j["trials"] = trials;
+  j["best"] = {{"id", result.best_id}, {"index", best}, {"values", trials[best]["values"]}};
+  j["heldout"] = {{"study", "heldout"},
+                  {"seeds", space.heldout_seeds()},
+                  {"best", HeldoutJson(result.best)},
+                  {"base", HeldoutJson(result.base)}};
+  WriteFileAtomic(dir / "tune.json", j.dump(2) + "\n");
+  WriteFileAtomic(dir / "best.toml", BestToml(space, result));
+  if (opt.report) WriteReport(space, result, dir);
+  result.wall_seconds = clock.ElapsedSeconds();
+  std::sort(result.failed.begin(), result.failed.end());
+  return result;
+}
+
+}  // namespace qpole

@@ -1,0 +1,284 @@
+#include "experiment/tune.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "core/error.h"
+#include "core/error_testing.h"
+#include "core/io.h"
+#include "experiment/run_config.h"
+
+namespace qpole {
+namespace {
+namespace fs = std::filesystem;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// ---------------------------------------------------------------------------
+// Successive halving as pure functions.
+
+TEST(HalvingRungsTest, BudgetsGrowByEtaAndTrialsShrinkByEta) {
+  EXPECT_EQ(HalvingRungs(64, 45000, 3, 3),
+            (std::vector<Rung>{{64, 5000}, {21, 15000}, {7, 45000}}));
+  EXPECT_EQ(HalvingRungs(8, 1000, 4, 2),
+            (std::vector<Rung>{{8, 125}, {4, 250}, {2, 500}, {1, 1000}}));
+  // Budgets are floored; a rung never has fewer than one trial.
+  EXPECT_EQ(HalvingRungs(2, 100, 3, 3), (std::vector<Rung>{{2, 11}, {1, 33}, {1, 100}}));
+  EXPECT_EQ(HalvingRungs(5, 7, 1, 3), (std::vector<Rung>{{5, 7}}));
+}
+
+TEST(HalvingRungsTest, RefusesABudgetOfZero) {
+  EXPECT_NE(ErrorOf([] { HalvingRungs(9, 8, 3, 3); }).find("budget of 0"), std::string::npos);
+  // eta^(rungs-1) far beyond the budget must not overflow into a "valid" budget.
+  EXPECT_NE(ErrorOf([] { HalvingRungs(9, 100, 80, 3); }).find("budget of 0"), std::string::npos);
+  EXPECT_NE(ErrorOf([] { HalvingRungs(9, 100, 2, 1); }), "");
+  EXPECT_NE(ErrorOf([] { HalvingRungs(0, 100, 2, 3); }), "");
+}
+
+TEST(PromoteTest, RanksBestFirstTiesByIndexNanLast) {
+  const std::vector<double> s = {3, kNaN, 7, 7, 1, 9};
+  EXPECT_EQ(Promote(s, 3, true), (std::vector<size_t>{5, 2, 3}));
+  EXPECT_EQ(Promote(s, 6, true), (std::vector<size_t>{5, 2, 3, 0, 4, 1}));
+  EXPECT_EQ(Promote(s, 3, false), (std::vector<size_t>{4, 0, 2}));
+  EXPECT_EQ(Promote(s, 6, false), (std::vector<size_t>{4, 0, 2, 3, 5, 1}));
+  EXPECT_EQ(Promote(s, 99, true).size(), 6u);
+  EXPECT_TRUE(Promote({}, 2, true).empty());
+}
+
+// A synthetic objective whose ranking changes between rungs: SH must promote
+// from the rung-0 ranking, then pick the best of the last rung by its own
+// scores, and ask each rung for exactly the promoted trials.
+TEST(SuccessiveHalvingTest, PromotesTheRightTrialsOnASyntheticObjective) {
+  const std::vector<Rung> rungs = HalvingRungs(9, 900, 3, 3);  // 9x100, 3x300, 1x900
+  ASSERT_EQ(rungs.size(), 3u);
+  const std::vector<double> at_low = {5, 1, 9, 3, 9, 0, 2, 8, 4};
+  std::vector<std::vector<size_t>> asked;
+  std::vector<int64_t> budgets;
+  auto evaluate = [&](size_t k, const std::vector<size_t>& trials) {
+    asked.push_back(trials);
+    budgets.push_back(rungs[k].budget);
+    std::vector<double> out;
+    for (size_t t : trials) {
+      // Rung 0: at_low. Rung 1: trial 7 overtakes. Rung 2: only one trial.
+      out.push_back(k == 0 ? at_low[t] : k == 1 ? (t == 7 ? 20.0 : static_cast<double>(t)) : 1.0);
+    }
+    return out;
+  };
+  HalvingResult r = SuccessiveHalving(rungs, true, evaluate);
+  ASSERT_EQ(asked.size(), 3u);
+  EXPECT_EQ(asked[0], (std::vector<size_t>{0, 1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(asked[1], (std::vector<size_t>{2, 4, 7}));  // 9, 9 (tie: index), 8
+  EXPECT_EQ(asked[2], (std::vector<size_t>{7}));
+  EXPECT_EQ(budgets, (std::vector<int64_t>{100, 300, 900}));
+  EXPECT_EQ(r.best, 7u);
+  EXPECT_EQ(r.trials, asked);
+  EXPECT_EQ(r.scores[1], (std::vector<double>{2, 4, 20}));
+
+  // Minimizing the same objective promotes the other end; a failed (NaN)
+  // trial is never promoted while a finite one is left.
+  std::vector<double> low2 = at_low;
+  low2[5] = kNaN;
+  asked.clear();
+  auto evaluate_min = [&](size_t k, const std::vector<size_t>& trials) {
+    asked.push_back(trials);
+    std::vector<double> out;
+    for (size_t t : trials) out.push_back(k == 0 ? low2[t] : -static_cast<double>(t));
+    return out;
+  };
+  r = SuccessiveHalving(rungs, false, evaluate_min);
+  EXPECT_EQ(asked[1], (std::vector<size_t>{1, 3, 6}));  // 1, 3, 2 (5 is NaN)
+  EXPECT_EQ(asked[2], (std::vector<size_t>{6}));
+  EXPECT_EQ(r.best, 6u);
+}
+
+// ---------------------------------------------------------------------------
+// Space files.
+
+class TuneSpaceTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("qpole_tune_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A tabular space: 4 trials, 2 rungs of tabular.episodes 100 and 200.
+  fs::path Write(const std::string& tune_extra = "", const std::string& space =
+                     "\"tabular.alpha\" = { uniform = [0.05, 0.5] }\n"
+                     "\"tabular.epsilon_decay\" = { log_uniform = [0.0005, 0.05] }\n"
+                     "\"tabular.gamma\" = { choice = [0.95, 0.99] }\n",
+                 const std::string& seeds = "tuning_seeds = [0, 1]\nheldout_seeds = [5, 6]\n") {
+    fs::path p = dir_ / "space.toml";
+    std::ofstream(p) << "[tune]\nname = \"tiny\"\nbase = \"" << QPOLE_SOURCE_DIR
+                     << "/configs/seed/tabular.toml\"\nseed = 4\ntrials = 4\neta = 2\n"
+                     << "rungs = 2\nsteps = 200\nbudget_key = \"tabular.episodes\"\n"
+                     << seeds << tune_extra
+                     << "[objective]\nmetric = \"final_avg_return\"\ndirection = \"maximize\"\n"
+                     << "[set]\neval.episodes = 3\ntabular.bins = [6, 6, 12, 12]\n"
+                     << "[space]\n" << space;
+    return p;
+  }
+  fs::path dir_;
+};
+
+TEST_F(TuneSpaceTest, LoadsAndSamplesDeterministicallyInsideTheBounds) {
+  const TuneSpace s = TuneSpace::Load(Write());
+  EXPECT_EQ(s.rungs(), (std::vector<Rung>{{4, 100}, {2, 200}}));
+  ASSERT_EQ(s.keys().size(), 3u);
+  EXPECT_EQ(s.keys()[1].kind, SearchKey::Kind::kLogUniform);
+  std::set<std::string> distinct;
+  for (size_t t = 0; t < 50; ++t) {
+    const std::vector<std::string> v = s.Sample(t);
+    EXPECT_EQ(v, s.Sample(t));
+    distinct.insert(v[0]);
+    const double alpha = std::strtod(v[0].c_str(), nullptr);
+    const double decay = std::strtod(v[1].c_str(), nullptr);
+    EXPECT_GE(alpha, 0.05);
+    EXPECT_LE(alpha, 0.5);
+    EXPECT_GE(decay, 0.0005);
+    EXPECT_LE(decay, 0.05);
+    EXPECT_TRUE(v[2] == "0.95" || v[2] == "0.99") << v[2];
+    // Rounded to 4 significant digits.
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", alpha);
+    EXPECT_EQ(std::strtod(buf, nullptr), alpha);
+  }
+  EXPECT_GT(distinct.size(), 40u);
+  // Another sampler seed draws other values.
+  std::string text = ReadFile(dir_ / "space.toml");
+  text.replace(text.find("seed = 4"), 8, "seed = 5");
+  std::ofstream(dir_ / "space.toml") << text;
+  EXPECT_NE(TuneSpace::Load(dir_ / "space.toml").Sample(0), s.Sample(0));
+}
+
+TEST_F(TuneSpaceTest, IntegerDrawsCoverTheInclusiveRange) {
+  const TuneSpace s = TuneSpace::Load(Write("", "\"tabular.gamma\" = { choice = [0.9, 0.99] }\n"
+                                                "\"output.window\" = { integer = [2, 4] }\n"));
+  std::set<std::string> seen;
+  for (size_t t = 0; t < 60; ++t) seen.insert(s.Sample(t)[1]);
+  EXPECT_EQ(seen, (std::set<std::string>{"2", "3", "4"}));
+}
+
+TEST_F(TuneSpaceTest, RefusesHeldOutSeedsThatOverlapTheTuningSeeds) {
+  const fs::path p = Write("", "\"tabular.alpha\" = { uniform = [0.05, 0.5] }\n",
+                           "tuning_seeds = [0, 1, 3]\nheldout_seeds = [5, 3]\n");
+  const std::string e = ErrorOf([&] { TuneSpace::Load(p); });
+  EXPECT_NE(e.find(p.string() + ":"), std::string::npos) << e;
+  EXPECT_NE(e.find("tune.heldout_seeds"), std::string::npos) << e;
+  EXPECT_NE(e.find("seed 3 is also a tuning seed"), std::string::npos) << e;
+  EXPECT_NE(e.find("disjoint"), std::string::npos) << e;
+}
+
+TEST_F(TuneSpaceTest, RefusesBadSpacesNamingTheKey) {
+  auto error = [&](const std::string& extra, const std::string& space) {
+    return ErrorOf([&] { TuneSpace::Load(Write(extra, space)); });
+  };
+  const std::string ok = "\"tabular.alpha\" = { uniform = [0.05, 0.5] }\n";
+  EXPECT_NE(error("", "\"tabular.alpa\" = { uniform = [0.1, 0.5] }\n").find("did you mean 'tabular.alpha'"),
+            std::string::npos);
+  EXPECT_NE(error("", "\"tabular.alpha\" = { normal = [0.1, 0.5] }\n").find("not a distribution"),
+            std::string::npos);
+  EXPECT_NE(error("", "\"tabular.alpha\" = { uniform = [0.5, 0.1] }\n").find("low < high"),
+            std::string::npos);
+  EXPECT_NE(error("", "\"tabular.alpha\" = { log_uniform = [0.0, 0.1] }\n").find("0 < low"),
+            std::string::npos);
+  EXPECT_NE(error("", "\"tabular.alpha\" = { uniform = [0.1, 1.5] }\n").find("tabular.alpha"),
+            std::string::npos);  // 1.5 is outside the key's range
+  EXPECT_NE(error("", "\"tabular.gamma\" = { choice = [0.9, 0.9] }\n").find("twice"),
+            std::string::npos);
+  EXPECT_NE(error("", "\"tabular.episodes\" = { integer = [10, 20] }\n").find("budget key"),
+            std::string::npos);
+  EXPECT_NE(error("", "\"run.seed\" = { integer = [10, 20] }\n").find("run.seed"),
+            std::string::npos);
+  // Searched and also in [set] (eval.episodes = 3 there).
+  EXPECT_NE(error("", ok + "\"eval.episodes\" = { integer = [1, 2] }\n").find("also set in [set]"),
+            std::string::npos);
+  EXPECT_NE(error("colour = 1\n", ok).find("colour"), std::string::npos);
+  const fs::path p = Write();
+  std::string text = ReadFile(p);
+  text.replace(text.find("rungs = 2"), 9, "rungs = 9");  // 200 / 2^8 < 1
+  std::ofstream(p) << text;
+  EXPECT_NE(ErrorOf([&] { TuneSpace::Load(p); }).find("tune.rungs"), std::string::npos);
+  // A line number is given for the offending value.
+  const std::string e = error("", "\"tabular.alpha\" = { uniform = [0.5, 0.1] }\n");
+  EXPECT_NE(e.find("space.toml:"), std::string::npos) << e;
+}
+
+TEST_F(TuneSpaceTest, RefusesACensoredObjective) {
+  fs::path p = Write();
+  std::string text = ReadFile(p);
+  text.replace(text.find("final_avg_return"), 16, "episodes_to_195");
+  std::ofstream(p) << text;
+  EXPECT_NE(ErrorOf([&] { TuneSpace::Load(p); }).find("time to a threshold"), std::string::npos);
+}
+
+// The whole tuning, tiny: the same best.toml and tune.json with 1 and 2
+// jobs, a tune.json whose table agrees with SH, and a directory of another
+// space refused.
+TEST_F(TuneSpaceTest, RunTuneIsTheSameWithAnyJobsAndRefusesAnotherSpace) {
+  const TuneSpace s = TuneSpace::Load(Write());
+  auto run = [&](const fs::path& out, int jobs) {
+    TuneOptions o;
+    o.out_dir = out;
+    o.jobs = jobs;
+    o.progress = false;
+    o.report = false;
+    return RunTune(s, o);
+  };
+  const TuneResult a = run(dir_ / "j1", 1);
+  const TuneResult b = run(dir_ / "j2", 2);
+  EXPECT_FALSE(a.stopped);
+  EXPECT_EQ(a.runs_trained, 4u * 2 + 2 * 2 + 2 * 2);
+  EXPECT_EQ(ReadFile(dir_ / "j1" / "best.toml"), ReadFile(dir_ / "j2" / "best.toml"));
+  EXPECT_EQ(ReadFile(dir_ / "j1" / "tune.json"), ReadFile(dir_ / "j2" / "tune.json"));
+  EXPECT_EQ(a.best_id, b.best_id);
+  EXPECT_EQ(a.halving.trials[1].size(), 2u);
+
+  const auto j = nlohmann::json::parse(ReadFile(dir_ / "j1" / "tune.json"));
+  EXPECT_EQ(j["format"], "qpole-tune/1");
+  EXPECT_EQ(j["trials"].size(), 4u);
+  EXPECT_EQ(j["best"]["id"], a.best_id);
+  EXPECT_EQ(j["heldout"]["best"]["values"].size(), 2u);
+  // The best has the highest last-rung score (ties: the lowest index).
+  const std::vector<size_t>& finalists = a.halving.trials.back();
+  const std::vector<double>& last = a.halving.scores.back();
+  const size_t at = std::find(finalists.begin(), finalists.end(), a.halving.best) - finalists.begin();
+  ASSERT_LT(at, finalists.size());
+  for (size_t i = 0; i < last.size(); ++i) EXPECT_LE(last[i], last[at]);
+  const std::string best = ReadFile(dir_ / "j1" / "best.toml");
+  EXPECT_NE(best.find("# Tuning seeds: [0, 1]"), std::string::npos) << best;
+  EXPECT_NE(best.find("# Held-out seeds [5, 6]"), std::string::npos) << best;
+  EXPECT_NE(best.find("episodes = 200"), std::string::npos) << best;
+  // best.toml is a run config that loads.
+  BoundRunConfig bound;
+  bound.Load(dir_ / "j1" / "best.toml", {});
+
+  // Rerunning finished work trains nothing and writes the same bytes.
+  const TuneResult again = run(dir_ / "j1", 2);
+  EXPECT_EQ(again.runs_trained, 0u);
+  EXPECT_EQ(ReadFile(dir_ / "j1" / "best.toml"), ReadFile(dir_ / "j2" / "best.toml"));
+
+  // Another space in the same directory is refused, changing nothing.
+  std::string text = ReadFile(dir_ / "space.toml");
+  text.replace(text.find("seed = 4"), 8, "seed = 9");
+  std::ofstream(dir_ / "space.toml") << text;
+  const TuneSpace other = TuneSpace::Load(dir_ / "space.toml");
+  TuneOptions o;
+  o.out_dir = dir_ / "j1";
+  o.progress = false;
+  EXPECT_NE(ErrorOf([&] { RunTune(other, o); }).find("another space"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace qpole
