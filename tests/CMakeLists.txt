@@ -35,3 +35,8 @@ if(QPOLE_BUILD_TESTS)
     set_tests_properties(cluster_${mode}_test PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
   endforeach()
 endif()
+if(QPOLE_BUILD_TESTS)
+  add_test(NAME tune_cli_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tune_cli_test PROPERTIES TIMEOUT 300)
+endif()

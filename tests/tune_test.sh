@@ -1,0 +1,92 @@
+#!/usr/bin/env bash
+# End-to-end checks of qpole tune on configs/tune/tiny.toml: --jobs 1 and
+# --jobs 2 give the same best.toml and tune.json; a tuning killed with kill -9
+# and run again gives them too; the outputs are there (best.toml loads as a
+# run config, report.html and its figures); a space whose held-out seeds
+# overlap its tuning seeds, and a directory of another space, are refused
+# with exit 2 and a clear message.
+# Usage: tune_test.sh QPOLE_BINARY SOURCE_DIR
+set -u
+qpole="$1"
+src="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+cd "$work"
+pass=0
+fail=0
+ok() { pass=$((pass + 1)); }
+bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect_error NAME PATTERN CMD...: exit 2, stderr matches PATTERN.
+expect_error() {
+  local name="$1" pattern="$2"
+  shift 2
+  "$@" >"$work/out" 2>"$work/err"
+  local rc=$?
+  if [[ $rc -ne 2 ]]; then bad "$name: exit $rc, want 2"; cat "$work/err"; return; fi
+  if ! grep -qE -- "$pattern" "$work/err"; then
+    bad "$name: stderr lacks /$pattern/:"; cat "$work/err"; return
+  fi
+  ok
+}
+same() {  # same A B WHAT: best.toml and tune.json identical
+  local f
+  for f in best.toml tune.json; do
+    cmp -s "$1/$f" "$2/$f" && ok || bad "$3: $f differs"
+  done
+}
+
+# The space file, with its base given absolutely so it can live here.
+sed "s|^base = .*|base = \"$src/configs/tuned/dqn.toml\"|" "$src/configs/tune/tiny.toml" >tiny.toml
+
+"$qpole" tune tiny.toml --out j1 --jobs 1 -q >"$work/out" 2>"$work/err" && ok || { bad "tune --jobs 1"; cat "$work/err"; }
+grep -q "best t00" "$work/out" && ok || bad "summary line: $(cat "$work/out")"
+"$qpole" tune tiny.toml --out j2 --jobs 2 -q >/dev/null 2>"$work/err" && ok || { bad "tune --jobs 2"; cat "$work/err"; }
+same j1 j2 "--jobs 1 vs 2"
+for f in best.toml tune.json report.html heldout/summary.json rung-0/study.json rung-1/study.json \
+         figures/dqn.learning_rate.svg figures/dqn.gamma.png; do
+  [[ -s j1/$f ]] && ok || bad "j1/$f missing"
+done
+[[ $(ls j1/rung-0/runs | wc -l) -eq 8 && $(ls j1/rung-1/runs | wc -l) -eq 4 && $(ls j1/heldout/runs | wc -l) -eq 6 ]] \
+  && ok || bad "run counts: $(ls j1/rung-0/runs | wc -l) / $(ls j1/rung-1/runs | wc -l) / $(ls j1/heldout/runs | wc -l)"
+grep -q "^# Tuning seeds: \[0, 1\]" j1/best.toml && grep -q "^# Held-out seeds \[7, 8, 9\]" j1/best.toml \
+  && grep -q "^# Objective: maximize the mean over the tuning seeds of eval.mean" j1/best.toml \
+  && grep -q "^total_steps = 600" j1/best.toml && ok || { bad "best.toml header:"; head -20 j1/best.toml; }
+# best.toml is a preset: it trains.
+"$qpole" train j1/best.toml --out preset --set dqn.total_steps=200 -q >/dev/null 2>"$work/err" && ok || { bad "train best.toml"; cat "$work/err"; }
+# The comparison can fail: another sampler seed gives another tuning.
+sed 's/^seed = 1$/seed = 2/' tiny.toml >seed2.toml
+"$qpole" tune seed2.toml --out s2 --jobs 2 -q >/dev/null 2>&1
+cmp -s j1/tune.json s2/tune.json && bad "sampler seed 2 gave seed 1's tune.json" || ok
+
+# kill -9 in the middle, then the same command again.
+"$qpole" tune tiny.toml --out killed --jobs 1 -q >/dev/null 2>&1 &
+pid=$!
+for _ in $(seq 1 500); do
+  n=$(ls killed/rung-0/runs/*/summary.json 2>/dev/null | wc -l)
+  [[ $n -ge 3 ]] && break
+  sleep 0.01
+done
+kill -9 "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+[[ -e killed/best.toml ]] && echo "note: the tuning finished before kill -9"
+echo "kill -9 after $(ls killed/*/runs/*/summary.json 2>/dev/null | wc -l) runs had finished"
+# Also leave a half-written run behind, as a kill during a run would.
+rm -f killed/rung-0/runs/p01-s001/summary.json killed/best.toml killed/tune.json
+"$qpole" tune tiny.toml --out killed --jobs 2 -q >"$work/out" 2>"$work/err" && ok || { bad "resume after kill -9"; cat "$work/err"; }
+grep -qE "[1-9][0-9]* already finished" "$work/out" && ok || bad "resume output: $(cat "$work/out")"
+same j1 killed "resume after kill -9"
+
+# Refusals: exit 2, a clear message.
+sed 's/^heldout_seeds = .*/heldout_seeds = [7, 1, 9]/' tiny.toml >overlap.toml
+expect_error "overlapping seeds" \
+  "overlap.toml:[0-9]+: key 'tune.heldout_seeds': seed 1 is also a tuning seed .*allowed: seeds disjoint from 'tune.tuning_seeds'" \
+  "$qpole" tune overlap.toml --out bad1
+[[ ! -e bad1 ]] && ok || bad "a refused space wrote its directory"
+expect_error "another space" "holds a tuning of another space file" "$qpole" tune seed2.toml --out j1
+same j1 j2 "after a refused rerun"
+sed 's/"dqn.gamma" = .*/"dqn.gamma" = { choice = [0.95, 1.5] }/' tiny.toml >range.toml
+expect_error "value out of range" "range.toml:[0-9]+: key 'dqn.gamma'" "$qpole" tune range.toml --out bad2
+
+echo "tune_test: $pass passed, $fail failed"
+[[ $fail -eq 0 ]]
