@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
@@ -97,10 +97,18 @@ bool ValidName(const std::string& s) {
 // `v` rounded to 4 significant digits, or `v` itself where rounding would
 // leave [lo, hi].
 double Round4(double v, double lo, double hi) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  const double r = std::strtod(buf, nullptr);
+  char buf[64];
+  const auto end = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 4).ptr;
+  double r = v;
+  std::from_chars(buf, end, r);
   return r >= lo && r <= hi ? r : v;
+}
+
+// The number a value's TOML text holds (0 where it holds none).
+double ParseNumber(const std::string& text) {
+  double v = 0;
+  std::from_chars(text.data(), text.data() + text.size(), v);
+  return v;
 }
 
 std::string JoinInts(const std::vector<int64_t>& v) {
@@ -594,11 +602,15 @@ void PrepareTuneDirectory(const TuneSpace& space, const fs::path& dir) {
     throw Error("output directory '" + dir.string() + "' is not empty and holds no space.toml, "
                 "so it is not a tuning directory; choose another --out");
   }
+  const fs::path base = dir / "base.toml";
+  if (fs::exists(base, ec) && ReadFile(base) != space.base_text()) {
+    throw Error("output directory '" + dir.string() + "' holds a tuning of another base config "
+                "(its base.toml differs from " + space.base_as_written() + ", relative to " +
+                space.file().string() + "); nothing was changed. Choose another --out");
+  }
   EnsureWritableDirectory(dir);
   EnsureWritableDirectory(dir / "studies");
-  if (!fs::exists(dir / "base.toml", ec) || ReadFile(dir / "base.toml") != space.base_text()) {
-    WriteFileAtomic(dir / "base.toml", space.base_text());
-  }
+  if (!fs::exists(base, ec)) WriteFileAtomic(base, space.base_text());
   if (!fs::exists(copy, ec)) WriteFileAtomic(copy, space.text());
 }
 
@@ -685,7 +697,7 @@ double FigureX(const SearchKey& k, const std::string& text) {
     return static_cast<double>(std::find(k.choices.begin(), k.choices.end(), text) -
                                k.choices.begin());
   }
-  return std::strtod(text.c_str(), nullptr);
+  return ParseNumber(text);
 }
 
 std::string HtmlEscape(const std::string& s) {

@@ -52,7 +52,7 @@
 //
 // A tuning directory holds:
 //   space.toml, base.toml     copies of the space file and its base config
-//                             (a rerun with a different space is refused)
+//                             (a rerun with another space or base is refused)
 //   studies/rung-<k>.toml     the study file of rung k (experiment/study.h):
 //                             [set] plus the budget, one [variants] entry per
 //                             trial ("t007" = its values), seed_list = the

@@ -223,6 +223,21 @@ TEST_F(TuneSpaceTest, RefusesACensoredObjective) {
   EXPECT_NE(ErrorOf([&] { TuneSpace::Load(p); }).find("time to a threshold"), std::string::npos);
 }
 
+// Every space file shipped in configs/tune/ loads: its keys, bounds and
+// every trial's config are valid, and its seeds are disjoint.
+TEST(ShippedSpacesTest, EveryConfigsTuneFileLoads) {
+  size_t n = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(QPOLE_SOURCE_DIR) / "configs" / "tune")) {
+    if (e.path().extension() != ".toml") continue;
+    SCOPED_TRACE(e.path().string());
+    EXPECT_EQ(ErrorOf([&] { TuneSpace::Load(e.path()); }), "");
+    ++n;
+  }
+  EXPECT_GE(n, 3u);  // dqn, ddqn, tiny
+  const TuneSpace dqn = TuneSpace::Load(fs::path(QPOLE_SOURCE_DIR) / "configs/tune/dqn.toml");
+  EXPECT_EQ(dqn.rungs(), (std::vector<Rung>{{64, 5555}, {21, 16666}, {7, 50000}}));
+}
+
 // The whole tuning, tiny: the same best.toml and tune.json with 1 and 2
 // jobs, a tune.json whose table agrees with SH, and a directory of another
 // space refused.
