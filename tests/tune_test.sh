@@ -49,7 +49,7 @@ for f in best.toml tune.json report.html heldout/summary.json rung-0/study.json 
 done
 [[ $(ls j1/rung-0/runs | wc -l) -eq 8 && $(ls j1/rung-1/runs | wc -l) -eq 4 && $(ls j1/heldout/runs | wc -l) -eq 6 ]] \
   && ok || bad "run counts: $(ls j1/rung-0/runs | wc -l) / $(ls j1/rung-1/runs | wc -l) / $(ls j1/heldout/runs | wc -l)"
-grep -q "^# Tuning seeds: \[0, 1\]" j1/best.toml && grep -q "^# Held-out seeds \[7, 8, 9\]" j1/best.toml \
+grep -q "^# Tuning seeds: \[0, 1\]" j1/best.toml && grep -q "^# Held-out seeds: \[7, 8, 9\]" j1/best.toml \
   && grep -q "^# Objective: maximize the mean over the tuning seeds of eval.mean" j1/best.toml \
   && grep -q "^total_steps = 600" j1/best.toml && ok || { bad "best.toml header:"; head -20 j1/best.toml; }
 # best.toml is a preset: it trains.

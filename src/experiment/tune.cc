@@ -684,7 +684,9 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
   h += "# Best: trial " + r.best_id + ", objective " + Num(r.halving.scores.back()[at]) + " at " +
        space.budget_key() + " = " + std::to_string(rungs.back().budget) + "\n";
-  h += "# Held-out seeds " + JoinInts(space.heldout_seeds()) + ", " + space.metric() + ":\n";
+  h += "# Held-out seeds: " + JoinInts(space.heldout_seeds()) + "\n";
+  h += "# Held-out " + space.metric() + " at " + space.budget_key() + " = " +
+       std::to_string(rungs.back().budget) + ":\n";
   h += "#   this config: " + HeldoutLine(space, r.best) + "\n";
   h += "#   base config: " + HeldoutLine(space, r.base) + "\n";
   return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);

@@ -273,7 +273,7 @@ TEST_F(TuneSpaceTest, RunTuneIsTheSameWithAnyJobsAndRefusesAnotherSpace) {
   for (size_t i = 0; i < last.size(); ++i) EXPECT_LE(last[i], last[at]);
   const std::string best = ReadFile(dir_ / "j1" / "best.toml");
   EXPECT_NE(best.find("# Tuning seeds: [0, 1]"), std::string::npos) << best;
-  EXPECT_NE(best.find("# Held-out seeds [5, 6]"), std::string::npos) << best;
+  EXPECT_NE(best.find("# Held-out seeds: [5, 6]"), std::string::npos) << best;
   EXPECT_NE(best.find("episodes = 200"), std::string::npos) << best;
   // best.toml is a run config that loads.
   BoundRunConfig bound;
