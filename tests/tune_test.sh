@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end checks of qpole tune on configs/tune/tiny.toml: --jobs 1 and
 # --jobs 2 give the same best.toml and tune.json; a tuning killed with kill -9
-# and run again gives them too; the outputs are there (best.toml loads as a
+# and run again gives them too, and so does running the sweep --index
+# commands that --list prints; the outputs are there (best.toml loads as a
 # run config, report.html and its figures); a space whose held-out seeds
 # overlap its tuning seeds, and a directory of another space, are refused
 # with exit 2 and a clear message.
@@ -76,6 +77,22 @@ rm -f killed/rung-0/runs/p01-s001/summary.json killed/best.toml killed/tune.json
 "$qpole" tune tiny.toml --out killed --jobs 2 -q >"$work/out" 2>"$work/err" && ok || { bad "resume after kill -9"; cat "$work/err"; }
 grep -qE "[1-9][0-9]* already finished" "$work/out" && ok || bad "resume output: $(cat "$work/out")"
 same j1 killed "resume after kill -9"
+
+# The cluster path: run what --list prints, rung after rung, as separate
+# processes (a SLURM array would), until --list prints nothing.
+rounds=0
+"$qpole" tune tiny.toml --out split --list >list.jsonl 2>"$work/err" || { bad "tune --list"; cat "$work/err"; }
+[[ $(wc -l <list.jsonl) -eq 8 && ! -e split/rung-0/runs ]] && ok || bad "first --list: $(wc -l <list.jsonl) lines, or it trained"
+while [[ -s list.jsonl && $rounds -lt 5 ]]; do
+  rounds=$((rounds + 1))
+  sed -n 's/.*"command":"\(.*\)"}$/\1/p' list.jsonl >commands.txt
+  while read -r cmd; do
+    bash -c "$cmd -q" >/dev/null 2>"$work/err" || { bad "index run: $cmd"; cat "$work/err"; }
+  done <commands.txt
+  "$qpole" tune tiny.toml --out split --list >list.jsonl 2>"$work/err" || { bad "tune --list round $rounds"; cat "$work/err"; }
+done
+[[ $rounds -eq 3 ]] && ok || bad "--list took $rounds rounds, want 3 (two rungs, held-out)"
+same j1 split "--list and sweep --index"
 
 # Refusals: exit 2, a clear message.
 sed 's/^heldout_seeds = .*/heldout_seeds = [7, 1, 9]/' tiny.toml >overlap.toml

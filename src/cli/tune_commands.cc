@@ -33,12 +33,17 @@ TuneCommands::TuneCommands(CLI::App& app) {
   tune_->add_option("--out", out_, "tuning directory")->required();
   tune_->add_option("--jobs,-j", jobs_, "runs in parallel (default: all cores)")
       ->check(CLI::PositiveNumber);
+  tune_->add_flag("--list", list_,
+                  "train nothing: print one JSON line per run of the next study with "
+                  "unfinished runs (as sweep --list), each with the command that runs it");
   tune_->add_flag("--quiet,-q", quiet_, "no progress display");
   tune_->footer(
       "\nWrites DIR/best.toml (the preset, its header recording the space, budget, seeds,\n"
       "objective and held-out result), DIR/tune.json and DIR/report.html. Every trial run\n"
       "is a run directory of a study DIR/rung-K. Re-running the same command keeps\n"
-      "finished runs and redoes unfinished ones; the result does not depend on --jobs.");
+      "finished runs and redoes unfinished ones; the result does not depend on --jobs.\n"
+      "On a cluster with a shared directory: run the commands --list prints (e.g. as a\n"
+      "SLURM array), then --list again for the next rung, until it prints nothing.");
 }
 
 std::optional<int> TuneCommands::RunIfSelected() {
@@ -55,7 +60,18 @@ int TuneCommands::Tune() {
   std::signal(SIGINT, OnTuneSignal);
   std::signal(SIGTERM, OnTuneSignal);
   opt.keep_going = TuneKeepGoing;
+  opt.list = list_;
+  opt.program = tune_->get_parent()->get_name();
   const TuneResult r = RunTune(space, opt);
+  if (list_ && r.stopped && !r.listed.empty()) {
+    for (const std::string& line : r.listed) std::printf("%s\n", line.c_str());
+    return 0;
+  }
+  if (list_ && !r.stopped) {
+    std::fprintf(stderr, "every run has finished; %s written\n",
+                 (fs::path(out_) / "best.toml").c_str());
+    return 0;
+  }
   if (r.stopped) {
     std::fprintf(stderr, "interrupted: rerun the same command to continue\n");
     return 130;

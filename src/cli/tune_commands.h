@@ -1,6 +1,6 @@
 // The `qpole tune` subcommand (experiment/tune.h).
 //
-//   qpole tune SPACE.toml --out DIR [--jobs N] [--quiet]
+//   qpole tune SPACE.toml --out DIR [--jobs N] [--list] [--quiet]
 #ifndef QPOLE_CLI_TUNE_COMMANDS_H_
 #define QPOLE_CLI_TUNE_COMMANDS_H_
 
@@ -28,6 +28,7 @@ class TuneCommands {
   std::string space_;
   std::string out_;
   int jobs_ = 0;
+  bool list_ = false;
   bool quiet_ = false;
 };
 

@@ -556,6 +556,17 @@ StudyOutcome RunGeneratedStudy(const TuneSpace& space, const std::string& text,
     WriteFileAtomic(study_file, text);
   }
   const Study study = Study::Load(study_file);
+  StudyOutcome out;
+  if (opt.list) {
+    std::error_code ec;
+    for (const StudyRun& r : study.runs()) {
+      if (fs::exists(dir / "runs" / r.id / "summary.json", ec)) continue;
+      PrepareStudyDirectory(study, dir);
+      result.listed = ListRuns(study, dir, opt.program);
+      out.stopped = true;
+      return out;
+    }
+  }
   SweepOptions so;
   so.out_dir = dir;
   so.jobs = opt.jobs;
@@ -565,7 +576,6 @@ StudyOutcome RunGeneratedStudy(const TuneSpace& space, const std::string& text,
   result.runs_trained += sr.trained;
   result.runs_skipped += sr.skipped;
   for (const std::string& f : sr.failed) result.failed.push_back(dir.filename().string() + "/" + f);
-  StudyOutcome out;
   if (sr.stopped) {
     out.stopped = true;
     return out;

@@ -75,8 +75,11 @@
 // earlier rungs' results, so a resumed tuning writes the same bytes as an
 // uninterrupted one, with any --jobs. Each rung is also a plain study: its
 // runs can be spread over machines with `qpole sweep DIR/studies/rung-<k>.toml
-// --out DIR/rung-<k> --index I` (SLURM arrays, see sweep.h) before `qpole
-// tune` is rerun to promote; a shared directory is needed for that.
+// --out DIR/rung-<k> --index I` (SLURM arrays, see sweep.h): `qpole tune
+// --list` writes the next study that has unfinished runs and prints those
+// commands (TuneOptions::list); once they have run, the next --list promotes
+// and prints the next rung's. Halving is synchronous, so each rung waits for
+// the whole of the one before; a shared directory is needed.
 #ifndef QPOLE_EXPERIMENT_TUNE_H_
 #define QPOLE_EXPERIMENT_TUNE_H_
 
@@ -213,6 +216,13 @@ struct TuneOptions {
   int jobs = 0;                   // worker threads; 0: hardware_concurrency()
   bool progress = true;           // per-rung lines and sweep's progress display
   bool report = true;             // write report.html and figures/ (gnuplot)
+  // Train nothing: stop at the first study (rung, then held-out) with an
+  // unfinished run and return its runs as sweep's --list lines (ListRuns),
+  // each with the `qpole sweep ... --index I` command that runs only it,
+  // `program` naming the binary. Once every run has finished, the tuning is
+  // completed as without `list` (promotions, held-out summary, outputs).
+  bool list = false;
+  std::string program = "qpole";
   // Polled as RunSweep polls it; returning false stops the tuning (runs in
   // progress stay unfinished and are redone by the next call).
   bool (*keep_going)() = nullptr;
@@ -225,7 +235,10 @@ struct HeldoutResult {
 };
 
 struct TuneResult {
-  bool stopped = false;  // keep_going returned false; nothing below is set
+  // keep_going returned false, or options.list found an unfinished study;
+  // nothing below but `listed` and the run counts is set.
+  bool stopped = false;
+  std::vector<std::string> listed;  // options.list: that study's runs
   HalvingResult halving;
   std::string best_id;          // "t007"
   HeldoutResult best, base;     // on the held-out seeds, at the full budget
