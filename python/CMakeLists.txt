@@ -22,7 +22,7 @@ endif()
 
 set(QPOLE_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/qpole)
 pybind11_add_module(_qpole src/module.cc src/env_bindings.cc src/run_bindings.cc)
-target_link_libraries(_qpole PRIVATE qpole_study_report qpole_reproduce qpole_sweep qpole_run
+target_link_libraries(_qpole PRIVATE qpole_study_report qpole_reproduce qpole_tune qpole_sweep qpole_run
                       qpole_render qpole_env)
 set_target_properties(_qpole PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${QPOLE_PYTHON_PACKAGE_DIR})
 

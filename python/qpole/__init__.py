@@ -19,7 +19,7 @@ from ._qpole import Error, NumericalError
 from .env import CartPole, ENV_DEFAULTS
 from . import vector
 from .runs import Policy, Run, load, train
-from .studies import Study, aggregate, load_study, reproduce, sweep
+from .studies import Study, aggregate, load_study, reproduce, sweep, tune
 from ._tables import read_csv
 
 HAVE_GYMNASIUM = _compat.HAVE_GYMNASIUM
@@ -27,7 +27,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "CartPole", "ENV_DEFAULTS", "Error", "HAVE_GYMNASIUM", "NumericalError", "Policy", "Run",
-    "Study", "aggregate", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "vector",
+    "Study", "aggregate", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "tune", "vector",
 ]
 
 

@@ -1,5 +1,5 @@
 """Studies from Python: ``sweep`` (``qpole sweep``), ``aggregate``,
-``reproduce`` (``qpole reproduce``) and ``load_study``."""
+``reproduce`` (``qpole reproduce``), ``tune`` (``qpole tune``) and ``load_study``."""
 
 from __future__ import annotations
 
@@ -28,6 +28,16 @@ def sweep(
     (resumable; the same bytes for any ``jobs``); returns the ``Study``."""
     r = _qpole.sweep(os.fspath(study), "" if out is None else os.fspath(out), int(jobs), int(seeds), bool(quick), index, quiet, _forward_stderr())
     return Study(r["dir"])
+
+
+def tune(space: str | os.PathLike, out: str | os.PathLike, jobs: int = 0, *, quiet: bool = False) -> dict:
+    """``qpole tune SPACE --out OUT --jobs N``: random search with successive
+    halving, then the best and the base config on the held-out seeds
+    (resumable; the same bytes for any ``jobs``). Returns ``OUT/tune.json``
+    as a dict (trials, rungs, best, held-out results); the preset is
+    ``OUT/best.toml``."""
+    r = _qpole.tune(os.fspath(space), os.fspath(out), int(jobs), bool(quiet), _forward_stderr())
+    return json.loads((Path(r["dir"]) / "tune.json").read_text())
 
 
 def aggregate(study_dir: str | os.PathLike) -> dict:

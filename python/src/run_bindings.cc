@@ -15,6 +15,7 @@
 #include "experiment/run.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
+#include "experiment/tune.h"
 #include "render/animation.h"
 #include "render/recording.h"
 #include "report/study_report.h"
@@ -258,6 +259,30 @@ void BindRuns(py::module_& m) {
       },
       py::arg("study"), py::arg("out"), py::arg("jobs"), py::arg("seeds"), py::arg("quick"),
       py::arg("index"), py::arg("quiet"), py::arg("forward_stderr"));
+  m.def(
+      "tune",
+      [](const std::string& space_file, const std::string& out, int jobs, bool quiet,
+         bool forward_stderr) {
+        const TuneSpace space = TuneSpace::Load(space_file);
+        TuneOptions opt;
+        opt.out_dir = out;
+        opt.jobs = jobs;
+        opt.progress = !quiet;
+        opt.keep_going = InterruptKeepGoing;
+        TuneResult r;
+        RunInterruptible([&] { r = RunTune(space, opt); }, forward_stderr);
+        py::dict d;
+        d["dir"] = out;
+        d["stopped"] = r.stopped;
+        d["best"] = r.best_id;
+        d["runs_trained"] = r.runs_trained;
+        d["runs_skipped"] = r.runs_skipped;
+        d["failed"] = r.failed;
+        d["wall_seconds"] = r.wall_seconds;
+        return d;
+      },
+      py::arg("space"), py::arg("out"), py::arg("jobs"), py::arg("quiet"),
+      py::arg("forward_stderr"));
   m.def("aggregate", [](const fs::path& dir) {
     AggregateResult r;
     {
