@@ -1,0 +1,73 @@
+"""Optuna as the sampler over qpole.train, for users who tune as rl-zoo does.
+
+Each Optuna trial trains the DQN preset with the sampled keys on every tuning
+seed (qpole.train, one ordinary run directory per seed) and returns the mean
+greedy return of the final networks (summary.json's eval_final.mean; the
+kept network's eval.mean where no other was kept). Optuna's TPE sampler is
+seeded, and qpole runs are deterministic, so the same arguments find the
+same trials. `qpole tune` (README, "Tuning: qpole tune") does random search
+with successive halving instead, with held-out seeds and a preset as output.
+
+  python3 python/examples/optuna_dqn.py --trials 32 --steps 50000 --out runs/optuna-dqn
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import optuna
+
+import qpole
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def final_return(run: qpole.Run) -> float:
+    s = run.summary
+    return float((s.get("eval_final") or s["eval"])["mean"])
+
+
+def objective(trial: optuna.Trial, args: argparse.Namespace) -> float:
+    sets = {
+        "dqn.learning_rate": trial.suggest_float("dqn.learning_rate", 1e-4, 3e-3, log=True),
+        "dqn.batch_size": trial.suggest_categorical("dqn.batch_size", [32, 64, 128]),
+        "dqn.target_update_interval": trial.suggest_categorical("dqn.target_update_interval",
+                                                                [100, 250, 500, 1000]),
+        "dqn.exploration_fraction": trial.suggest_float("dqn.exploration_fraction", 0.05, 0.3),
+        "dqn.total_steps": args.steps,
+        "dqn.stop_at_eval_return": 0.0,
+        "output.figures": False,
+    }
+    for assignment in args.set:
+        key, value = assignment.split("=", 1)
+        sets[key] = value
+    scores = []
+    for seed in args.seeds:
+        out = Path(args.out) / f"trial{trial.number:03d}-seed{seed}"
+        scores.append(final_return(qpole.train(args.config, set=sets, seed=seed, out=out, quiet=True)))
+    return sum(scores) / len(scores)
+
+
+def main(argv: list[str] | None = None) -> dict:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--config", default=str(ROOT / "configs" / "tuned" / "dqn.toml"))
+    p.add_argument("--trials", type=int, default=32)
+    p.add_argument("--steps", type=int, default=50000, help="dqn.total_steps of every run")
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2], help="tuning seeds")
+    p.add_argument("--set", action="append", default=[], help="extra key=value for every run")
+    p.add_argument("--sampler-seed", type=int, default=0)
+    p.add_argument("--out", required=True, help="directory for the trials' run directories")
+    args = p.parse_args(argv)
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    study = optuna.create_study(direction="maximize",
+                                sampler=optuna.samplers.TPESampler(seed=args.sampler_seed))
+    study.optimize(lambda t: objective(t, args), n_trials=args.trials)
+    best = {"value": study.best_value, "params": study.best_params, "trial": study.best_trial.number}
+    print(json.dumps(best, sort_keys=True))
+    return best
+
+
+if __name__ == "__main__":
+    main()
