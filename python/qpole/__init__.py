@@ -20,7 +20,7 @@ from ._compat import ResetNeeded
 from .env import CartPole, ENV_DEFAULTS
 from . import vector
 from .runs import Policy, Run, load, train
-from .studies import Study, aggregate, load_study, reproduce, sweep
+from .studies import Study, aggregate, load_study, reproduce, sweep, tune
 from ._tables import read_csv
 from ._data import configs_dir
 
@@ -34,7 +34,8 @@ NumericalError.__doc__ = """A run stopped on a numerical fault (a NaN or infinit
 
 __all__ = [
     "CartPole", "ENV_DEFAULTS", "Error", "HAVE_GYMNASIUM", "NumericalError", "Policy", "ResetNeeded", "Run",
-    "Study", "aggregate", "configs_dir", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "vector",
+    "Study", "aggregate", "configs_dir", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "tune",
+    "vector",
 ]
 
 
