@@ -12,6 +12,7 @@ from .studies import (
     load_study as load_study,
     reproduce as reproduce,
     sweep as sweep,
+    tune as tune,
 )
 
 # step() before reset() (defined in qpole._compat). With gymnasium importable
@@ -23,5 +24,6 @@ HAVE_GYMNASIUM: bool
 __version__: str
 __all__ = [
     "CartPole", "ENV_DEFAULTS", "Error", "HAVE_GYMNASIUM", "NumericalError", "Policy", "ResetNeeded", "Run",
-    "Study", "aggregate", "configs_dir", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "vector",
+    "Study", "aggregate", "configs_dir", "load", "load_study", "read_csv", "reproduce", "sweep", "train", "tune",
+    "vector",
 ]
