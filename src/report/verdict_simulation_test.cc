@@ -12,13 +12,14 @@
 namespace qpole {
 namespace {
 
-// 300 studies, looks at 10, 20, 40, 80, 2,000 resamples, and a margin of
-// 0.15 on P so that equivalence is within reach of 80 seeds.
+// 200 studies, looks at 10, 20, 40, 80, 1,000 resamples (small enough for
+// the sanitizer suite), and a margin of 0.15 on P so that equivalence is
+// within reach of 80 seeds.
 SimulationOptions Small() {
   SimulationOptions o;
-  o.studies = 300;
+  o.studies = 200;
   o.max_seeds = 80;
-  o.resamples = 2000;
+  o.resamples = 1000;
   o.threads = 2;
   o.margin = 0.15;
   return o;
