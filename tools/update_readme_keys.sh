@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Rewrites the config-key reference in README.md from `qpole keys`.
+# Rewrites the config-key reference in docs/config-keys.md from `qpole keys`.
 # Usage: tools/update_readme_keys.sh [QPOLE_BINARY]
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 qpole="${1:-$root/build/src/cli/qpole}"
 keys="$("$qpole" keys)"
-python3 - "$root/README.md" "$keys" <<'PY'
+python3 - "$root/docs/config-keys.md" "$keys" <<'PY'
 import sys
 path, keys = sys.argv[1], sys.argv[2]
 text = open(path).read()
