@@ -1,5 +1,5 @@
 # Each NAME_bench.cc is one Google Benchmark program. Benchmarks are not tests:
-# run them by hand (see README, "Performance").
+# run them by hand (see docs/performance.md).
 find_package(benchmark REQUIRED)
 file(GLOB QPOLE_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cc)
 foreach(src ${QPOLE_BENCHES})

@@ -1,8 +1,9 @@
 // The CPU's peak rate of fused multiply-adds on 8-lane (AVX2) and 16-lane
 // (AVX-512) float vectors: 12 independent accumulator chains (enough to
 // cover the FMA latency; 12 ymm accumulators and 2 operands fit AVX2's 16
-// registers), no memory operands. The GEMM kernels' speeds in the README
-// are compared with these peaks: a kernel cannot beat its width's peak.
+// registers), no memory operands. The GEMM kernels' speeds in
+// docs/performance.md are compared with these peaks: a kernel cannot beat its
+// width's peak.
 // x86-64 only.
 #include <benchmark/benchmark.h>
 

@@ -1,8 +1,8 @@
 // The verdict rules' error rates by simulation (report/verdict_simulation.h):
 // for each standard case, the rates of each verdict over --studies simulated
 // studies with seeds chosen by the data, and the mean seeds per point used.
-// Prints a Markdown table (the README's). Not a test: the test suite runs the
-// same code at a small size (verdict_simulation_test.cc).
+// Prints a Markdown table (docs/statistics.md's). Not a test: the test suite
+// runs the same code at a small size (verdict_simulation_test.cc).
 //
 //   build/bench/verdict_sim [--studies 1000] [--first 10] [--max-seeds 320]
 //                           [--resamples 10000] [--threads 2] [--seed 1]

@@ -31,8 +31,8 @@ if(QPOLE_BUILD_TESTS)
   set_tests_properties(checksums_test PROPERTIES TIMEOUT 600)
 endif()
 
-# The README's SLURM job-array and GNU parallel recipes, for real (skipped,
-# with the reason, where the daemons cannot run).
+# The SLURM job-array and GNU parallel recipes of docs/statistics.md, for
+# real (skipped, with the reason, where the daemons cannot run).
 if(QPOLE_BUILD_TESTS)
   foreach(mode slurm parallel)
     add_test(NAME cluster_${mode}_test

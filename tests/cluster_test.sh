@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# The README's "Beyond one machine" recipes, run for real.
+# The "Beyond one machine" recipes of docs/statistics.md, run for real.
 #   slurm:    starts a single-node SLURM cluster on this machine (Debian's
 #             slurm-wlm and munge; its own config, state, ports and munge
 #             socket in a temporary directory, so nothing system-wide is
-#             touched), submits a study as a job array exactly as the README
-#             writes it (--list to count, --index $SLURM_ARRAY_TASK_ID per
-#             task), aggregates, and compares summary.json, summary.csv and
-#             every curve byte for byte with a local `qpole sweep`.
-#   parallel: the same with GNU parallel (the README's line, -j 2).
+#             touched), submits a study as a job array exactly as
+#             docs/statistics.md writes it (--list to count, --index
+#             $SLURM_ARRAY_TASK_ID per task), aggregates, and compares
+#             summary.json, summary.csv and every curve byte for byte with a
+#             local `qpole sweep`.
+#   parallel: the same with GNU parallel (docs/statistics.md's line, -j 2).
 # Exits 77 (CTest: skipped), with the reason, when the mode cannot run here:
 # not root, a package missing, or slurmctld/slurmd not starting.
 # Usage: cluster_test.sh slurm|parallel QPOLE_BINARY SOURCE_DIR
@@ -69,7 +70,7 @@ n=$("$q" sweep study.toml --out shared --list | wc -l)
 case "$mode" in
   parallel)
     command -v parallel >/dev/null || skip "GNU parallel is not installed (scripts/deps.sh installs it)"
-    # The README's line.
+    # docs/statistics.md's line.
     seq 0 $((n-1)) | parallel -j 2 "$q" sweep study.toml --out shared --index {} -q \
       >out 2>&1 || { cat out; bad "parallel exited non-zero"; }
     ;;
@@ -130,7 +131,7 @@ EOF
       sleep 1
     done
     [[ $up -eq 1 ]] || skip "the node never became idle: $(sinfo 2>&1 | tail -n 1); slurmd.log: $(tail -n 3 slurmd.log)"
-    # The README's line (with each task's output kept here).
+    # docs/statistics.md's line (with each task's output kept here).
     jid=$(sbatch --parsable --array=0-$((n-1)) --output="$work/task-%a.out" \
       --wrap "$q sweep study.toml --out shared --index \$SLURM_ARRAY_TASK_ID -q") ||
       { bad "sbatch failed"; exit 1; }

@@ -5,7 +5,7 @@ seed (qpole.train, one ordinary run directory per seed) and returns the mean
 greedy return of the final networks (summary.json's eval_final.mean; the
 kept network's eval.mean where no other was kept). Optuna's TPE sampler is
 seeded, and qpole runs are deterministic, so the same arguments find the
-same trials. `qpole tune` (README, "Tuning: qpole tune") does random search
+same trials. `qpole tune` (docs/tuning.md) does random search
 with successive halving instead, with held-out seeds and a preset as output.
 
   python3 python/examples/optuna_dqn.py --trials 32 --steps 50000 --out runs/optuna-dqn

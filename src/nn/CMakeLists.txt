@@ -13,7 +13,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
   target_compile_definitions(qpole_nn PRIVATE QPOLE_NN_X86_KERNELS=1)
 endif()
 # Measurement only: every kernel multiplies and adds separately instead of
-# fusing (the design choice of dense_kernel.h, measured in the README).
+# fusing (the design choice of dense_kernel.h, measured in docs/performance.md).
 option(QPOLE_NN_UNFUSED "NN kernels: separate multiply and add (benchmark comparison only)" OFF)
 if(QPOLE_NN_UNFUSED)
   target_compile_definitions(qpole_nn PRIVATE QPOLE_NN_UNFUSED=1)

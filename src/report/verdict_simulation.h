@@ -57,8 +57,8 @@ struct SimulationResult {
   double StandardError(size_t count) const;
 };
 
-// The cases of the README's table: better and best over 5 points, at no
-// effect, at the equivalence margin (A = 0.56, Vargha and Delaney's small
+// The cases of docs/statistics.md's table: better and best over 5 points, at
+// no effect, at the equivalence margin (A = 0.56, Vargha and Delaney's small
 // effect), and at medium (0.64) and large (0.71) effects.
 std::vector<SimulationCase> StandardSimulationCases();
 

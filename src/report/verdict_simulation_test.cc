@@ -1,8 +1,8 @@
-// The verdict rules' error rates at a small size (the README's table comes
-// from build/bench/verdict_sim at full size): under no effect the rule seldom
-// says "holds", at the equivalence margin it seldom says "no meaningful
-// difference", at a large effect it mostly holds; the same for "best" over
-// 5 points; and the simulation is deterministic whatever the thread count.
+// The verdict rules' error rates at a small size (docs/statistics.md's table
+// comes from build/bench/verdict_sim at full size): under no effect the rule
+// seldom says "holds", at the equivalence margin it seldom says "no meaningful
+// difference", at a large effect it mostly holds; the same for "best" over 5
+// points; and the simulation is deterministic whatever the thread count.
 #include "report/verdict_simulation.h"
 
 #include <gtest/gtest.h>
