@@ -3,7 +3,8 @@
 # (docs/config-keys.md, between the keys markers) is exactly what
 # `qpole keys` prints, every file path they name as a config exists, and
 # every relative link in them reaches a local file (and, with a #anchor into
-# a Markdown file, one of its headings).
+# a Markdown file, one of its headings), and every qpole command they show
+# uses a subcommand and options that this qpole has.
 # Usage: readme_test.sh QPOLE_BINARY SOURCE_DIR
 set -u
 qpole="$1"
@@ -74,5 +75,43 @@ for page in "${pages[@]}"; do
 done
 check_done "relative links" "$before"
 
-if [[ $fail -eq 0 ]]; then echo "readme: $passed passed, 0 failed"; else echo "readme: $passed passed, $((3 - passed)) failed"; fi
+# 4. Every qpole command they show names a subcommand of this qpole, and
+# every option on it is one that subcommand takes (`qpole SUB --help`):
+# `$q SUB ...` and `qpole SUB ...` in sh code blocks, and
+# `build/src/cli/qpole SUB ...` anywhere (the measurement tables).
+commands() {  # the qpole command lines of a Markdown file, from SUB on
+  {
+    awk '/^```/ { if (!fence) { fence = 1; sh = ($0 ~ /^```(sh|bash)$/) } else fence = 0; next }
+         fence && sh' "$1" |
+      grep -oE '(\$q|(^|[ /(])qpole) [a-z][a-z-]*[^|;"#&)`]*' | sed -E 's/^(\$q|[ /(]?qpole) //'
+    grep -oE 'build/src/cli/qpole [a-z][a-z-]*[^|;"#&)`]*' "$1" | sed 's|^build/src/cli/qpole ||'
+  } | sed 's/[[:space:]]*$//'
+}
+subs="$("$qpole" --help | awk '/^Subcommands:/ { on = 1; next } on && /^  [a-z]/ { print $1 } on && /^$/ { exit }')"
+before=$fail
+n_commands=0
+for page in "${pages[@]}"; do
+  while IFS= read -r line; do
+    [[ -z "$line" ]] && continue
+    n_commands=$((n_commands + 1))
+    sub="${line%% *}"
+    if ! grep -qxF -- "$sub" <<<"$subs"; then
+      echo "FAIL: ${page#"$src"/} shows 'qpole $line': no subcommand $sub"
+      fail=$((fail + 1))
+      continue
+    fi
+    help="$("$qpole" "$sub" --help)"
+    for opt in $(grep -oE '(^|[[:space:]])--?[a-z][a-z-]*' <<<"$line" | tr -d ' \t'); do
+      grep -qE -- "(^|[ ,])$opt([ ,=]|\$)" <<<"$help" ||
+        { echo "FAIL: ${page#"$src"/} shows 'qpole $line': $sub takes no $opt"; fail=$((fail + 1)); }
+    done
+  done < <(commands "$page")
+done
+if [[ $n_commands -lt 20 ]]; then
+  echo "FAIL: only $n_commands qpole commands found in README.md and docs/*.md (the extraction broke?)"
+  fail=$((fail + 1))
+fi
+check_done "qpole commands" "$before"
+
+if [[ $fail -eq 0 ]]; then echo "readme: $passed passed, 0 failed"; else echo "readme: $passed passed, $((4 - passed)) failed"; fi
 [[ $fail -eq 0 ]]
