@@ -21,7 +21,10 @@ if(QPOLE_BUILD_TESTS)
   add_test(NAME report_test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR}
                    ${CMAKE_BINARY_DIR}/test-artifacts)
-  set_tests_properties(report_test PROPERTIES TIMEOUT 300)
+  # 42 s in a Release build; the instrumented qpole of the sanitizer stage
+  # (a quick reproduction of 16 studies, then Chromium) went past 300 s on
+  # the loaded 2-core machine.
+  set_tests_properties(report_test PROPERTIES TIMEOUT 900)
 endif()
 if(QPOLE_BUILD_TESTS)
   # Issue 10: every NN kernel this CPU runs writes the same bytes, and they
