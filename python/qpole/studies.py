@@ -24,16 +24,28 @@ def sweep(
     quick: bool = False,
     index: int | None = None,
     quiet: bool = False,
+    decide: bool = False,
+    max_seeds: int = 0,
+    claims: str | os.PathLike | None = None,
 ) -> "Study":
     """Runs a study file as ``qpole sweep STUDY --out OUT --jobs N`` does
-    (resumable; the same bytes for any ``jobs``); returns the ``Study``."""
+    (resumable; the same bytes for any ``jobs``); returns the ``Study``.
+
+    ``decide=True`` is ``--decide``: seeds chosen by the data. The study runs
+    at ``seeds`` (default 10) per point, then doubles them at planned looks
+    while one of its claims (``claims``, default configs/claims.toml) is
+    undecided, up to ``max_seeds`` (default 320), and writes the study's
+    report.html and findings.json."""
     study = _args.path("study", study)
     out = _args.path("out", out, allow_none=True)
     jobs = _args.integer("jobs", jobs, minimum=0, maximum=_args.INT32_MAX)
     seeds = _args.integer("seeds", seeds, minimum=0, maximum=_args.INT64_MAX)
     index = _args.integer("index", index, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
+    max_seeds = _args.integer("max_seeds", max_seeds, minimum=0, maximum=_args.INT64_MAX)
+    claims = _args.path("claims", claims, allow_none=True)
     r = _qpole.sweep(study, "" if out is None else out, jobs, seeds, _args.boolean("quick", quick), index,
-                     _args.boolean("quiet", quiet), _forward_stderr())
+                     _args.boolean("quiet", quiet), _forward_stderr(), _args.boolean("decide", decide),
+                     max_seeds, "" if claims is None else claims)
     return Study(r["dir"])
 
 
@@ -62,23 +74,38 @@ def reproduce(
     studies: str | os.PathLike | None = None,
     report: bool = True,
     quiet: bool = False,
+    decide: bool = False,
+    max_seeds: int = 0,
+    claims: str | os.PathLike | None = None,
 ) -> dict:
     """``qpole reproduce``: every study of configs/studies/ into ``out`` and,
-    unless ``report=False``, report.html. Returns what ran (dict)."""
+    unless ``report=False``, report.html. Returns what ran (dict).
+
+    ``decide=True`` is ``--decide``: each study starts at ``seeds`` (default
+    10) per point and doubles them at planned looks while one of its claims
+    (``claims``, default configs/claims.toml) is undecided, up to
+    ``max_seeds`` (default 320)."""
     out = _args.path("out", out, allow_none=True)
     seeds = _args.integer("seeds", seeds, minimum=0, maximum=_args.INT64_MAX)
     jobs = _args.integer("jobs", jobs, minimum=0, maximum=_args.INT32_MAX)
     studies = _args.path("studies", studies, allow_none=True)
     quick, report, quiet = (_args.boolean("quick", quick), _args.boolean("report", report),
                             _args.boolean("quiet", quiet))
+    decide = _args.boolean("decide", decide)
+    max_seeds = _args.integer("max_seeds", max_seeds, minimum=0, maximum=_args.INT64_MAX)
+    claims = _args.path("claims", claims, allow_none=True)
     if only is not None and (not isinstance(only, (list, tuple)) or not all(isinstance(x, str) for x in only)):
         raise _qpole.Error(f"only = {only!r}, must be None or a list of study names")
     command = "qpole.reproduce(" + ", ".join(
-        f"{k}={v!r}" for k, v in dict(out=out, seeds=seeds, jobs=jobs, quick=quick, only=only).items() if v
+        f"{k}={v!r}"
+        for k, v in dict(out=out, seeds=seeds, jobs=jobs, quick=quick, only=only, decide=decide,
+                         max_seeds=max_seeds, claims=claims).items()
+        if v
     ) + ")"
     return _qpole.reproduce(
         "" if out is None else out, seeds, jobs, quick, list(only or []),
         "" if studies is None else studies, report, quiet, _forward_stderr(), command,
+        decide, max_seeds, "" if claims is None else claims,
     )
 
 

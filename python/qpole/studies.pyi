@@ -19,6 +19,9 @@ def sweep(
     quick: bool = ...,
     index: int | None = ...,
     quiet: bool = ...,
+    decide: bool = ...,
+    max_seeds: int = ...,
+    claims: _Path | None = ...,
 ) -> Study: ...
 def tune(space: _Path, out: _Path, jobs: int = ..., *, quiet: bool = ...) -> dict[str, Any]: ...
 def aggregate(study_dir: _Path) -> dict[str, Any]: ...
@@ -32,6 +35,9 @@ def reproduce(
     studies: _Path | None = ...,
     report: bool = ...,
     quiet: bool = ...,
+    decide: bool = ...,
+    max_seeds: int = ...,
+    claims: _Path | None = ...,
 ) -> dict[str, Any]: ...
 def load_study(study_dir: _Path) -> Study: ...
 

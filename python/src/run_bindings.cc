@@ -19,6 +19,7 @@
 #include "experiment/tune.h"
 #include "render/animation.h"
 #include "render/recording.h"
+#include "report/decide.h"
 #include "report/study_report.h"
 
 namespace qpole::python {
@@ -258,10 +259,20 @@ void BindRuns(py::module_& m) {
   m.def(
       "sweep",
       [](const std::string& study_file, const std::string& out, int jobs, int64_t seeds,
-         bool quick, std::optional<size_t> index, bool quiet, bool forward_stderr) {
+         bool quick, std::optional<size_t> index, bool quiet, bool forward_stderr, bool decide,
+         int64_t max_seeds, const std::string& claims) {
+        // As cli/sweep_commands.cc: the same checks, the same files.
+        if (!decide && (max_seeds > 0 || !claims.empty())) {
+          throw Error(std::string(max_seeds > 0 ? "max_seeds" : "claims") +
+                      " is given without decide=True");
+        }
+        if (decide && index) {
+          throw Error("decide=True chooses its runs look by look; it cannot be combined with "
+                      "index (run a fixed number of seeds with seeds= for that)");
+        }
         StudyOptions so;
         so.quick = quick;
-        so.seeds = seeds;
+        so.seeds = decide ? 0 : seeds;
         Study study = Study::Load(study_file, so);
         SweepOptions opt;
         opt.out_dir = out.empty() ? DefaultStudyDir(study) : fs::path(out);
@@ -270,14 +281,38 @@ void BindRuns(py::module_& m) {
         opt.progress = !quiet;
         opt.keep_going = InterruptKeepGoing;
         SweepResult r;
-        RunInterruptible([&] { r = RunSweep(study, opt); }, forward_stderr);
+        py::dict d;
+        if (decide) {
+          ReportOptions ro = ProjectReportOptions("", claims);
+          StudyOptions look_options;
+          look_options.quick = quick;
+          LooksResult lr;
+          RunInterruptible(
+              [&] {
+                lr = DecideSweep(study, look_options, opt, seeds > 0 ? static_cast<size_t>(seeds) : 10,
+                                 max_seeds > 0 ? static_cast<size_t>(max_seeds) : kDefaultMaxSeeds,
+                                 ro.claims);
+                if (!lr.sweep.stopped) {
+                  ro.progress = !quiet;
+                  WriteReport(opt.out_dir, ro);
+                }
+              },
+              forward_stderr);
+          r = lr.sweep;
+          d = SweepResultDict(r);
+          d["seeds"] = lr.seeds;
+          d["looks_run"] = lr.looks_run;
+        } else {
+          RunInterruptible([&] { r = RunSweep(study, opt); }, forward_stderr);
+          d = SweepResultDict(r);
+        }
         ThrowIfFailed(r.failed);
-        py::dict d = SweepResultDict(r);
         d["dir"] = opt.out_dir.string();
         return d;
       },
       py::arg("study"), py::arg("out"), py::arg("jobs"), py::arg("seeds"), py::arg("quick"),
-      py::arg("index"), py::arg("quiet"), py::arg("forward_stderr"));
+      py::arg("index"), py::arg("quiet"), py::arg("forward_stderr"), py::arg("decide"),
+      py::arg("max_seeds"), py::arg("claims"));
   m.def(
       "tune",
       [](const std::string& space_file, const std::string& out, int jobs, bool quiet,
@@ -318,17 +353,25 @@ void BindRuns(py::module_& m) {
       "reproduce",
       [](const std::string& out, int64_t seeds, int jobs, bool quick,
          const std::vector<std::string>& only, const std::string& studies, bool report,
-         bool quiet, bool forward_stderr, const std::string& command) {
+         bool quiet, bool forward_stderr, const std::string& command, bool decide,
+         int64_t max_seeds, const std::string& claims) {
         ReproduceOptions o = DefaultReproduceOptions(out, studies, quick, seeds);
         o.jobs = jobs;
         o.only = only;
         o.progress = !quiet;
         o.command = command;
         o.keep_going = InterruptKeepGoing;
-        ReportOptions ro;
-        if (report) {
-          ro = ProjectReportOptions("", "");
-          ro.progress = !quiet;
+        // As cli/report_commands.cc Reproduce(): the claims resolve before any run.
+        ReportOptions ro = ProjectReportOptions("", claims);
+        ro.progress = !quiet;
+        if (max_seeds > 0 && !decide) throw Error("max_seeds is given without decide=True");
+        if (decide) {
+          if (seeds <= 0) o.seeds = 10;
+          const LookPlan plan =
+              DecidePlan(static_cast<size_t>(o.seeds),
+                         max_seeds > 0 ? static_cast<size_t>(max_seeds) : kDefaultMaxSeeds);
+          o.looks = plan.seeds;
+          o.undecided = UndecidedCheck(LoadClaims(ro.claims), plan);
         }
         ReproduceResult r;
         std::string html;
@@ -356,7 +399,7 @@ void BindRuns(py::module_& m) {
       },
       py::arg("out"), py::arg("seeds"), py::arg("jobs"), py::arg("quick"), py::arg("only"),
       py::arg("studies"), py::arg("report"), py::arg("quiet"), py::arg("forward_stderr"),
-      py::arg("command"));
+      py::arg("command"), py::arg("decide"), py::arg("max_seeds"), py::arg("claims"));
 }
 
 }  // namespace qpole::python

@@ -124,20 +124,12 @@ int SweepCommands::Sweep() {
 }
 
 int SweepCommands::Decide(const Study& study, const SweepOptions& opt) {
-  const size_t first = seeds_ > 0 ? static_cast<size_t>(seeds_) : 10;
-  const LookPlan plan = DecidePlan(
-      first, max_seeds_ > 0 ? static_cast<size_t>(max_seeds_) : kDefaultMaxSeeds);
   ReportOptions ro = ProjectReportOptions("", claims_);
-  std::vector<Claim> claims = LoadClaims(ro.claims);
-  std::erase_if(claims, [&](const Claim& c) { return c.study != study.name(); });
-  if (claims.empty()) {
-    throw Error("no claim in '" + ro.claims.string() + "' is about study '" + study.name() +
-                "', so there is nothing to decide; give --claims FILE or run without --decide");
-  }
   StudyOptions so;
   so.quick = quick_;
-  const LooksResult r =
-      RunSweepLooks(study.file(), so, opt, plan.seeds, UndecidedCheck(claims, plan));
+  const LooksResult r = DecideSweep(study, so, opt, seeds_ > 0 ? static_cast<size_t>(seeds_) : 10,
+                                    max_seeds_ > 0 ? static_cast<size_t>(max_seeds_) : kDefaultMaxSeeds,
+                                    ro.claims);
   if (r.sweep.stopped) {
     std::fprintf(stderr, "interrupted at look %zu (%zu seeds per point); rerun the same command "
                  "to continue\n", r.looks_run, r.seeds);

@@ -87,4 +87,18 @@ std::function<bool(const fs::path&)> UndecidedCheck(std::vector<Claim> claims, L
   };
 }
 
+LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
+                        const SweepOptions& options, size_t first, size_t max_seeds,
+                        const fs::path& claims_file) {
+  const LookPlan plan = DecidePlan(first, max_seeds);
+  std::vector<Claim> claims = LoadClaims(claims_file);
+  std::erase_if(claims, [&](const Claim& c) { return c.study != study.name(); });
+  if (claims.empty()) {
+    throw Error("no claim in '" + claims_file.string() + "' is about study '" + study.name() +
+                "', so there is nothing to decide; give --claims FILE or run without --decide");
+  }
+  return RunSweepLooks(study.file(), study_options, options, plan.seeds,
+                       UndecidedCheck(std::move(claims), plan));
+}
+
 }  // namespace qpole

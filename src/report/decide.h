@@ -17,6 +17,8 @@
 #include <optional>
 #include <vector>
 
+#include "experiment/study.h"
+#include "experiment/sweep.h"
 #include "report/findings.h"
 
 namespace qpole {
@@ -45,6 +47,16 @@ void WriteDecidePlan(const std::filesystem::path& study_dir, const LookPlan& pla
 // first look.
 std::function<bool(const std::filesystem::path&)> UndecidedCheck(std::vector<Claim> claims,
                                                                  LookPlan plan);
+
+// `qpole sweep --decide` (and Python's qpole.sweep(decide=True)): runs
+// `study` look by look (RunSweepLooks with `study_options`, which must match
+// the ones it was loaded with) under DecidePlan(first, max_seeds), adding
+// seeds while one of the claims of `claims_file` about it is undecided.
+// Throws Error as DecidePlan and LoadClaims do, and naming the file and the
+// study when no claim there is about it (nothing to decide).
+LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
+                        const SweepOptions& options, size_t first, size_t max_seeds,
+                        const std::filesystem::path& claims_file);
 
 }  // namespace qpole
 
