@@ -4,29 +4,7 @@
 # message naming the key and value, nothing left behind).
 # Usage: cli_test.sh QPOLE_BINARY SOURCE_DIR
 set -u
-qpole="$1"
-src="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-pass=0
-fail=0
-
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-
-# expect_error NAME PATTERN CMD...: exit 2, stderr matches PATTERN.
-expect_error() {
-  local name="$1" pattern="$2"
-  shift 2
-  "$@" >"$work/out" 2>"$work/err"
-  local rc=$?
-  if [[ $rc -ne 2 ]]; then bad "$name: exit $rc, want 2"; cat "$work/err"; return; fi
-  if ! grep -qE -- "$pattern" "$work/err"; then
-    bad "$name: stderr lacks /$pattern/:"; cat "$work/err"; return
-  fi
-  ok
-}
+source "$(dirname "$0")/lib.sh" "$@"
 
 cfg="$src/configs/seed/tabular.toml"
 short=(--set tabular.episodes=300 --set eval.episodes=5 -q)
@@ -206,5 +184,4 @@ done
 grep -q "tabular.alpha (number, default 0.1, in (0, 1\])" "$work/keys" && ok || { bad "keys lacks tabular.alpha"; head -20 "$work/keys"; }
 grep -q "dqn.total_steps (integer, default 0, >= 0, may change on --resume)" "$work/keys" && ok || bad "keys does not mark resume-safe keys"
 
-echo "cli: $pass passed, $fail failed"
-[[ $fail -eq 0 ]]
+finish cli

@@ -7,24 +7,7 @@
 # 2 with a clear message.
 # Usage: decide_test.sh QPOLE_BINARY SOURCE_DIR
 set -u
-qpole="$1"
-src="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-
-expect_error() {
-  local name="$1" pattern="$2"
-  shift 2
-  "$@" >"$work/out" 2>"$work/err"
-  local rc=$?
-  if [[ $rc -ne 2 ]]; then bad "$name: exit $rc, want 2"; cat "$work/err"; return; fi
-  grep -qE -- "$pattern" "$work/err" && ok || { bad "$name: stderr lacks /$pattern/:"; cat "$work/err"; }
-}
+source "$(dirname "$0")/lib.sh" "$@"
 
 # A field of findings.json's claim ID: json_field DIR ID FIELD.
 json_field() {
@@ -140,5 +123,4 @@ expect_error "no claim" "no claim in 'slow_only.toml' is about study 'fast'" \
   "$qpole" sweep studies/fast.toml --out bad --decide --claims slow_only.toml
 [[ ! -e bad ]] && ok || bad "a refused command left 'bad' behind"
 
-echo "decide_test.sh: $pass passed, $fail failed"
-[[ $fail -eq 0 ]]
+finish decide_test.sh

@@ -6,29 +6,7 @@
 # of bad input exits 2 with a clear message and leaves what is there intact.
 # Usage: sweep_test.sh QPOLE_BINARY SOURCE_DIR
 set -u
-qpole="$1"
-src="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-pass=0
-fail=0
-
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-
-# expect_error NAME PATTERN CMD...: exit 2, stderr matches PATTERN.
-expect_error() {
-  local name="$1" pattern="$2"
-  shift 2
-  "$@" >"$work/out" 2>"$work/err"
-  local rc=$?
-  if [[ $rc -ne 2 ]]; then bad "$name: exit $rc, want 2"; cat "$work/err"; return; fi
-  if ! grep -qE -- "$pattern" "$work/err"; then
-    bad "$name: stderr lacks /$pattern/:"; cat "$work/err"; return
-  fi
-  ok
-}
+source "$(dirname "$0")/lib.sh" "$@"
 
 # same_summaries A B: summary.json, summary.csv and every curve identical.
 same_summaries() {
@@ -150,5 +128,4 @@ expect_error "not a study dir" "not empty and holds no study.json" "$qpole" swee
 [[ $(ls notastudy) == notes.txt ]] && ok || bad "notastudy was touched"
 expect_error "aggregate non-study" "not a study directory" "$qpole" aggregate notastudy
 
-echo "sweep_test.sh: $pass passed, $fail failed"
-[[ $fail -eq 0 ]]
+finish sweep_test.sh

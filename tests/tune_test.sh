@@ -8,28 +8,7 @@
 # with exit 2 and a clear message.
 # Usage: tune_test.sh QPOLE_BINARY SOURCE_DIR
 set -u
-qpole="$1"
-src="$2"
-work="$(mktemp -d)"
-trap 'rm -rf "$work"' EXIT
-cd "$work"
-pass=0
-fail=0
-ok() { pass=$((pass + 1)); }
-bad() { fail=$((fail + 1)); echo "FAIL: $*"; }
-
-# expect_error NAME PATTERN CMD...: exit 2, stderr matches PATTERN.
-expect_error() {
-  local name="$1" pattern="$2"
-  shift 2
-  "$@" >"$work/out" 2>"$work/err"
-  local rc=$?
-  if [[ $rc -ne 2 ]]; then bad "$name: exit $rc, want 2"; cat "$work/err"; return; fi
-  if ! grep -qE -- "$pattern" "$work/err"; then
-    bad "$name: stderr lacks /$pattern/:"; cat "$work/err"; return
-  fi
-  ok
-}
+source "$(dirname "$0")/lib.sh" "$@"
 same() {  # same A B WHAT: best.toml and tune.json identical
   local f
   for f in best.toml tune.json; do
@@ -105,5 +84,4 @@ same j1 j2 "after a refused rerun"
 sed 's/"dqn.gamma" = .*/"dqn.gamma" = { choice = [0.95, 1.5] }/' tiny.toml >range.toml
 expect_error "value out of range" "range.toml:[0-9]+: key 'dqn.gamma'" "$qpole" tune range.toml --out bad2
 
-echo "tune_test: $pass passed, $fail failed"
-[[ $fail -eq 0 ]]
+finish tune_test
