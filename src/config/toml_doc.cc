@@ -1,7 +1,9 @@
 #include "config/toml_doc.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "core/error.h"
@@ -98,6 +100,72 @@ void ThrowUnknownKey(const std::string& where, const std::string& key,
 
 std::string WhereInFile(const std::string& file, const toml::node& node) {
   return file + ":" + std::to_string(std::max<uint32_t>(1, node.source().begin.line));
+}
+
+std::string QuoteToml(const std::string& s) {
+  std::string out = "\"";
+  for (unsigned char c : s) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default:
+        if (c < 0x20 || c == 0x7f) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", c);
+          out += buf;
+        } else {
+          out += static_cast<char>(c);
+        }
+    }
+  }
+  return out + "\"";
+}
+
+namespace {
+
+// A float as TOML text that reads back to exactly `v`: plain decimals where
+// that is short, FormatDouble's shortest round-trip form otherwise.
+std::string FloatText(double v) {
+  const double a = std::fabs(v);
+  if (!(a >= 1e-6 && a < 1e15)) return FormatDouble(v);
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
+  std::string s(buf, r.ptr);
+  if (s.find('.') == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace
+
+std::string TomlValueText(const toml::node& node, const std::string& where,
+                          const std::string& key) {
+  if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
+  if (auto v = node.value_exact<int64_t>()) return std::to_string(*v);
+  if (auto v = node.value_exact<double>()) return FloatText(*v);
+  if (auto v = node.value_exact<std::string>()) return QuoteToml(*v);
+  if (const toml::array* a = node.as_array()) {
+    std::string s = "[";
+    for (size_t i = 0; i < a->size(); ++i) {
+      if (i) s += ", ";
+      s += TomlValueText(*a->get(i), where, key + "[" + std::to_string(i) + "]");
+    }
+    return s + "]";
+  }
+  ThrowKeyError(where, key, DescribeTomlValue(node) + " is not a config value",
+                "a boolean, number, string or list");
+}
+
+bool IsPlainName(const std::string& s) {
+  if (s.empty() || s[0] == '.' || s[0] == '-') return false;
+  for (char c : s) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '.' || c == '-';
+    if (!ok) return false;
+  }
+  return true;
 }
 
 std::string DescribeTomlValue(const toml::node& node) {

@@ -81,6 +81,22 @@ std::vector<std::string> ReadTomlStringList(const toml::node& node, const std::s
                                             const std::string& key, size_t min_size,
                                             size_t max_size);
 
+// `s` as a TOML basic string, quotes included: `"`, `\\` and control
+// characters escaped.
+std::string QuoteToml(const std::string& s);
+
+// A config value (boolean, integer, float, string or list of those) written
+// back as TOML text that reads back to the same value: integers in full,
+// floats in plain decimals where that is short ("0.0005", not "5e-04") and
+// in shortest round-trip form otherwise. Throws Error at `where`, naming
+// `key`, for tables and dates.
+std::string TomlValueText(const toml::node& node, const std::string& where,
+                          const std::string& key);
+
+// True for a name that may name a directory or a file: non-empty, of ASCII
+// letters, digits, '_', '.' and '-', not starting with '.' or '-'.
+bool IsPlainName(const std::string& s);
+
 class TomlDoc;
 
 // One table of a TomlDoc, with its dotted path ("study", "claim[2]",

@@ -95,5 +95,38 @@ TEST(TomlDoc, ListsNameTheElement) {
             "numbers");
 }
 
+TEST(TomlValueText, WritesValuesThatReadBackExactly) {
+  const TomlDoc doc = TomlDoc::Parse(
+      "a = 0.0005\nb = 1e300\nc = [1, 2.5, \"x\\\"y\"]\nd = true\ne = \"tab\\tnl\\n\\u0001\"\n"
+      "f = 3\ng = { h = 1 }\n",
+      "v.toml");
+  const TomlTable root = doc.Root();
+  auto text = [&](const std::string& key) { return TomlValueText(*root.Node(key), "v.toml:1", key); };
+  EXPECT_EQ(text("a"), "0.0005");  // plain decimals, not 5e-04
+  EXPECT_EQ(text("c"), "[1, 2.5, \"x\\\"y\"]");
+  EXPECT_EQ(text("d"), "true");
+  EXPECT_EQ(text("e"), "\"tab\\tnl\\n\\u0001\"");
+  EXPECT_EQ(text("f"), "3");
+  for (const std::string key : {"a", "b", "c", "d", "e", "f"}) {
+    const TomlDoc back = TomlDoc::Parse("v = " + text(key) + "\n", "back.toml");
+    const toml::node& v = *back.Root().Node("v");
+    EXPECT_EQ(v.type(), root.Node(key)->type()) << key;
+    EXPECT_EQ(TomlValueText(v, "back.toml:1", "v"), text(key)) << key;
+    if (auto d = root.Node(key)->value_exact<double>()) {
+      EXPECT_EQ(*v.value_exact<double>(), *d) << key;
+    }
+  }
+  const std::string msg = ErrorOf([&] { text("g"); });
+  EXPECT_NE(msg.find("v.toml:1: key 'g'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("a boolean, number, string or list"), std::string::npos) << msg;
+}
+
+TEST(IsPlainName, AcceptsDirectoryNamesOnly) {
+  for (const char* ok : {"dqn_hidden", "a.b-c", "X9"}) EXPECT_TRUE(IsPlainName(ok)) << ok;
+  for (const char* bad : {"", ".hidden", "-flag", "a/b", "a b", "\xc3\xa9"}) {
+    EXPECT_FALSE(IsPlainName(bad)) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace qpole

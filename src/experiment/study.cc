@@ -19,60 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string QuoteToml(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
-}
-
-// A float as TOML text that reads back to exactly `v`: plain decimals
-// ("0.0005", not "5e-04") where that is short, as a study's reader wrote them.
-std::string FloatText(double v) {
-  const double a = std::fabs(v);
-  if (!(a >= 1e-6 && a < 1e15)) return FormatDouble(v);
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed);
-  std::string s(buf, r.ptr);
-  if (s.find('.') == std::string::npos) s += ".0";
-  return s;
-}
-
-// A TOML value written back as TOML text, numbers in their shortest
-// round-trip form. Throws Error (at `where`, naming `key`) for tables and
-// dates.
-std::string TomlText(const toml::node& node, const std::string& where, const std::string& key) {
-  if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
-  if (auto v = node.value_exact<int64_t>()) return std::to_string(*v);
-  if (auto v = node.value_exact<double>()) return FloatText(*v);
-  if (auto v = node.value_exact<std::string>()) return QuoteToml(*v);
-  if (const toml::array* a = node.as_array()) {
-    std::string s = "[";
-    for (size_t i = 0; i < a->size(); ++i) {
-      if (i) s += ", ";
-      s += TomlText(*a->get(i), where, key + "[" + std::to_string(i) + "]");
-    }
-    return s + "]";
-  }
-  ThrowKeyError(where, key, DescribeTomlValue(node) + " is not a config value",
-                "a boolean, number, string or list");
-}
-
 // A config key `leaf.key` given in table `table` ("set", "variants.a"):
 // it must be a key of the run config's schema, and not run.seed.
 void CheckConfigKey(const Schema& schema, const TomlTable::Leaf& leaf,
@@ -90,16 +36,6 @@ void CheckConfigKey(const Schema& schema, const TomlTable::Leaf& leaf,
                   "[study] seed (see 'seed' and 'seed_list')",
                   "any run config key but run.seed");
   }
-}
-
-bool ValidName(const std::string& s) {
-  if (s.empty() || s[0] == '.' || s[0] == '-') return false;
-  for (char c : s) {
-    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-              (c >= '0' && c <= '9') || c == '_' || c == '.' || c == '-';
-    if (!ok) return false;
-  }
-  return true;
 }
 
 // `prefix` and i in at least min_width digits, more only when count - 1 has
@@ -169,7 +105,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
                    "metrics", "keep_checkpoints", "sequential"});
   const std::string plain_name = "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'";
   s.name_ = study.RequireString("name");
-  if (!ValidName(s.name_)) {
+  if (!IsPlainName(s.name_)) {
     study.Fail("name", QuoteToml(s.name_) + " is not a plain name (it names the output directory)",
                plain_name);
   }
@@ -263,7 +199,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
     for (const TomlTable::Leaf& leaf : t->Leaves()) {
       CheckConfigKey(schema, leaf, t->path());
       s.where_["s" + std::to_string(s.settings_.size())] = leaf.where;
-      s.settings_.emplace_back(leaf.key, TomlText(*leaf.node, leaf.where, leaf.key));
+      s.settings_.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
     }
   };
   read_settings(set_table);
@@ -273,7 +209,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
     // Each variant name = { keys }, in file order.
     StudyAxis axis{kVariantAxis, {}, {}};
     for (const auto& [name, node] : variants_table->Entries()) {
-      if (!ValidName(name)) {
+      if (!IsPlainName(name)) {
         variants_table->Fail(name, "'" + name + "' is not a plain name", plain_name);
       }
       if (!node->is_table()) {
@@ -285,7 +221,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
       for (const TomlTable::Leaf& leaf : keys.Leaves()) {
         CheckConfigKey(schema, leaf, keys.path());
         s.where_["v" + name + "." + std::to_string(settings.size())] = leaf.where;
-        settings.emplace_back(leaf.key, TomlText(*leaf.node, leaf.where, leaf.key));
+        settings.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
       }
       axis.values.push_back(QuoteToml(name));
       axis.variant_settings.push_back(std::move(settings));
@@ -312,7 +248,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
       StudyAxis axis{leaf.key, {}, {}};
       for (size_t i = 0; i < values->size(); ++i) {
         axis.values.push_back(
-            TomlText(*values->get(i), leaf.where, shown + "[" + std::to_string(i) + "]"));
+            TomlValueText(*values->get(i), leaf.where, shown + "[" + std::to_string(i) + "]"));
       }
       for (size_t i = 0; i < axis.values.size(); ++i) {
         for (size_t j = 0; j < i; ++j) {

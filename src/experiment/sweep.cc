@@ -39,11 +39,14 @@ Json TomlToJson(const toml::node& node) {
   return nullptr;
 }
 
-// The JSON form of a value that Study stores as TOML text.
+}  // namespace
+
 Json TomlTextToJson(const std::string& text) {
   toml::table t = toml::parse("v = " + text);
   return TomlToJson(*t.get("v"));
 }
+
+namespace {
 
 Json Identity(const Study& s) {
   Json points = Json::array();

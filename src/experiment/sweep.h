@@ -26,6 +26,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -117,6 +118,11 @@ struct LooksResult {
 LooksResult RunSweepLooks(const std::filesystem::path& study_file, const StudyOptions& study,
                           const SweepOptions& options, const std::vector<size_t>& looks,
                           const std::function<bool(const std::filesystem::path&)>& undecided);
+
+// The JSON form of a config value that Study (and TuneSpace) keep as TOML
+// text (config/toml_doc.h TomlValueText): study.json and tune.json write
+// values this way. REQUIRES: `text` is such a value.
+nlohmann::ordered_json TomlTextToJson(const std::string& text);
 
 }  // namespace qpole
 

@@ -32,68 +32,6 @@ namespace {
 constexpr char kFormat[] = "qpole-tune/1";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string QuoteToml(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') {
-      out += '\\';
-      out += static_cast<char>(c);
-    } else if (c < 0x20 || c == 0x7f) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + "\"";
-}
-
-// A TOML value as TOML text (numbers in shortest round-trip form). Throws
-// Error at `where` for tables and dates.
-std::string TomlText(const toml::node& node, const std::string& where, const std::string& key) {
-  if (auto v = node.value_exact<bool>()) return *v ? "true" : "false";
-  if (auto v = node.value_exact<int64_t>()) return std::to_string(*v);
-  if (auto v = node.value_exact<double>()) return FormatDouble(*v);
-  if (auto v = node.value_exact<std::string>()) return QuoteToml(*v);
-  if (const toml::array* a = node.as_array()) {
-    std::string s = "[";
-    for (size_t i = 0; i < a->size(); ++i) {
-      s += (i ? ", " : "") + TomlText(*a->get(i), where, key + "[" + std::to_string(i) + "]");
-    }
-    return s + "]";
-  }
-  ThrowKeyError(where, key, DescribeTomlValue(node) + " is not a config value",
-                "a boolean, number, string or list");
-}
-
-Json TomlToJson(const toml::node& node) {
-  if (auto v = node.value_exact<bool>()) return *v;
-  if (auto v = node.value_exact<int64_t>()) return *v;
-  if (auto v = node.value_exact<double>()) return *v;
-  if (auto v = node.value_exact<std::string>()) return *v;
-  Json j = Json::array();
-  if (const toml::array* a = node.as_array()) {
-    for (const toml::node& e : *a) j.push_back(TomlToJson(e));
-  }
-  return j;
-}
-
-Json TomlTextToJson(const std::string& text) {
-  toml::table t = toml::parse("v = " + text);
-  return TomlToJson(*t.get("v"));
-}
-
-bool ValidName(const std::string& s) {
-  if (s.empty() || s[0] == '.' || s[0] == '-') return false;
-  for (char c : s) {
-    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-              c == '_' || c == '.' || c == '-';
-    if (!ok) return false;
-  }
-  return true;
-}
-
 // `v` rounded to 4 significant digits, or `v` itself where rounding would
 // leave [lo, hi].
 double Round4(double v, double lo, double hi) {
@@ -240,7 +178,7 @@ TuneSpace TuneSpace::Load(const fs::path& file) {
   tune.AllowKeys({"name", "base", "seed", "trials", "eta", "rungs", "steps", "budget_key",
                   "tuning_seeds", "heldout_seeds"});
   s.name_ = tune.RequireString("name");
-  if (!ValidName(s.name_)) {
+  if (!IsPlainName(s.name_)) {
     tune.Fail("name", QuoteToml(s.name_) + " is not a plain name",
               "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'");
   }
@@ -352,7 +290,7 @@ TuneSpace TuneSpace::Load(const fs::path& file) {
   if (set_table) {
     for (const TomlTable::Leaf& leaf : set_table->Leaves()) {
       check_key(leaf.key, leaf.where, "set." + leaf.key);
-      s.settings_.emplace_back(leaf.key, TomlText(*leaf.node, leaf.where, leaf.key));
+      s.settings_.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
       s.setting_where_.push_back(leaf.where);
     }
   }
@@ -402,7 +340,7 @@ TuneSpace TuneSpace::Load(const fs::path& file) {
                       "a non-empty list of distinct values, e.g. [32, 64, 128]");
       }
       for (size_t i = 0; i < a->size(); ++i) {
-        std::string text = TomlText(*a->get(i), leaf.where, shown + "[" + std::to_string(i) + "]");
+        std::string text = TomlValueText(*a->get(i), leaf.where, shown + "[" + std::to_string(i) + "]");
         if (std::find(k.choices.begin(), k.choices.end(), text) != k.choices.end()) {
           ThrowKeyError(leaf.where, shown, "the list has " + text + " twice",
                         "a non-empty list of distinct values");
