@@ -341,8 +341,8 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
   }
   if (f.verdict == Verdict::kInconclusive) {
     // The nearest decision at the observed effects, one test per comparison
-    // at kFamilyAlpha / (k - 1) (Bonferroni).
-    const double a = kFamilyAlpha / static_cast<double>(m);
+    // at this verdict's level / (k - 1) (Bonferroni).
+    const double a = f.alpha / static_cast<double>(m);
     const double z2 = NormalQuantile(1.0 - a / 2.0), z1 = NormalQuantile(1.0 - a);
     double holds = 0, refuted = kInf, negligible = kInf;
     for (size_t i = 0; i < m; ++i) {
@@ -478,8 +478,8 @@ Finding JudgeBetter(const PointSample& point, const PointSample& other, bool hig
     const double se = StandardErrorOf(c.probability, c.confidence);
     const double effect = std::fabs(p - 0.5);
     f.seeds_needed = Needed(std::min(
-        SeedsFor(f.seeds, se, effect, NormalQuantile(1.0 - kFamilyAlpha / 2.0)),
-        SeedsFor(f.seeds, se, margin - effect, NormalQuantile(1.0 - kFamilyAlpha))));
+        SeedsFor(f.seeds, se, effect, NormalQuantile(1.0 - f.alpha / 2.0)),
+        SeedsFor(f.seeds, se, margin - effect, NormalQuantile(1.0 - f.alpha))));
   }
   return f;
 }
@@ -544,14 +544,14 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
     f.reason = "the ratio's interval " + Interval(f.ratio) + " overlaps " + band +
                " but does not lie inside it";
     const double se = StandardErrorOf(f.ratio, 1.0 - options.alpha);
-    const double z2 = NormalQuantile(1.0 - kFamilyAlpha / 2.0);
+    const double z2 = NormalQuantile(1.0 - f.alpha / 2.0);
     const double r = point_ratio;
     double need = r >= ratio_low && r <= ratio_high
                       ? SeedsFor(f.seeds, se, std::min(r - ratio_low, ratio_high - r), z2)
                       : SeedsFor(f.seeds, se, r < ratio_low ? ratio_low - r : r - ratio_high, z2);
     if (band_applies && r > band_low && r < band_high) {
       need = std::min(need, SeedsFor(f.seeds, se, std::min(r - band_low, band_high - r),
-                                     NormalQuantile(1.0 - kFamilyAlpha)));
+                                     NormalQuantile(1.0 - f.alpha)));
     }
     f.seeds_needed = Needed(need);
   }
@@ -662,7 +662,7 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
     f.reason = "the mean's interval" + adjusted + " contains " + t + " for " + unclear.front() +
                (m > 1 ? " (or an earlier Holm step was not significant)" : "") +
                ", and it is not shown to be within the margin";
-    const double a = kFamilyAlpha / static_cast<double>(m);
+    const double a = f.alpha / static_cast<double>(m);
     const double z2 = NormalQuantile(1.0 - a / 2.0), z1 = NormalQuantile(1.0 - a);
     double holds = 0, refuted = kInf, negligible = kInf;
     for (size_t i = 0; i < m; ++i) {
@@ -897,7 +897,8 @@ std::vector<std::string> VerdictRules() {
       "that look's share of alpha; a verdict, once reached, is kept, and the seeds it took "
       "are shown. For a claim still inconclusive at the last look, the seeds a decision "
       "would need are estimated from the observed effect and spread (normal approximation, "
-      "one test at 5%): an estimate, not a promise.",
+      "one test per comparison at that look's level, Bonferroni across the comparisons): an "
+      "estimate, not a promise.",
   };
 }
 
