@@ -5,9 +5,11 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
+#include <vector>
 
 #include "core/random.h"
 #include "env/cartpole.h"
+#include "env/vector_cartpole.h"
 
 namespace qpole {
 namespace {
@@ -77,6 +79,33 @@ void BM_ResetSeeded(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ResetSeeded);
+
+// The vector env (Python's qpole.vector.CartPole without Python): one item
+// = one sub-environment step, autoresets included; args: envs, threads (0:
+// the default, one per core for batches of 2 x 512 or more). Actions are
+// pre-drawn coin flips, 64 batches of them cycled.
+void BM_VectorStep(benchmark::State& state) {
+  const int64_t n = state.range(0);
+  VectorCartPole env(n, CartPoleConfig{}, static_cast<int>(state.range(1)));
+  std::vector<float> obs(static_cast<size_t>(4 * n));
+  std::vector<double> reward(static_cast<size_t>(n));
+  std::vector<char> terminated(static_cast<size_t>(n)), truncated(static_cast<size_t>(n));
+  Pcg64 rng(MakeStream(1, Stream::kExploration));
+  std::vector<int64_t> actions(static_cast<size_t>(64 * n));
+  for (int64_t& a : actions) a = static_cast<int64_t>(rng.UniformInt(2));
+  env.Reset(uint64_t{0}, obs.data());
+  int64_t batch = 0;
+  for (auto _ : state) {
+    env.Step(actions.data() + n * (batch++ & 63), obs.data(), reward.data(),
+             reinterpret_cast<bool*>(terminated.data()), reinterpret_cast<bool*>(truncated.data()));
+    benchmark::DoNotOptimize(obs.data());
+  }
+  state.SetItemsProcessed(state.iterations() * n);
+}
+BENCHMARK(BM_VectorStep)
+    ->ArgsProduct({{256, 1024, 4096}, {1, 0}})
+    ->ArgNames({"envs", "threads"})
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace qpole

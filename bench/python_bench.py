@@ -92,10 +92,13 @@ def main():
         g = gymnasium.wrappers.TimeLimit(CartPoleEnv(), 500)
         report("scalar (Python loop)", "gymnasium", steps, best_of(scalar_loop(g, steps), args.repeats), "steps")
         report("scalar, bare CartPoleEnv", "gymnasium", steps, best_of(scalar_loop(CartPoleEnv(), steps), args.repeats), "steps")
-    for n, vsteps in ((8, 100_000), (256, 10_000), (4096, 2_000)):
+    for n, vsteps in ((8, 100_000), (256, 10_000), (1024, 5_000), (4096, 2_000)):
         vsteps = max(int(vsteps * scale), 10)
         report(f"vector, {n} envs", "qpole", n * vsteps,
                best_of(vector_loop(qpole.vector.CartPole(n), n, vsteps), args.repeats), "env-steps")
+        if n >= 1024:  # the default splits these over the cores: one thread, for comparison
+            report(f"vector, {n} envs, threads=1", "qpole", n * vsteps,
+                   best_of(vector_loop(qpole.vector.CartPole(n, threads=1), n, vsteps), args.repeats), "env-steps")
         if gymnasium:
             report(f"vector, {n} envs", "gymnasium", n * vsteps,
                    best_of(vector_loop(CartPoleVectorEnv(num_envs=n), n, vsteps), args.repeats), "env-steps")

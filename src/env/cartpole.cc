@@ -114,15 +114,24 @@ void CartPole::set_episode_counters(
   steps_beyond_terminated_ = steps_beyond_terminated;
 }
 
+void CartPole::CosSin(double theta, double* costheta, double* sintheta) {
+  *costheta = std::cos(theta);
+  *sintheta = std::sin(theta);
+}
+
 StepResult CartPole::Step(int action) {
+  double costheta, sintheta;
+  CosSin(state_[2], &costheta, &sintheta);
+  return Step(action, costheta, sintheta);
+}
+
+StepResult CartPole::Step(int action, double costheta, double sintheta) {
   QPOLE_CHECK(action == 0 || action == 1);
   double x = state_[0];
   double x_dot = state_[1];
   double theta = state_[2];
   double theta_dot = state_[3];
   const double force = action == 1 ? config_.force_mag : -config_.force_mag;
-  const double costheta = std::cos(theta);
-  const double sintheta = std::sin(theta);
 
   // temp = (force + polemass_length * np.square(theta_dot) * sintheta)
   //        / total_mass

@@ -91,6 +91,13 @@ class CartPole {
   // After termination further steps return reward 0.0 (or -1 with
   // sutton_barto_reward) as Gymnasium does.
   StepResult Step(int action);
+  // Step(action) with the cosine and sine of the pole angle state()[2]
+  // given: the same result, bit for bit, when they are CosSin's. The vector
+  // env computes them for a block of sub-environments first, so that the
+  // library calls and the arithmetic of many envs overlap.
+  StepResult Step(int action, double costheta, double sintheta);
+  // cos(theta) and sin(theta) as Step computes them (the C library's).
+  static void CosSin(double theta, double* costheta, double* sintheta);
 
   const State& state() const { return state_; }
   // Overwrites the state (as writing env.unwrapped.state does).

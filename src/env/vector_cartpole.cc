@@ -1,6 +1,7 @@
 #include "env/vector_cartpole.h"
 
 #include <algorithm>
+#include <chrono>
 #include <string>
 
 #include "core/error.h"
@@ -22,13 +23,31 @@ VectorCartPole::VectorCartPole(int64_t num_envs, const CartPoleConfig& config,
   int t = threads > 0 ? threads
                       : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   t = static_cast<int>(std::min<int64_t>(t, std::max<int64_t>(1, num_envs / kMinEnvsPerThread)));
+  chunks_ = t;
   for (int w = 1; w < t; ++w) workers_.emplace_back([this, w] { WorkerLoop(w); });
 }
+
+namespace {
+
+// How long a worker spins for the next job before it blocks: longer than
+// the Python and numpy work between two step() calls, short enough not to
+// hold a core once the caller stops stepping.
+constexpr auto kWorkerSpin = std::chrono::microseconds(200);
+
+inline void CpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
+}
+
+}  // namespace
 
 VectorCartPole::~VectorCartPole() {
   {
     std::lock_guard<std::mutex> lock(mu_);
-    stop_ = true;
+    stop_.store(true);
   }
   start_cv_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -37,23 +56,24 @@ VectorCartPole::~VectorCartPole() {
 void VectorCartPole::WorkerLoop(int worker) {
   uint64_t seen = 0;
   const int64_t n = num_envs();
+  const int chunks = chunks_;
   for (;;) {
-    const std::function<void(int64_t, int64_t)>* job;
-    int chunks;
-    {
-      std::unique_lock<std::mutex> lock(mu_);
-      start_cv_.wait(lock, [&] { return stop_ || generation_ != seen; });
-      if (stop_) return;
-      seen = generation_;
-      job = job_;
-      chunks = static_cast<int>(workers_.size()) + 1;
+    // Spin, then block, until a new generation (or the stop) is published.
+    const auto spin_end = std::chrono::steady_clock::now() + kWorkerSpin;
+    for (int i = 0; generation_.load() == seen && !stop_.load(); ++i) {
+      CpuRelax();
+      if ((i & 255) == 255 && std::chrono::steady_clock::now() > spin_end) {
+        std::unique_lock<std::mutex> lock(mu_);
+        sleepers_.fetch_add(1);
+        start_cv_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
+        sleepers_.fetch_sub(1);
+      }
     }
+    if (stop_.load()) return;
+    seen = generation_.load();
     const int64_t begin = n * worker / chunks, end = n * (worker + 1) / chunks;
-    (*job)(begin, end);
-    {
-      std::lock_guard<std::mutex> lock(mu_);
-      if (--pending_ == 0) done_cv_.notify_one();
-    }
+    (*job_)(begin, end);
+    pending_.fetch_sub(1, std::memory_order_release);
   }
 }
 
@@ -63,17 +83,24 @@ void VectorCartPole::ParallelFor(const std::function<void(int64_t, int64_t)>& fn
     fn(0, n);
     return;
   }
-  const int chunks = static_cast<int>(workers_.size()) + 1;
-  {
-    std::lock_guard<std::mutex> lock(mu_);
-    job_ = &fn;
-    pending_ = chunks - 1;
-    ++generation_;
+  const int chunks = chunks_;
+  job_ = &fn;
+  pending_.store(chunks - 1);
+  generation_.fetch_add(1);  // seq_cst: ordered before the load of sleepers_
+  if (sleepers_.load() > 0) {
+    // A worker that counted itself a sleeper checks the generation under
+    // the lock before it waits, so taking the lock here loses no wake-up.
+    { std::lock_guard<std::mutex> lock(mu_); }
+    start_cv_.notify_all();
   }
-  start_cv_.notify_all();
   fn(0, n / chunks);
-  std::unique_lock<std::mutex> lock(mu_);
-  done_cv_.wait(lock, [&] { return pending_ == 0; });
+  for (int i = 0; pending_.load(std::memory_order_acquire) != 0; ++i) {
+    if (i < 4096) {
+      CpuRelax();
+    } else {
+      std::this_thread::yield();  // a worker was descheduled (a busy machine)
+    }
+  }
   job_ = nullptr;
 }
 
@@ -110,23 +137,37 @@ void VectorCartPole::StepRange(int64_t begin, int64_t end,
                                const int64_t* actions, float* obs,
                                double* reward, bool* terminated,
                                bool* truncated) {
-  for (int64_t i = begin; i < end; ++i) {
-    CartPole& env = envs_[i];
-    if (prev_done_[i]) {
-      const Observation o = env.Reset();
-      std::copy(o.begin(), o.end(), obs + 4 * i);
-      reward[i] = 0.0;
-      terminated[i] = false;
-      truncated[i] = false;
-      prev_done_[i] = 0;
-      continue;
+  // In blocks: first the cosines and sines of the block's pole angles (one
+  // independent library call each), then the steps, whose arithmetic chains
+  // are independent from env to env.
+  constexpr int64_t kBlock = 64;
+  double cos_theta[kBlock], sin_theta[kBlock];
+  for (int64_t block = begin; block < end; block += kBlock) {
+    const int64_t block_end = std::min(end, block + kBlock);
+    for (int64_t i = block; i < block_end; ++i) {
+      if (!prev_done_[i]) {
+        CartPole::CosSin(envs_[i].state()[2], &cos_theta[i - block], &sin_theta[i - block]);
+      }
     }
-    const StepResult r = env.Step(static_cast<int>(actions[i]));
-    std::copy(r.obs.begin(), r.obs.end(), obs + 4 * i);
-    reward[i] = r.reward;
-    terminated[i] = r.terminated;
-    truncated[i] = r.truncated;
-    prev_done_[i] = r.terminated || r.truncated;
+    for (int64_t i = block; i < block_end; ++i) {
+      CartPole& env = envs_[i];
+      if (prev_done_[i]) {
+        const Observation o = env.Reset();
+        std::copy(o.begin(), o.end(), obs + 4 * i);
+        reward[i] = 0.0;
+        terminated[i] = false;
+        truncated[i] = false;
+        prev_done_[i] = 0;
+        continue;
+      }
+      const StepResult r =
+          env.Step(static_cast<int>(actions[i]), cos_theta[i - block], sin_theta[i - block]);
+      std::copy(r.obs.begin(), r.obs.end(), obs + 4 * i);
+      reward[i] = r.reward;
+      terminated[i] = r.terminated;
+      truncated[i] = r.truncated;
+      prev_done_[i] = r.terminated || r.truncated;
+    }
   }
 }
 

@@ -9,6 +9,7 @@
 #ifndef QPOLE_ENV_VECTOR_CARTPOLE_H_
 #define QPOLE_ENV_VECTOR_CARTPOLE_H_
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
@@ -84,14 +85,20 @@ class VectorCartPole {
   std::vector<uint8_t> prev_done_;
   bool was_reset_ = false;
 
-  // Worker pool (empty when the batch is too small to split).
+  // Worker pool (empty when the batch is too small to split). A step is
+  // tens of microseconds, about what waking a thread blocked on a condition
+  // variable costs, so workers spin for a while after each job before they
+  // block (sleepers_ counts the blocked ones, which the next job must wake),
+  // and the calling thread spins for the workers' chunks.
   std::vector<std::thread> workers_;
+  int chunks_ = 1;  // workers + the calling thread (set before they start)
   std::mutex mu_;
-  std::condition_variable start_cv_, done_cv_;
+  std::condition_variable start_cv_;
   const std::function<void(int64_t, int64_t)>* job_ = nullptr;
-  uint64_t generation_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
+  std::atomic<uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<int> sleepers_{0};
+  std::atomic<bool> stop_{false};
 };
 
 }  // namespace qpole
