@@ -2,7 +2,7 @@
 # The test suite under sanitizers, each in its own build directory.
 #
 #   bash scripts/sanitize.sh asan   # whole suite, -fsanitize=address,undefined
-#   bash scripts/sanitize.sh tsan   # the sweep tests (--jobs 2) under ThreadSanitizer
+#   bash scripts/sanitize.sh tsan   # the sweep tests (--jobs 2) and the vector env under ThreadSanitizer
 #   bash scripts/sanitize.sh        # both
 #
 # Any sanitizer report fails the run: UBSan and TSan halt on the first error,
@@ -53,11 +53,13 @@ for mode in "${modes[@]}"; do
     tsan)
       dir="$base/tsan"
       configure "$dir" "-fsanitize=thread"
-      cmake --build "$dir" -j"$jobs" --target qpole sweep_test
+      cmake --build "$dir" -j"$jobs" --target qpole sweep_test env_test
       export TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1"
-      # The sweep's own tests (threads in-process) and the CLI sweep test
-      # (--jobs 1 vs --jobs 2, kill -9 and resume).
-      (cd "$dir" && ctest --output-on-failure -j"$jobs" --timeout 1200 -R '^(SweepTest\.|sweep_cli_test$)')
+      # The sweep's own tests (threads in-process), the CLI sweep test
+      # (--jobs 1 vs --jobs 2, kill -9 and resume) and the vector env's
+      # worker pool (spinning and blocking workers, any thread count).
+      (cd "$dir" && ctest --output-on-failure -j"$jobs" --timeout 1200 \
+         -R '^(SweepTest\.|sweep_cli_test$|VectorCartPoleTest\.)')
       ;;
     *)
       echo "sanitize: unknown mode '$mode' (allowed: asan, tsan)" >&2

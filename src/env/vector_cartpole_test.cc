@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
@@ -15,8 +17,10 @@ int64_t PatternAction(int64_t env, int64_t t) { return ((env * 7 + t * 3) / 5) %
 
 // Steps a batch and, next to it, one scalar CartPole per sub-environment
 // driven with Gymnasium's next-step autoreset by hand; every number must be
-// equal bit for bit.
-void ExpectVectorEqualsScalar(int64_t n, int threads, int64_t steps) {
+// equal bit for bit. With `pause`, sleeps that long before every other step
+// (the vector env's workers then block between jobs instead of spinning).
+void ExpectVectorEqualsScalar(int64_t n, int threads, int64_t steps,
+                              std::chrono::microseconds pause = std::chrono::microseconds(0)) {
   CartPoleConfig config;
   config.max_episode_steps = 40;  // exercise truncation too
   VectorCartPole vec(n, config, threads);
@@ -34,6 +38,7 @@ void ExpectVectorEqualsScalar(int64_t n, int threads, int64_t steps) {
   int64_t resets = 0;
   for (int64_t t = 0; t < steps; ++t) {
     for (int64_t i = 0; i < n; ++i) actions[i] = PatternAction(i, t);
+    if (pause.count() > 0 && t % 2 == 1) std::this_thread::sleep_for(pause);
     vec.Step(actions.data(), obs.data(), reward.data(), term.get(), trunc.get());
     for (int64_t i = 0; i < n; ++i) {
       Observation o;
@@ -68,6 +73,25 @@ TEST(VectorCartPoleTest, EqualsScalarEnvsWithNextStepAutoreset) {
 TEST(VectorCartPoleTest, ThreadCountDoesNotChangeResults) {
   // 2048 envs with 4 threads splits the batch into 4 chunks.
   ExpectVectorEqualsScalar(2048, 4, 60);
+}
+
+TEST(VectorCartPoleTest, WorkersThatBlockBetweenStepsWakeForTheNext) {
+  // 2 ms between steps: longer than the workers spin, so each of those
+  // steps must wake blocked workers.
+  ExpectVectorEqualsScalar(2048, 3, 30, std::chrono::microseconds(2000));
+}
+
+TEST(VectorCartPoleTest, DestroyedWhileWorkersSpinOrBlock) {
+  std::vector<float> obs(4 * 2048);
+  std::vector<double> reward(2048);
+  std::unique_ptr<bool[]> term(new bool[2048]), trunc(new bool[2048]);
+  const std::vector<int64_t> actions(2048, 1);
+  for (int pause_us : {0, 2000}) {
+    VectorCartPole vec(2048, CartPoleConfig{}, 4);
+    vec.Reset(uint64_t{0}, obs.data());
+    vec.Step(actions.data(), obs.data(), reward.data(), term.get(), trunc.get());
+    std::this_thread::sleep_for(std::chrono::microseconds(pause_us));
+  }  // each destructor joins its workers (the test would hang otherwise)
 }
 
 TEST(VectorCartPoleTest, UnseededResetContinuesEachGenerator) {
