@@ -6,6 +6,10 @@
 //
 //   build/bench/verdict_sim [--studies 1000] [--first 10] [--max-seeds 320]
 //                           [--resamples 10000] [--threads 2] [--seed 1]
+//                           [--only TEXT]
+//
+// --only runs the cases whose name contains TEXT ("best", "A = 0.64"); each
+// case's studies have the same seeds whatever else runs.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -17,8 +21,19 @@
 int main(int argc, char** argv) {
   qpole::SimulationOptions o;
   o.threads = 2;
+  std::string only;
+  if (argc % 2 == 0) {
+    std::fprintf(stderr, "verdict_sim: '%s' needs a value; usage: verdict_sim [--studies N] "
+                 "[--first N] [--max-seeds N] [--resamples N] [--threads N] [--seed N] "
+                 "[--only TEXT]\n", argv[argc - 1]);
+    return 2;
+  }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
+    if (flag == "--only") {
+      only = argv[i + 1];
+      continue;
+    }
     const long long v = std::atoll(argv[i + 1]);
     if (v <= 0) {
       std::fprintf(stderr, "verdict_sim: %s %s: allowed: a positive integer\n", argv[i],
@@ -39,7 +54,7 @@ int main(int argc, char** argv) {
       o.seed = static_cast<uint64_t>(v);
     } else {
       std::fprintf(stderr, "verdict_sim: unknown option '%s'; allowed: --studies, --first, "
-                   "--max-seeds, --resamples, --threads, --seed\n", argv[i]);
+                   "--max-seeds, --resamples, --threads, --seed, --only\n", argv[i]);
       return 2;
     }
   }
@@ -49,6 +64,7 @@ int main(int argc, char** argv) {
   std::printf("| case | holds | does not hold | no meaningful difference | inconclusive | mean "
               "seeds per point |\n|---|---|---|---|---|---|\n");
   for (const qpole::SimulationCase& c : qpole::StandardSimulationCases()) {
+    if (c.name.find(only) == std::string::npos) continue;
     const auto start = std::chrono::steady_clock::now();
     const qpole::SimulationResult r = qpole::SimulateVerdicts(c, o);
     const double seconds =
