@@ -10,6 +10,7 @@
 #include "core/io.h"
 #include "core/random.h"
 #include "experiment/aggregate.h"
+#include "report/verdict_tests.h"
 
 namespace qpole {
 namespace fs = std::filesystem;
@@ -92,152 +93,6 @@ size_t FewestRuns(const std::vector<PointSample>& samples) {
 
 std::string PString(const Comparison& c) {
   return "P(" + c.label + ") = " + Fmt(c.probability.point) + " " + Interval(c.probability);
-}
-
-// One bootstrap test of a family judged by Holm's step-down procedure.
-struct HolmTest {
-  HolmStep step;
-  double p_value = 1.0;
-  Estimate interval;  // the percentile interval at 1 - step.level
-  int decided = 0;    // +1: significantly above the null value, -1: below, 0: not decided
-};
-
-// Holm's step-down (Holm 1979) at `alpha` over the tests "statistic i equals
-// `null_value`", test i given by its observed statistic points[i] and its
-// bootstrap resamples[i]: p-values by BootstrapPValue, test i judged by its
-// percentile interval at 1 - (its Holm level); in rank order, and once one is
-// not significant, none of higher rank is.
-std::vector<HolmTest> HolmStepDown(const std::vector<double>& points,
-                                   const std::vector<std::vector<double>>& resamples,
-                                   double null_value, double alpha) {
-  QPOLE_CHECK_EQ(points.size(), resamples.size());
-  const size_t m = points.size();
-  std::vector<double> p_values(m);
-  for (size_t i = 0; i < m; ++i) p_values[i] = BootstrapPValue(resamples[i], null_value);
-  const std::vector<HolmStep> steps = HolmLevels(p_values, alpha);
-  std::vector<HolmTest> tests(m);
-  std::vector<size_t> by_rank(m);
-  for (size_t i = 0; i < m; ++i) {
-    tests[i].step = steps[i];
-    tests[i].p_value = p_values[i];
-    tests[i].interval = PercentileIntervalOf(points[i], resamples[i], 1.0 - steps[i].level);
-    by_rank[steps[i].rank] = i;
-  }
-  for (size_t r = 0; r < m; ++r) {
-    HolmTest& t = tests[by_rank[r]];
-    if (t.interval.lower > null_value) {
-      t.decided = 1;
-    } else if (t.interval.upper < null_value) {
-      t.decided = -1;
-    } else {
-      break;
-    }
-  }
-  return tests;
-}
-
-// One equivalence test (two one-sided tests, Schuirmann 1987) of a family
-// judged by Holm's step-down procedure.
-struct EquivalenceTest {
-  HolmStep step;
-  double p_value = 1.0;  // max of the one-sided bootstrap p-values
-  Estimate interval;     // the percentile interval at 1 - 2 step.level
-  bool equivalent = false;
-};
-
-// The fraction of `statistics` at or beyond `bound` on one side (equal ones
-// count half): the one-sided bootstrap p-value of "statistic beyond bound".
-double OneSidedPValue(std::span<const double> statistics, double bound, bool below) {
-  uint64_t twice = 0;
-  for (double v : statistics) {
-    if (below ? v < bound : v > bound) {
-      twice += 2;
-    } else if (v == bound) {
-      ++twice;
-    }
-  }
-  return static_cast<double>(twice) / (2.0 * static_cast<double>(statistics.size()));
-}
-
-// Holm's step-down at `alpha` over the equivalence tests "statistic i lies in
-// (low, high)": test i's p-value is the larger of its two one-sided bootstrap
-// p-values, and it shows equivalence when its percentile interval at 1 - 2
-// (its Holm level) lies inside (low, high); in rank order, none after the
-// first that does not.
-std::vector<EquivalenceTest> HolmEquivalence(const std::vector<double>& points,
-                                             const std::vector<std::vector<double>>& resamples,
-                                             double low, double high, double alpha) {
-  QPOLE_CHECK_EQ(points.size(), resamples.size());
-  const size_t m = points.size();
-  std::vector<double> p_values(m);
-  for (size_t i = 0; i < m; ++i) {
-    p_values[i] = std::max(OneSidedPValue(resamples[i], low, /*below=*/true),
-                           OneSidedPValue(resamples[i], high, /*below=*/false));
-  }
-  const std::vector<HolmStep> steps = HolmLevels(p_values, alpha);
-  std::vector<EquivalenceTest> tests(m);
-  std::vector<size_t> by_rank(m);
-  for (size_t i = 0; i < m; ++i) {
-    tests[i].step = steps[i];
-    tests[i].p_value = p_values[i];
-    tests[i].interval = PercentileIntervalOf(points[i], resamples[i], 1.0 - 2.0 * steps[i].level);
-    by_rank[steps[i].rank] = i;
-  }
-  for (size_t r = 0; r < m; ++r) {
-    EquivalenceTest& t = tests[by_rank[r]];
-    if (t.interval.lower > low && t.interval.upper < high) {
-      t.equivalent = true;
-    } else {
-      break;
-    }
-  }
-  return tests;
-}
-
-// The standard error behind a percentile interval at `confidence`, read as a
-// normal interval.
-double StandardErrorOf(const Estimate& e, double confidence) {
-  return (e.upper - e.lower) / (2.0 * NormalQuantile((1.0 + confidence) / 2.0));
-}
-
-// Seeds per point at which z * se (se scaling as 1 / sqrt(seeds)) shrinks to
-// `distance`: n (z se / distance)^2; +inf when distance <= 0.
-double SeedsFor(size_t n, double se, double distance, double z) {
-  if (!(distance > 0) || !(se >= 0)) return kInf;
-  const double ratio = z * se / distance;
-  return std::max(static_cast<double>(n), static_cast<double>(n) * ratio * ratio);
-}
-
-// The estimate a finding stores: nullopt when no decision is in reach.
-std::optional<double> Needed(double seeds) {
-  if (!std::isfinite(seeds)) return std::nullopt;
-  return std::ceil(seeds);
-}
-
-// Resamples of the mean (and of the standard deviation, ddof 1) of `values`:
-// each draws values.size() runs uniformly with replacement from
-// MakeStream(seed, kBootstrap, stream), as StratifiedBootstrapCi does, so the
-// means are the bits of its statistics.
-void MeanResamples(const std::vector<double>& values, const BootstrapOptions& b, uint64_t stream,
-                   std::vector<double>& means, std::vector<double>& sds) {
-  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
-  const size_t n = values.size();
-  means.assign(static_cast<size_t>(b.resamples), 0.0);
-  sds.assign(static_cast<size_t>(b.resamples), 0.0);
-  std::vector<double> drawn(n);
-  for (size_t r = 0; r < means.size(); ++r) {
-    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
-    means[r] = Mean(drawn);
-    sds[r] = n > 1 ? StdDev(drawn) : 0.0;
-  }
-}
-
-// (mean - threshold) / sd, with 0 / 0 = 0 and x / 0 = +-1e300 (finite, so
-// that interpolated quantiles never meet inf - inf).
-double Standardized(double mean, double sd, double threshold) {
-  const double diff = mean - threshold;
-  if (sd > 0) return diff / sd;
-  return diff == 0 ? 0.0 : (diff > 0 ? 1e300 : -1e300);
 }
 
 // best: samples[index] against all others (higher_is_better as given); worst
@@ -353,7 +208,7 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
       if (effect < 0) refuted = std::min(refuted, SeedsFor(f.seeds, se, -effect, z2));
       negligible = std::min(negligible, SeedsFor(f.seeds, se, margin - std::fabs(effect), z1));
     }
-    f.seeds_needed = Needed(std::min({holds, refuted, negligible}));
+    f.seeds_needed = SeedsEstimate(std::min({holds, refuted, negligible}));
   }
   return f;
 }
@@ -477,7 +332,7 @@ Finding JudgeBetter(const PointSample& point, const PointSample& other, bool hig
                " contains 1/2) nor shown negligible (" + f.margin + ")";
     const double se = StandardErrorOf(c.probability, c.confidence);
     const double effect = std::fabs(p - 0.5);
-    f.seeds_needed = Needed(std::min(
+    f.seeds_needed = SeedsEstimate(std::min(
         SeedsFor(f.seeds, se, effect, NormalQuantile(1.0 - f.alpha / 2.0)),
         SeedsFor(f.seeds, se, margin - effect, NormalQuantile(1.0 - f.alpha))));
   }
@@ -553,7 +408,7 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
       need = std::min(need, SeedsFor(f.seeds, se, std::min(r - band_low, band_high - r),
                                      NormalQuantile(1.0 - f.alpha)));
     }
-    f.seeds_needed = Needed(need);
+    f.seeds_needed = SeedsEstimate(need);
   }
   return f;
 }
@@ -676,7 +531,7 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
       negligible =
           std::min(negligible, SeedsFor(f.seeds, se_eq, margin - std::fabs(eq_points[i]), z1));
     }
-    f.seeds_needed = Needed(std::min({holds, refuted, negligible}));
+    f.seeds_needed = SeedsEstimate(std::min({holds, refuted, negligible}));
   } else {
     f.verdict = Verdict::kHolds;
     f.reason = "the mean's interval" + adjusted + " lies above " + t +
