@@ -365,14 +365,7 @@ void BindRuns(py::module_& m) {
         ReportOptions ro = ProjectReportOptions("", claims);
         ro.progress = !quiet;
         if (max_seeds > 0 && !decide) throw Error("max_seeds is given without decide=True");
-        if (decide) {
-          if (seeds <= 0) o.seeds = 10;
-          const LookPlan plan =
-              DecidePlan(static_cast<size_t>(o.seeds),
-                         max_seeds > 0 ? static_cast<size_t>(max_seeds) : kDefaultMaxSeeds);
-          o.looks = plan.seeds;
-          o.undecided = UndecidedCheck(LoadClaims(ro.claims), plan);
-        }
+        if (decide) SetDecideLooks(o, seeds, max_seeds, ro.claims);
         ReproduceResult r;
         std::string html;
         RunInterruptible(

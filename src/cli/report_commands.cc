@@ -106,14 +106,7 @@ int ReportCommands::Reproduce(int argc, char** argv) {
   // fails now.
   ReportOptions ro = ProjectReportOptions("", reproduce_claims_);
   if (max_seeds_ > 0 && !decide_) throw Error("--max-seeds is given without --decide");
-  if (decide_) {
-    if (seeds_ <= 0) o.seeds = 10;
-    const LookPlan plan =
-        DecidePlan(static_cast<size_t>(o.seeds),
-                   max_seeds_ > 0 ? static_cast<size_t>(max_seeds_) : kDefaultMaxSeeds);
-    o.looks = plan.seeds;
-    o.undecided = UndecidedCheck(LoadClaims(ro.claims), plan);
-  }
+  if (decide_) SetDecideLooks(o, seeds_, max_seeds_, ro.claims);
   std::signal(SIGINT, OnReproduceSignal);
   std::signal(SIGTERM, OnReproduceSignal);
   o.keep_going = ReproduceKeepGoing;

@@ -101,4 +101,14 @@ LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
                        UndecidedCheck(std::move(claims), plan));
 }
 
+void SetDecideLooks(ReproduceOptions& options, int64_t seeds, int64_t max_seeds,
+                    const fs::path& claims_file) {
+  options.seeds = seeds > 0 ? seeds : 10;
+  const LookPlan plan =
+      DecidePlan(static_cast<size_t>(options.seeds),
+                 max_seeds > 0 ? static_cast<size_t>(max_seeds) : kDefaultMaxSeeds);
+  options.looks = plan.seeds;
+  options.undecided = UndecidedCheck(LoadClaims(claims_file), plan);
+}
+
 }  // namespace qpole

@@ -17,6 +17,7 @@
 #include <optional>
 #include <vector>
 
+#include "experiment/reproduce.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
 #include "report/findings.h"
@@ -57,6 +58,14 @@ std::function<bool(const std::filesystem::path&)> UndecidedCheck(std::vector<Cla
 LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
                         const SweepOptions& options, size_t first, size_t max_seeds,
                         const std::filesystem::path& claims_file);
+
+// `qpole reproduce --decide` (and Python's qpole.reproduce(decide=True)):
+// sets options.looks and options.undecided so that every study starts at
+// `seeds` per point (10 when <= 0) and doubles them while one of the claims
+// of `claims_file` about it is undecided, up to `max_seeds` (<= 0:
+// kDefaultMaxSeeds). Throws Error as DecidePlan and LoadClaims do.
+void SetDecideLooks(ReproduceOptions& options, int64_t seeds, int64_t max_seeds,
+                    const std::filesystem::path& claims_file);
 
 }  // namespace qpole
 
