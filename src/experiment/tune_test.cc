@@ -233,9 +233,37 @@ TEST(ShippedSpacesTest, EveryConfigsTuneFileLoads) {
     EXPECT_EQ(ErrorOf([&] { TuneSpace::Load(e.path()); }), "");
     ++n;
   }
-  EXPECT_GE(n, 3u);  // dqn, ddqn, tiny
-  const TuneSpace dqn = TuneSpace::Load(fs::path(QPOLE_SOURCE_DIR) / "configs/tune/dqn.toml");
-  EXPECT_EQ(dqn.rungs(), (std::vector<Rung>{{64, 5555}, {21, 16666}, {7, 50000}}));
+  EXPECT_EQ(n, 7u);  // the six below and tiny
+  // Every preset of configs/tuned/ and the tabular seed preset has a space
+  // file of its name whose base is that preset.
+  const std::vector<std::pair<std::string, std::string>> spaces = {
+      {"dqn", "../tuned/dqn.toml"},         {"ddqn", "../tuned/ddqn.toml"},
+      {"dueling", "../tuned/dueling.toml"}, {"c51", "../tuned/c51.toml"},
+      {"rainbow", "../tuned/rainbow.toml"}, {"tabular", "../seed/tabular.toml"}};
+  const fs::path tune_dir = fs::path(QPOLE_SOURCE_DIR) / "configs" / "tune";
+  for (const auto& [name, base] : spaces) {
+    SCOPED_TRACE(name);
+    const fs::path file = tune_dir / (name + ".toml");
+    ASSERT_TRUE(fs::exists(file));
+    const TuneSpace s = TuneSpace::Load(file);
+    EXPECT_EQ(s.name(), name);
+    EXPECT_EQ(s.base_as_written(), base);
+    EXPECT_TRUE(s.base_text() == ReadFile(tune_dir / base)) << "base text is not " << base;
+  }
+  for (const auto& e : fs::directory_iterator(fs::path(QPOLE_SOURCE_DIR) / "configs" / "tuned")) {
+    if (e.path().extension() != ".toml") continue;
+    EXPECT_TRUE(fs::exists(tune_dir / e.path().filename())) << e.path() << " has no space file";
+  }
+  // The DQN family tunes alike: 64 trials, eta 3, 3 rungs up to 50,000 steps.
+  for (const char* name : {"dqn", "ddqn", "dueling", "c51", "rainbow"}) {
+    SCOPED_TRACE(name);
+    const TuneSpace s = TuneSpace::Load(tune_dir / (std::string(name) + ".toml"));
+    EXPECT_EQ(s.rungs(), (std::vector<Rung>{{64, 5555}, {21, 16666}, {7, 50000}}));
+    EXPECT_EQ(s.metric(), "eval_final.mean");
+  }
+  const TuneSpace tabular = TuneSpace::Load(tune_dir / "tabular.toml");
+  EXPECT_EQ(tabular.budget_key(), "tabular.episodes");
+  EXPECT_EQ(tabular.rungs(), (std::vector<Rung>{{64, 1111}, {21, 3333}, {7, 10000}}));
 }
 
 // The whole tuning, tiny: the same best.toml and tune.json with 1 and 2
