@@ -86,8 +86,11 @@ echo "report_test: qpole reproduce --quick took $(( $(date +%s) - start )) s"
 grep -q "report: $work/r/report.html" reproduce.out || bad "reproduce does not print where the report is"
 html="$work/r/report.html"
 [[ -s "$html" ]] || { bad "no report.html"; exit 1; }
-nstudies=$(ls "$root"/configs/studies/*.toml | wc -l)
+# Every study but those run only on request (study.on_request).
+nstudies=$(grep -L '^on_request = true' "$root"/configs/studies/*.toml | wc -l)
+[[ $nstudies -lt $(ls "$root"/configs/studies/*.toml | wc -l) ]] || bad "no study is on request"
 [[ $(ls -d "$work"/r/*/study.json | wc -l) -eq $nstudies ]] || bad "not every study of configs/studies was run"
+[[ ! -e "$work"/r/rainbow_each_tuned ]] || bad "the on-request study ran in the main reproduction"
 [[ -s "$work/r/findings.json" && -s "$work/r/reproduce.json" ]] || bad "findings.json or reproduce.json missing"
 
 # 3. The file: self-contained, every figure inline, every claim judged.

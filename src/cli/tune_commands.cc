@@ -80,8 +80,12 @@ int TuneCommands::Tune() {
   std::printf("tune %s: %zu trials, best %s; %zu run(s) trained, %zu already finished (%s)\n",
               space.name().c_str(), space.trials(), r.best_id.c_str(), r.runs_trained,
               r.runs_skipped, FormatDuration(r.wall_seconds).c_str());
-  std::printf("  held-out %s: best %s\n", space.metric().c_str(), Interval(r.best).c_str());
-  std::printf("  held-out %s: base %s\n", space.metric().c_str(), Interval(r.base).c_str());
+  if (space.heldout_seeds().empty()) {
+    std::printf("  no held-out seeds (tune.heldout_seeds = [])\n");
+  } else {
+    std::printf("  held-out %s: best %s\n", space.metric().c_str(), Interval(r.best).c_str());
+    std::printf("  held-out %s: base %s\n", space.metric().c_str(), Interval(r.base).c_str());
+  }
   std::printf("  preset: %s\n  trials: %s\n  report: %s\n", (out / "best.toml").c_str(),
               (out / "tune.json").c_str(), (out / "report.html").c_str());
   if (!r.failed.empty()) {

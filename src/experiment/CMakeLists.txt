@@ -20,14 +20,15 @@ qpole_test(run_test SOURCES run_test.cc LIBS qpole_run)
 
 # Reproducing the seed report: every study of configs/studies/ into one directory.
 add_library(qpole_reproduce reproduce.cc)
-target_link_libraries(qpole_reproduce PUBLIC qpole_sweep qpole_core nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+target_link_libraries(qpole_reproduce PUBLIC qpole_sweep qpole_tune qpole_core nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 target_compile_definitions(qpole_reproduce PRIVATE QPOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(qpole_all INTERFACE qpole_reproduce)
 qpole_test(reproduce_test SOURCES reproduce_test.cc LIBS qpole_reproduce)
 
 # Tuning: random search with successive halving over sweeps (tune.h).
-add_library(qpole_tune tune.cc)
+add_library(qpole_tune tune.cc tune_study.cc)
 target_link_libraries(qpole_tune PUBLIC qpole_sweep qpole_figure qpole_config qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 target_link_libraries(qpole_all INTERFACE qpole_tune)
 qpole_test(tune_test SOURCES tune_test.cc LIBS qpole_tune)
+qpole_test(tune_study_test SOURCES tune_study_test.cc LIBS qpole_tune qpole_reproduce)

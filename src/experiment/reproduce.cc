@@ -12,6 +12,7 @@
 #include "core/io.h"
 #include "experiment/progress.h"
 #include "experiment/study.h"
+#include "experiment/tune_study.h"
 
 #ifndef QPOLE_SOURCE_DIR
 #define QPOLE_SOURCE_DIR ""
@@ -153,11 +154,16 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
     std::erase_if(studies, [&](const Study& s) {
       return std::find(options.only.begin(), options.only.end(), s.name()) == options.only.end();
     });
+  } else {
+    std::erase_if(studies, [](const Study& s) { return s.on_request(); });
   }
 
   CheckOutDirectory(options.out_dir);
-  // Refuse a directory of another study before any run starts.
-  for (const Study& s : studies) PrepareStudyDirectory(s, options.out_dir / s.name());
+  // Refuse a directory of another study before any run starts (a tuned
+  // study's once its points are tuned, below).
+  for (const Study& s : studies) {
+    if (s.tune_space().empty()) PrepareStudyDirectory(s, options.out_dir / s.name());
+  }
 
   Json record;
   record["format"] = kFormat;
@@ -175,9 +181,31 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
                     {"seeds", s.seeds()}});
   }
   record["studies"] = list;
+  EnsureWritableDirectory(options.out_dir);
   WriteFileAtomic(options.out_dir / kReproduceJson, record.dump(2) + "\n");
 
   ReproduceResult result;
+  // Tuned studies (study.tune, experiment/tune_study.h): every point is
+  // tuned first, into OUT/tune/<study>/<point>/.
+  for (Study& s : studies) {
+    if (s.tune_space().empty()) continue;
+    if (options.progress) {
+      std::fprintf(stderr, "%s: tuning its %zu point(s) on %s first\n", s.name().c_str(),
+                   s.points().size(), s.tune_as_written().c_str());
+    }
+    TuneOptions t;
+    t.jobs = options.jobs;
+    t.progress = options.progress;
+    t.keep_going = options.keep_going;
+    const TunedStudyResult tr = TuneStudyPoints(s, options.out_dir / "tune" / s.name(), t);
+    for (const std::string& f : tr.failed) result.failed.push_back("tune/" + s.name() + "/" + f);
+    if (tr.stopped) {
+      result.stopped = true;
+      result.wall_seconds = SecondsSince(start);
+      return result;
+    }
+    PrepareStudyDirectory(s, options.out_dir / s.name());
+  }
   Json timing_studies = Json::array();
   for (size_t i = 0; i < studies.size(); ++i) {
     const Study& s = studies[i];
@@ -196,7 +224,8 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
     outcome.dir = sw.out_dir;
     outcome.points = s.points().size();
     outcome.seeds = s.seeds();
-    if (options.looks.empty()) {
+    if (options.looks.empty() || !s.tune_space().empty()) {
+      // A tuned study keeps its seeds (study.sequential = false is required).
       outcome.sweep = RunSweep(s, sw);
     } else {
       QPOLE_CHECK(options.undecided != nullptr);

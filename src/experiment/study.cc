@@ -102,7 +102,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
 
   // [study]
   study.AllowKeys({"name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds",
-                   "metrics", "keep_checkpoints", "sequential"});
+                   "metrics", "keep_checkpoints", "sequential", "tune", "on_request"});
   const std::string plain_name = "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'";
   s.name_ = study.RequireString("name");
   if (!IsPlainName(s.name_)) {
@@ -125,6 +125,20 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   s.seed_ = static_cast<uint64_t>(study.GetInt("seed", Range::AtLeast(0)).value_or(0));
   s.keep_checkpoints_ = study.GetBool("keep_checkpoints").value_or(s.keep_checkpoints_);
   s.sequential_ = study.GetBool("sequential").value_or(s.sequential_);
+  s.on_request_ = study.GetBool("on_request").value_or(false);
+  if (std::optional<std::string> tune = study.GetString("tune")) {
+    s.tune_as_written_ = *tune;
+    s.tune_space_ = (file.parent_path() / *tune).lexically_normal();
+    if (!fs::exists(s.tune_space_, ec) || fs::is_directory(s.tune_space_, ec)) {
+      study.Fail("tune", QuoteToml(*tune) + " (" + s.tune_space_.string() + ") does not exist",
+                 "a space file (qpole tune), relative to the study file");
+    }
+    if (s.sequential_) {
+      study.Fail("tune", "a tuned study must set 'study.sequential = false'",
+                 "sequential = false: --decide cannot add seeds to it (its points' values come "
+                 "from tuning, which a new look would not repeat)");
+    }
+  }
 
   const bool has_list = study.Has("seed_list");
   const std::string seeds_allowed = "either 'study.seeds' (a count) or 'study.seed_list', not both";
@@ -289,6 +303,8 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
     if (point.label.empty()) point.label = "base";
     s.points_.push_back(std::move(point));
   }
+  s.tuned_values_.resize(s.points_.size());
+  s.tuned_source_.resize(s.points_.size());
   // Every point is built and finalized now, so that a bad value is reported
   // before anything runs.
   for (size_t p = 0; p < s.points_.size(); ++p) {
@@ -347,6 +363,57 @@ void Study::ApplyPoint(size_t point, BoundRunConfig& bound) const {
       schema.SetFromText(axes_[a].key, p.values[a], where("a" + axes_[a].key));
     }
   }
+  for (const auto& [key, text] : tuned_values_[point]) {
+    schema.SetFromText(key, text, tuned_source_[point]);
+  }
+}
+
+std::vector<std::vector<std::string>> Study::PointSettings(size_t point) const {
+  QPOLE_CHECK_LT(point, points_.size());
+  const std::string f = file_.string();
+  auto where = [&](const std::string& id) {
+    auto it = where_.find(id);
+    return it == where_.end() ? f : it->second;
+  };
+  std::vector<std::vector<std::string>> out;
+  const StudyPoint& p = points_[point];
+  for (size_t a = 0; a < axes_.size(); ++a) {
+    if (axes_[a].is_variant()) {
+      const std::string& quoted = axes_[a].values[p.value_index[a]];
+      const std::string name = quoted.substr(1, quoted.size() - 2);
+      const auto& settings = axes_[a].variant_settings[p.value_index[a]];
+      for (size_t j = 0; j < settings.size(); ++j) {
+        out.push_back({settings[j].first, settings[j].second,
+                       where("v" + name + "." + std::to_string(j))});
+      }
+    } else {
+      out.push_back({axes_[a].key, p.values[a], where("a" + axes_[a].key)});
+    }
+  }
+  return out;
+}
+
+void Study::SetTunedValues(size_t point,
+                           const std::vector<std::pair<std::string, std::string>>& values,
+                           const std::string& source) {
+  QPOLE_CHECK(!tune_space_.empty());
+  QPOLE_CHECK_LT(point, points_.size());
+  QPOLE_CHECK(tuned_source_[point].empty());
+  tuned_values_[point] = values;
+  tuned_source_[point] = source;
+  BoundRunConfig bound;
+  try {
+    ApplyPoint(point, bound);
+    bound.schema().SetFromText("run.seed", "0");
+    bound.Finalize();
+  } catch (const NumericalError&) {
+    throw;
+  } catch (const Error& e) {
+    throw Error(file_.string() + ", point " + points_[point].id + " (" + points_[point].label +
+                "), tuned values from " + source + ": " + e.what());
+  }
+  point_configs_[point] = bound.ResolvedToml();
+  ++tuned_points_;
 }
 
 void Study::BuildRunConfig(size_t run_index, BoundRunConfig& bound) const {

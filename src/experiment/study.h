@@ -16,6 +16,11 @@
 //   sequential = false                # --decide runs it at its first look only
 //                                     # (fixed seeds; default true), for studies
 //                                     # whose runs cost too much for more looks
+//   tune = "../tune/ablation.toml"    # tune every point first, on this space file
+//                                     # (experiment/tune_study.h); its runs then
+//                                     # use their point's best values
+//   on_request = true                 # reproduce runs it only when --only names it
+//                                     # (default false)
 //
 //   [set]                             # config keys applied to every run
 //   output.figures = false
@@ -157,6 +162,25 @@ class Study {
   bool keep_checkpoints() const { return keep_checkpoints_; }
   // false: seeds chosen by the data (RunSweepLooks) stop at the first look.
   bool sequential() const { return sequential_; }
+  // [study] tune: the space file every point is tuned on, resolved against
+  // the study file's directory (empty: none), and as written.
+  const std::filesystem::path& tune_space() const { return tune_space_; }
+  const std::string& tune_as_written() const { return tune_as_written_; }
+  // Whether every point of a tuned study has its tuned values (always true
+  // for a study without `tune`); RunSweep refuses a study for which not.
+  bool tuned() const { return tune_space_.empty() || tuned_points_ == points_.size(); }
+  // [study] on_request: reproduce skips it unless --only names it.
+  bool on_request() const { return on_request_; }
+  // The keys a point applies over [set]: its variant's keys, then its axis
+  // values, as (key, TOML text, FILE:LINE).
+  std::vector<std::vector<std::string>> PointSettings(size_t point) const;
+  // Sets point `point`'s tuned values, applied after its variant and axis
+  // keys, and rebuilds its PointConfig; Error (naming `source`) when the
+  // config does not accept them. REQUIRES: tune_space() non-empty, point <
+  // points().size(), set at most once per point.
+  void SetTunedValues(size_t point, const std::vector<std::pair<std::string, std::string>>& values,
+                      const std::string& source);
+
   // [set] (and, with --quick, [quick]) as (key, TOML text), in file order.
   const std::vector<std::pair<std::string, std::string>>& settings() const {
     return settings_;
@@ -188,6 +212,13 @@ class Study {
   bool quick_ = false;
   bool keep_checkpoints_ = true;
   bool sequential_ = true;
+  bool on_request_ = false;
+  std::filesystem::path tune_space_;
+  std::string tune_as_written_;
+  size_t tuned_points_ = 0;
+  // Per point, its tuned values and where they came from.
+  std::vector<std::vector<std::pair<std::string, std::string>>> tuned_values_;
+  std::vector<std::string> tuned_source_;
   std::vector<int64_t> seed_list_;
   std::vector<std::string> metrics_;
   std::vector<std::pair<std::string, std::string>> settings_;

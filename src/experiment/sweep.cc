@@ -10,6 +10,7 @@
 #include <thread>
 #include <toml++/toml.h>
 
+#include "config/toml_doc.h"
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
@@ -178,6 +179,7 @@ std::string StudyJson(const Study& s) {
   j["quick"] = s.quick();
   j["metrics"] = s.metrics();
   j["keep_checkpoints"] = s.keep_checkpoints();
+  if (!s.tune_space().empty()) j["tune"] = s.tune_space().string();
   Json settings = Json::object();
   for (const auto& [key, text] : s.settings()) settings[key] = TomlTextToJson(text);
   j["settings"] = settings;
@@ -208,6 +210,12 @@ std::string StudyJson(const Study& s) {
 }
 
 void PrepareStudyDirectory(const Study& study, const fs::path& dir) {
+  if (!study.tuned()) {
+    throw Error("study '" + study.name() + "' (" + study.file().string() +
+                ") tunes its points first (study.tune = " + QuoteToml(study.tune_as_written()) +
+                "): run it with 'qpole reproduce --only " + study.name() +
+                "', which tunes and then trains it");
+  }
   const std::string contents = StudyJson(study);
   const fs::path file = dir / kStudyJson;
   std::error_code ec;

@@ -160,7 +160,7 @@ std::string TrialId(size_t trial, size_t trials) {
   return buf;
 }
 
-TuneSpace TuneSpace::Load(const fs::path& file) {
+TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>& extra) {
   const TomlDoc doc = TomlDoc::Load(file, "space file");
   const std::string f = file.string();
   const TomlTable root = doc.Root();
@@ -211,9 +211,9 @@ TuneSpace TuneSpace::Load(const fs::path& file) {
                            ": " + e.what(),
               "a rung count whose first budget, steps / eta^(rungs - 1), is >= 1");
   }
-  auto read_seeds = [&](const std::string& key) {
+  auto read_seeds = [&](const std::string& key, size_t min_size) {
     if (!tune.Has(key)) tune.Fail(key, "missing (required)", "a list of distinct integers >= 0");
-    std::vector<int64_t> list = *tune.GetIntList(key, Range::AtLeast(0), 1);
+    std::vector<int64_t> list = *tune.GetIntList(key, Range::AtLeast(0), min_size);
     for (size_t i = 0; i < list.size(); ++i) {
       for (size_t j = 0; j < i; ++j) {
         if (list[i] == list[j]) {
@@ -224,8 +224,8 @@ TuneSpace TuneSpace::Load(const fs::path& file) {
     }
     return list;
   };
-  s.tuning_seeds_ = read_seeds("tuning_seeds");
-  s.heldout_seeds_ = read_seeds("heldout_seeds");
+  s.tuning_seeds_ = read_seeds("tuning_seeds", 1);
+  s.heldout_seeds_ = read_seeds("heldout_seeds", 0);
   for (int64_t v : s.heldout_seeds_) {
     if (std::find(s.tuning_seeds_.begin(), s.tuning_seeds_.end(), v) != s.tuning_seeds_.end()) {
       tune.Fail("heldout_seeds",
@@ -292,6 +292,19 @@ TuneSpace TuneSpace::Load(const fs::path& file) {
       check_key(leaf.key, leaf.where, "set." + leaf.key);
       s.settings_.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
       s.setting_where_.push_back(leaf.where);
+    }
+  }
+  for (const SpaceSetting& e : extra) {
+    check_key(e.key, e.where, e.key);
+    s.text_ += "# [set] " + e.key + " = " + e.text + " (" + e.where + ")\n";
+    auto it = std::find_if(s.settings_.begin(), s.settings_.end(),
+                           [&](const auto& kv) { return kv.first == e.key; });
+    if (it == s.settings_.end()) {
+      s.settings_.emplace_back(e.key, e.text);
+      s.setting_where_.push_back(e.where);
+    } else {
+      it->second = e.text;
+      s.setting_where_[it - s.settings_.begin()] = e.where;
     }
   }
 
@@ -632,11 +645,15 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
   h += "# Best: trial " + r.best_id + ", objective " + Num(r.halving.scores.back()[at]) + " at " +
        space.budget_key() + " = " + std::to_string(rungs.back().budget) + "\n";
-  h += "# Held-out seeds: " + JoinInts(space.heldout_seeds()) + "\n";
-  h += "# Held-out " + space.metric() + " at " + space.budget_key() + " = " +
-       std::to_string(rungs.back().budget) + ":\n";
-  h += "#   this config: " + HeldoutLine(space, r.best) + "\n";
-  h += "#   base config: " + HeldoutLine(space, r.base) + "\n";
+  if (space.heldout_seeds().empty()) {
+    h += "# Held-out seeds: none (not evaluated here)\n";
+  } else {
+    h += "# Held-out seeds: " + JoinInts(space.heldout_seeds()) + "\n";
+    h += "# Held-out " + space.metric() + " at " + space.budget_key() + " = " +
+         std::to_string(rungs.back().budget) + ":\n";
+    h += "#   this config: " + HeldoutLine(space, r.best) + "\n";
+    h += "#   base config: " + HeldoutLine(space, r.base) + "\n";
+  }
   return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
 }
 
@@ -686,9 +703,14 @@ void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& di
     html += (k ? "," : "") + std::string(" ") + std::to_string(rungs[k].trials) + " trials at " +
             HtmlEscape(space.budget_key()) + " = " + std::to_string(rungs[k].budget);
   }
-  html += ".</p>\n<p>Best: <b>" + r.best_id + "</b>. Held-out seeds " +
-          JoinInts(space.heldout_seeds()) + ": best config " + HtmlEscape(HeldoutLine(space, r.best)) +
-          "; base config " + HtmlEscape(HeldoutLine(space, r.base)) + ".</p>\n";
+  html += ".</p>\n<p>Best: <b>" + r.best_id + "</b>. ";
+  if (space.heldout_seeds().empty()) {
+    html += "No held-out seeds.</p>\n";
+  } else {
+    html += "Held-out seeds " + JoinInts(space.heldout_seeds()) + ": best config " +
+            HtmlEscape(HeldoutLine(space, r.best)) + "; base config " +
+            HtmlEscape(HeldoutLine(space, r.base)) + ".</p>\n";
+  }
 
   // Figures: the objective against each key, one series per rung.
   const fs::path figures = dir / "figures";
@@ -798,27 +820,30 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   }
   const size_t best = result.halving.best;
   result.best_id = TrialId(best, space.trials());
+  result.best_values = space.Sample(best);
 
   // Held-out: the best and the base config at the full budget.
-  if (opt.progress) {
-    std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n", result.best_id.c_str(),
-                 space.heldout_seeds().size());
+  if (!space.heldout_seeds().empty()) {
+    if (opt.progress) {
+      std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n", result.best_id.c_str(),
+                   space.heldout_seeds().size());
+    }
+    StudyOutcome held = RunGeneratedStudy(
+        space,
+        StudyFileText(space, space.name() + ".heldout",
+                      "qpole tune " + space.name() + ": best (" + result.best_id +
+                          ") and base on the held-out seeds",
+                      space.heldout_seeds(), rungs.back().budget,
+                      {{"best", space.TrialInlineTable(best)}, {"base", ""}}),
+        dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
+    if (held.stopped) {
+      result.stopped = true;
+      return result;
+    }
+    const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
+    result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
+    result.base = ReadHeldout(summary, 1, space.metric(), space.aggregate(), held.values[1]);
   }
-  StudyOutcome held = RunGeneratedStudy(
-      space,
-      StudyFileText(space, space.name() + ".heldout",
-                    "qpole tune " + space.name() + ": best (" + result.best_id +
-                        ") and base on the held-out seeds",
-                    space.heldout_seeds(), rungs.back().budget,
-                    {{"best", space.TrialInlineTable(best)}, {"base", ""}}),
-      dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
-  if (held.stopped) {
-    result.stopped = true;
-    return result;
-  }
-  const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
-  result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
-  result.base = ReadHeldout(summary, 1, space.metric(), space.aggregate(), held.values[1]);
 
   // tune.json
   Json j;
@@ -879,10 +904,14 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   }
   j["trials"] = trials;
   j["best"] = {{"id", result.best_id}, {"index", best}, {"values", trials[best]["values"]}};
-  j["heldout"] = {{"study", "heldout"},
-                  {"seeds", space.heldout_seeds()},
-                  {"best", HeldoutJson(result.best)},
-                  {"base", HeldoutJson(result.base)}};
+  if (space.heldout_seeds().empty()) {
+    j["heldout"] = nullptr;
+  } else {
+    j["heldout"] = {{"study", "heldout"},
+                    {"seeds", space.heldout_seeds()},
+                    {"best", HeldoutJson(result.best)},
+                    {"base", HeldoutJson(result.base)}};
+  }
   WriteFileAtomic(dir / "tune.json", j.dump(2) + "\n");
   WriteFileAtomic(dir / "best.toml", BestToml(space, result));
   if (opt.report) WriteReport(space, result, dir);

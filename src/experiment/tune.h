@@ -18,7 +18,8 @@
 //   steps = 45000                   # the last rung's budget (budget_key)
 //   budget_key = "dqn.total_steps"  # default; or dqn.episodes, tabular.episodes
 //   tuning_seeds = [0, 1]           # run.seed of every trial run
-//   heldout_seeds = [100, 101, 102] # disjoint from tuning_seeds
+//   heldout_seeds = [100, 101, 102] # disjoint from tuning_seeds; [] for none
+//                                   # (a tuned study's own seeds hold it out)
 //
 //   [objective]
 //   metric = "eval.mean"            # a run summary.json metric (aggregate.h)
@@ -133,6 +134,14 @@ HalvingResult SuccessiveHalving(const std::vector<Rung>& rungs, bool maximize,
 // ---------------------------------------------------------------------------
 // Space files.
 
+// A config key added to a space's [set] by its caller (a point of a tuned
+// study, experiment/tune_study.h): applied after the file's [set], replacing
+// a key it sets.
+struct SpaceSetting {
+  std::string key, text;  // dotted config key and its TOML text
+  std::string where;      // "FILE:LINE" for messages
+};
+
 // One searched key.
 struct SearchKey {
   enum class Kind { kChoice, kUniform, kLogUniform, kInteger };
@@ -159,11 +168,15 @@ class TuneSpace {
   // a searched key given twice, or also in [set], or run.seed or the budget
   // key searched or set, a seed listed twice, held-out seeds that overlap the
   // tuning seeds, a censored objective metric (a time to a threshold), or a
-  // value some trial's config does not accept.
-  static TuneSpace Load(const std::filesystem::path& file);
+  // value some trial's config does not accept. `extra` is added to [set] and
+  // checked the same way (a searched, budget or run.seed key is refused); it
+  // is recorded in text(), so a tuning directory of other extras is refused.
+  static TuneSpace Load(const std::filesystem::path& file,
+                        const std::vector<SpaceSetting>& extra = {});
 
   const std::filesystem::path& file() const { return file_; }
-  const std::string& text() const { return text_; }  // the file's bytes
+  // The file's bytes, then a comment line per `extra` setting.
+  const std::string& text() const { return text_; }
   const std::string& name() const { return name_; }
   const std::string& base_as_written() const { return base_as_written_; }
   const std::string& base_text() const { return base_text_; }
@@ -241,7 +254,9 @@ struct TuneResult {
   std::vector<std::string> listed;  // options.list: that study's runs
   HalvingResult halving;
   std::string best_id;          // "t007"
+  std::vector<std::string> best_values;  // the best trial's values (keys() order)
   HeldoutResult best, base;     // on the held-out seeds, at the full budget
+                                // (empty values: no held-out seeds)
   size_t runs_trained = 0;      // by this call (all rungs and held-out)
   size_t runs_skipped = 0;      // already finished before this call
   std::vector<std::string> failed;  // "rung-1/p03-s001: <message>"

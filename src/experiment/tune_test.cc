@@ -233,7 +233,7 @@ TEST(ShippedSpacesTest, EveryConfigsTuneFileLoads) {
     EXPECT_EQ(ErrorOf([&] { TuneSpace::Load(e.path()); }), "");
     ++n;
   }
-  EXPECT_EQ(n, 7u);  // the six below and tiny
+  EXPECT_EQ(n, 8u);  // the six below, tiny and ablation (rainbow_each_tuned)
   // Every preset of configs/tuned/ and the tabular seed preset has a space
   // file of its name whose base is that preset.
   const std::vector<std::pair<std::string, std::string>> spaces = {
