@@ -119,6 +119,10 @@ RunMetric ReadMetric(const std::string& summary_json, const std::string& metric)
   return ReadMetricFrom(j, metric);
 }
 
+RunMetric ReadSummaryMetric(const Json& summary, const std::string& metric) {
+  return ReadMetricFrom(summary, metric);
+}
+
 MetricSummary SummarizeMetric(const std::vector<RunMetric>& values, bool censored,
                               const BootstrapOptions& bootstrap) {
   MetricSummary s;
@@ -209,12 +213,7 @@ AggregateResult AggregateStudy(const fs::path& dir, const AggregateOptions& opti
     int64_t window = 100;
     for (const Json* r : finished[p]) {
       const fs::path run_dir = dir / "runs" / r->at("id").get<std::string>();
-      Json j;
-      try {
-        j = Json::parse(ReadFile(run_dir / "summary.json"));
-      } catch (const Json::exception& e) {
-        throw Error("'" + (run_dir / "summary.json").string() + "' is not valid JSON: " + e.what());
-      }
+      Json j = ReadRunSummary(run_dir);
       window = j.value("window", int64_t{100});
       summaries.push_back(std::move(j));
       curves.push_back(ReadEpisodes(run_dir / "episodes.csv"));
@@ -440,6 +439,23 @@ CurveBand IqmBand(const std::vector<std::vector<double>>& curves,
     band.upper.push_back(e.upper);
   }
   return band;
+}
+
+Json ReadRunSummary(const fs::path& run_dir) {
+  const fs::path file = run_dir / "summary.json";
+  Json j;
+  try {
+    j = Json::parse(ReadFile(file));
+  } catch (const Json::exception& e) {
+    throw Error("'" + file.string() + "' is not valid JSON: " + e.what());
+  }
+  std::error_code ec;
+  const fs::path eval = run_dir / "eval.csv";
+  if (j.is_object() && !j.contains("eval_auc") && fs::exists(eval, ec)) {
+    const double auc = EvalCurveAuc(ReadEvalCurve(eval));
+    if (std::isfinite(auc)) j["eval_auc"] = auc;
+  }
+  return j;
 }
 
 }  // namespace qpole

@@ -45,6 +45,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,9 @@ struct RunMetric {
 // Reads `metric` from the text of a run's summary.json. Throws Error when the
 // text is not JSON or the field is not a number.
 RunMetric ReadMetric(const std::string& summary_json, const std::string& metric);
+// The same from a parsed summary (ReadRunSummary). Throws Error when the
+// field is not a number.
+RunMetric ReadSummaryMetric(const nlohmann::ordered_json& summary, const std::string& metric);
 
 // Statistics of one metric at one point.
 struct MetricSummary {
@@ -135,6 +139,13 @@ EvalGrid CommonEvalGrid(const std::vector<EvalCurve>& runs);
 // Area under an evaluation curve divided by its length: the mean of its
 // evaluations (they are equally spaced in env steps). NaN for no evaluation.
 double EvalCurveAuc(const EvalCurve& curve);
+
+// A run's summary.json, parsed, with the derived metric "eval_auc"
+// (EvalCurveAuc of its eval.csv) added where the run has an eval.csv and
+// the summary no such field: the metric the ablation's claims compare, which
+// studies and tunings can then summarise and rank by like any other. Throws
+// Error naming the file when summary.json is not valid JSON.
+nlohmann::ordered_json ReadRunSummary(const std::filesystem::path& run_dir);
 
 // Per grid index, the interquartile mean across runs with a stratified
 // bootstrap percentile interval (experiment/stats.h, Agarwal et al. 2021),

@@ -242,6 +242,26 @@ TEST(EvalCurveTest, ReadsEvalCsvAndRefusesMalformedFiles) {
   fs::remove(file);
 }
 
+// eval_auc, the ablation's metric, is derived from eval.csv, so a study or a
+// tuning can summarise and rank by it; a summary's own field wins.
+TEST(EvalCurveTest, RunSummaryGainsEvalAucFromEvalCsv) {
+  const fs::path run = fs::temp_directory_path() /
+                       ("qpole_run_summary_test_" + std::to_string(::getpid()));
+  fs::create_directories(run);
+  WriteFileAtomic(run / "summary.json", "{\"auc\": 3}");
+  EXPECT_FALSE(ReadRunSummary(run).contains("eval_auc"));  // no eval.csv
+  WriteFileAtomic(run / "eval.csv", "env_steps,episodes,eval_mean,eval_std\n500,10,21.5,3\n1000,14,500,0\n");
+  EXPECT_DOUBLE_EQ(ReadRunSummary(run).at("eval_auc").get<double>(), 260.75);
+  const RunMetric m = ReadSummaryMetric(ReadRunSummary(run), "eval_auc");
+  EXPECT_TRUE(m.present);
+  EXPECT_DOUBLE_EQ(m.value, 260.75);
+  WriteFileAtomic(run / "summary.json", "{\"eval_auc\": 7}");
+  EXPECT_EQ(ReadRunSummary(run).at("eval_auc").get<double>(), 7);
+  WriteFileAtomic(run / "summary.json", "{");
+  EXPECT_NE(ErrorOf([&] { ReadRunSummary(run); }).find("is not valid JSON"), std::string::npos);
+  fs::remove_all(run);
+}
+
 TEST(EvalCurveTest, CommonGridIsTheSharedPrefix) {
   // The third run stopped early; the second evaluated at 3100 past the budget.
   EvalCurve a{{1000, 2000, 3000}, {10, 20, 30}};

@@ -32,16 +32,6 @@ namespace {
 constexpr char kFormat[] = "qpole-tune/1";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// `v` rounded to 4 significant digits, or `v` itself where rounding would
-// leave [lo, hi].
-double Round4(double v, double lo, double hi) {
-  char buf[64];
-  const auto end = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 4).ptr;
-  double r = v;
-  std::from_chars(buf, end, r);
-  return r >= lo && r <= hi ? r : v;
-}
-
 // The number a value's TOML text holds (0 where it holds none).
 double ParseNumber(const std::string& text) {
   double v = 0;
@@ -72,10 +62,6 @@ double AggregateValues(const std::string& aggregate, const std::vector<double>& 
   return Mean(values);
 }
 
-// The metric name as a study's metrics list takes it.
-std::string StudyMetric(const std::string& metric) {
-  return metric == "eval.mean" ? "eval_mean" : metric;
-}
 
 }  // namespace
 
@@ -140,334 +126,6 @@ HalvingResult SuccessiveHalving(const std::vector<Rung>& rungs, bool maximize,
 }
 
 // ---------------------------------------------------------------------------
-// Space files.
-
-const char* SearchKindName(SearchKey::Kind kind) {
-  switch (kind) {
-    case SearchKey::Kind::kChoice: return "choice";
-    case SearchKey::Kind::kUniform: return "uniform";
-    case SearchKey::Kind::kLogUniform: return "log_uniform";
-    case SearchKey::Kind::kInteger: return "integer";
-  }
-  return "";
-}
-
-std::string TrialId(size_t trial, size_t trials) {
-  int width = 3;
-  for (size_t n = trials > 0 ? trials - 1 : 0; n >= 1000; n /= 10) ++width;
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "t%0*zu", width, trial);
-  return buf;
-}
-
-TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>& extra) {
-  const TomlDoc doc = TomlDoc::Load(file, "space file");
-  const std::string f = file.string();
-  const TomlTable root = doc.Root();
-  root.AllowKeys({"tune", "objective", "set", "space"});
-  const TomlTable tune = root.RequireTable("tune");
-  const TomlTable objective = root.RequireTable("objective");
-  const std::optional<TomlTable> set_table = root.GetTable("set");
-  const TomlTable space = root.RequireTable("space");
-
-  TuneSpace s;
-  s.file_ = file;
-  s.text_ = ReadFile(file);
-
-  // [tune]
-  tune.AllowKeys({"name", "base", "seed", "trials", "eta", "rungs", "steps", "budget_key",
-                  "tuning_seeds", "heldout_seeds"});
-  s.name_ = tune.RequireString("name");
-  if (!IsPlainName(s.name_)) {
-    tune.Fail("name", QuoteToml(s.name_) + " is not a plain name",
-              "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'");
-  }
-  s.base_as_written_ = tune.RequireString("base");
-  const fs::path base = (file.parent_path() / s.base_as_written_).lexically_normal();
-  std::error_code ec;
-  if (!fs::exists(base, ec) || fs::is_directory(base, ec)) {
-    tune.Fail("base", QuoteToml(s.base_as_written_) + " (" + base.string() + ") does not exist",
-              "a run config file, relative to the space file");
-  }
-  s.base_text_ = ReadFile(base);
-  s.seed_ = static_cast<uint64_t>(tune.GetInt("seed", Range::AtLeast(0)).value_or(0));
-  auto require_int = [&](const std::string& key, const Range& range,
-                         const std::string& allowed) {
-    std::optional<int64_t> v = tune.GetInt(key, range);
-    if (!v) tune.Fail(key, "missing (required)", allowed);
-    return *v;
-  };
-  s.trials_ = static_cast<size_t>(require_int("trials", Range::AtLeast(1), "an integer >= 1"));
-  s.eta_ = tune.GetInt("eta", Range::Closed(2, 1000)).value_or(3);
-  const int64_t rungs = require_int("rungs", Range::AtLeast(1), "an integer >= 1");
-  const int64_t steps = require_int("steps", Range::AtLeast(1), "an integer >= 1");
-  s.budget_key_ = tune.GetString("budget_key", {"dqn.total_steps", "dqn.episodes",
-                                                "tabular.episodes"})
-                      .value_or("dqn.total_steps");
-  try {
-    s.rungs_ = HalvingRungs(s.trials_, steps, static_cast<size_t>(rungs), s.eta_);
-  } catch (const Error& e) {
-    tune.Fail("rungs", std::to_string(rungs) + " rungs with steps = " + std::to_string(steps) +
-                           ": " + e.what(),
-              "a rung count whose first budget, steps / eta^(rungs - 1), is >= 1");
-  }
-  auto read_seeds = [&](const std::string& key, size_t min_size) {
-    if (!tune.Has(key)) tune.Fail(key, "missing (required)", "a list of distinct integers >= 0");
-    std::vector<int64_t> list = *tune.GetIntList(key, Range::AtLeast(0), min_size);
-    for (size_t i = 0; i < list.size(); ++i) {
-      for (size_t j = 0; j < i; ++j) {
-        if (list[i] == list[j]) {
-          tune.Fail(key, "names seed " + std::to_string(list[i]) + " twice",
-                    "distinct integers >= 0");
-        }
-      }
-    }
-    return list;
-  };
-  s.tuning_seeds_ = read_seeds("tuning_seeds", 1);
-  s.heldout_seeds_ = read_seeds("heldout_seeds", 0);
-  for (int64_t v : s.heldout_seeds_) {
-    if (std::find(s.tuning_seeds_.begin(), s.tuning_seeds_.end(), v) != s.tuning_seeds_.end()) {
-      tune.Fail("heldout_seeds",
-                "seed " + std::to_string(v) + " is also a tuning seed (" +
-                    tune.Where("tuning_seeds") +
-                    "): a held-out evaluation must use seeds that tuning never saw",
-                "seeds disjoint from 'tune.tuning_seeds'");
-    }
-  }
-
-  // [objective]
-  objective.AllowKeys({"metric", "direction", "aggregate"});
-  s.metric_ = objective.RequireString("metric");
-  const std::string metric_allowed =
-      "a plain metric of a run's summary.json: final_avg_return, best_avg_return, auc, "
-      "eval_mean, or a dotted field such as eval.mean or eval_final.mean";
-  if (IsCensoredMetric(s.metric_)) {
-    objective.Fail("metric",
-                   "'" + s.metric_ + "' is a time to a threshold, undefined for runs that "
-                   "never reach it, so it cannot rank trials",
-                   metric_allowed);
-  }
-  {
-    const auto& standard = StandardMetrics();
-    const std::string m = StudyMetric(s.metric_);
-    if (std::find(standard.begin(), standard.end(), m) == standard.end()) {
-      const std::string near = NearestKey(m, standard);
-      if (!near.empty() || m.empty()) {
-        objective.Fail("metric",
-                       "unknown metric '" + s.metric_ + "'" +
-                           (near.empty() ? "" : "; did you mean '" + near + "'?"),
-                       metric_allowed);
-      }
-    }
-  }
-  s.maximize_ = objective.RequireString("direction", {"maximize", "minimize"}) == "maximize";
-  s.aggregate_ = objective.GetString("aggregate", {"mean", "median", "iqm"}).value_or("mean");
-
-  BoundRunConfig probe;
-  const Schema& schema = probe.schema();
-  auto check_key = [&](const std::string& key, const std::string& where,
-                       const std::string& shown) {
-    if (!schema.HasKey(key)) {
-      const std::string near = NearestKey(key, schema.Keys());
-      ThrowKeyError(where, shown,
-                    "unknown config key '" + key + "'" +
-                        (near.empty() ? "" : " (did you mean '" + near + "'?)"),
-                    "the run config's keys ('qpole keys' lists them)");
-    }
-    if (key == "run.seed") {
-      ThrowKeyError(where, shown, "run.seed is set from 'tune.tuning_seeds' and 'tune.heldout_seeds'",
-                    "any run config key but run.seed and the budget key");
-    }
-    if (key == s.budget_key_) {
-      ThrowKeyError(where, shown,
-                    "the budget key '" + key + "' is set by successive halving (see 'tune.steps')",
-                    "any run config key but run.seed and the budget key");
-    }
-  };
-
-  // [set]
-  if (set_table) {
-    for (const TomlTable::Leaf& leaf : set_table->Leaves()) {
-      check_key(leaf.key, leaf.where, "set." + leaf.key);
-      s.settings_.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
-      s.setting_where_.push_back(leaf.where);
-    }
-  }
-  for (const SpaceSetting& e : extra) {
-    check_key(e.key, e.where, e.key);
-    s.text_ += "# [set] " + e.key + " = " + e.text + " (" + e.where + ")\n";
-    auto it = std::find_if(s.settings_.begin(), s.settings_.end(),
-                           [&](const auto& kv) { return kv.first == e.key; });
-    if (it == s.settings_.end()) {
-      s.settings_.emplace_back(e.key, e.text);
-      s.setting_where_.push_back(e.where);
-    } else {
-      it->second = e.text;
-      s.setting_where_[it - s.settings_.begin()] = e.where;
-    }
-  }
-
-  // [space]: each leaf is KEY.<distribution>.
-  const std::string dist_allowed =
-      "KEY = { choice = [v1, v2, ...] }, { uniform = [low, high] }, "
-      "{ log_uniform = [low, high] } (0 < low) or { integer = [low, high] } (inclusive)";
-  for (const TomlTable::Leaf& leaf : space.Leaves()) {
-    const std::string shown = "space." + leaf.key;
-    const size_t dot = leaf.key.rfind('.');
-    const std::string dist = dot == std::string::npos ? "" : leaf.key.substr(dot + 1);
-    SearchKey k;
-    if (dist == "choice") {
-      k.kind = SearchKey::Kind::kChoice;
-    } else if (dist == "uniform") {
-      k.kind = SearchKey::Kind::kUniform;
-    } else if (dist == "log_uniform") {
-      k.kind = SearchKey::Kind::kLogUniform;
-    } else if (dist == "integer") {
-      k.kind = SearchKey::Kind::kInteger;
-    } else {
-      ThrowKeyError(leaf.where, shown, "not a distribution ('" + dist + "')", dist_allowed);
-    }
-    k.key = leaf.key.substr(0, dot);
-    k.where = leaf.where;
-    check_key(k.key, leaf.where, shown);
-    for (const SearchKey& other : s.keys_) {
-      if (other.key == k.key) {
-        ThrowKeyError(leaf.where, shown,
-                      "'" + k.key + "' is searched twice (also at " + other.where + ")",
-                      "one distribution per key");
-      }
-    }
-    for (size_t i = 0; i < s.settings_.size(); ++i) {
-      if (s.settings_[i].first == k.key) {
-        ThrowKeyError(leaf.where, shown,
-                      "'" + k.key + "' is also set in [set] (" + s.setting_where_[i] + ")",
-                      "a key either searched or set, not both");
-      }
-    }
-    BoundRunConfig one;
-    if (k.kind == SearchKey::Kind::kChoice) {
-      const toml::array* a = leaf.node->as_array();
-      if (!a || a->empty()) {
-        ThrowKeyError(leaf.where, shown, DescribeTomlValue(*leaf.node) + " is not a non-empty list",
-                      "a non-empty list of distinct values, e.g. [32, 64, 128]");
-      }
-      for (size_t i = 0; i < a->size(); ++i) {
-        std::string text = TomlValueText(*a->get(i), leaf.where, shown + "[" + std::to_string(i) + "]");
-        if (std::find(k.choices.begin(), k.choices.end(), text) != k.choices.end()) {
-          ThrowKeyError(leaf.where, shown, "the list has " + text + " twice",
-                        "a non-empty list of distinct values");
-        }
-        one.schema().SetFromText(k.key, text, leaf.where);
-        k.choices.push_back(std::move(text));
-      }
-    } else if (k.kind == SearchKey::Kind::kInteger) {
-      std::vector<int64_t> b = ReadTomlIntList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
-      if (b[0] >= b[1]) {
-        ThrowKeyError(leaf.where, shown, JoinInts(b) + " is not an interval with low < high",
-                      "[low, high] with low < high (both included)");
-      }
-      k.int_low = b[0];
-      k.int_high = b[1];
-      one.schema().SetFromText(k.key, std::to_string(b[0]), leaf.where);
-      one.schema().SetFromText(k.key, std::to_string(b[1]), leaf.where);
-    } else {
-      std::vector<double> b =
-          ReadTomlDoubleList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
-      const bool log = k.kind == SearchKey::Kind::kLogUniform;
-      if (b[0] >= b[1] || (log && b[0] <= 0)) {
-        ThrowKeyError(leaf.where, shown,
-                      "[" + FormatDouble(b[0]) + ", " + FormatDouble(b[1]) +
-                          "] is not an interval with " + (log ? "0 < low < high" : "low < high"),
-                      log ? "[low, high] with 0 < low < high" : "[low, high] with low < high");
-      }
-      k.low = b[0];
-      k.high = b[1];
-      one.schema().SetFromText(k.key, FormatDouble(b[0]), leaf.where);
-      one.schema().SetFromText(k.key, FormatDouble(b[1]), leaf.where);
-    }
-    s.keys_.push_back(std::move(k));
-  }
-  if (s.keys_.empty()) {
-    ThrowKeyError(space.Where(), "space", "no key to search", dist_allowed);
-  }
-
-  // Every trial's config, and the base's at the full budget, built and
-  // finalized now, so that a bad combination is reported before anything runs.
-  for (size_t t = 0; t <= s.trials_; ++t) {
-    const bool is_base = t == s.trials_;
-    try {
-      s.ResolvedConfig(is_base ? std::vector<std::string>{} : s.Sample(t),
-                       s.rungs_.back().budget);
-    } catch (const NumericalError&) {
-      throw;
-    } catch (const Error& e) {
-      throw Error(f + ", " + (is_base ? std::string("the base config")
-                                      : "trial " + TrialId(t, s.trials_) + " (" +
-                                            s.TrialInlineTable(t) + ")") +
-                  ": " + e.what());
-    }
-  }
-  return s;
-}
-
-std::vector<std::string> TuneSpace::Sample(size_t trial) const {
-  const std::array<uint64_t, 2> key = {1, trial};
-  Pcg64 rng(SeedSequence(seed_, key));
-  std::vector<std::string> values;
-  for (const SearchKey& k : keys_) {
-    switch (k.kind) {
-      case SearchKey::Kind::kChoice:
-        values.push_back(k.choices[rng.UniformInt(k.choices.size())]);
-        break;
-      case SearchKey::Kind::kInteger: {
-        const uint64_t span = static_cast<uint64_t>(k.int_high - k.int_low) + 1;
-        values.push_back(std::to_string(k.int_low + static_cast<int64_t>(rng.UniformInt(span))));
-        break;
-      }
-      case SearchKey::Kind::kUniform: {
-        const double v = std::clamp(rng.Uniform(k.low, k.high), k.low, k.high);
-        values.push_back(FormatDouble(Round4(v, k.low, k.high)));
-        break;
-      }
-      case SearchKey::Kind::kLogUniform: {
-        const double lo = Log(k.low), hi = Log(k.high);
-        const double v = std::clamp(Exp(lo + (hi - lo) * rng.NextDouble()), k.low, k.high);
-        values.push_back(FormatDouble(Round4(v, k.low, k.high)));
-        break;
-      }
-    }
-  }
-  return values;
-}
-
-std::string TuneSpace::TrialInlineTable(size_t trial) const {
-  const std::vector<std::string> values = Sample(trial);
-  std::string s;
-  for (size_t i = 0; i < keys_.size(); ++i) {
-    s += (i ? ", " : "") + QuoteToml(keys_[i].key) + " = " + values[i];
-  }
-  return s;
-}
-
-std::string TuneSpace::ResolvedConfig(const std::vector<std::string>& values,
-                                      int64_t budget) const {
-  BoundRunConfig bound;
-  Schema& schema = bound.schema();
-  schema.ApplyToml(base_text_, (file_.parent_path() / base_as_written_).lexically_normal().string());
-  for (size_t i = 0; i < settings_.size(); ++i) {
-    schema.SetFromText(settings_[i].first, settings_[i].second, setting_where_[i]);
-  }
-  for (size_t i = 0; i < values.size(); ++i) {
-    schema.SetFromText(keys_[i].key, values[i], keys_[i].where);
-  }
-  schema.SetFromText(budget_key_, std::to_string(budget), file_.string() + " (tune.steps)");
-  schema.SetFromText("run.seed", "0");
-  bound.Finalize();
-  return bound.ResolvedToml();
-}
-
-// ---------------------------------------------------------------------------
 // Running a tuning.
 
 namespace {
@@ -484,7 +142,7 @@ std::string StudyFileText(const TuneSpace& space, const std::string& name,
   t += "description = " + QuoteToml(description) + "\n";
   t += "base = \"../base.toml\"\n";
   t += "seed_list = " + JoinInts(seeds) + "\n";
-  t += "metrics = [" + QuoteToml(StudyMetric(space.metric())) + "]\n";
+  t += "metrics = [" + QuoteToml(TuneStudyMetric(space.metric())) + "]\n";
   t += "keep_checkpoints = false\n\n[set]\n";
   for (const auto& [key, text] : space.settings()) t += QuoteToml(key) + " = " + text + "\n";
   t += QuoteToml(space.budget_key()) + " = " + std::to_string(budget) + "\n\n[variants]\n";
@@ -537,7 +195,8 @@ StudyOutcome RunGeneratedStudy(const TuneSpace& space, const std::string& text,
     const fs::path summary = dir / "runs" / r.id / "summary.json";
     std::error_code ec;
     if (!fs::exists(summary, ec)) continue;  // a failed run
-    RunMetric m = ReadMetric(ReadFile(summary), StudyMetric(space.metric()));
+    RunMetric m =
+        ReadSummaryMetric(ReadRunSummary(dir / "runs" / r.id), TuneStudyMetric(space.metric()));
     if (!m.present) {
       throw Error("objective metric '" + space.metric() + "' (" + space.file().string() +
                   ", objective.metric) is not in " + summary.string());
@@ -580,7 +239,7 @@ HeldoutResult ReadHeldout(const Json& summary, size_t point, const std::string& 
   HeldoutResult h;
   h.values = values;
   h.score = AggregateValues(aggregate, values);
-  const Json& m = summary.at("points").at(point).at("metrics").at(StudyMetric(metric));
+  const Json& m = summary.at("points").at(point).at("metrics").at(TuneStudyMetric(metric));
   auto num = [](const Json& j) { return j.is_number() ? j.get<double>() : kNaN; };
   h.mean = num(m.at("mean"));
   if (m.at("mean_ci").is_array()) {

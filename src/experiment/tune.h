@@ -153,6 +153,10 @@ struct SearchKey {
   std::string where;                 // "FILE:LINE" of its distribution
 };
 
+// The name a study's metrics list gives an objective metric ("eval.mean"
+// is the study metric "eval_mean"; others are the same).
+std::string TuneStudyMetric(const std::string& metric);
+
 // "choice", "uniform", "log_uniform", "integer".
 const char* SearchKindName(SearchKey::Kind kind);
 

@@ -192,13 +192,7 @@ StudyData LoadStudyData(const fs::path& dir) {
       for (const Json& id : mp.at("runs")) {
         const std::string run = id.get<std::string>();
         point.run_ids.push_back(run);
-        Json summary = ParseJsonFile(dir / "runs" / run / "summary.json");
-        const fs::path eval = dir / "runs" / run / "eval.csv";
-        if (fs::exists(eval, ec) && summary.is_object() && !summary.contains("eval_auc")) {
-          const double auc = EvalCurveAuc(ReadEvalCurve(eval));
-          if (std::isfinite(auc)) summary["eval_auc"] = auc;
-        }
-        point.run_summaries.push_back(std::move(summary));
+        point.run_summaries.push_back(ReadRunSummary(dir / "runs" / run));
       }
       d.points.push_back(std::move(point));
     }
