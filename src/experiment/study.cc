@@ -337,31 +337,20 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   return s;
 }
 
+std::string Study::WhereOf(const std::string& id) const {
+  auto it = where_.find(id);
+  return it == where_.end() ? file_.string() : it->second;
+}
+
 void Study::ApplyPoint(size_t point, BoundRunConfig& bound) const {
   Schema& schema = bound.schema();
   schema.ApplyToml(base_text_, base_.string());
   schema.SetFromText("output.figures", "false", "a study's runs");
-  const std::string f = file_.string();
-  auto where = [&](const std::string& id) {
-    auto it = where_.find(id);
-    return it == where_.end() ? f : it->second;
-  };
   for (size_t i = 0; i < settings_.size(); ++i) {
-    schema.SetFromText(settings_[i].first, settings_[i].second, where("s" + std::to_string(i)));
+    schema.SetFromText(settings_[i].first, settings_[i].second, WhereOf("s" + std::to_string(i)));
   }
-  const StudyPoint& p = points_[point];
-  for (size_t a = 0; a < axes_.size(); ++a) {
-    if (axes_[a].is_variant()) {
-      const std::string& quoted = axes_[a].values[p.value_index[a]];
-      const std::string name = quoted.substr(1, quoted.size() - 2);
-      const auto& settings = axes_[a].variant_settings[p.value_index[a]];
-      for (size_t j = 0; j < settings.size(); ++j) {
-        schema.SetFromText(settings[j].first, settings[j].second,
-                           where("v" + name + "." + std::to_string(j)));
-      }
-    } else {
-      schema.SetFromText(axes_[a].key, p.values[a], where("a" + axes_[a].key));
-    }
+  for (const std::vector<std::string>& k : PointSettings(point)) {
+    schema.SetFromText(k[0], k[1], k[2]);
   }
   for (const auto& [key, text] : tuned_values_[point]) {
     schema.SetFromText(key, text, tuned_source_[point]);
@@ -370,11 +359,6 @@ void Study::ApplyPoint(size_t point, BoundRunConfig& bound) const {
 
 std::vector<std::vector<std::string>> Study::PointSettings(size_t point) const {
   QPOLE_CHECK_LT(point, points_.size());
-  const std::string f = file_.string();
-  auto where = [&](const std::string& id) {
-    auto it = where_.find(id);
-    return it == where_.end() ? f : it->second;
-  };
   std::vector<std::vector<std::string>> out;
   const StudyPoint& p = points_[point];
   for (size_t a = 0; a < axes_.size(); ++a) {
@@ -384,10 +368,10 @@ std::vector<std::vector<std::string>> Study::PointSettings(size_t point) const {
       const auto& settings = axes_[a].variant_settings[p.value_index[a]];
       for (size_t j = 0; j < settings.size(); ++j) {
         out.push_back({settings[j].first, settings[j].second,
-                       where("v" + name + "." + std::to_string(j))});
+                       WhereOf("v" + name + "." + std::to_string(j))});
       }
     } else {
-      out.push_back({axes_[a].key, p.values[a], where("a" + axes_[a].key)});
+      out.push_back({axes_[a].key, p.values[a], WhereOf("a" + axes_[a].key)});
     }
   }
   return out;

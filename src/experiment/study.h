@@ -203,6 +203,8 @@ class Study {
  private:
   Study() = default;
   void ApplyPoint(size_t point, BoundRunConfig& bound) const;
+  // where_[id], or the study file when there is none.
+  std::string WhereOf(const std::string& id) const;
 
   std::filesystem::path file_;
   std::string name_, description_, base_as_written_;
