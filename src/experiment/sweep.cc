@@ -209,13 +209,23 @@ std::string StudyJson(const Study& s) {
   return j.dump(2) + "\n";
 }
 
-void PrepareStudyDirectory(const Study& study, const fs::path& dir) {
+namespace {
+
+// A tuned study (study.tune) cannot be swept, listed or aggregated before
+// its points have their tuned values (experiment/tune_study.h).
+void RequireTuned(const Study& study) {
   if (!study.tuned()) {
     throw Error("study '" + study.name() + "' (" + study.file().string() +
                 ") tunes its points first (study.tune = " + QuoteToml(study.tune_as_written()) +
                 "): run it with 'qpole reproduce --only " + study.name() +
                 "', which tunes and then trains it");
   }
+}
+
+}  // namespace
+
+void PrepareStudyDirectory(const Study& study, const fs::path& dir) {
+  RequireTuned(study);
   const std::string contents = StudyJson(study);
   const fs::path file = dir / kStudyJson;
   std::error_code ec;
@@ -257,6 +267,7 @@ void PrepareStudyDirectory(const Study& study, const fs::path& dir) {
 
 std::vector<std::string> ListRuns(const Study& s, const fs::path& out_dir,
                                   const std::string& program) {
+  RequireTuned(s);
   std::vector<std::string> lines;
   for (const StudyRun& r : s.runs()) {
     const StudyPoint& p = s.points()[r.point];

@@ -72,6 +72,9 @@ TEST_F(TunedStudyTest, EveryPointRunsWithItsOwnBestValues) {
   // Untuned, it cannot be swept.
   EXPECT_NE(ErrorOf([&] { PrepareStudyDirectory(s, dir_ / "untuned"); }).find("reproduce --only each"),
             std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ListRuns(s, dir_ / "untuned", "qpole"); }).find("tunes its points first"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "untuned"));
   const TunedStudyResult r = TuneStudyPoints(s, dir_ / "tune", Options(2));
   EXPECT_FALSE(r.stopped);
   EXPECT_TRUE(s.tuned());
