@@ -307,20 +307,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   s.tuned_source_.resize(s.points_.size());
   // Every point is built and finalized now, so that a bad value is reported
   // before anything runs.
-  for (size_t p = 0; p < s.points_.size(); ++p) {
-    BoundRunConfig bound;
-    try {
-      s.ApplyPoint(p, bound);
-      bound.schema().SetFromText("run.seed", "0");
-      bound.Finalize();
-    } catch (const NumericalError&) {
-      throw;
-    } catch (const Error& e) {
-      throw Error(f + ", point " + s.points_[p].id + " (" + s.points_[p].label +
-                  "): " + e.what());
-    }
-    s.point_configs_.push_back(bound.ResolvedToml());
-  }
+  for (size_t p = 0; p < s.points_.size(); ++p) s.point_configs_.push_back(s.ResolvePoint(p, ""));
 
   const size_t n_points = s.points_.size();
   for (size_t si = 0; si < s.seeds_; ++si) {
@@ -340,6 +327,21 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
 std::string Study::WhereOf(const std::string& id) const {
   auto it = where_.find(id);
   return it == where_.end() ? file_.string() : it->second;
+}
+
+std::string Study::ResolvePoint(size_t point, const std::string& context) const {
+  BoundRunConfig bound;
+  try {
+    ApplyPoint(point, bound);
+    bound.schema().SetFromText("run.seed", "0");
+    bound.Finalize();
+  } catch (const NumericalError&) {
+    throw;
+  } catch (const Error& e) {
+    throw Error(file_.string() + ", point " + points_[point].id + " (" + points_[point].label +
+                ")" + context + ": " + e.what());
+  }
+  return bound.ResolvedToml();
 }
 
 void Study::ApplyPoint(size_t point, BoundRunConfig& bound) const {
@@ -385,18 +387,7 @@ void Study::SetTunedValues(size_t point,
   QPOLE_CHECK(tuned_source_[point].empty());
   tuned_values_[point] = values;
   tuned_source_[point] = source;
-  BoundRunConfig bound;
-  try {
-    ApplyPoint(point, bound);
-    bound.schema().SetFromText("run.seed", "0");
-    bound.Finalize();
-  } catch (const NumericalError&) {
-    throw;
-  } catch (const Error& e) {
-    throw Error(file_.string() + ", point " + points_[point].id + " (" + points_[point].label +
-                "), tuned values from " + source + ": " + e.what());
-  }
-  point_configs_[point] = bound.ResolvedToml();
+  point_configs_[point] = ResolvePoint(point, ", tuned values from " + source);
   ++tuned_points_;
 }
 

@@ -203,6 +203,9 @@ class Study {
  private:
   Study() = default;
   void ApplyPoint(size_t point, BoundRunConfig& bound) const;
+  // Point `point`'s resolved config with run.seed 0 (PointConfig), built and
+  // finalized; Error names the file, the point and `context`.
+  std::string ResolvePoint(size_t point, const std::string& context) const;
   // where_[id], or the study file when there is none.
   std::string WhereOf(const std::string& id) const;
 

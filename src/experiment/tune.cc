@@ -479,7 +479,6 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   }
   const size_t best = result.halving.best;
   result.best_id = TrialId(best, space.trials());
-  result.best_values = space.Sample(best);
 
   // Held-out: the best and the base config at the full budget.
   if (!space.heldout_seeds().empty()) {

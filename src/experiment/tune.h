@@ -258,7 +258,6 @@ struct TuneResult {
   std::vector<std::string> listed;  // options.list: that study's runs
   HalvingResult halving;
   std::string best_id;          // "t007"
-  std::vector<std::string> best_values;  // the best trial's values (keys() order)
   HeldoutResult best, base;     // on the held-out seeds, at the full budget
                                 // (empty values: no held-out seeds)
   size_t runs_trained = 0;      // by this call (all rungs and held-out)

@@ -100,8 +100,9 @@ TunedStudyResult TuneStudyPoints(Study& study, const fs::path& tune_dir,
       return result;
     }
     result.best_ids.push_back(r.best_id);
+    const std::vector<std::string> best = space.Sample(r.halving.best);
     for (size_t i = 0; i < space.keys().size(); ++i) {
-      values[p].emplace_back(space.keys()[i].key, r.best_values[i]);
+      values[p].emplace_back(space.keys()[i].key, best[i]);
     }
   }
   for (size_t p = 0; p < spaces.size(); ++p) {
