@@ -48,4 +48,8 @@ if(QPOLE_BUILD_TESTS)
   add_test(NAME tune_cli_test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tune_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
   set_tests_properties(tune_cli_test PROPERTIES TIMEOUT 300)
+  add_test(NAME tuned_preset_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tuned_preset_test.sh $<TARGET_FILE:qpole>
+                   ${PROJECT_SOURCE_DIR})
+  set_tests_properties(tuned_preset_test PROPERTIES TIMEOUT 300)
 endif()

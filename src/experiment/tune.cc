@@ -102,12 +102,14 @@ std::vector<size_t> Promote(const std::vector<double>& scores, size_t keep, bool
 }
 
 HalvingResult SuccessiveHalving(const std::vector<Rung>& rungs, bool maximize,
-                                const RungEvaluator& evaluate) {
+                                const RungEvaluator& evaluate, std::optional<size_t> finalist) {
   QPOLE_CHECK(!rungs.empty());
+  QPOLE_CHECK(!finalist || *finalist >= rungs[0].trials);
   HalvingResult r;
   std::vector<size_t> current(rungs[0].trials);
   for (size_t i = 0; i < current.size(); ++i) current[i] = i;
   for (size_t k = 0; k < rungs.size(); ++k) {
+    if (finalist && k + 1 == rungs.size()) current.push_back(*finalist);
     std::vector<double> scores = evaluate(k, current);
     QPOLE_CHECK_EQ(scores.size(), current.size());
     r.trials.push_back(current);
@@ -288,18 +290,23 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   std::string h;
   h += "# Made by 'qpole tune " + space.file().string() + "': random search with successive\n";
   h += "# halving (Li et al. 2017), the best of " + std::to_string(space.trials()) +
-       " configs drawn with seed " + std::to_string(space.seed()) + ".\n";
+       " configs drawn with seed " + std::to_string(space.seed()) +
+       (space.base_trial() ? ",\n# and the base config" : "") + ".\n";
   h += "# Base: " + space.base_as_written() + " (relative to the space file).\n";
   h += "# Searched:\n";
   for (const SearchKey& k : space.keys()) h += "#   " + k.key + ": " + Describe(k) + "\n";
   h += "# Budget (" + space.budget_key() + ", eta " + std::to_string(space.eta()) + "):";
   for (size_t k = 0; k < rungs.size(); ++k) {
-    h += (k ? "," : "") + std::string(" ") + std::to_string(rungs[k].trials) + " x " +
+    h += (k ? "," : "") + std::string(" ") + std::to_string(r.halving.trials[k].size()) + " x " +
          std::to_string(rungs[k].budget);
   }
   h += "\n# Tuning seeds: " + JoinInts(space.tuning_seeds()) + "\n";
+  if (!space.last_rung_seeds().empty()) {
+    h += "# Last rung's seeds: " + JoinInts(space.last_rung_seeds()) + "\n";
+  }
   h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
-       space.aggregate() + " over the tuning seeds of " + space.metric() + "\n";
+       space.aggregate() + " over the " + (space.last_rung_seeds().empty() ? "tuning" : "each rung's") +
+       " seeds of " + space.metric() + "\n";
   const auto& last_trials = r.halving.trials.back();
   const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
   h += "# Best: trial " + r.best_id + ", objective " + Num(r.halving.scores.back()[at]) + " at " +
@@ -317,11 +324,12 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
 }
 
 // x position of a trial's value for key k's figure; choices are placed at
-// their index.
+// their index, and a value that is none of them (the base trial's may not
+// be) is NaN, left out of the figure.
 double FigureX(const SearchKey& k, const std::string& text) {
   if (k.kind == SearchKey::Kind::kChoice) {
-    return static_cast<double>(std::find(k.choices.begin(), k.choices.end(), text) -
-                               k.choices.begin());
+    const auto it = std::find(k.choices.begin(), k.choices.end(), text);
+    return it == k.choices.end() ? kNaN : static_cast<double>(it - k.choices.begin());
   }
   return ParseNumber(text);
 }
@@ -343,8 +351,8 @@ std::string HtmlEscape(const std::string& s) {
 void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& dir) {
   const std::vector<Rung>& rungs = space.rungs();
   const HalvingResult& hr = r.halving;
-  std::vector<std::vector<std::string>> values(space.trials());
-  for (size_t t = 0; t < space.trials(); ++t) values[t] = space.Sample(t);
+  std::vector<std::vector<std::string>> values(space.candidates());
+  for (size_t t = 0; t < space.candidates(); ++t) values[t] = space.Sample(t);
   std::string html =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>qpole tune " +
       HtmlEscape(space.name()) +
@@ -356,7 +364,11 @@ void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& di
           HtmlEscape(space.base_as_written()) + "</code>. Objective: " +
           (space.maximize() ? "maximize" : "minimize") + " the " + space.aggregate() +
           " of <code>" + HtmlEscape(space.metric()) + "</code> over tuning seeds " +
-          JoinInts(space.tuning_seeds()) + ". Successive halving (Li et al. 2017), eta " +
+          JoinInts(space.tuning_seeds()) +
+          (space.last_rung_seeds().empty()
+               ? std::string()
+               : " (the last rung: " + JoinInts(space.last_rung_seeds()) + ")") +
+          ". Successive halving (Li et al. 2017), eta " +
           std::to_string(space.eta()) + ":";
   for (size_t k = 0; k < rungs.size(); ++k) {
     html += (k ? "," : "") + std::string(" ") + std::to_string(rungs[k].trials) + " trials at " +
@@ -392,8 +404,9 @@ void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& di
       s.name = "rung " + std::to_string(g) + " (" + std::to_string(rungs[g].budget) + ")";
       s.style = SeriesStyle::kPoints;
       for (size_t i = 0; i < hr.trials[g].size(); ++i) {
-        if (std::isnan(hr.scores[g][i])) continue;
-        s.x.push_back(FigureX(k, values[hr.trials[g][i]][ki]));
+        const double x = FigureX(k, values[hr.trials[g][i]][ki]);
+        if (std::isnan(hr.scores[g][i]) || std::isnan(x)) continue;
+        s.x.push_back(x);
         s.y.push_back(hr.scores[g][i]);
       }
       if (!s.x.empty()) fig.series.push_back(std::move(s));
@@ -411,9 +424,9 @@ void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& di
     html += "<th>rung " + std::to_string(g) + "<br>" + std::to_string(rungs[g].budget) + "</th>";
   }
   html += "</tr>\n";
-  for (size_t t = 0; t < space.trials(); ++t) {
+  for (size_t t = 0; t < space.candidates(); ++t) {
     html += std::string("<tr") + (t == hr.best ? " class=\"best\"" : "") + "><td>" +
-            TrialId(t, space.trials()) + "</td>";
+            space.TrialName(t) + "</td>";
     for (const std::string& v : values[t]) html += "<td>" + HtmlEscape(v) + "</td>";
     for (size_t g = 0; g < hr.trials.size(); ++g) {
       auto it = std::find(hr.trials[g].begin(), hr.trials[g].end(), t);
@@ -437,30 +450,30 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   Progress clock(false);
   TuneResult result;
   const std::vector<Rung>& rungs = space.rungs();
-  const size_t seeds = space.tuning_seeds().size();
   // Per trial, per rung, the values over the tuning seeds.
   std::vector<std::vector<std::vector<double>>> seed_values(
-      space.trials(), std::vector<std::vector<double>>(rungs.size()));
+      space.candidates(), std::vector<std::vector<double>>(rungs.size()));
 
   bool stopped = false;
   RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) {
     std::vector<double> scores(trials.size(), kNaN);
     if (stopped) return scores;
     std::vector<std::pair<std::string, std::string>> variants;
-    for (size_t t : trials) variants.emplace_back(TrialId(t, space.trials()), space.TrialInlineTable(t));
+    for (size_t t : trials) variants.emplace_back(space.TrialName(t), space.TrialInlineTable(t));
     const std::string rung = "rung-" + std::to_string(k);
     const std::string description =
         "qpole tune " + space.name() + ": rung " + std::to_string(k + 1) + " of " +
         std::to_string(rungs.size()) + ", " + std::to_string(trials.size()) + " trials at " +
         space.budget_key() + " = " + std::to_string(rungs[k].budget);
+    const std::vector<int64_t>& seeds = space.RungSeeds(k);
     if (opt.progress) {
-      std::fprintf(stderr, "%s (%zu seeds, %zu runs)\n", description.c_str(), seeds,
-                   trials.size() * seeds);
+      std::fprintf(stderr, "%s (%zu seeds, %zu runs)\n", description.c_str(), seeds.size(),
+                   trials.size() * seeds.size());
     }
     StudyOutcome o = RunGeneratedStudy(
         space,
-        StudyFileText(space, space.name() + "." + rung, description, space.tuning_seeds(),
-                      rungs[k].budget, variants),
+        StudyFileText(space, space.name() + "." + rung, description, seeds, rungs[k].budget,
+                      variants),
         dir / "studies" / (rung + ".toml"), dir / rung, opt, result);
     if (o.stopped) {
       stopped = true;
@@ -472,13 +485,15 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
     }
     return scores;
   };
-  result.halving = SuccessiveHalving(rungs, space.maximize(), evaluate);
+  std::optional<size_t> finalist;
+  if (space.base_trial()) finalist = space.trials();
+  result.halving = SuccessiveHalving(rungs, space.maximize(), evaluate, finalist);
   if (stopped) {
     result.stopped = true;
     return result;
   }
   const size_t best = result.halving.best;
-  result.best_id = TrialId(best, space.trials());
+  result.best_id = space.TrialName(best);
 
   // Held-out: the best and the base config at the full budget.
   if (!space.heldout_seeds().empty()) {
@@ -514,11 +529,13 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   j["budget_key"] = space.budget_key();
   Json jr = Json::array();
   for (size_t k = 0; k < rungs.size(); ++k) {
-    jr.push_back({{"rung", k}, {"trials", rungs[k].trials}, {"budget", rungs[k].budget},
+    jr.push_back({{"rung", k}, {"trials", result.halving.trials[k].size()},
+                  {"budget", rungs[k].budget},
                   {"study", "rung-" + std::to_string(k)}});
   }
   j["rungs"] = jr;
   j["tuning_seeds"] = space.tuning_seeds();
+  if (!space.last_rung_seeds().empty()) j["last_rung_seeds"] = space.last_rung_seeds();
   j["heldout_seeds"] = space.heldout_seeds();
   j["objective"] = {{"metric", space.metric()},
                     {"direction", space.maximize() ? "maximize" : "minimize"},
@@ -541,7 +558,7 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   }
   j["keys"] = keys;
   Json trials = Json::array();
-  for (size_t t = 0; t < space.trials(); ++t) {
+  for (size_t t = 0; t < space.candidates(); ++t) {
     const std::vector<std::string> v = space.Sample(t);
     Json values = Json::object();
     for (size_t i = 0; i < v.size(); ++i) values[space.keys()[i].key] = TomlTextToJson(v[i]);
@@ -550,6 +567,12 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
     for (size_t k = 0; k < rungs.size(); ++k) {
       const auto& ts = result.halving.trials[k];
       auto it = std::find(ts.begin(), ts.end(), t);
+      if (it == ts.end() && t == space.trials()) {
+        // The base trial skips the rungs before the last: null there.
+        scores.push_back(nullptr);
+        per_seed.push_back(Json::array());
+        continue;
+      }
       if (it == ts.end()) break;
       last = k;
       scores.push_back(NumJson(result.halving.scores[k][it - ts.begin()]));
@@ -557,7 +580,7 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
       for (double x : seed_values[t][k]) sv.push_back(NumJson(x));
       per_seed.push_back(sv);
     }
-    trials.push_back({{"id", TrialId(t, space.trials())}, {"index", t}, {"values", values},
+    trials.push_back({{"id", space.TrialName(t)}, {"index", t}, {"values", values},
                       {"last_rung", last}, {"scores", scores}, {"seed_values", per_seed}});
   }
   j["trials"] = trials;

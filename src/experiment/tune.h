@@ -18,8 +18,10 @@
 //   steps = 45000                   # the last rung's budget (budget_key)
 //   budget_key = "dqn.total_steps"  # default; or dqn.episodes, tabular.episodes
 //   tuning_seeds = [0, 1]           # run.seed of every trial run
-//   heldout_seeds = [100, 101, 102] # disjoint from tuning_seeds; [] for none
+//   last_rung_seeds = [0, 1, 2, 3]  # optional: the last rung's seeds instead
+//   heldout_seeds = [100, 101, 102] # disjoint from both; [] for none
 //                                   # (a tuned study's own seeds hold it out)
+//   base_trial = true               # also try the base config (default false)
 //
 //   [objective]
 //   metric = "eval.mean"            # a run summary.json metric (aggregate.h)
@@ -37,7 +39,17 @@
 //
 // Rung k (0-based) trains max(1, floor(trials / eta^k)) trials with budget
 // floor(steps / eta^(rungs-1-k)) on every tuning seed; its trials are the
-// best of rung k-1 (Promote). A promoted trial is trained again from scratch
+// best of rung k-1 (Promote). With last_rung_seeds, the last rung trains its
+// few trials on those seeds instead: the pick among the finalists, made on
+// one noisy run per seed, is where a tuning overrates its winner (the
+// winner's curse), and more seeds there cost only (last rung's trials) x
+// (extra seeds) runs. With base_trial, the base config itself (its values
+// of the searched keys, after [set]) is one more trial, named "base", index
+// trials, that skips the short rungs and joins the finalists at the last
+// rung: a preset tuned by hand at the full budget is judged there, not at a
+// short budget that its schedules were not made for, and the tuning returns
+// it unless a drawn config scores at least as well (ties go to the lower
+// index). A promoted trial is trained again from scratch
 // at the larger budget, not resumed: schedules defined over the budget (the
 // linear epsilon decay, prioritised replay's beta) follow the budget a run
 // starts with, and a run stopped by dqn.stop_at_eval_return cannot be
@@ -88,6 +100,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -126,10 +139,13 @@ struct HalvingResult {
 };
 
 // Runs SH: rung 0 evaluates trials 0 .. rungs[0].trials - 1, rung k the
-// Promote()d best rungs[k].trials of rung k - 1, sorted by index.
-// REQUIRES: rungs non-empty, as HalvingRungs makes them.
+// Promote()d best rungs[k].trials of rung k - 1, sorted by index; a
+// `finalist` joins the last rung without the earlier ones (the base trial).
+// REQUIRES: rungs non-empty, as HalvingRungs makes them; finalist >=
+// rungs[0].trials.
 HalvingResult SuccessiveHalving(const std::vector<Rung>& rungs, bool maximize,
-                                const RungEvaluator& evaluate);
+                                const RungEvaluator& evaluate,
+                                std::optional<size_t> finalist = std::nullopt);
 
 // ---------------------------------------------------------------------------
 // Space files.
@@ -171,7 +187,7 @@ class TuneSpace {
   // integer, empty or repeated choices, low >= high, log_uniform low <= 0),
   // a searched key given twice, or also in [set], or run.seed or the budget
   // key searched or set, a seed listed twice, held-out seeds that overlap the
-  // tuning seeds, a censored objective metric (a time to a threshold), or a
+  // tuning seeds or the last rung's, a censored objective metric (a time to a threshold), or a
   // value some trial's config does not accept. `extra` is added to [set] and
   // checked the same way (a searched, budget or run.seed key is refused); it
   // is recorded in text(), so a tuning directory of other extras is refused.
@@ -185,11 +201,22 @@ class TuneSpace {
   const std::string& base_as_written() const { return base_as_written_; }
   const std::string& base_text() const { return base_text_; }
   uint64_t seed() const { return seed_; }
+  // Configs drawn at random (tune.trials).
   size_t trials() const { return trials_; }
+  // Every trial: trials(), plus the base when base_trial is set.
+  size_t candidates() const { return trials_ + (base_trial_ ? 1 : 0); }
+  bool base_trial() const { return base_trial_; }
+  // "t007", or "base" for the base trial. REQUIRES: trial < candidates().
+  std::string TrialName(size_t trial) const;
   int64_t eta() const { return eta_; }
   const std::string& budget_key() const { return budget_key_; }
   const std::vector<Rung>& rungs() const { return rungs_; }
   const std::vector<int64_t>& tuning_seeds() const { return tuning_seeds_; }
+  // tune.last_rung_seeds as written; empty when the file does not set it.
+  const std::vector<int64_t>& last_rung_seeds() const { return last_rung_seeds_; }
+  // The seeds rung k trains on: last_rung_seeds for the last rung when set,
+  // else tuning_seeds. REQUIRES: k < rungs().size().
+  const std::vector<int64_t>& RungSeeds(size_t k) const;
   const std::vector<int64_t>& heldout_seeds() const { return heldout_seeds_; }
   const std::string& metric() const { return metric_; }
   bool maximize() const { return maximize_; }
@@ -200,10 +227,12 @@ class TuneSpace {
   }
   const std::vector<SearchKey>& keys() const { return keys_; }
 
-  // Trial `trial`'s value of each key (TOML text, keys() order).
+  // Trial `trial`'s value of each key (TOML text, keys() order); the base
+  // trial's are the base config's (after [set]).
   std::vector<std::string> Sample(size_t trial) const;
   // Trial `trial`'s values as a TOML inline table's body:
-  // "\"dqn.learning_rate\" = 0.001, ...".
+  // "\"dqn.learning_rate\" = 0.001, ..."; empty for the base trial, which
+  // runs the base config as it is.
   std::string TrialInlineTable(size_t trial) const;
   // The resolved config (BoundRunConfig::ResolvedToml) of the base with
   // [set], `values` (keys() order; empty: the base's own values) and the
@@ -216,9 +245,11 @@ class TuneSpace {
   std::string text_, name_, base_as_written_, base_text_, budget_key_, metric_, aggregate_;
   uint64_t seed_ = 0;
   size_t trials_ = 0;
+  bool base_trial_ = false;
+  std::vector<std::string> base_values_;  // the base's value of each key
   int64_t eta_ = 3;
   std::vector<Rung> rungs_;
-  std::vector<int64_t> tuning_seeds_, heldout_seeds_;
+  std::vector<int64_t> tuning_seeds_, last_rung_seeds_, heldout_seeds_;
   bool maximize_ = true;
   std::vector<std::pair<std::string, std::string>> settings_;
   std::vector<std::string> setting_where_;

@@ -76,7 +76,7 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
 
   // [tune]
   tune.AllowKeys({"name", "base", "seed", "trials", "eta", "rungs", "steps", "budget_key",
-                  "tuning_seeds", "heldout_seeds"});
+                  "tuning_seeds", "last_rung_seeds", "heldout_seeds", "base_trial"});
   s.name_ = tune.RequireString("name");
   if (!IsPlainName(s.name_)) {
     tune.Fail("name", QuoteToml(s.name_) + " is not a plain name",
@@ -98,6 +98,7 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
     return *v;
   };
   s.trials_ = static_cast<size_t>(require_int("trials", Range::AtLeast(1), "an integer >= 1"));
+  s.base_trial_ = tune.GetBool("base_trial").value_or(false);
   s.eta_ = tune.GetInt("eta", Range::Closed(2, 1000)).value_or(3);
   const int64_t rungs = require_int("rungs", Range::AtLeast(1), "an integer >= 1");
   const int64_t steps = require_int("steps", Range::AtLeast(1), "an integer >= 1");
@@ -125,14 +126,18 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
     return list;
   };
   s.tuning_seeds_ = read_seeds("tuning_seeds", 1);
+  if (tune.Has("last_rung_seeds")) s.last_rung_seeds_ = read_seeds("last_rung_seeds", 1);
   s.heldout_seeds_ = read_seeds("heldout_seeds", 0);
-  for (int64_t v : s.heldout_seeds_) {
-    if (std::find(s.tuning_seeds_.begin(), s.tuning_seeds_.end(), v) != s.tuning_seeds_.end()) {
+  for (const bool last : {false, true}) {
+    const std::vector<int64_t>& seen = last ? s.last_rung_seeds_ : s.tuning_seeds_;
+    const std::string key = last ? "last_rung_seeds" : "tuning_seeds";
+    for (int64_t v : s.heldout_seeds_) {
+      if (std::find(seen.begin(), seen.end(), v) == seen.end()) continue;
       tune.Fail("heldout_seeds",
-                "seed " + std::to_string(v) + " is also a tuning seed (" +
-                    tune.Where("tuning_seeds") +
+                "seed " + std::to_string(v) + " is also a " +
+                    (last ? "last-rung seed" : "tuning seed") + " (" + tune.Where(key) +
                     "): a held-out evaluation must use seeds that tuning never saw",
-                "seeds disjoint from 'tune.tuning_seeds'");
+                "seeds disjoint from 'tune.tuning_seeds' and 'tune.last_rung_seeds'");
     }
   }
 
@@ -294,6 +299,17 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
     ThrowKeyError(space.Where(), "space", "no key to search", dist_allowed);
   }
 
+  // The base's value of each searched key, for the base trial's row.
+  {
+    BoundRunConfig bound;
+    bound.schema().ApplyToml(s.base_text_, base.string());
+    for (size_t i = 0; i < s.settings_.size(); ++i) {
+      bound.schema().SetFromText(s.settings_[i].first, s.settings_[i].second,
+                                 s.setting_where_[i]);
+    }
+    for (const SearchKey& k : s.keys_) s.base_values_.push_back(bound.schema().ValueText(k.key));
+  }
+
   // Every trial's config, and the base's at the full budget, built and
   // finalized now, so that a bad combination is reported before anything runs.
   for (size_t t = 0; t <= s.trials_; ++t) {
@@ -313,7 +329,18 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   return s;
 }
 
+const std::vector<int64_t>& TuneSpace::RungSeeds(size_t k) const {
+  QPOLE_CHECK_LT(k, rungs_.size());
+  return k + 1 == rungs_.size() && !last_rung_seeds_.empty() ? last_rung_seeds_ : tuning_seeds_;
+}
+
+std::string TuneSpace::TrialName(size_t trial) const {
+  QPOLE_CHECK_LT(trial, candidates());
+  return trial == trials_ ? "base" : TrialId(trial, trials_);
+}
+
 std::vector<std::string> TuneSpace::Sample(size_t trial) const {
+  if (base_trial_ && trial == trials_) return base_values_;
   const std::array<uint64_t, 2> key = {1, trial};
   Pcg64 rng(SeedSequence(seed_, key));
   std::vector<std::string> values;
@@ -344,6 +371,7 @@ std::vector<std::string> TuneSpace::Sample(size_t trial) const {
 }
 
 std::string TuneSpace::TrialInlineTable(size_t trial) const {
+  if (base_trial_ && trial == trials_) return "";
   const std::vector<std::string> values = Sample(trial);
   std::string s;
   for (size_t i = 0; i < keys_.size(); ++i) {

@@ -180,6 +180,87 @@ TEST_F(TuneSpaceTest, RefusesHeldOutSeedsThatOverlapTheTuningSeeds) {
   EXPECT_NE(e.find("disjoint"), std::string::npos) << e;
 }
 
+// last_rung_seeds: the last rung's study trains on them, everything else on
+// the tuning seeds; best.toml and tune.json say so; held-out seeds may not
+// overlap them.
+TEST_F(TuneSpaceTest, TheLastRungTrainsOnItsOwnSeeds) {
+  const TuneSpace s = TuneSpace::Load(Write("last_rung_seeds = [0, 1, 2, 3]\n"));
+  EXPECT_EQ(s.RungSeeds(0), (std::vector<int64_t>{0, 1}));
+  EXPECT_EQ(s.RungSeeds(1), (std::vector<int64_t>{0, 1, 2, 3}));
+  TuneOptions o;
+  o.out_dir = dir_ / "out";
+  o.jobs = 2;
+  o.progress = false;
+  o.report = false;
+  const TuneResult r = RunTune(s, o);
+  EXPECT_EQ(r.runs_trained, 4u * 2 + 2 * 4 + 2 * 2);
+  const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
+  EXPECT_EQ(j["last_rung_seeds"], nlohmann::json::parse("[0, 1, 2, 3]"));
+  for (const auto& t : j["trials"]) {
+    ASSERT_FALSE(t["seed_values"].empty());
+    EXPECT_EQ(t["seed_values"][0].size(), 2u);
+    if (t["last_rung"] == 1) {
+      EXPECT_EQ(t["seed_values"][1].size(), 4u);
+    }
+  }
+  // The last rung's score is the mean over its four seeds.
+  const auto& best = j["trials"][r.halving.best];
+  double sum = 0;
+  for (const auto& v : best["seed_values"][1]) sum += v.get<double>();
+  EXPECT_DOUBLE_EQ(best["scores"][1].get<double>(), sum / 4);
+  EXPECT_TRUE(fs::exists(o.out_dir / "rung-1" / "runs" / "p01-s003"));
+  const std::string preset = ReadFile(o.out_dir / "best.toml");
+  EXPECT_NE(preset.find("# Last rung's seeds: [0, 1, 2, 3]"), std::string::npos) << preset;
+  const TuneSpace plain = TuneSpace::Load(Write());
+  EXPECT_TRUE(plain.last_rung_seeds().empty());
+  EXPECT_EQ(plain.RungSeeds(1), (std::vector<int64_t>{0, 1}));
+
+  const std::string e =
+      ErrorOf([&] { TuneSpace::Load(Write("last_rung_seeds = [0, 6]\n")); });
+  EXPECT_NE(e.find("tune.heldout_seeds"), std::string::npos) << e;
+  EXPECT_NE(e.find("seed 6 is also a last-rung seed"), std::string::npos) << e;
+}
+
+// base_trial: the base config is one more trial, named "base", with the
+// base's values of the searched keys, that runs the base as it is and joins
+// the finalists at the last rung only.
+TEST_F(TuneSpaceTest, TheBaseTrialRunsTheBaseConfigAtTheLastRung) {
+  const TuneSpace s = TuneSpace::Load(Write("base_trial = true\n"));
+  EXPECT_EQ(s.trials(), 4u);
+  EXPECT_EQ(s.candidates(), 5u);
+  EXPECT_EQ(s.rungs(), (std::vector<Rung>{{4, 100}, {2, 200}}));
+  EXPECT_EQ(s.TrialName(4), "base");
+  EXPECT_EQ(s.TrialName(3), "t003");
+  // configs/seed/tabular.toml: alpha 0.1, epsilon decay 0.0002, gamma 0.95.
+  EXPECT_EQ(s.Sample(4), (std::vector<std::string>{"0.1", "2e-04", "0.95"}));
+  EXPECT_EQ(s.TrialInlineTable(4), "");
+  TuneOptions o;
+  o.out_dir = dir_ / "out";
+  o.jobs = 2;
+  o.progress = false;
+  o.report = false;
+  const TuneResult r = RunTune(s, o);
+  EXPECT_EQ(r.runs_trained, 4u * 2 + 3 * 2 + 2 * 2);
+  EXPECT_EQ(r.halving.trials[0], (std::vector<size_t>{0, 1, 2, 3}));
+  ASSERT_EQ(r.halving.trials[1].size(), 3u);
+  EXPECT_EQ(r.halving.trials[1][2], 4u);
+  EXPECT_EQ(ReadFile(o.out_dir / "studies" / "rung-0.toml").find("\nbase = {"), std::string::npos);
+  const std::string study = ReadFile(o.out_dir / "studies" / "rung-1.toml");
+  EXPECT_NE(study.find("\nbase = {  }\n"), std::string::npos) << study;
+  // The base trial's run (the last rung's third point) trains the base's alpha.
+  const std::string config = ReadFile(o.out_dir / "rung-1" / "runs" / "p02-s000" / "config.toml");
+  EXPECT_NE(config.find("alpha = 0.1\n"), std::string::npos) << config;
+  const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
+  ASSERT_EQ(j["trials"].size(), 5u);
+  EXPECT_EQ(j["trials"][4]["id"], "base");
+  EXPECT_EQ(j["trials"][4]["values"]["tabular.gamma"], 0.95);
+  EXPECT_EQ(j["rungs"][1]["trials"], 3);
+  EXPECT_EQ(j["trials"][4]["last_rung"], 1);
+  EXPECT_TRUE(j["trials"][4]["scores"][0].is_null());
+  EXPECT_TRUE(j["trials"][4]["scores"][1].is_number());
+  EXPECT_NE(ReadFile(o.out_dir / "best.toml").find("and the base config."), std::string::npos);
+}
+
 TEST_F(TuneSpaceTest, RefusesBadSpacesNamingTheKey) {
   auto error = [&](const std::string& extra, const std::string& space) {
     return ErrorOf([&] { TuneSpace::Load(Write(extra, space)); });
@@ -260,6 +341,13 @@ TEST(ShippedSpacesTest, EveryConfigsTuneFileLoads) {
     const TuneSpace s = TuneSpace::Load(tune_dir / (std::string(name) + ".toml"));
     EXPECT_EQ(s.rungs(), (std::vector<Rung>{{64, 5555}, {21, 16666}, {7, 50000}}));
     EXPECT_EQ(s.metric(), "eval_final.mean");
+  }
+  // Every preset's space trains its finalists and the base on 10 seeds.
+  for (const auto& [name, base] : spaces) {
+    SCOPED_TRACE(name);
+    const TuneSpace s = TuneSpace::Load(tune_dir / (name + ".toml"));
+    EXPECT_TRUE(s.base_trial());
+    EXPECT_EQ(s.last_rung_seeds(), (std::vector<int64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9}));
   }
   const TuneSpace tabular = TuneSpace::Load(tune_dir / "tabular.toml");
   EXPECT_EQ(tabular.budget_key(), "tabular.episodes");
