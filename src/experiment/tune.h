@@ -187,8 +187,8 @@ class TuneSpace {
   // integer, empty or repeated choices, low >= high, log_uniform low <= 0),
   // a searched key given twice, or also in [set], or run.seed or the budget
   // key searched or set, a seed listed twice, held-out seeds that overlap the
-  // tuning seeds or the last rung's, a censored objective metric (a time to a threshold), or a
-  // value some trial's config does not accept. `extra` is added to [set] and
+  // tuning seeds or the last rung's, a censored objective metric (a time to
+  // a threshold), or a value some trial's config does not accept. `extra` is added to [set] and
   // checked the same way (a searched, budget or run.seed key is refused); it
   // is recorded in text(), so a tuning directory of other extras is refused.
   static TuneSpace Load(const std::filesystem::path& file,
