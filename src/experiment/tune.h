@@ -107,6 +107,8 @@
 
 namespace qpole {
 
+class Schema;  // config/schema.h
+
 // ---------------------------------------------------------------------------
 // Successive halving, as pure functions.
 
@@ -241,6 +243,8 @@ class TuneSpace {
 
  private:
   TuneSpace() = default;
+  // Applies the base config and then [set] to `schema`.
+  void ApplyBaseAndSet(Schema& schema) const;
   std::filesystem::path file_;
   std::string text_, name_, base_as_written_, base_text_, budget_key_, metric_, aggregate_;
   uint64_t seed_ = 0;

@@ -300,13 +300,9 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   }
 
   // The base's value of each searched key, for the base trial's row.
-  {
+  if (s.base_trial_) {
     BoundRunConfig bound;
-    bound.schema().ApplyToml(s.base_text_, base.string());
-    for (size_t i = 0; i < s.settings_.size(); ++i) {
-      bound.schema().SetFromText(s.settings_[i].first, s.settings_[i].second,
-                                 s.setting_where_[i]);
-    }
+    s.ApplyBaseAndSet(bound.schema());
     for (const SearchKey& k : s.keys_) s.base_values_.push_back(bound.schema().ValueText(k.key));
   }
 
@@ -380,14 +376,18 @@ std::string TuneSpace::TrialInlineTable(size_t trial) const {
   return s;
 }
 
-std::string TuneSpace::ResolvedConfig(const std::vector<std::string>& values,
-                                      int64_t budget) const {
-  BoundRunConfig bound;
-  Schema& schema = bound.schema();
+void TuneSpace::ApplyBaseAndSet(Schema& schema) const {
   schema.ApplyToml(base_text_, (file_.parent_path() / base_as_written_).lexically_normal().string());
   for (size_t i = 0; i < settings_.size(); ++i) {
     schema.SetFromText(settings_[i].first, settings_[i].second, setting_where_[i]);
   }
+}
+
+std::string TuneSpace::ResolvedConfig(const std::vector<std::string>& values,
+                                      int64_t budget) const {
+  BoundRunConfig bound;
+  Schema& schema = bound.schema();
+  ApplyBaseAndSet(schema);
   for (size_t i = 0; i < values.size(); ++i) {
     schema.SetFromText(keys_[i].key, values[i], keys_[i].where);
   }

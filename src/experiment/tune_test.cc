@@ -113,6 +113,17 @@ class TuneSpaceTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
+  // Options for a tuning into `out` with `jobs` workers, no progress and no
+  // report (gnuplot).
+  static TuneOptions Quiet(const fs::path& out, int jobs) {
+    TuneOptions o;
+    o.out_dir = out;
+    o.jobs = jobs;
+    o.progress = false;
+    o.report = false;
+    return o;
+  }
+
   // A tabular space: 4 trials, 2 rungs of tabular.episodes 100 and 200.
   fs::path Write(const std::string& tune_extra = "", const std::string& space =
                      "\"tabular.alpha\" = { uniform = [0.05, 0.5] }\n"
@@ -187,11 +198,7 @@ TEST_F(TuneSpaceTest, TheLastRungTrainsOnItsOwnSeeds) {
   const TuneSpace s = TuneSpace::Load(Write("last_rung_seeds = [0, 1, 2, 3]\n"));
   EXPECT_EQ(s.RungSeeds(0), (std::vector<int64_t>{0, 1}));
   EXPECT_EQ(s.RungSeeds(1), (std::vector<int64_t>{0, 1, 2, 3}));
-  TuneOptions o;
-  o.out_dir = dir_ / "out";
-  o.jobs = 2;
-  o.progress = false;
-  o.report = false;
+  const TuneOptions o = Quiet(dir_ / "out", 2);
   const TuneResult r = RunTune(s, o);
   EXPECT_EQ(r.runs_trained, 4u * 2 + 2 * 4 + 2 * 2);
   const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
@@ -234,11 +241,7 @@ TEST_F(TuneSpaceTest, TheBaseTrialRunsTheBaseConfigAtTheLastRung) {
   // configs/seed/tabular.toml: alpha 0.1, epsilon decay 0.0002, gamma 0.95.
   EXPECT_EQ(s.Sample(4), (std::vector<std::string>{"0.1", "2e-04", "0.95"}));
   EXPECT_EQ(s.TrialInlineTable(4), "");
-  TuneOptions o;
-  o.out_dir = dir_ / "out";
-  o.jobs = 2;
-  o.progress = false;
-  o.report = false;
+  const TuneOptions o = Quiet(dir_ / "out", 2);
   const TuneResult r = RunTune(s, o);
   EXPECT_EQ(r.runs_trained, 4u * 2 + 3 * 2 + 2 * 2);
   EXPECT_EQ(r.halving.trials[0], (std::vector<size_t>{0, 1, 2, 3}));
@@ -360,12 +363,7 @@ TEST(ShippedSpacesTest, EveryConfigsTuneFileLoads) {
 TEST_F(TuneSpaceTest, RunTuneIsTheSameWithAnyJobsAndRefusesAnotherSpace) {
   const TuneSpace s = TuneSpace::Load(Write());
   auto run = [&](const fs::path& out, int jobs) {
-    TuneOptions o;
-    o.out_dir = out;
-    o.jobs = jobs;
-    o.progress = false;
-    o.report = false;
-    return RunTune(s, o);
+    return RunTune(s, Quiet(out, jobs));
   };
   const TuneResult a = run(dir_ / "j1", 1);
   const TuneResult b = run(dir_ / "j2", 2);
