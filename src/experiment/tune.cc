@@ -371,7 +371,7 @@ void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& di
           ". Successive halving (Li et al. 2017), eta " +
           std::to_string(space.eta()) + ":";
   for (size_t k = 0; k < rungs.size(); ++k) {
-    html += (k ? "," : "") + std::string(" ") + std::to_string(rungs[k].trials) + " trials at " +
+    html += (k ? "," : "") + std::string(" ") + std::to_string(hr.trials[k].size()) + " trials at " +
             HtmlEscape(space.budget_key()) + " = " + std::to_string(rungs[k].budget);
   }
   html += ".</p>\n<p>Best: <b>" + r.best_id + "</b>. ";
