@@ -77,9 +77,12 @@ int TuneCommands::Tune() {
     return 130;
   }
   const fs::path out = out_;
-  std::printf("tune %s: %zu trials, best %s; %zu run(s) trained, %zu already finished (%s)\n",
-              space.name().c_str(), space.trials(), r.best_id.c_str(), r.runs_trained,
-              r.runs_skipped, FormatDuration(r.wall_seconds).c_str());
+  // The count is of drawn trials; the base trial, where there is one, is
+  // named apart, so that "best base" cannot read as a count of it.
+  std::printf("tune %s: %zu trials%s, best %s; %zu run(s) trained, %zu already finished (%s)\n",
+              space.name().c_str(), space.trials(),
+              space.base_trial() ? " and the base config" : "", r.best_id.c_str(),
+              r.runs_trained, r.runs_skipped, FormatDuration(r.wall_seconds).c_str());
   if (space.heldout_seeds().empty()) {
     std::printf("  no held-out seeds (tune.heldout_seeds = [])\n");
   } else {

@@ -305,7 +305,7 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
     h += "# Last rung's seeds: " + JoinInts(space.last_rung_seeds()) + "\n";
   }
   h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
-       space.aggregate() + " over the " + (space.last_rung_seeds().empty() ? "tuning" : "each rung's") +
+       space.aggregate() + (space.last_rung_seeds().empty() ? " over the tuning" : " over each rung's") +
        " seeds of " + space.metric() + "\n";
   const auto& last_trials = r.halving.trials.back();
   const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();

@@ -55,11 +55,12 @@ std::vector<TuneSpace> PointSpaces(const Study& study) {
   for (const StudyRun& r : study.runs()) {
     const auto& ts = plain.tuning_seeds();
     const auto& ls = plain.last_rung_seeds();
-    if (std::find(ts.begin(), ts.end(), r.seed) != ts.end() ||
-        std::find(ls.begin(), ls.end(), r.seed) != ls.end()) {
-      throw Error(what + ": run " + r.id + " has seed " + std::to_string(r.seed) +
-                  ", a tuning seed of the space; the study's runs must use seeds that tuning "
-                  "never saw");
+    const bool tuning = std::find(ts.begin(), ts.end(), r.seed) != ts.end();
+    if (tuning || std::find(ls.begin(), ls.end(), r.seed) != ls.end()) {
+      throw Error(what + ": run " + r.id + " has seed " + std::to_string(r.seed) + ", one of " +
+                  (tuning ? "the space's tuning seeds (tune.tuning_seeds)"
+                          : "the space's last-rung seeds (tune.last_rung_seeds)") +
+                  "; the study's runs must use seeds that tuning never saw");
     }
   }
   std::vector<TuneSpace> spaces;

@@ -132,8 +132,22 @@ TEST_F(TunedStudyTest, RefusesWhatWouldMakeTheComparisonUnfair) {
   // A run seed that tuning saw.
   {
     Study s = Study::Load(WriteStudy("sequential = false\n", "seed_list = [1, 5]\n"));
-    EXPECT_NE(ErrorOf([&] { TuneStudyPoints(s, dir_ / "t", Options(1)); }).find("tuning seed"),
-              std::string::npos);
+    const std::string e = ErrorOf([&] { TuneStudyPoints(s, dir_ / "t", Options(1)); });
+    EXPECT_NE(e.find("seed 1, one of the space's tuning seeds (tune.tuning_seeds)"),
+              std::string::npos) << e;
+  }
+  // A run seed that the last rung trained on; the message names that list.
+  {
+    std::string space = ReadFile(dir_ / "space.toml");
+    const std::string key = "tuning_seeds = [0, 1]\n";
+    ASSERT_NE(space.find(key), std::string::npos);
+    space.replace(space.find(key), key.size(), key + "last_rung_seeds = [2, 5]\n");
+    std::ofstream(dir_ / "space.toml") << space;
+    Study s = Study::Load(WriteStudy());
+    const std::string e = ErrorOf([&] { TuneStudyPoints(s, dir_ / "t", Options(1)); });
+    EXPECT_NE(e.find("seed 5, one of the space's last-rung seeds (tune.last_rung_seeds)"),
+              std::string::npos) << e;
+    WriteSpace();
   }
   // Another budget.
   WriteSpace("", "400");
