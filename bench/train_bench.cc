@@ -59,19 +59,20 @@ BENCHMARK(BM_DqnReportPreset)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations
 void BM_DdqnReportPreset(benchmark::State& state) { RunDqn(state, "seed/ddqn.toml"); }
 BENCHMARK(BM_DdqnReportPreset)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(3);
 
-// The tuned Double DQN preset until a 10-episode evaluation scores 500
-// (seeds 0-4 as in the learning test).
-void BM_TunedDdqnToSolve(benchmark::State& state) { RunDqn(state, "tuned/ddqn.toml"); }
+// The hand-made Double DQN config (configs/base/ddqn.toml, the base of its
+// tuning, whose shipped preset trains its whole budget) until a 10-episode
+// evaluation scores 500 (seeds 0-4 as in the learning test).
+void BM_TunedDdqnToSolve(benchmark::State& state) { RunDqn(state, "base/ddqn.toml"); }
 BENCHMARK(BM_TunedDdqnToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
 
-// The Rainbow family's presets until their periodic evaluation scores 500
-// (or the step budget ends), seeds 0-4; wall time includes the periodic
-// evaluations.
-void BM_TunedRainbowToSolve(benchmark::State& state) { RunDqn(state, "tuned/rainbow.toml"); }
+// The Rainbow family's hand-made configs (configs/base/) until their periodic
+// evaluation scores 500 (or the step budget ends), seeds 0-4; wall time
+// includes the periodic evaluations.
+void BM_TunedRainbowToSolve(benchmark::State& state) { RunDqn(state, "base/rainbow.toml"); }
 BENCHMARK(BM_TunedRainbowToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
-void BM_TunedC51ToSolve(benchmark::State& state) { RunDqn(state, "tuned/c51.toml"); }
+void BM_TunedC51ToSolve(benchmark::State& state) { RunDqn(state, "base/c51.toml"); }
 BENCHMARK(BM_TunedC51ToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
-void BM_TunedDuelingToSolve(benchmark::State& state) { RunDqn(state, "tuned/dueling.toml"); }
+void BM_TunedDuelingToSolve(benchmark::State& state) { RunDqn(state, "base/dueling.toml"); }
 BENCHMARK(BM_TunedDuelingToSolve)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->Iterations(1);
 
 }  // namespace

@@ -38,13 +38,13 @@ for mode in "${modes[@]}"; do
       export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
       # Left out here: the Rainbow learning test (a learning outcome, over 20
       # minutes under ASan on 2 cores; the same code runs under ASan in
-      # rainbow_test with every component on), the full-size tabular tuning
-      # of tuned_preset_test (its code runs under ASan in tune_test and
-      # tune_cli_test), python_test, run next, and the
+      # rainbow_test with every component on), the full-size tunings of
+      # tuned_preset_test and tuned_dqn_preset_test (their code runs under
+      # ASan in tune_test and tune_cli_test), python_test, run next, and the
       # packaging tests (label packaging: pip, mypy and Sphinx over the
       # package, which would build and install an ASan module).
       (cd "$dir" && ctest --output-on-failure -j"$jobs" --timeout 1200 -LE '^packaging$' \
-        -E '^(python_test|tuned_preset_test|Presets\.TunedRainbowSolvesCartPoleInFourOfFiveSeeds)$')
+        -E '^(python_test|tuned_preset_test|tuned_dqn_preset_test|Presets\.TunedRainbowSolvesCartPoleInFourOfFiveSeeds)$')
       # The Python module under ASan: /usr/bin/python3 is not instrumented, so
       # the sanitizer runtimes must be preloaded, and leak checking is off for
       # this one test (CPython keeps objects alive until exit by design).

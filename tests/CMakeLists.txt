@@ -50,6 +50,10 @@ if(QPOLE_BUILD_TESTS)
   set_tests_properties(tune_cli_test PROPERTIES TIMEOUT 300)
   add_test(NAME tuned_preset_test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tuned_preset_test.sh $<TARGET_FILE:qpole>
-                   ${PROJECT_SOURCE_DIR})
+                   ${PROJECT_SOURCE_DIR} tabular)
   set_tests_properties(tuned_preset_test PROPERTIES TIMEOUT 300)
+  add_test(NAME tuned_dqn_preset_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tuned_preset_test.sh $<TARGET_FILE:qpole>
+                   ${PROJECT_SOURCE_DIR} dqn)
+  set_tests_properties(tuned_dqn_preset_test PROPERTIES TIMEOUT 1200)
 endif()

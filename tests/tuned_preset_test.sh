@@ -1,20 +1,36 @@
 #!/usr/bin/env bash
-# configs/tuned/tabular.toml is what 'qpole tune configs/tune/tabular.toml'
-# makes (issue 17: a preset made by the tuner, with its held-out result in
-# its header): the tuning is run from the source directory, as the preset's
-# header says, and its best.toml must equal the shipped preset byte for
-# byte. About 30 CPU-s in a Release build, so the sanitizer stages skip it.
-# Usage: tuned_preset_test.sh QPOLE_BINARY SOURCE_DIR
+# Each preset in configs/tuned/ is what 'qpole tune configs/tune/NAME.toml'
+# makes (issue 17: presets made by the tuner, with their held-out result in
+# the header): the tuning is run from the source directory, as the preset's
+# header says, and its best.toml must equal the shipped preset byte for byte.
+# Usage: tuned_preset_test.sh QPOLE_BINARY SOURCE_DIR [NAME...]
+# With no NAME, all six presets. Release-build cost with --jobs 2 on the
+# 2-core machine: tabular 13 s, dqn, ddqn and dueling about 2 min each,
+# c51 5 1/2 and rainbow 11 (docs/tuning.md). ctest runs tabular
+# and dqn; the sanitizer stages skip both, since the code they run is run
+# under ASan by tune_test and tune_cli_test.
 set -u
 source "$(dirname "$0")/lib.sh" "$@"
+shift 2
+names=("$@")
+((${#names[@]})) || names=(tabular dqn ddqn dueling c51 rainbow)
 
-(cd "$src" && "$qpole" tune configs/tune/tabular.toml --out "$work/tabular" --jobs 2 -q) \
-  >"$work/out" 2>"$work/err" && ok || { bad "tune configs/tune/tabular.toml"; cat "$work/err"; }
-if cmp -s "$work/tabular/best.toml" "$src/configs/tuned/tabular.toml"; then
-  ok
-else
-  bad "configs/tuned/tabular.toml is not the tuning's best.toml:"
-  diff "$work/tabular/best.toml" "$src/configs/tuned/tabular.toml" | head -20
-fi
-grep -q "^#   this config: mean " "$src/configs/tuned/tabular.toml" && ok || bad "no held-out line"
+for name in "${names[@]}"; do
+  preset="$src/configs/tuned/$name.toml"
+  (cd "$src" && "$qpole" tune "configs/tune/$name.toml" --out "$work/$name" --jobs 2 -q) \
+    >"$work/out" 2>"$work/err" && ok || { bad "tune configs/tune/$name.toml"; cat "$work/err"; }
+  if cmp -s "$work/$name/best.toml" "$preset"; then
+    ok
+  else
+    bad "configs/tuned/$name.toml is not the tuning's best.toml:"
+    diff "$work/$name/best.toml" "$preset" | head -20
+  fi
+  grep -q "^#   this config: mean " "$preset" && ok || bad "$name: no held-out line"
+  # Every shipped space has base_trial = true; the summary names it apart
+  # from the count of drawn trials.
+  grep -q "^tune $name: 64 trials and the base config, best " "$work/out" && ok \
+    || bad "$name: summary line: $(head -1 "$work/out")"
+  grep -q "^# Made by 'qpole tune configs/tune/$name.toml'" "$preset" && ok \
+    || bad "$name: the header does not name its space file"
+done
 finish tuned_preset_test

@@ -502,7 +502,9 @@ TEST(DqnTrainer, PrioritizedNStepResumeEqualsUninterrupted) {
 }
 
 // Learning smoke check: the tuned Double DQN preset (configs/tuned/ddqn.toml)
-// with --set dqn.replay=prioritized --set dqn.n_step=3 still learns to
+// with --set dqn.replay=prioritized --set dqn.n_step=3 and training stopped
+// once a periodic evaluation scores 500 (the preset itself trains its whole
+// budget; its tuning kept the hand-made values) still learns to
 // balance on fixed seeds 0 and 1: greedy mean over 100 evaluation episodes
 // (seed 1000003, 500-step limit) of the best evaluated network. Measured:
 // 500.0 and 490.69 with the AVX-512 kernel (seeds 2-4: 495.47, 487.99,
@@ -521,6 +523,7 @@ TEST(DqnTrainer, TunedPresetWithPrioritizedNStepStillLearns) {
   s.ApplyToml(toml.substr(begin, end - begin), "configs/tuned/ddqn.toml");
   s.SetAssignment("dqn.replay=prioritized");
   s.SetAssignment("dqn.n_step=3");
+  s.SetAssignment("dqn.stop_at_eval_return=500");
   s.Validate();
   ASSERT_EQ(c.total_steps, 50000);
   std::string results;

@@ -15,7 +15,7 @@ const fs::path kConfigs = fs::path(QPOLE_SOURCE_DIR) / "configs";
 
 TEST(Presets, EveryConfigLoads) {
   int n = 0;
-  for (const char* dir : {"seed", "tuned"}) {
+  for (const char* dir : {"seed", "base", "tuned"}) {
     for (const auto& entry : fs::directory_iterator(kConfigs / dir)) {
       BoundRunConfig bound;
       EXPECT_NO_THROW(bound.Load(entry.path(), {})) << entry.path();
@@ -45,10 +45,6 @@ TEST(Presets, SeedPresetsHoldTheReportsValues) {
   EXPECT_EQ(tab.config().tabular.epsilon_decay, 0.0002);
 }
 
-// Issue 3's learning test: the tuned Double DQN preset reaches a greedy
-// evaluation mean of at least 475 over 100 episodes (CartPole-v1, the run's
-// eval seed) in at least 4 of the 5 fixed seeds 0-4, using the network kept
-// by periodic evaluation. No retries.
 // How many of the fixed seeds 0-4 a tuned preset solves: greedy mean >= 475
 // over 100 episodes (CartPole-v1, the run's eval seed) of the network kept
 // by periodic evaluation. No retries.
@@ -71,17 +67,19 @@ int SolvedOfFiveSeeds(const std::string& preset, std::string* results) {
   return solved;
 }
 
-// Issue 3's learning test: the tuned Double DQN preset.
+// Issue 3's learning test: the tuned Double DQN preset (its tuning kept the
+// hand-made values; it trains the whole budget).
 TEST(Presets, TunedDoubleDqnSolvesCartPoleInFourOfFiveSeeds) {
   std::string results;
   EXPECT_GE(SolvedOfFiveSeeds("ddqn.toml", &results), 4)
       << "greedy means over 100 episodes:" << results;
 }
 
-// Issue 7's learning test: the Rainbow preset (all six components). Measured
-// kept-network means on seeds 0-4 (the tuning seeds of its settings): 500 on
-// all five (8.7 k, 11.2 k, 10.5 k, 10.6 k, 11.5 k env steps).
-// No retries.
+// Issue 7's learning test: the Rainbow preset (all six components), the
+// best.toml of configs/tune/rainbow.toml, which trains its whole 50,000
+// steps and keeps its best-evaluated network. Its hand-made base, stopped
+// at the first 500-point evaluation, kept 500 on all five seeds 0-4 (8.7 k,
+// 11.2 k, 10.5 k, 10.6 k, 11.5 k env steps). No retries.
 TEST(Presets, TunedRainbowSolvesCartPoleInFourOfFiveSeeds) {
   std::string results;
   EXPECT_GE(SolvedOfFiveSeeds("rainbow.toml", &results), 4)

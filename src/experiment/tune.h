@@ -10,7 +10,7 @@
 //
 //   [tune]
 //   name = "dqn"                    # [A-Za-z0-9_.-]+
-//   base = "../tuned/dqn.toml"      # run config, relative to the space file
+//   base = "../base/dqn.toml"       # run config, relative to the space file
 //   seed = 0                        # the sampler's seed (default 0)
 //   trials = 64                     # configs drawn for the first rung
 //   eta = 3                         # keep the top 1/eta at each rung (>= 2)

@@ -318,12 +318,14 @@ TEST(ShippedSpacesTest, EveryConfigsTuneFileLoads) {
     ++n;
   }
   EXPECT_EQ(n, 8u);  // the six below, tiny and ablation (rainbow_each_tuned)
-  // Every preset of configs/tuned/ and the tabular seed preset has a space
-  // file of its name whose base is that preset.
+  // Every preset of configs/tuned/ has a space file of its name, whose base
+  // is the hand-made starting point in configs/base/ (the seed report's
+  // config for tabular), never the preset the tuning makes: a base that is
+  // the tuning's own output would change the next tuning's header.
   const std::vector<std::pair<std::string, std::string>> spaces = {
-      {"dqn", "../tuned/dqn.toml"},         {"ddqn", "../tuned/ddqn.toml"},
-      {"dueling", "../tuned/dueling.toml"}, {"c51", "../tuned/c51.toml"},
-      {"rainbow", "../tuned/rainbow.toml"}, {"tabular", "../seed/tabular.toml"}};
+      {"dqn", "../base/dqn.toml"},         {"ddqn", "../base/ddqn.toml"},
+      {"dueling", "../base/dueling.toml"}, {"c51", "../base/c51.toml"},
+      {"rainbow", "../base/rainbow.toml"}, {"tabular", "../seed/tabular.toml"}};
   const fs::path tune_dir = fs::path(QPOLE_SOURCE_DIR) / "configs" / "tune";
   for (const auto& [name, base] : spaces) {
     SCOPED_TRACE(name);
