@@ -6,7 +6,7 @@
 # Usage: tuned_preset_test.sh QPOLE_BINARY SOURCE_DIR [NAME...]
 # With no NAME, all six presets. Release-build cost with --jobs 2 on the
 # 2-core machine: tabular 13 s, dqn, ddqn and dueling about 2 min each,
-# c51 5 1/2 and rainbow 11 (docs/tuning.md). ctest runs tabular
+# c51 5 1/2 and rainbow 9 1/2 (docs/tuning.md). ctest runs tabular
 # and dqn; the sanitizer stages skip both, since the code they run is run
 # under ASan by tune_test and tune_cli_test.
 set -u

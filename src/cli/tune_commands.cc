@@ -87,7 +87,12 @@ int TuneCommands::Tune() {
     std::printf("  no held-out seeds (tune.heldout_seeds = [])\n");
   } else {
     std::printf("  held-out %s: best %s\n", space.metric().c_str(), Interval(r.best).c_str());
-    std::printf("  held-out %s: base %s\n", space.metric().c_str(), Interval(r.base).c_str());
+    if (r.base_won) {
+      std::printf("  held-out %s: base the same config (the base trial won)\n",
+                  space.metric().c_str());
+    } else {
+      std::printf("  held-out %s: base %s\n", space.metric().c_str(), Interval(r.base).c_str());
+    }
   }
   std::printf("  preset: %s\n  trials: %s\n  report: %s\n", (out / "best.toml").c_str(),
               (out / "tune.json").c_str(), (out / "report.html").c_str());

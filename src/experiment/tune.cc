@@ -318,7 +318,9 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
     h += "# Held-out " + space.metric() + " at " + space.budget_key() + " = " +
          std::to_string(rungs.back().budget) + ":\n";
     h += "#   this config: " + HeldoutLine(space, r.best) + "\n";
-    h += "#   base config: " + HeldoutLine(space, r.base) + "\n";
+    h += "#   base config: " +
+         (r.base_won ? std::string("this config (the base trial won)") : HeldoutLine(space, r.base)) +
+         "\n";
   }
   return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
 }
@@ -380,7 +382,9 @@ void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& di
   } else {
     html += "Held-out seeds " + JoinInts(space.heldout_seeds()) + ": best config " +
             HtmlEscape(HeldoutLine(space, r.best)) + "; base config " +
-            HtmlEscape(HeldoutLine(space, r.base)) + ".</p>\n";
+            (r.base_won ? std::string("the same (the base trial won)")
+                        : HtmlEscape(HeldoutLine(space, r.base))) +
+            ".</p>\n";
   }
 
   // Figures: the objective against each key, one series per rung.
@@ -494,20 +498,30 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   }
   const size_t best = result.halving.best;
   result.best_id = space.TrialName(best);
+  result.base_won = space.base_trial() && best == space.trials();
 
-  // Held-out: the best and the base config at the full budget.
+  // Held-out: the best and the base config at the full budget; the base
+  // alone when it is the best, rather than the same runs twice.
   if (!space.heldout_seeds().empty()) {
     if (opt.progress) {
-      std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n", result.best_id.c_str(),
-                   space.heldout_seeds().size());
+      if (result.base_won) {
+        std::fprintf(stderr, "held-out: the base config (the best) on %zu seeds\n",
+                     space.heldout_seeds().size());
+      } else {
+        std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n",
+                     result.best_id.c_str(), space.heldout_seeds().size());
+      }
     }
+    std::vector<std::pair<std::string, std::string>> variants = {{"base", ""}};
+    if (!result.base_won) variants.insert(variants.begin(), {"best", space.TrialInlineTable(best)});
     StudyOutcome held = RunGeneratedStudy(
         space,
         StudyFileText(space, space.name() + ".heldout",
-                      "qpole tune " + space.name() + ": best (" + result.best_id +
-                          ") and base on the held-out seeds",
-                      space.heldout_seeds(), rungs.back().budget,
-                      {{"best", space.TrialInlineTable(best)}, {"base", ""}}),
+                      "qpole tune " + space.name() +
+                          (result.base_won ? ": the base config, the best, on the held-out seeds"
+                                           : ": best (" + result.best_id +
+                                                 ") and base on the held-out seeds"),
+                      space.heldout_seeds(), rungs.back().budget, variants),
         dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
     if (held.stopped) {
       result.stopped = true;
@@ -515,7 +529,9 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
     }
     const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
     result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
-    result.base = ReadHeldout(summary, 1, space.metric(), space.aggregate(), held.values[1]);
+    result.base = result.base_won ? result.best
+                                  : ReadHeldout(summary, 1, space.metric(), space.aggregate(),
+                                                held.values[1]);
   }
 
   // tune.json
@@ -584,7 +600,10 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
                       {"last_rung", last}, {"scores", scores}, {"seed_values", per_seed}});
   }
   j["trials"] = trials;
-  j["best"] = {{"id", result.best_id}, {"index", best}, {"values", trials[best]["values"]}};
+  j["best"] = {{"id", result.best_id},
+               {"index", best},
+               {"values", trials[best]["values"]},
+               {"base_won", result.base_won}};
   if (space.heldout_seeds().empty()) {
     j["heldout"] = nullptr;
   } else {

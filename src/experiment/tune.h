@@ -74,7 +74,8 @@
 //                             by RunSweep (experiment/sweep.h)
 //   studies/heldout.toml, heldout/
 //                             the best and the base config ([set] and the
-//                             full budget applied to both) on heldout_seeds,
+//                             full budget applied to both; the base alone
+//                             when the base trial won) on heldout_seeds,
 //                             summarised by AggregateStudy with bootstrap
 //                             intervals (experiment/aggregate.h, stats.h)
 //   tune.json                 the trial table (format "qpole-tune/1")
@@ -292,7 +293,9 @@ struct TuneResult {
   bool stopped = false;
   std::vector<std::string> listed;  // options.list: that study's runs
   HalvingResult halving;
-  std::string best_id;          // "t007"
+  std::string best_id;          // "t007", or "base" (base_won)
+  bool base_won = false;        // the base trial is the best: held out once,
+                                // and `best` and `base` are that one result
   HeldoutResult best, base;     // on the held-out seeds, at the full budget
                                 // (empty values: no held-out seeds)
   size_t runs_trained = 0;      // by this call (all rungs and held-out)

@@ -262,6 +262,49 @@ TEST_F(TuneSpaceTest, TheBaseTrialRunsTheBaseConfigAtTheLastRung) {
   EXPECT_TRUE(j["trials"][4]["scores"][0].is_null());
   EXPECT_TRUE(j["trials"][4]["scores"][1].is_number());
   EXPECT_NE(ReadFile(o.out_dir / "best.toml").find("and the base config."), std::string::npos);
+  EXPECT_FALSE(r.base_won);  // a drawn trial wins here: both are held out
+  EXPECT_EQ(j["best"]["base_won"], false);
+}
+
+// When the base trial wins, the held-out seeds train it once, not once as
+// "best" and again as "base": one held-out point, and both results are it.
+TEST_F(TuneSpaceTest, AWinningBaseIsHeldOutOnce) {
+  // A base that learns within the 200 episodes (epsilon decays in 100),
+  // against drawn configs that keep exploring at random.
+  std::string base = ReadFile(fs::path(QPOLE_SOURCE_DIR) / "configs/seed/tabular.toml");
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"\nalpha = 0.1\n", "\nalpha = 0.5\n"},
+           {"\nepsilon_decay = 0.0002\n", "\nepsilon_decay = 0.01\n"}}) {
+    ASSERT_NE(base.find(from), std::string::npos) << from;
+    base.replace(base.find(from), from.size(), to);
+  }
+  std::ofstream(dir_ / "base.toml") << base;
+  const fs::path p =
+      Write("base_trial = true\n", "\"tabular.epsilon_decay\" = { log_uniform = [1e-6, 1e-5] }\n");
+  std::string text = ReadFile(p);
+  const std::string line = std::string("base = \"") + QPOLE_SOURCE_DIR + "/configs/seed/tabular.toml\"";
+  ASSERT_NE(text.find(line), std::string::npos);
+  text.replace(text.find(line), line.size(), "base = \"base.toml\"");
+  std::ofstream(p) << text;
+  const TuneSpace s = TuneSpace::Load(p);
+  const TuneOptions o = Quiet(dir_ / "out", 2);
+  const TuneResult r = RunTune(s, o);
+  ASSERT_EQ(r.best_id, "base");
+  EXPECT_TRUE(r.base_won);
+  // Rung 0: 4 trials x 2 seeds; rung 1: 2 promoted and the base x 2; held
+  // out: the base alone x 2.
+  EXPECT_EQ(r.runs_trained, 4u * 2 + 3 * 2 + 2);
+  const auto held = nlohmann::json::parse(ReadFile(o.out_dir / "heldout" / "summary.json"));
+  EXPECT_EQ(held["points"].size(), 1u);
+  EXPECT_EQ(r.best.values, r.base.values);
+  EXPECT_EQ(r.best.values.size(), 2u);
+  const std::string best = ReadFile(o.out_dir / "best.toml");
+  EXPECT_NE(best.find("#   this config: mean "), std::string::npos) << best;
+  EXPECT_NE(best.find("#   base config: this config (the base trial won)\n"), std::string::npos)
+      << best;
+  const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
+  EXPECT_EQ(j["best"]["base_won"], true);
+  EXPECT_EQ(j["heldout"]["best"], j["heldout"]["base"]);
 }
 
 TEST_F(TuneSpaceTest, RefusesBadSpacesNamingTheKey) {
