@@ -6,10 +6,14 @@
 //
 //   build/bench/verdict_sim [--studies 1000] [--first 10] [--max-seeds 320]
 //                           [--resamples 10000] [--threads 2] [--seed 1]
+//                           [--solved 0.3] [--failures squared|low|exponential]
 //                           [--only TEXT]
 //
-// --only runs the cases whose name contains TEXT ("best", "A = 0.64"); each
-// case's studies have the same seeds whatever else runs.
+// --solved is the reference point's fraction of runs at 500 (the tie mass),
+// --failures the shape of the other runs (report/verdict_simulation.h);
+// --first N --max-seeds N judges once at N seeds, at 0.05 (a fixed-seed
+// report). --only runs the cases whose name contains TEXT ("best",
+// "A = 0.64"); each case's studies have the same seeds whatever else runs.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -22,16 +26,38 @@ int main(int argc, char** argv) {
   qpole::SimulationOptions o;
   o.threads = 2;
   std::string only;
+  double solved = 0.3;
+  qpole::FailureShape failures = qpole::FailureShape::kSquared;
   if (argc % 2 == 0) {
     std::fprintf(stderr, "verdict_sim: '%s' needs a value; usage: verdict_sim [--studies N] "
                  "[--first N] [--max-seeds N] [--resamples N] [--threads N] [--seed N] "
-                 "[--only TEXT]\n", argv[argc - 1]);
+                 "[--solved Q] [--failures SHAPE] [--only TEXT]\n", argv[argc - 1]);
     return 2;
   }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--only") {
       only = argv[i + 1];
+      continue;
+    }
+    if (flag == "--solved") {
+      char* end = nullptr;
+      solved = std::strtod(argv[i + 1], &end);
+      if (*end != '\0' || !(solved >= 0 && solved <= 1)) {
+        std::fprintf(stderr, "verdict_sim: --solved %s: allowed: a number in [0, 1]\n",
+                     argv[i + 1]);
+        return 2;
+      }
+      continue;
+    }
+    if (flag == "--failures") {
+      const auto shape = qpole::ParseFailureShape(argv[i + 1]);
+      if (!shape) {
+        std::fprintf(stderr, "verdict_sim: --failures %s: allowed: squared, low, exponential\n",
+                     argv[i + 1]);
+        return 2;
+      }
+      failures = *shape;
       continue;
     }
     const long long v = std::atoll(argv[i + 1]);
@@ -54,16 +80,27 @@ int main(int argc, char** argv) {
       o.seed = static_cast<uint64_t>(v);
     } else {
       std::fprintf(stderr, "verdict_sim: unknown option '%s'; allowed: --studies, --first, "
-                   "--max-seeds, --resamples, --threads, --seed, --only\n", argv[i]);
+                   "--max-seeds, --resamples, --threads, --seed, --solved, --failures, --only\n", argv[i]);
       return 2;
     }
   }
-  std::printf("%zu simulated studies per case; looks at %zu, doubling, up to %zu seeds per "
-              "point; %d bootstrap resamples\n\n",
-              o.studies, o.first_seeds, o.max_seeds, o.resamples);
-  std::printf("| case | holds | does not hold | no meaningful difference | inconclusive | mean "
-              "seeds per point |\n|---|---|---|---|---|---|\n");
-  for (const qpole::SimulationCase& c : qpole::StandardSimulationCases()) {
+  if (o.first_seeds > o.max_seeds) {
+    std::fprintf(stderr, "verdict_sim: --first %zu is above --max-seeds %zu\n", o.first_seeds,
+                 o.max_seeds);
+    return 2;
+  }
+  if (o.first_seeds == o.max_seeds) {
+    std::printf("%zu simulated studies per case; one look at %zu seeds per point, at 0.05",
+                o.studies, o.first_seeds);
+  } else {
+    std::printf("%zu simulated studies per case; looks at %zu, doubling, up to %zu seeds per "
+                "point", o.studies, o.first_seeds, o.max_seeds);
+  }
+  std::printf("; %d bootstrap resamples; reference point: %g of runs at 500, failures %s\n\n",
+              o.resamples, solved, qpole::FailureShapeName(failures).c_str());
+  std::printf("| case | wrong verdict | holds | does not hold | no meaningful difference | "
+              "inconclusive | mean seeds per point |\n|---|---|---|---|---|---|---|\n");
+  for (const qpole::SimulationCase& c : qpole::StandardSimulationCases(solved, failures)) {
     if (c.name.find(only) == std::string::npos) continue;
     const auto start = std::chrono::steady_clock::now();
     const qpole::SimulationResult r = qpole::SimulateVerdicts(c, o);
@@ -74,7 +111,8 @@ int main(int argc, char** argv) {
       std::snprintf(buf, sizeof buf, "%.3f +- %.3f", r.Rate(count), r.StandardError(count));
       return std::string(buf);
     };
-    std::printf("| %s | %s | %s | %s | %s | %.1f |\n", c.name.c_str(), cell(r.holds).c_str(),
+    std::printf("| %s | %s | %s | %s | %s | %s | %.1f |\n", c.name.c_str(),
+                c.wrong.empty() ? "(power)" : c.wrong.c_str(), cell(r.holds).c_str(),
                 cell(r.does_not_hold).c_str(), cell(r.no_difference).c_str(),
                 cell(r.inconclusive).c_str(), r.mean_seeds);
     std::fprintf(stderr, "verdict_sim: %s: %.1f s\n", c.name.c_str(), seconds);

@@ -102,6 +102,17 @@ grep -q '"decide"' ref/out/reproduce.json && ok || bad "reproduce.json lacks the
 (cd ref && "$qpole" reproduce --decide --studies ../studies --claims ../claims.toml --max-seeds 20 \
    --out other -q >/dev/null 2>&1)
 cmp -s ref/out/findings.json ref/other/findings.json && bad "--max-seeds 20 gave the same findings" || ok
+# The plan is set before the data: a directory judged under one cap refuses
+# another, before anything runs, and keeps its files.
+(cd ref/out && find . -type f | sort | xargs sha256sum) >before.txt
+(cd ref && "$qpole" reproduce --decide --studies ../studies --claims ../claims.toml --max-seeds 320 \
+   --out out -q >../plan.log 2>&1); rc=$?
+[[ $rc == 2 ]] && grep -q "was judged under the plan set before its data (looks at 10, 20, 40 seeds per point, alpha 0.05), and this run asks for another (looks at 10, 20, 40, 80, 160, 320" plan.log \
+  && ok || { bad "reproduce --decide with another --max-seeds was not refused (rc $rc)"; cat plan.log; }
+"$qpole" sweep studies/slow.toml --out slow --decide --max-seeds 80 --claims claims.toml -q >plan.log 2>&1; rc=$?
+[[ $rc == 2 ]] && grep -q "rerun with --seeds 10 --max-seeds 40" plan.log \
+  && ok || { bad "sweep --decide with another --max-seeds was not refused (rc $rc)"; cat plan.log; }
+(cd ref/out && find . -type f | sort | xargs sha256sum) | cmp -s - before.txt && ok || bad "a refused plan changed ref/out"
 
 # Without --decide: fixed seeds, and the report says so.
 "$qpole" reproduce --studies studies --claims claims.toml --seeds 10 --out fixed -q >/dev/null 2>"$work/err" && ok || { bad "plain reproduce"; cat "$work/err"; }

@@ -579,6 +579,12 @@ double StudentTQuantile(double p, double dof) {
   return 0.5 * (lo + hi);
 }
 
+double StudentTCdf(double t, double dof) {
+  QPOLE_CHECK(dof > 0.0 && !std::isnan(t));
+  if (std::isinf(t)) return t > 0 ? 1.0 : 0.0;
+  return t >= 0 ? StudentTCdfNonNegative(t, dof) : 1.0 - StudentTCdfNonNegative(-t, dof);
+}
+
 }  // namespace qpole
 
 namespace qpole {

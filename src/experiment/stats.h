@@ -263,6 +263,10 @@ double PocockTypeSpending(double alpha, double t);
 // about 1e-12 relative. REQUIRES: 0 < p < 1, dof > 0.
 double StudentTQuantile(double p, double dof);
 
+// The CDF of Student's t distribution with `dof` degrees of freedom at t (the
+// same function StudentTQuantile inverts). REQUIRES: dof > 0, t not NaN.
+double StudentTCdf(double t, double dof);
+
 }  // namespace qpole
 
 #endif  // QPOLE_EXPERIMENT_STATS_H_

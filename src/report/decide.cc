@@ -1,6 +1,7 @@
 #include "report/decide.h"
 
 #include <nlohmann/json.hpp>
+#include <algorithm>
 #include <string>
 
 #include "core/error.h"
@@ -56,6 +57,30 @@ std::optional<LookPlan> ReadDecidePlan(const fs::path& study_dir) {
   }
 }
 
+namespace {
+
+// "looks 10, 20, ..., 320 at alpha 0.05".
+std::string PlanWords(const LookPlan& plan) {
+  std::string looks;
+  for (size_t k = 0; k < plan.seeds.size(); ++k) {
+    looks += (k ? ", " : "") + std::to_string(plan.seeds[k]);
+  }
+  return "looks at " + looks + " seeds per point, alpha " + FormatShort(plan.alpha);
+}
+
+}  // namespace
+
+void CheckDecidePlan(const fs::path& study_dir, const LookPlan& plan) {
+  const std::optional<LookPlan> recorded = ReadDecidePlan(study_dir);
+  if (!recorded || (recorded->seeds == plan.seeds && recorded->alpha == plan.alpha)) return;
+  throw Error("'" + (study_dir / kDecideJson).string() + "' was judged under the plan set "
+              "before its data (" + PlanWords(*recorded) + "), and this run asks for another (" +
+              PlanWords(plan) + "); changing the plan after seeing verdicts voids their error "
+              "rates, so it is refused: rerun with --seeds " +
+              std::to_string(recorded->seeds.front()) + " --max-seeds " +
+              std::to_string(recorded->seeds.back()) + ", or use a new --out directory");
+}
+
 void WriteDecidePlan(const fs::path& study_dir, const LookPlan& plan) {
   Json j;
   j["format"] = kFormat;
@@ -97,6 +122,7 @@ LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
     throw Error("no claim in '" + claims_file.string() + "' is about study '" + study.name() +
                 "', so there is nothing to decide; give --claims FILE or run without --decide");
   }
+  CheckDecidePlan(options.out_dir, plan);
   return RunSweepLooks(study.file(), study_options, options, plan.seeds,
                        UndecidedCheck(std::move(claims), plan));
 }
@@ -107,6 +133,20 @@ void SetDecideLooks(ReproduceOptions& options, int64_t seeds, int64_t max_seeds,
   const LookPlan plan =
       DecidePlan(static_cast<size_t>(options.seeds),
                  max_seeds > 0 ? static_cast<size_t>(max_seeds) : kDefaultMaxSeeds);
+  // Every study directory this reproduction will run must hold this plan or
+  // none, checked before anything runs.
+  std::error_code ec;
+  if (fs::is_directory(options.out_dir, ec)) {
+    for (const fs::directory_entry& e : fs::directory_iterator(options.out_dir)) {
+      if (!e.is_directory()) continue;
+      const std::string name = e.path().filename().string();
+      if (!options.only.empty() &&
+          std::find(options.only.begin(), options.only.end(), name) == options.only.end()) {
+        continue;
+      }
+      CheckDecidePlan(e.path(), plan);
+    }
+  }
   options.looks = plan.seeds;
   options.undecided = UndecidedCheck(LoadClaims(claims_file), plan);
 }

@@ -40,6 +40,13 @@ LookPlan DecidePlan(size_t first, size_t max_seeds);
 std::optional<LookPlan> ReadDecidePlan(const std::filesystem::path& study_dir);
 void WriteDecidePlan(const std::filesystem::path& study_dir, const LookPlan& plan);
 
+// The plan is set before the data: throws Error naming both plans (and the
+// options that give the recorded one) when `study_dir` holds a decide.json
+// whose looks or alpha differ from `plan`'s. Judging the same runs again at
+// another cap would re-spend alpha at new levels and void the error rates.
+// DecideSweep and SetDecideLooks call it before anything runs.
+void CheckDecidePlan(const std::filesystem::path& study_dir, const LookPlan& plan);
+
 // The check RunSweepLooks calls after each look of a study: writes the plan
 // to the study directory's decide.json, loads the directory and returns true
 // while some claim about that study (claims whose `study` is its name) is
@@ -53,8 +60,9 @@ std::function<bool(const std::filesystem::path&)> UndecidedCheck(std::vector<Cla
 // `study` look by look (RunSweepLooks with `study_options`, which must match
 // the ones it was loaded with) under DecidePlan(first, max_seeds), adding
 // seeds while one of the claims of `claims_file` about it is undecided.
-// Throws Error as DecidePlan and LoadClaims do, and naming the file and the
-// study when no claim there is about it (nothing to decide).
+// Throws Error as DecidePlan, CheckDecidePlan and LoadClaims do, and naming
+// the file and the study when no claim there is about it (nothing to
+// decide).
 LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
                         const SweepOptions& options, size_t first, size_t max_seeds,
                         const std::filesystem::path& claims_file);
@@ -63,7 +71,9 @@ LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
 // sets options.looks and options.undecided so that every study starts at
 // `seeds` per point (10 when <= 0) and doubles them while one of the claims
 // of `claims_file` about it is undecided, up to `max_seeds` (<= 0:
-// kDefaultMaxSeeds). Throws Error as DecidePlan and LoadClaims do.
+// kDefaultMaxSeeds). Throws Error as DecidePlan and LoadClaims do, and as
+// CheckDecidePlan for each study directory of options.out_dir that will run
+// (options.only) with another plan.
 void SetDecideLooks(ReproduceOptions& options, int64_t seeds, int64_t max_seeds,
                     const std::filesystem::path& claims_file);
 

@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
+#include "core/portable_math.h"
 #include "core/random.h"
 #include "experiment/aggregate.h"
 #include "report/verdict_tests.h"
@@ -98,7 +99,7 @@ std::string PString(const Comparison& c) {
 // best: samples[index] against all others (higher_is_better as given); worst
 // is best with the orientation flipped. The k - 1 superiority tests are one
 // family and the k - 1 equivalence tests another, each under Holm's
-// step-down at options.alpha, from one set of resamples per comparison.
+// step-down at options.alpha, each comparison a Brunner-Munzel test.
 Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
                      bool higher_is_better, const JudgeOptions& options, bool best) {
   QPOLE_CHECK_LT(index, samples.size());
@@ -118,23 +119,19 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
   }
   const bool oriented = best ? higher_is_better : !higher_is_better;
   const char* verb = best ? " beats " : " is beaten by ";
-  // Resample every comparison first: Holm needs all p-values before any level.
+  // Every comparison first: Holm needs all p-values before any level.
   std::vector<size_t> others;
-  std::vector<double> points;
-  std::vector<std::vector<double>> resamples;
+  std::vector<StudentizedStatistic> statistics;
+  const std::vector<double> xs = Oriented(samples[index].values, oriented);
   for (size_t j = 0; j < samples.size(); ++j) {
     if (j == index) continue;
-    const std::vector<double> xs = Oriented(samples[index].values, oriented);
-    const std::vector<double> ys = Oriented(samples[j].values, oriented);
-    const ScoreMatrix mx = ScoreMatrix::SingleTask(xs), my = ScoreMatrix::SingleTask(ys);
     others.push_back(j);
-    points.push_back(ProbabilityOfImprovement(mx, my));
-    resamples.push_back(ProbabilityOfImprovementResamples(mx, my, b));
-    ++b.stream_index;
+    statistics.push_back(BrunnerMunzel(xs, Oriented(samples[j].values, oriented)));
   }
-  const std::vector<HolmTest> tests = HolmStepDown(points, resamples, 0.5, options.alpha);
+  const std::vector<HolmTest> tests = HolmStepDown(statistics, 0.5, options.alpha, 0.0, 1.0);
   const std::vector<EquivalenceTest> equiv =
-      HolmEquivalence(points, resamples, 0.5 - margin, 0.5 + margin, options.alpha);
+      HolmEquivalence(statistics, std::vector<double>(others.size(), 0.5 - margin),
+                      std::vector<double>(others.size(), 0.5 + margin), options.alpha, 0.0, 1.0);
   const size_t m = others.size();
   std::vector<std::string> beaten_by, unclear, equivalent;  // labels with P's interval
   double min_lower = 1.0;
@@ -202,7 +199,7 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
     double holds = 0, refuted = kInf, negligible = kInf;
     for (size_t i = 0; i < m; ++i) {
       const Comparison& c = f.comparisons[i];
-      const double se = StandardErrorOf(c.probability, c.confidence);
+      const double se = statistics[i].se;
       const double effect = c.probability.point - 0.5;
       holds = effect > 0 ? std::max(holds, SeedsFor(f.seeds, se, effect, z2)) : kInf;
       if (effect < 0) refuted = std::min(refuted, SeedsFor(f.seeds, se, -effect, z2));
@@ -293,19 +290,17 @@ Finding JudgeBetter(const PointSample& point, const PointSample& other, bool hig
   ++b.stream_index;
   f.measured.push_back(Describe(other, b));
   ++b.stream_index;
-  const ScoreMatrix mx = ScoreMatrix::SingleTask(Oriented(point.values, higher_is_better));
-  const ScoreMatrix my = ScoreMatrix::SingleTask(Oriented(other.values, higher_is_better));
-  const double p = ProbabilityOfImprovement(mx, my);
-  const std::vector<double> resamples = ProbabilityOfImprovementResamples(mx, my, b);
+  const StudentizedStatistic test = BrunnerMunzel(Oriented(point.values, higher_is_better),
+                                                  Oriented(other.values, higher_is_better));
+  const double p = test.point;
   Comparison c;
   c.label = point.label + " better than " + other.label;
   c.confidence = 1.0 - options.alpha;
-  c.probability = PercentileIntervalOf(p, resamples, c.confidence);
-  c.p_value = BootstrapPValue(resamples, 0.5);
+  c.probability = test.Interval(c.confidence, 0.0, 1.0);
+  c.p_value = test.TwoSidedP(0.5);
   c.equivalence_confidence = 1.0 - 2.0 * options.alpha;
-  c.equivalence = PercentileIntervalOf(p, resamples, c.equivalence_confidence);
-  c.equivalence_p_value = std::max(OneSidedPValue(resamples, 0.5 - margin, true),
-                                   OneSidedPValue(resamples, 0.5 + margin, false));
+  c.equivalence = test.Interval(c.equivalence_confidence, 0.0, 1.0);
+  c.equivalence_p_value = std::max(test.PAbove(0.5 - margin), test.PBelow(0.5 + margin));
   c.equivalent = c.equivalence.lower > 0.5 - margin && c.equivalence.upper < 0.5 + margin;
   f.comparison_lines.push_back(PString(c) + " (" + Percent(c.confidence) +
                                " interval); equivalence " + Percent(c.equivalence_confidence) +
@@ -330,7 +325,7 @@ Finding JudgeBetter(const PointSample& point, const PointSample& other, bool hig
     f.verdict = Verdict::kInconclusive;
     f.reason = "the difference is neither significant (" + pi +
                " contains 1/2) nor shown negligible (" + f.margin + ")";
-    const double se = StandardErrorOf(c.probability, c.confidence);
+    const double se = test.se;
     const double effect = std::fabs(p - 0.5);
     f.seeds_needed = SeedsEstimate(std::min(
         SeedsFor(f.seeds, se, effect, NormalQuantile(1.0 - f.alpha / 2.0)),
@@ -355,25 +350,21 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
   ++b.stream_index;
   f.measured.push_back(Describe(other, b));
   ++b.stream_index;
-  QPOLE_CHECK_GE(b.resamples, 1);
-  // Independent resamples of both points, as ProbabilityOfImprovementCi draws.
-  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, b.stream_index);
-  std::vector<double> ratios(static_cast<size_t>(b.resamples));
-  const size_t na = point.values.size(), nb = other.values.size();
-  for (double& r : ratios) {
-    double sa = 0, sb = 0;
-    for (size_t i = 0; i < na; ++i) sa += point.values[rng.UniformInt(na)];
-    for (size_t i = 0; i < nb; ++i) sb += other.values[rng.UniformInt(nb)];
-    QPOLE_CHECK(sb > 0);
-    r = (sa / static_cast<double>(na)) / (sb / static_cast<double>(nb));
-  }
   const double point_ratio = Mean(point.values) / Mean(other.values);
-  f.ratio = PercentileIntervalOf(point_ratio, ratios, 1.0 - options.alpha);
+  // The bootstrap-t law of log(ratio), its interval mapped back by exp.
+  const std::optional<StudentizedStatistic> log_ratio =
+      StudentizedLogRatio(point.values, other.values, b, b.stream_index);
+  auto ratio_interval = [&](double confidence) {
+    if (!log_ratio) return Estimate{point_ratio, point_ratio, point_ratio};
+    const Estimate e = log_ratio->Interval(confidence);
+    return Estimate{point_ratio, Exp(e.lower), Exp(e.upper)};
+  };
+  f.ratio = ratio_interval(1.0 - options.alpha);
   const double band_low = 1.0 / (1.0 + margin), band_high = 1.0 + margin;
   // Equivalence with "no difference" refutes the claim only when the claimed
   // range excludes that band.
   const bool band_applies = ratio_low > band_high || ratio_high < band_low;
-  const Estimate eq = PercentileIntervalOf(point_ratio, ratios, 1.0 - 2.0 * options.alpha);
+  const Estimate eq = ratio_interval(1.0 - 2.0 * options.alpha);
   const bool equivalent = band_applies && eq.lower > band_low && eq.upper < band_high;
   f.measured.push_back("ratio of means " + Fmt(f.ratio.point) + " " + Interval(f.ratio) +
                        (options.alpha == kFamilyAlpha ? std::string()
@@ -383,7 +374,12 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
   const bool meets = f.ratio.lower <= ratio_high && f.ratio.upper >= ratio_low;
   const bool inside = f.ratio.lower >= ratio_low && f.ratio.upper <= ratio_high;
   if (TooFewRuns({&point, &other}, f)) return f;
-  if (equivalent) {
+  if (!log_ratio) {
+    f.verdict = Verdict::kInconclusive;
+    f.reason = "every run of " + point.label + " and of " + other.label +
+               " has the same value as the others of its point: without spread no interval "
+               "can be formed";
+  } else if (equivalent) {
     f.verdict = Verdict::kNoDifference;
     f.reason = "no meaningful difference: the ratio's " + Percent(1.0 - 2.0 * options.alpha) +
                " interval " + Interval(eq) + " lies inside the margin (" + f.margin +
@@ -398,7 +394,8 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
     f.verdict = Verdict::kInconclusive;
     f.reason = "the ratio's interval " + Interval(f.ratio) + " overlaps " + band +
                " but does not lie inside it";
-    const double se = StandardErrorOf(f.ratio, 1.0 - options.alpha);
+    // The ratio's standard error by the delta method: r se(log r).
+    const double se = point_ratio * log_ratio->se;
     const double z2 = NormalQuantile(1.0 - f.alpha / 2.0);
     const double r = point_ratio;
     double need = r >= ratio_low && r <= ratio_high
@@ -425,83 +422,62 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
   f.seeds = FewestRuns(samples);
   BootstrapOptions b = options.bootstrap;
   const size_t m = samples.size();
-  // Superiority: the mean's interval at each point. One point at the family
-  // level: the 95% interval (the summary's where given); several: one family
-  // judged by Holm's step-down at alpha. Equivalence: the standardised
-  // distance (or the distance in units), another family.
-  std::vector<Estimate> intervals(m);
-  std::vector<int> decided(m, 0);
-  std::vector<std::string> levels(m);
-  std::vector<double> points, eq_points;
-  std::vector<std::vector<double>> mean_resamples, eq_resamples;
-  const uint64_t first_stream = b.stream_index;
   for (const PointSample& s : samples) {
     QPOLE_CHECK(!s.values.empty() && AllFinite(s.values));
     f.measured.push_back(Describe(s, b));
     ++b.stream_index;
   }
-  for (size_t i = 0; i < m; ++i) {
-    const PointSample& s = samples[i];
-    // One point: the stream of its own 95% interval (StratifiedBootstrapCi's
-    // draws); several: streams after the points' own, as before.
-    const uint64_t stream = m == 1 ? first_stream : b.stream_index++;
-    std::vector<double> means, sds;
-    MeanResamples(s.values, b, stream, means, sds);
-    const double mean = Mean(s.values);
-    const double sd = s.values.size() > 1 ? StdDev(s.values) : 0.0;
-    std::vector<double> eq(means.size());
-    for (size_t r = 0; r < means.size(); ++r) {
-      eq[r] = in_units ? means[r] - threshold : Standardized(means[r], sds[r], threshold);
-    }
-    points.push_back(mean);
-    eq_points.push_back(in_units ? mean - threshold : Standardized(mean, sd, threshold));
-    mean_resamples.push_back(std::move(means));
-    eq_resamples.push_back(std::move(eq));
-  }
-  if (m == 1) {
-    const PointSample& s = samples[0];
-    intervals[0] = s.mean && options.alpha == kFamilyAlpha
-                       ? *s.mean
-                       : PercentileIntervalOf(points[0], mean_resamples[0], 1.0 - options.alpha);
-    decided[0] = intervals[0].lower > threshold ? 1 : intervals[0].upper < threshold ? -1 : 0;
-  } else {
-    const std::vector<HolmTest> tests =
-        HolmStepDown(points, mean_resamples, threshold, options.alpha);
-    for (size_t i = 0; i < m; ++i) {
-      intervals[i] = tests[i].interval;
-      decided[i] = tests[i].decided;
-      const double confidence = 1.0 - tests[i].step.level;
-      levels[i] = ", " + Percent(confidence) + " interval: Holm step " +
-                  std::to_string(tests[i].step.rank + 1) + " of " + std::to_string(m);
-      f.comparison_lines.push_back(samples[i].label + ": mean " + Fmt(intervals[i].point) + " " +
-                                   Interval(intervals[i]) + " vs " + Fmt(threshold) + " (" +
-                                   levels[i].substr(2) + ")");
-    }
-  }
-  const std::vector<EquivalenceTest> equiv =
-      HolmEquivalence(eq_points, eq_resamples, -margin, margin, options.alpha);
-  std::vector<std::string> below, unclear, equivalent;
-  for (size_t i = 0; i < m; ++i) {
-    const std::string at =
-        m == 1 ? samples[i].label
-               : samples[i].label + " (" + Interval(intervals[i]) + levels[i] + ")";
-    if (decided[i] < 0) {
-      below.push_back(at);
-    } else if (decided[i] == 0) {
-      unclear.push_back(at);
-    }
-    if (equiv[i].equivalent) {
-      equivalent.push_back(samples[i].label + " (" +
-                           (in_units ? "mean - threshold " : "(mean - threshold) / sd ") +
-                           Fmt(eq_points[i]) + ", " +
-                           Percent(1.0 - 2.0 * equiv[i].step.level) + " interval " +
-                           Interval(equiv[i].interval) + ")");
-    }
-  }
-  const std::string t = Fmt(threshold);
   std::vector<const PointSample*> all;
   for (const PointSample& s : samples) all.push_back(&s);
   if (TooFewRuns(all, f)) return f;
+  // Per point, the bootstrap-t law of its mean; the equivalence band is
+  // threshold +- margin sd (Cohen's d) or +- margin in the metric's units.
+  // A point whose runs have no spread can be judged neither way.
+  std::vector<StudentizedStatistic> statistics(m);
+  std::vector<double> lows(m), highs(m);
+  std::vector<std::string> flat;
+  for (size_t i = 0; i < m; ++i) {
+    const PointSample& s = samples[i];
+    std::optional<StudentizedStatistic> t = StudentizedMean(s.values, b, b.stream_index++);
+    if (!t) {
+      flat.push_back(s.label + " (every run " + Fmt(s.values.front()) + ")");
+      t = StudentizedStatistic();
+      t->point = Mean(s.values);
+      t->se = kInf;
+      t->df = static_cast<double>(s.values.size() - 1);
+    }
+    const double width = in_units ? margin : margin * StdDev(s.values);
+    lows[i] = threshold - width;
+    highs[i] = threshold + width;
+    statistics[i] = std::move(*t);
+  }
+  const std::vector<HolmTest> tests = HolmStepDown(statistics, threshold, options.alpha);
+  const std::vector<EquivalenceTest> equiv =
+      HolmEquivalence(statistics, lows, highs, options.alpha);
+  std::vector<std::string> below, unclear, equivalent;
+  for (size_t i = 0; i < m; ++i) {
+    const Estimate& e = tests[i].interval;
+    const std::string level =
+        Percent(1.0 - tests[i].step.level) + " interval" +
+        (m > 1 ? ": Holm step " + std::to_string(tests[i].step.rank + 1) + " of " +
+                     std::to_string(m)
+               : "");
+    f.comparison_lines.push_back(samples[i].label + ": mean " + Fmt(e.point) + " " +
+                                 Interval(e) + " vs " + Fmt(threshold) + " (" + level + ")");
+    const std::string at = samples[i].label + " (" + Interval(e) + ", " + level + ")";
+    if (tests[i].decided < 0) {
+      below.push_back(at);
+    } else if (tests[i].decided == 0) {
+      unclear.push_back(at);
+    }
+    if (equiv[i].equivalent) {
+      equivalent.push_back(samples[i].label + " (mean's " +
+                           Percent(1.0 - 2.0 * equiv[i].step.level) + " interval " +
+                           Interval(equiv[i].interval) + " inside [" + Fmt(lows[i]) + ", " +
+                           Fmt(highs[i]) + "])");
+    }
+  }
+  const std::string t = Fmt(threshold);
   const std::string adjusted = m > 1 ? " (Holm-adjusted across the " + std::to_string(m) +
                                            " points)"
                                      : "";
@@ -517,19 +493,22 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
     f.reason = "the mean's interval" + adjusted + " contains " + t + " for " + unclear.front() +
                (m > 1 ? " (or an earlier Holm step was not significant)" : "") +
                ", and it is not shown to be within the margin";
+    if (!flat.empty()) {
+      f.reason += "; no interval at " + Join(flat) +
+                  ": runs without spread bound no mean (more seeds will)";
+    }
     const double a = f.alpha / static_cast<double>(m);
     const double z2 = NormalQuantile(1.0 - a / 2.0), z1 = NormalQuantile(1.0 - a);
     double holds = 0, refuted = kInf, negligible = kInf;
     for (size_t i = 0; i < m; ++i) {
-      const double se = StandardErrorOf(PercentileIntervalOf(points[i], mean_resamples[i], 0.95),
-                                        0.95);
-      const double effect = points[i] - threshold;
+      const double se = statistics[i].se;
+      const double effect = statistics[i].point - threshold;
       holds = effect > 0 ? std::max(holds, SeedsFor(f.seeds, se, effect, z2)) : kInf;
       if (effect < 0) refuted = std::min(refuted, SeedsFor(f.seeds, se, -effect, z2));
-      const double se_eq =
-          StandardErrorOf(PercentileIntervalOf(eq_points[i], eq_resamples[i], 0.95), 0.95);
-      negligible =
-          std::min(negligible, SeedsFor(f.seeds, se_eq, margin - std::fabs(eq_points[i]), z1));
+      negligible = std::min(negligible, SeedsFor(f.seeds, se,
+                                                 std::min(highs[i] - threshold, threshold - lows[i]) -
+                                                     std::fabs(effect),
+                                                 z1));
     }
     f.seeds_needed = SeedsEstimate(std::min({holds, refuted, negligible}));
   } else {
@@ -703,12 +682,32 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
 
 uint64_t ClaimStreamIndex(const Claim& claim) { return Crc32c(claim.id); }
 
+std::string ReportErrorStatement(size_t claims) {
+  const std::string a = FormatShort(100 * kFamilyAlpha) + " %";
+  return "Errors are controlled per claim: each claim's chance of a wrong \"holds\", of a "
+         "wrong \"does not hold\" and of a wrong \"no meaningful difference\" is each at most " +
+         a + " over all its looks. Nothing here covers the " + std::to_string(claims) +
+         " claims together: were every claim's truth at its least favourable point, about " +
+         FormatShort(static_cast<double>(claims) * kFamilyAlpha) +
+         " of them would be expected to get a wrong verdict of one kind (" +
+         std::to_string(claims) + " x " + FormatShort(kFamilyAlpha) +
+         ", by linearity of expectation, whatever the dependence between claims). Read the "
+         "verdicts one claim at a time, not as one test of the whole report.";
+}
+
 std::vector<std::string> VerdictRules() {
   const std::string resamples = std::to_string(BootstrapOptions{}.resamples);
   return {
-      "Every interval is a stratified bootstrap percentile interval (Agarwal et al. 2021) of " +
-          resamples + " resamples, 95% unless stated, with a fixed seed, so the verdicts are "
-          "reproducible. A point's mean interval is the one in its study's summary.json.",
+      "P(X > Y) is judged by Brunner and Munzel (2000)'s test: the fraction of pairs of runs "
+      "in which X scores higher (ties count 1/2), its variance from each run's placement "
+      "among the other point's runs, and a t law with Satterthwaite's degrees of freedom. "
+      "Each point's placements get two pseudo-observations, one at 0 and one at 1, before "
+      "their variance is taken (after Agresti and Caffo 2000), so that runs tied at 500 or "
+      "a few seeds without spread never give an interval of width 0. Means (above) and "
+      "ratios of means (ratio) are judged by studentized bootstrap (bootstrap-t) intervals "
+      "of " + resamples + " resamples (Hall 1988), with a fixed seed; a point whose runs are "
+      "all equal gets no interval. A point's mean interval in the measured lines is the "
+      "percentile interval of its study's summary.json (Agarwal et al. 2021).",
       "Four verdicts: holds; does not hold (the opposite is significant); no meaningful "
       "difference (the effect is shown to lie inside the claim's equivalence margin: two "
       "one-sided tests, Schuirmann 1987, Lakens 2017: the 1 - 2 alpha interval inside the "
@@ -746,8 +745,7 @@ std::vector<std::string> VerdictRules() {
       "as the worst run in best, worst and better, and leaves ratio and above claims not "
       "measured; the measured lines count such runs.",
       "Every verdict needs at least " + std::to_string(kMinRunsForVerdict) +
-          " runs at each compared point; with fewer it is inconclusive (a percentile "
-          "bootstrap of 2 or 3 runs is overconfident).",
+          " runs at each compared point; with fewer it is inconclusive.",
       "With seeds chosen by the data (--decide), each look judges every undecided claim at "
       "that look's share of alpha; a verdict, once reached, is kept, and the seeds it took "
       "are shown. For a claim still inconclusive at the last look, the seeds a decision "

@@ -9,11 +9,12 @@
 // Lakens 2017); or inconclusive (none of these at this number of seeds).
 //
 // Each judgement is made at a level alpha (kFamilyAlpha with fixed seeds; a
-// look's share of it with --decide, see JudgeClaimSequential). For every
-// comparison:
+// look's share of it with --decide, see JudgeClaimSequential). The tests
+// and intervals are report/verdict_tests.h's. For every comparison:
 //   "X beats Y" uses the probability of improvement P(X > Y) (Agarwal et al.
 //   2021, Sec. 4.3; ties count 1/2, "lower is better" metrics are negated)
-//   with its stratified bootstrap percentile interval:
+//   with Brunner and Munzel (2000)'s t interval, its variance floored by two
+//   pseudo-placements per point (BrunnerMunzel):
 //     X significantly beats Y   when the 1 - alpha interval lies above 1/2
 //     Y significantly beats X   when it lies below 1/2
 //     X and Y are equivalent    when the 1 - 2 alpha interval lies inside
@@ -27,36 +28,33 @@
 //          when the point significantly beats every other point; otherwise
 //          inconclusive. Its k - 1 superiority tests are one family and its
 //          k - 1 equivalence tests another, each judged by Holm's step-down
-//          (Holm 1979) at alpha: ranked by bootstrap p-value, the r-th
-//          (0-based) at level alpha / (k - 1 - r), none after the first that
-//          is not significant.
+//          (Holm 1979) at alpha: ranked by p-value, the r-th (0-based) at
+//          level alpha / (k - 1 - r), none after the first that is not
+//          significant.
 //   worst  the same with the roles swapped.
 //   better the same with one comparison: does not hold, no meaningful
 //          difference, holds, inconclusive, in that order of precedence.
-//   ratio  from the bootstrap interval of mean(point) / mean(other) (both
-//          resampled independently): no meaningful difference when its
-//          1 - 2 alpha interval lies inside [1 / (1 + m), 1 + m] (default m
-//          kRatioMargin; only for a claimed range that excludes that band);
-//          else holds when the 1 - alpha interval lies inside [ratio_low,
-//          ratio_high], does not hold when it misses that range; otherwise
-//          inconclusive.
-//   above  per point, the bootstrap interval of the mean against the
-//          threshold, and for equivalence that of the standardised distance
-//          (mean - threshold) / sd inside (-m, m) (default m
-//          kStandardizedMargin, Cohen's small d, which Vargha and Delaney map
-//          to A = 0.56), or of mean - threshold inside (-m, m) when the claim
-//          sets `margin` (in the metric's units). Does not hold when the mean
-//          lies significantly below the threshold at some point; else no
+//   ratio  from the bootstrap-t interval of log(mean(point) / mean(other))
+//          (StudentizedLogRatio), mapped back by exp: no meaningful
+//          difference when its 1 - 2 alpha interval lies inside [1 / (1 + m),
+//          1 + m] (default m kRatioMargin; only for a claimed range that
+//          excludes that band); else holds when the 1 - alpha interval lies
+//          inside [ratio_low, ratio_high], does not hold when it misses that
+//          range; otherwise inconclusive.
+//   above  per point, the bootstrap-t interval of the mean (StudentizedMean)
+//          against the threshold, and for equivalence inside threshold +- m
+//          sd (default m kStandardizedMargin, Cohen's small d; sd the
+//          point's sample standard deviation) or +- m in the metric's units
+//          when the claim sets `margin`. Does not hold when the mean lies
+//          significantly below the threshold at some point; else no
 //          meaningful difference when it is equivalent to the threshold at
 //          some point; else holds when it lies significantly above at every
 //          point; otherwise inconclusive. With k > 1 points the k tests of
-//          each kind are one family under Holm's step-down at alpha. One point
-//          with alpha = kFamilyAlpha: the 95% interval of the summary where
-//          given.
+//          each kind are one family under Holm's step-down at alpha. A point
+//          whose runs all have one value gets no interval (inconclusive).
 // Every verdict needs at least kMinRunsForVerdict runs at each point it
-// compares: with fewer, a percentile bootstrap is overconfident (two runs
-// each that never overlap give the interval [1, 1]), so the verdict is
-// inconclusive whatever the intervals say.
+// compares; with fewer the verdict is inconclusive whatever the intervals
+// say.
 // Censored metrics (episodes_to_*): a run that never reached the threshold
 // counts as +inf, which the probability of improvement handles by rank; they
 // may not be used with ratio or above. A run whose metric is not finite (it
@@ -201,8 +199,10 @@ struct Finding {
   size_t looks = 0;
   // Inconclusive at the last planned look: an estimate of the seeds per point
   // a decision would need at the observed effect and spread (normal
-  // approximation, one test at kFamilyAlpha); nullopt otherwise or when no
-  // decision is in reach at the observed effect.
+  // approximation at the last look's level, Bonferroni over the claim's
+  // comparisons); nullopt otherwise or when no decision is in reach at the
+  // observed effect. Extending inconclusive studies to it decides about 70-75
+  // % of them: an estimate, not a promise.
   std::optional<double> seeds_needed;
 };
 
@@ -294,6 +294,13 @@ inline constexpr uint64_t kFindingsBootstrapSeed = 20231215;
 
 // The rules above as HTML-free sentences, for the report.
 std::vector<std::string> VerdictRules();
+
+// What the error rates cover in a report of `claims` claims, one sentence
+// for the top of its findings: each claim is held at kFamilyAlpha per kind
+// of wrong verdict, nothing covers the claims together, and the expected
+// number of wrong verdicts of a kind if every claim sat at its least
+// favourable truth is claims x kFamilyAlpha.
+std::string ReportErrorStatement(size_t claims);
 
 }  // namespace qpole
 

@@ -53,20 +53,23 @@ TEST(JudgeBestTest, ClearWinnerHolds) {
 }
 
 TEST(JudgeTest, TooFewRunsIsInconclusiveWhateverTheIntervals) {
-  // Two runs each, perfectly separated: the bootstrap interval of P is
-  // [1, 1], but two seeds decide nothing.
+  // Two runs each, perfectly separated: P = 1, but two seeds decide nothing.
   PointSample hi{"hi", {100, 101}}, lo{"lo", {0, 1}};
   Finding f = JudgeBetter(hi, lo, true, Boot());
-  EXPECT_EQ(f.comparisons[0].probability.lower, 1.0);
+  EXPECT_EQ(f.comparisons[0].probability.point, 1.0);
   EXPECT_EQ(f.verdict, Verdict::kInconclusive);
   EXPECT_NE(f.reason.find("only 2 run(s)"), std::string::npos) << f.reason;
   EXPECT_EQ(JudgeBest({hi, lo}, 0, true, Boot()).verdict, Verdict::kInconclusive);
   EXPECT_EQ(JudgeAbove({hi}, 0, Boot()).verdict, Verdict::kInconclusive);
   EXPECT_EQ(JudgeRatio(hi, {"lo", {1, 2}}, 1, 1000, Boot()).verdict, Verdict::kInconclusive);
-  // Exactly kMinRunsForVerdict is enough.
+  // Exactly kMinRunsForVerdict is enough for the intervals to decide (at
+  // 0.05 the variance floor keeps 5 against 5 inconclusive even perfectly
+  // separated; at 0.2 it holds).
   PointSample hi5{"hi", Range(100, 1, kMinRunsForVerdict)};
   PointSample lo5{"lo", Range(0, 1, kMinRunsForVerdict)};
-  EXPECT_EQ(JudgeBetter(hi5, lo5, true, Boot()).verdict, Verdict::kHolds);
+  JudgeOptions loose = Boot();
+  loose.alpha = 0.2;
+  EXPECT_EQ(JudgeBetter(hi5, lo5, true, loose).verdict, Verdict::kHolds);
 }
 
 TEST(JudgeBestTest, ClearLoserDoesNotHold) {
@@ -470,11 +473,14 @@ std::vector<double> Returns(uint64_t seed, double solved, size_t n) {
   return v;
 }
 
-TEST(JudgeBetterTest, PValueComesFromTheSameResamples) {
-  // A clear win: every resample has P = 1, so the p-value of P = 1/2 is 0.
+TEST(JudgeBetterTest, PValueIsBrunnerMunzels) {
+  // A clear win at 10 seeds: P = 1, and the floored variance (two pseudo-
+  // placements per point) leaves a p-value of P = 1/2 above 0 but below the
+  // first look's level.
   Finding f = JudgeBetter({"hi", Range(100, 1, 10)}, {"lo", Range(0, 1, 10)}, true, Boot());
   EXPECT_EQ(f.verdict, Verdict::kHolds);
-  EXPECT_EQ(f.comparisons[0].p_value, 0.0);
+  EXPECT_GT(f.comparisons[0].p_value, 0.0);
+  EXPECT_LT(f.comparisons[0].p_value, 0.0026);
   // Overlapping: a p-value well away from 0 and below 1.
   Finding g = JudgeBetter({"a", Range(1, 1, 10)}, {"b", Range(1.5, 1, 10)}, true, Boot());
   EXPECT_GT(g.comparisons[0].p_value, 0.2);

@@ -464,7 +464,9 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   // ratios, and a point's mean when its summary has none); a point's mean
   // interval otherwise comes from its study's summary.json, whose
   // "bootstrap" names that seed.
-  fj["bootstrap"] = {{"method", "stratified bootstrap percentile interval"},
+  fj["error_control"] = ReportErrorStatement(claims.size());
+  fj["bootstrap"] = {{"method", "P(X > Y): Brunner-Munzel t interval with a variance floor; "
+                                "means and ratios: studentized (bootstrap-t) intervals"},
                      {"resamples", BootstrapOptions{}.resamples},
                      {"confidence", BootstrapOptions{}.confidence},
                      {"seed", kFindingsBootstrapSeed},
@@ -549,6 +551,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
                                  : "fixed (each study ran the seeds it was given; rerun with "
                                    "--decide to let the data choose them).") +
          "</p>\n";
+    h += "<p class=\"small\">" + Esc(ReportErrorStatement(claims.size())) + "</p>\n";
     h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">the report's claim</th>"
          "<th>report's figure</th><th style=\"width:38%\">what qpole measured (95% intervals)"
          "</th><th style=\"width:24%\">verdict</th></tr>\n";

@@ -25,6 +25,16 @@ SimulationOptions Small() {
   return o;
 }
 
+// A rank-based case: the named point at P(X > Y) = effect over points - 1
+// others, all with CartPole's squared failures around `solved`.
+SimulationCase Case(ClaimKind kind, size_t points, double effect, double solved = 0.3) {
+  SimulationCase c;
+  c.kind = kind;
+  c.points = {{solved + 2.0 * (effect - 0.5)}};
+  for (size_t p = 1; p < points; ++p) c.points.push_back({solved});
+  return c;
+}
+
 // The rate may exceed `bound` by three binomial standard errors at most.
 void ExpectRateAtMost(const SimulationResult& r, size_t count, double bound) {
   const double se = std::sqrt(bound * (1 - bound) / static_cast<double>(r.studies));
@@ -36,33 +46,62 @@ TEST(VerdictSimulationTest, BetterKeepsItsErrorRatesAndHasPower) {
   // No effect: a false "holds" (one-sided) at most alpha / 2, a false "does
   // not hold" likewise; "no meaningful difference" is the right answer and
   // should be common with a margin of 0.15.
-  const SimulationResult null = SimulateVerdicts({"null", ClaimKind::kBetter, 2, 0.5}, o);
+  const SimulationResult null = SimulateVerdicts(Case(ClaimKind::kBetter, 2, 0.5), o);
   ExpectRateAtMost(null, null.holds, 0.025);
   ExpectRateAtMost(null, null.does_not_hold, 0.025);
   EXPECT_GT(null.Rate(null.no_difference), 0.5);
   // At the margin (A = 0.65): "no meaningful difference" is wrong.
-  const SimulationResult edge = SimulateVerdicts({"edge", ClaimKind::kBetter, 2, 0.65}, o);
+  const SimulationResult edge = SimulateVerdicts(Case(ClaimKind::kBetter, 2, 0.65), o);
   ExpectRateAtMost(edge, edge.no_difference, 0.05);
   // A large effect (A = 0.8) holds in most studies, before the cap.
-  const SimulationResult large = SimulateVerdicts({"large", ClaimKind::kBetter, 2, 0.8}, o);
+  const SimulationResult large = SimulateVerdicts(Case(ClaimKind::kBetter, 2, 0.8), o);
   EXPECT_GT(large.Rate(large.holds), 0.8);
   EXPECT_LT(large.mean_seeds, 40.0);
 }
 
 TEST(VerdictSimulationTest, BestOfFiveKeepsItsErrorRates) {
   const SimulationOptions o = Small();
-  const SimulationResult null = SimulateVerdicts({"null", ClaimKind::kBest, 5, 0.5}, o);
+  const SimulationResult null = SimulateVerdicts(Case(ClaimKind::kBest, 5, 0.5), o);
   ExpectRateAtMost(null, null.holds, 0.025);
-  const SimulationResult edge = SimulateVerdicts({"edge", ClaimKind::kBest, 5, 0.65}, o);
+  const SimulationResult edge = SimulateVerdicts(Case(ClaimKind::kBest, 5, 0.65), o);
   ExpectRateAtMost(edge, edge.no_difference, 0.05);
-  const SimulationResult large = SimulateVerdicts({"large", ClaimKind::kBest, 5, 0.8}, o);
+  const SimulationResult large = SimulateVerdicts(Case(ClaimKind::kBest, 5, 0.8), o);
   EXPECT_GT(large.Rate(large.holds), 0.6);
+}
+
+// Where most runs tie at 500 (solved 0.97 against 0.85, A = 0.56, the default
+// margin), the percentile bootstrap's interval of P collapsed to [1/2, 1/2]
+// and said "no meaningful difference" in about 21 % of studies; the rule must
+// keep it within its 5 %.
+TEST(VerdictSimulationTest, TiesAt500KeepTheEquivalenceErrorRate) {
+  SimulationOptions o = Small();
+  o.margin.reset();
+  const SimulationResult better = SimulateVerdicts(Case(ClaimKind::kBetter, 2, 0.56, 0.85), o);
+  ExpectRateAtMost(better, better.no_difference, 0.05);
+  const SimulationResult best = SimulateVerdicts(Case(ClaimKind::kBest, 5, 0.56, 0.85), o);
+  ExpectRateAtMost(best, best.no_difference, 0.05);
+}
+
+// A mean-based claim at the true mean of runs that mostly score 500 (solved
+// 0.948, failures at 10-30): ten runs at 500 gave the interval [500, 500],
+// a false "holds" in about 60 % of studies.
+TEST(VerdictSimulationTest, AboveAtTheTrueMeanSeldomDecides) {
+  SimulationOptions o = Small();
+  o.margin.reset();
+  o.resamples = 2000;
+  SimulationCase c;
+  c.kind = ClaimKind::kAbove;
+  c.points = {{0.948, FailureShape::kLow}};
+  c.threshold = c.points[0].Mean();
+  const SimulationResult r = SimulateVerdicts(c, o);
+  ExpectRateAtMost(r, r.holds, 0.025);
+  ExpectRateAtMost(r, r.does_not_hold, 0.025);
 }
 
 TEST(VerdictSimulationTest, SameResultWhateverTheThreads) {
   SimulationOptions o = Small();
   o.studies = 40;
-  const SimulationCase c{"c", ClaimKind::kBest, 3, 0.6};
+  const SimulationCase c = Case(ClaimKind::kBest, 3, 0.6);
   const SimulationResult a = SimulateVerdicts(c, o);
   o.threads = 1;
   const SimulationResult b = SimulateVerdicts(c, o);

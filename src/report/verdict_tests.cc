@@ -3,27 +3,202 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "core/error.h"
+#include "core/portable_math.h"
 #include "core/random.h"
 
 namespace qpole {
 
+namespace {
 
-std::vector<HolmTest> HolmStepDown(const std::vector<double>& points,
-                                   const std::vector<std::vector<double>>& resamples,
-                                   double null_value, double alpha) {
-  QPOLE_CHECK_EQ(points.size(), resamples.size());
-  const size_t m = points.size();
+constexpr double kHugePivot = 1e300;
+
+// Quantile q of ascending `sorted`, interpolated between order statistics
+// (as the percentile intervals of experiment/stats.h).
+double SortedQuantileOf(const std::vector<double>& sorted, double q) {
+  const double pos = q * static_cast<double>(sorted.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(pos));
+  if (lo + 1 >= sorted.size()) return sorted.back();
+  const double frac = pos - static_cast<double>(lo);
+  return sorted[lo] + frac * (sorted[lo + 1] - sorted[lo]);
+}
+
+// The fraction of ascending `sorted` at or above t (equal ones count half).
+double FractionAtOrAbove(const std::vector<double>& sorted, double t) {
+  const auto lo = std::lower_bound(sorted.begin(), sorted.end(), t);
+  const auto hi = std::upper_bound(sorted.begin(), sorted.end(), t);
+  const double above = static_cast<double>(sorted.end() - hi);
+  const double equal = static_cast<double>(hi - lo);
+  return (above + 0.5 * equal) / static_cast<double>(sorted.size());
+}
+
+// Sample variance (ddof 1) of `values` with one more value at 0 and one at 1.
+double AugmentedVariance(const std::vector<double>& values) {
+  const double n = static_cast<double>(values.size() + 2);
+  double sum = 1.0;  // the pseudo-observations 0 and 1
+  for (double v : values) sum += v;
+  const double mean = sum / n;
+  double ss = mean * mean + (1.0 - mean) * (1.0 - mean);
+  for (double v : values) ss += (v - mean) * (v - mean);
+  return ss / (n - 1.0);
+}
+
+// Satterthwaite's degrees of freedom of a sum a + b of two variance terms,
+// each from a sample of na (nb) runs.
+double Satterthwaite(double a, size_t na, double b, size_t nb) {
+  const double den = (na > 1 ? a * a / static_cast<double>(na - 1) : 0.0) +
+                     (nb > 1 ? b * b / static_cast<double>(nb - 1) : 0.0);
+  if (!(den > 0)) return static_cast<double>(std::max<size_t>(1, std::min(na, nb) - 1));
+  return std::max(1.0, (a + b) * (a + b) / den);
+}
+
+// The pivot (resampled - observed) / resampled_se, with a zero standard error
+// read as a huge pivot of the difference's sign.
+double Pivot(double resampled, double observed, double resampled_se) {
+  const double diff = resampled - observed;
+  if (resampled_se > 0) return diff / resampled_se;
+  return diff == 0 ? 0.0 : (diff > 0 ? kHugePivot : -kHugePivot);
+}
+
+}  // namespace
+
+double StudentizedStatistic::PivotQuantile(double p) const {
+  QPOLE_CHECK(p > 0 && p < 1);
+  if (pivots.empty()) return StudentTQuantile(p, df);
+  return SortedQuantileOf(pivots, p);
+}
+
+Estimate StudentizedStatistic::Interval(double confidence, double low, double high) const {
+  QPOLE_CHECK(confidence > 0 && confidence < 1);
+  const double a = 1.0 - confidence;
+  Estimate e;
+  e.point = point;
+  e.lower = std::clamp(point - PivotQuantile(1.0 - a / 2.0) * se, low, high);
+  e.upper = std::clamp(point - PivotQuantile(a / 2.0) * se, low, high);
+  return e;
+}
+
+double StudentizedStatistic::PAbove(double bound) const {
+  const double t = (point - bound) / se;
+  if (pivots.empty()) return 1.0 - StudentTCdf(t, df);
+  return FractionAtOrAbove(pivots, t);
+}
+
+double StudentizedStatistic::PBelow(double bound) const {
+  const double t = (point - bound) / se;
+  if (pivots.empty()) return StudentTCdf(t, df);
+  return 1.0 - FractionAtOrAbove(pivots, t);
+}
+
+double StudentizedStatistic::TwoSidedP(double null_value) const {
+  return std::min(1.0, 2.0 * std::min(PAbove(null_value), PBelow(null_value)));
+}
+
+StudentizedStatistic BrunnerMunzel(std::span<const double> x, std::span<const double> y) {
+  QPOLE_CHECK(!x.empty() && !y.empty());
+  QPOLE_CHECK_GE(x.size() + y.size(), size_t{3});
+  const size_t nx = x.size(), ny = y.size();
+  // Placements in half counts: 2 #{other below} + #{other equal}.
+  std::vector<uint64_t> px(nx, 0), py(ny, 0);
+  for (size_t i = 0; i < nx; ++i) {
+    QPOLE_CHECK(!std::isnan(x[i]));
+    for (size_t j = 0; j < ny; ++j) {
+      if (x[i] > y[j]) {
+        px[i] += 2;
+      } else if (x[i] < y[j]) {
+        py[j] += 2;
+      } else {
+        ++px[i];
+        ++py[j];
+      }
+    }
+  }
+  uint64_t twice = 0;
+  for (uint64_t v : px) twice += v;
+  StudentizedStatistic s;
+  s.point = static_cast<double>(twice) / (2.0 * static_cast<double>(nx) * static_cast<double>(ny));
+  std::vector<double> fx(nx), fy(ny);
+  for (size_t i = 0; i < nx; ++i) fx[i] = static_cast<double>(px[i]) / (2.0 * ny);
+  for (size_t j = 0; j < ny; ++j) fy[j] = static_cast<double>(py[j]) / (2.0 * nx);
+  const double vx = AugmentedVariance(fx) / static_cast<double>(nx);
+  const double vy = AugmentedVariance(fy) / static_cast<double>(ny);
+  s.se = std::sqrt(vx + vy);
+  s.df = Satterthwaite(vx, nx, vy, ny);
+  return s;
+}
+
+std::optional<StudentizedStatistic> StudentizedMean(std::span<const double> values,
+                                                    const BootstrapOptions& b,
+                                                    uint64_t stream) {
+  QPOLE_CHECK_GE(values.size(), size_t{2});
+  QPOLE_CHECK_GE(b.resamples, 1);
+  const size_t n = values.size();
+  const double root_n = std::sqrt(static_cast<double>(n));
+  StudentizedStatistic s;
+  s.point = Mean(values);
+  const double sd = StdDev(values);
+  if (!(sd > 0)) return std::nullopt;
+  s.se = sd / root_n;
+  s.df = static_cast<double>(n - 1);
+  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
+  std::vector<double> drawn(n);
+  s.pivots.resize(static_cast<size_t>(b.resamples));
+  for (double& pivot : s.pivots) {
+    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
+    pivot = Pivot(Mean(drawn), s.point, StdDev(drawn) / root_n);
+  }
+  std::sort(s.pivots.begin(), s.pivots.end());
+  return s;
+}
+
+std::optional<StudentizedStatistic> StudentizedLogRatio(std::span<const double> x,
+                                                        std::span<const double> y,
+                                                        const BootstrapOptions& b,
+                                                        uint64_t stream) {
+  QPOLE_CHECK(x.size() >= 2 && y.size() >= 2);
+  QPOLE_CHECK_GE(b.resamples, 1);
+  const size_t nx = x.size(), ny = y.size();
+  auto log_ratio_and_se = [&](std::span<const double> a, std::span<const double> c) {
+    const double ma = Mean(a), mc = Mean(c);
+    QPOLE_CHECK(ma > 0 && mc > 0);
+    const double sa = StdDev(a), sc = StdDev(c);
+    const double var = sa * sa / (static_cast<double>(a.size()) * ma * ma) +
+                       sc * sc / (static_cast<double>(c.size()) * mc * mc);
+    return std::pair<double, double>{Log(ma / mc), std::sqrt(var)};
+  };
+  const auto [point, se] = log_ratio_and_se(x, y);
+  if (!(se > 0)) return std::nullopt;
+  StudentizedStatistic s;
+  s.point = point;
+  s.se = se;
+  s.df = static_cast<double>(std::min(nx, ny) - 1);
+  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
+  std::vector<double> dx(nx), dy(ny);
+  s.pivots.resize(static_cast<size_t>(b.resamples));
+  for (double& pivot : s.pivots) {
+    for (size_t i = 0; i < nx; ++i) dx[i] = x[rng.UniformInt(nx)];
+    for (size_t i = 0; i < ny; ++i) dy[i] = y[rng.UniformInt(ny)];
+    const auto [r, r_se] = log_ratio_and_se(dx, dy);
+    pivot = Pivot(r, point, r_se);
+  }
+  std::sort(s.pivots.begin(), s.pivots.end());
+  return s;
+}
+
+std::vector<HolmTest> HolmStepDown(const std::vector<StudentizedStatistic>& statistics,
+                                   double null_value, double alpha, double low, double high) {
+  const size_t m = statistics.size();
   std::vector<double> p_values(m);
-  for (size_t i = 0; i < m; ++i) p_values[i] = BootstrapPValue(resamples[i], null_value);
+  for (size_t i = 0; i < m; ++i) p_values[i] = statistics[i].TwoSidedP(null_value);
   const std::vector<HolmStep> steps = HolmLevels(p_values, alpha);
   std::vector<HolmTest> tests(m);
   std::vector<size_t> by_rank(m);
   for (size_t i = 0; i < m; ++i) {
     tests[i].step = steps[i];
     tests[i].p_value = p_values[i];
-    tests[i].interval = PercentileIntervalOf(points[i], resamples[i], 1.0 - steps[i].level);
+    tests[i].interval = statistics[i].Interval(1.0 - steps[i].level, low, high);
     by_rank[steps[i].rank] = i;
   }
   for (size_t r = 0; r < m; ++r) {
@@ -39,28 +214,16 @@ std::vector<HolmTest> HolmStepDown(const std::vector<double>& points,
   return tests;
 }
 
-
-double OneSidedPValue(std::span<const double> statistics, double bound, bool below) {
-  uint64_t twice = 0;
-  for (double v : statistics) {
-    if (below ? v < bound : v > bound) {
-      twice += 2;
-    } else if (v == bound) {
-      ++twice;
-    }
-  }
-  return static_cast<double>(twice) / (2.0 * static_cast<double>(statistics.size()));
-}
-
-std::vector<EquivalenceTest> HolmEquivalence(const std::vector<double>& points,
-                                             const std::vector<std::vector<double>>& resamples,
-                                             double low, double high, double alpha) {
-  QPOLE_CHECK_EQ(points.size(), resamples.size());
-  const size_t m = points.size();
+std::vector<EquivalenceTest> HolmEquivalence(const std::vector<StudentizedStatistic>& statistics,
+                                             const std::vector<double>& lows,
+                                             const std::vector<double>& highs, double alpha,
+                                             double low, double high) {
+  const size_t m = statistics.size();
+  QPOLE_CHECK_EQ(lows.size(), m);
+  QPOLE_CHECK_EQ(highs.size(), m);
   std::vector<double> p_values(m);
   for (size_t i = 0; i < m; ++i) {
-    p_values[i] = std::max(OneSidedPValue(resamples[i], low, /*below=*/true),
-                           OneSidedPValue(resamples[i], high, /*below=*/false));
+    p_values[i] = std::max(statistics[i].PAbove(lows[i]), statistics[i].PBelow(highs[i]));
   }
   const std::vector<HolmStep> steps = HolmLevels(p_values, alpha);
   std::vector<EquivalenceTest> tests(m);
@@ -68,22 +231,19 @@ std::vector<EquivalenceTest> HolmEquivalence(const std::vector<double>& points,
   for (size_t i = 0; i < m; ++i) {
     tests[i].step = steps[i];
     tests[i].p_value = p_values[i];
-    tests[i].interval = PercentileIntervalOf(points[i], resamples[i], 1.0 - 2.0 * steps[i].level);
+    tests[i].interval = statistics[i].Interval(1.0 - 2.0 * steps[i].level, low, high);
     by_rank[steps[i].rank] = i;
   }
   for (size_t r = 0; r < m; ++r) {
-    EquivalenceTest& t = tests[by_rank[r]];
-    if (t.interval.lower > low && t.interval.upper < high) {
+    const size_t i = by_rank[r];
+    EquivalenceTest& t = tests[i];
+    if (t.interval.lower > lows[i] && t.interval.upper < highs[i]) {
       t.equivalent = true;
     } else {
       break;
     }
   }
   return tests;
-}
-
-double StandardErrorOf(const Estimate& e, double confidence) {
-  return (e.upper - e.lower) / (2.0 * NormalQuantile((1.0 + confidence) / 2.0));
 }
 
 double SeedsFor(size_t n, double se, double distance, double z) {
@@ -95,26 +255,6 @@ double SeedsFor(size_t n, double se, double distance, double z) {
 std::optional<double> SeedsEstimate(double seeds) {
   if (!std::isfinite(seeds)) return std::nullopt;
   return std::ceil(seeds);
-}
-
-void MeanResamples(const std::vector<double>& values, const BootstrapOptions& b, uint64_t stream,
-                   std::vector<double>& means, std::vector<double>& sds) {
-  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
-  const size_t n = values.size();
-  means.assign(static_cast<size_t>(b.resamples), 0.0);
-  sds.assign(static_cast<size_t>(b.resamples), 0.0);
-  std::vector<double> drawn(n);
-  for (size_t r = 0; r < means.size(); ++r) {
-    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
-    means[r] = Mean(drawn);
-    sds[r] = n > 1 ? StdDev(drawn) : 0.0;
-  }
-}
-
-double Standardized(double mean, double sd, double threshold) {
-  const double diff = mean - threshold;
-  if (sd > 0) return diff / sd;
-  return diff == 0 ? 0.0 : (diff > 0 ? 1e300 : -1e300);
 }
 
 }  // namespace qpole

@@ -1,14 +1,24 @@
 // The statistical building blocks of the verdict rules (report/findings.h):
-// families of bootstrap tests under Holm's step-down procedure (Holm 1979),
-// superiority and equivalence (two one-sided tests, Schuirmann 1987); the
-// mean's resamples behind ratio and above claims; and the normal-
-// approximation estimate of the seeds a decision would need. Each works
-// from resamples the caller draws, so its results are the bits of those.
+// studentized statistics (an estimate, its standard error and the law of
+// its pivot) with their intervals and p-values; Brunner and Munzel (2000)'s
+// test of P(X > Y), whose variance keeps a floor where runs tie (at 500, the
+// time limit) or few seeds leave a sample without spread; bootstrap-t
+// statistics of a mean and of a ratio of means (Hall 1988); families of such
+// tests under Holm's step-down procedure (Holm 1979), superiority and
+// equivalence (two one-sided tests, Schuirmann 1987); and the normal-
+// approximation estimate of the seeds a decision would need.
+//
+// Why not the percentile bootstrap the rules used before: where most runs of
+// two points score exactly 500, most resamples of P(X > Y) are exactly 1/2
+// and the interval shrinks to [1/2, 1/2], inside any equivalence margin, and
+// at 10 seeds its tails are too thin for the small levels of the first looks
+// (docs/statistics.md gives the measured error rates of both).
 #ifndef QPOLE_REPORT_VERDICT_TESTS_H_
 #define QPOLE_REPORT_VERDICT_TESTS_H_
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -17,47 +27,108 @@
 
 namespace qpole {
 
-// One bootstrap test of a family judged by Holm's step-down procedure.
+// An estimate with its standard error and the law of the pivot (estimate -
+// truth) / se: Student's t with `df` degrees of freedom, or, where `pivots`
+// is not empty, the bootstrap-t law of those resampled pivots.
+struct StudentizedStatistic {
+  double point = 0.0;
+  double se = 0.0;              // > 0
+  double df = 0.0;              // the t law's degrees of freedom (pivots empty)
+  std::vector<double> pivots;   // sorted ascending; empty: Student's t
+
+  // The pivot's quantile p (0 < p < 1).
+  double PivotQuantile(double p) const;
+  // The two-sided interval at `confidence`: [point - q((1 + c) / 2) se,
+  // point - q((1 - c) / 2) se], q the pivot's quantile, clipped to [low,
+  // high] (the statistic's range: a probability stays in [0, 1]).
+  Estimate Interval(double confidence,
+                    double low = -std::numeric_limits<double>::infinity(),
+                    double high = std::numeric_limits<double>::infinity()) const;
+  // One-sided p-values: of "the truth lies above `bound`" (small when the
+  // estimate lies far above it), P(pivot >= (point - bound) / se), and of
+  // "below", P(pivot <= (point - bound) / se). The interval at 1 - 2a lies
+  // above `bound` exactly when PAbove(bound) < a.
+  double PAbove(double bound) const;
+  double PBelow(double bound) const;
+  // Two-sided p-value of "the truth equals null_value": 2 min(PAbove,
+  // PBelow), at most 1.
+  double TwoSidedP(double null_value) const;
+};
+
+// Brunner and Munzel (2000, "The nonparametric Behrens-Fisher problem:
+// asymptotic theory and a small-sample approximation", Biometrical Journal
+// 42: 17-25): p = P(X > Y) + P(X = Y) / 2 estimated by the fraction of pairs
+// (ties half), its variance by the placements (each x's fraction of y below
+// it, ties half; each y's fraction of x above it), var(P_x) / n_x +
+// var(P_y) / n_y, and a t law with Satterthwaite's degrees of freedom.
+// The variance floor: each sample's placements are augmented by one at 0
+// and one at 1 before their variance is taken (as if each point had one
+// more run below and one above every run of the other), the pseudo-
+// observations of Agresti and Caffo (2000) for two proportions; the
+// estimate p itself is not shifted. It matters where a sample's placements
+// all tie (ten runs at 500: variance 0, an interval of width 0) and fades as
+// 1 / n. Values may be +-inf (ranked as such). REQUIRES: x and y non-empty,
+// no NaN, x.size() + y.size() > 2.
+StudentizedStatistic BrunnerMunzel(std::span<const double> x, std::span<const double> y);
+
+// The mean of `values` with its bootstrap-t law (Hall 1988, "Theoretical
+// comparison of bootstrap confidence intervals", Ann. Statist. 16: 927-953;
+// Efron and Tibshirani 1993, ch. 12): se = sd / sqrt(n); each of b.resamples
+// resamples draws values.size() runs uniformly with replacement from
+// MakeStream(b.seed, kBootstrap, stream) and gives the pivot (mean_r - mean)
+// / (sd_r / sqrt(n)), +-1e300 where sd_r is 0 (by the sign of mean_r -
+// mean; 0 when equal). nullopt when the values have no spread (all equal):
+// no interval can be formed from identical runs. REQUIRES: values.size() >=
+// 2, all finite.
+std::optional<StudentizedStatistic> StudentizedMean(std::span<const double> values,
+                                                    const BootstrapOptions& b,
+                                                    uint64_t stream);
+
+// log(mean(x) / mean(y)) with its bootstrap-t law: se by the delta method,
+// sqrt(s_x^2 / (n_x m_x^2) + s_y^2 / (n_y m_y^2)); each resample draws x's
+// runs then y's, independently, from one stream. nullopt when neither
+// sample has spread. REQUIRES: sizes >= 2, all values finite and > 0.
+std::optional<StudentizedStatistic> StudentizedLogRatio(std::span<const double> x,
+                                                        std::span<const double> y,
+                                                        const BootstrapOptions& b,
+                                                        uint64_t stream);
+
+// One test of a family judged by Holm's step-down procedure.
 struct HolmTest {
   HolmStep step;
   double p_value = 1.0;
-  Estimate interval;  // the percentile interval at 1 - step.level
+  Estimate interval;  // at 1 - step.level
   int decided = 0;    // +1: significantly above the null value, -1: below, 0: not decided
 };
 // One equivalence test (two one-sided tests, Schuirmann 1987) of a family
 // judged by Holm's step-down procedure.
 struct EquivalenceTest {
   HolmStep step;
-  double p_value = 1.0;  // max of the one-sided bootstrap p-values
-  Estimate interval;     // the percentile interval at 1 - 2 step.level
+  double p_value = 1.0;  // the larger of the two one-sided p-values
+  Estimate interval;     // at 1 - 2 step.level
   bool equivalent = false;
 };
 
 // Holm's step-down (Holm 1979) at `alpha` over the tests "statistic i equals
-// `null_value`", test i given by its observed statistic points[i] and its
-// bootstrap resamples[i]: p-values by BootstrapPValue, test i judged by its
-// percentile interval at 1 - (its Holm level); in rank order, and once one is
+// `null_value`": p-values TwoSidedP, test i judged by its interval at 1 -
+// (its Holm level), clipped to [low, high]; in rank order, and once one is
 // not significant, none of higher rank is.
-std::vector<HolmTest> HolmStepDown(const std::vector<double>& points,
-                                   const std::vector<std::vector<double>>& resamples,
-                                   double null_value, double alpha);
+std::vector<HolmTest> HolmStepDown(const std::vector<StudentizedStatistic>& tests,
+                                   double null_value, double alpha,
+                                   double low = -std::numeric_limits<double>::infinity(),
+                                   double high = std::numeric_limits<double>::infinity());
 
-// The fraction of `statistics` at or beyond `bound` on one side (equal ones
-// count half): the one-sided bootstrap p-value of "statistic beyond bound".
-double OneSidedPValue(std::span<const double> statistics, double bound, bool below);
-
-// Holm's step-down at `alpha` over the equivalence tests "statistic i lies in
-// (low, high)": test i's p-value is the larger of its two one-sided bootstrap
-// p-values, and it shows equivalence when its percentile interval at 1 - 2
-// (its Holm level) lies inside (low, high); in rank order, none after the
-// first that does not.
-std::vector<EquivalenceTest> HolmEquivalence(const std::vector<double>& points,
-                                             const std::vector<std::vector<double>>& resamples,
-                                             double low, double high, double alpha);
-
-// The standard error behind a percentile interval at `confidence`, read as a
-// normal interval.
-double StandardErrorOf(const Estimate& e, double confidence);
+// Holm's step-down at `alpha` over the equivalence tests "statistic i lies
+// in (lows[i], highs[i])": test i's p-value is max(PAbove(low), PBelow(high)),
+// and it shows equivalence when its interval at 1 - 2 (its Holm level) lies
+// inside; in rank order, none after the first that does not. Intervals are
+// clipped to [low, high] as for HolmStepDown. REQUIRES: lows, highs of
+// tests.size().
+std::vector<EquivalenceTest> HolmEquivalence(
+    const std::vector<StudentizedStatistic>& tests, const std::vector<double>& lows,
+    const std::vector<double>& highs, double alpha,
+    double low = -std::numeric_limits<double>::infinity(),
+    double high = std::numeric_limits<double>::infinity());
 
 // Seeds per point at which z * se (se scaling as 1 / sqrt(seeds)) shrinks to
 // `distance`: n (z se / distance)^2, at least n; +inf when distance <= 0.
@@ -66,17 +137,6 @@ double SeedsFor(size_t n, double se, double distance, double z);
 // The estimate a finding stores: nullopt when no decision is in reach
 // (`seeds` infinite), else `seeds` rounded up.
 std::optional<double> SeedsEstimate(double seeds);
-
-// Resamples of the mean (and of the standard deviation, ddof 1) of `values`:
-// each draws values.size() runs uniformly with replacement from
-// MakeStream(seed, kBootstrap, stream), as StratifiedBootstrapCi does, so the
-// means are the bits of its statistics.
-void MeanResamples(const std::vector<double>& values, const BootstrapOptions& b, uint64_t stream,
-                   std::vector<double>& means, std::vector<double>& sds);
-
-// (mean - threshold) / sd, with 0 / 0 = 0 and x / 0 = +-1e300 (finite, so
-// that interpolated quantiles never meet inf - inf).
-double Standardized(double mean, double sd, double threshold);
 
 }  // namespace qpole
 
