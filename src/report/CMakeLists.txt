@@ -14,5 +14,5 @@ set_source_files_properties(study_report.cc PROPERTIES COMPILE_DEFINITIONS
   "QPOLE_GIT_COMMIT=\"${QPOLE_GIT_COMMIT}\";QPOLE_VERSION=\"${PROJECT_VERSION}\"")
 target_link_libraries(qpole_all INTERFACE qpole_study_report)
 qpole_test(study_report_test SOURCES findings_test.cc study_report_test.cc study_figures_test.cc
-           verdict_simulation_test.cc
+           verdict_simulation_test.cc verdict_tests_test.cc
            LIBS qpole_study_report)
