@@ -243,6 +243,9 @@ std::vector<std::pair<std::string, double>> DqnTrainer::SummaryMetrics() {
     m.emplace_back("dqn_target_mean", sum_dqn_target_ / u);
     m.emplace_back("double_dqn_target_mean", sum_double_target_ / u);
     m.emplace_back("target_gap", (sum_dqn_target_ - sum_double_target_) / u);
+    // The target this agent trained on: its own formula's.
+    m.emplace_back("trained_target_mean",
+                   (config_.double_q == "none" ? sum_dqn_target_ : sum_double_target_) / u);
   }
   return m;
 }

@@ -112,7 +112,9 @@ class DqnTrainer : public Trainer {
   // at the start states only (q_start, return_start). G_t is cut at the time
   // limit, which underestimates the truth by at most gamma^(500-t)/(1-gamma).
   // With log_targets also dqn_target_mean, double_dqn_target_mean (means over
-  // all updates of the batch means) and target_gap (their difference).
+  // all updates of the batch means), target_gap (their difference) and
+  // trained_target_mean (the mean of the formula this agent trained on:
+  // dqn_target_mean with double_q = none, else double_dqn_target_mean).
   std::vector<std::pair<std::string, double>> SummaryMetrics() override;
 
   int64_t updates() const { return updates_; }

@@ -430,30 +430,42 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
   std::vector<const PointSample*> all;
   for (const PointSample& s : samples) all.push_back(&s);
   if (TooFewRuns(all, f)) return f;
-  // Per point, the bootstrap-t law of its mean; the equivalence band is
-  // threshold +- margin sd (Cohen's d) or +- margin in the metric's units.
-  // A point whose runs have no spread can be judged neither way.
-  std::vector<StudentizedStatistic> statistics(m);
+  // Per point, the bootstrap-t law of its mean against the threshold; for
+  // equivalence, that of the mean inside threshold +- margin (in the
+  // metric's units), or by default that of the standardised distance (mean
+  // - threshold) / sd inside +- margin (Cohen's d). A point whose runs have
+  // no spread can be judged neither way.
+  std::vector<StudentizedStatistic> statistics(m), distances(m);
   std::vector<double> lows(m), highs(m);
   std::vector<std::string> flat;
+  const auto unbounded = [](double point, size_t n) {
+    StudentizedStatistic t;
+    t.point = point;
+    t.se = kInf;
+    t.df = static_cast<double>(n - 1);
+    return t;
+  };
   for (size_t i = 0; i < m; ++i) {
     const PointSample& s = samples[i];
+    const size_t n = s.values.size();
     std::optional<StudentizedStatistic> t = StudentizedMean(s.values, b, b.stream_index++);
-    if (!t) {
-      flat.push_back(s.label + " (every run " + Fmt(s.values.front()) + ")");
-      t = StudentizedStatistic();
-      t->point = Mean(s.values);
-      t->se = kInf;
-      t->df = static_cast<double>(s.values.size() - 1);
+    if (!t) flat.push_back(s.label + " (every run " + Fmt(s.values.front()) + ")");
+    statistics[i] = t ? std::move(*t) : unbounded(Mean(s.values), n);
+    if (in_units) {
+      distances[i] = statistics[i];
+      lows[i] = threshold - margin;
+      highs[i] = threshold + margin;
+    } else {
+      std::optional<StudentizedStatistic> d =
+          StudentizedStandardized(s.values, threshold, b, b.stream_index++);
+      distances[i] = d ? std::move(*d) : unbounded(0.0, n);
+      lows[i] = -margin;
+      highs[i] = margin;
     }
-    const double width = in_units ? margin : margin * StdDev(s.values);
-    lows[i] = threshold - width;
-    highs[i] = threshold + width;
-    statistics[i] = std::move(*t);
   }
   const std::vector<HolmTest> tests = HolmStepDown(statistics, threshold, options.alpha);
   const std::vector<EquivalenceTest> equiv =
-      HolmEquivalence(statistics, lows, highs, options.alpha);
+      HolmEquivalence(distances, lows, highs, options.alpha);
   std::vector<std::string> below, unclear, equivalent;
   for (size_t i = 0; i < m; ++i) {
     const Estimate& e = tests[i].interval;
@@ -471,10 +483,11 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
       unclear.push_back(at);
     }
     if (equiv[i].equivalent) {
-      equivalent.push_back(samples[i].label + " (mean's " +
+      equivalent.push_back(samples[i].label + " (" +
+                           (in_units ? "mean's " : "(mean - threshold) / sd's ") +
                            Percent(1.0 - 2.0 * equiv[i].step.level) + " interval " +
-                           Interval(equiv[i].interval) + " inside [" + Fmt(lows[i]) + ", " +
-                           Fmt(highs[i]) + "])");
+                           Interval(equiv[i].interval) + " inside (" + Fmt(lows[i]) + ", " +
+                           Fmt(highs[i]) + "))");
     }
   }
   const std::string t = Fmt(threshold);
@@ -505,10 +518,10 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
       const double effect = statistics[i].point - threshold;
       holds = effect > 0 ? std::max(holds, SeedsFor(f.seeds, se, effect, z2)) : kInf;
       if (effect < 0) refuted = std::min(refuted, SeedsFor(f.seeds, se, -effect, z2));
-      negligible = std::min(negligible, SeedsFor(f.seeds, se,
-                                                 std::min(highs[i] - threshold, threshold - lows[i]) -
-                                                     std::fabs(effect),
-                                                 z1));
+      const StudentizedStatistic& d = distances[i];
+      const double centre = in_units ? threshold : 0.0;
+      negligible = std::min(
+          negligible, SeedsFor(f.seeds, d.se, margin - std::fabs(d.point - centre), z1));
     }
     f.seeds_needed = SeedsEstimate(std::min({holds, refuted, negligible}));
   } else {

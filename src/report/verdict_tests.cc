@@ -153,6 +153,39 @@ std::optional<StudentizedStatistic> StudentizedMean(std::span<const double> valu
   return s;
 }
 
+std::optional<StudentizedStatistic> StudentizedStandardized(std::span<const double> values,
+                                                            double threshold,
+                                                            const BootstrapOptions& b,
+                                                            uint64_t stream) {
+  QPOLE_CHECK_GE(values.size(), size_t{2});
+  QPOLE_CHECK_GE(b.resamples, 1);
+  const size_t n = values.size();
+  const double sd = StdDev(values);
+  if (!(sd > 0)) return std::nullopt;
+  const auto se_of = [n](double d) {
+    return std::sqrt((1.0 + d * d / 2.0) / static_cast<double>(n));
+  };
+  StudentizedStatistic s;
+  s.point = (Mean(values) - threshold) / sd;
+  s.se = se_of(s.point);
+  s.df = static_cast<double>(n - 1);
+  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
+  std::vector<double> drawn(n);
+  s.pivots.resize(static_cast<size_t>(b.resamples));
+  for (double& pivot : s.pivots) {
+    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
+    const double distance = Mean(drawn) - threshold, sd_r = StdDev(drawn);
+    if (sd_r > 0) {
+      const double d = distance / sd_r;
+      pivot = (d - s.point) / se_of(d);
+    } else {
+      pivot = distance == 0 ? -s.point / se_of(0.0) : (distance > 0 ? kHugePivot : -kHugePivot);
+    }
+  }
+  std::sort(s.pivots.begin(), s.pivots.end());
+  return s;
+}
+
 std::optional<StudentizedStatistic> StudentizedLogRatio(std::span<const double> x,
                                                         std::span<const double> y,
                                                         const BootstrapOptions& b,

@@ -84,6 +84,19 @@ std::optional<StudentizedStatistic> StudentizedMean(std::span<const double> valu
                                                     const BootstrapOptions& b,
                                                     uint64_t stream);
 
+// The standardised distance d = (mean - threshold) / sd of `values` with its
+// bootstrap-t law: se(d) = sqrt((1 + d^2 / 2) / n) (its normal-theory
+// standard error, which the bootstrap recalibrates where the runs are not
+// normal), resampled as StudentizedMean; a resample without spread has the
+// pivot +-1e300 by the sign of its distance. Equivalence in units of sd must
+// carry the sd's own uncertainty: a band threshold +- m sd fixed at the
+// sample's sd is too wide whenever that sd comes out high. nullopt when the
+// values have no spread. REQUIRES: values.size() >= 2, all finite.
+std::optional<StudentizedStatistic> StudentizedStandardized(std::span<const double> values,
+                                                            double threshold,
+                                                            const BootstrapOptions& b,
+                                                            uint64_t stream);
+
 // log(mean(x) / mean(y)) with its bootstrap-t law: se by the delta method,
 // sqrt(s_x^2 / (n_x m_x^2) + s_y^2 / (n_y m_y^2)); each resample draws x's
 // runs then y's, independently, from one stream. nullopt when neither
