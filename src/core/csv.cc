@@ -23,6 +23,13 @@ std::vector<std::string_view> SplitCells(std::string_view line) {
   }
 }
 
+std::string Trimmed(std::string_view cell) {
+  const size_t first = cell.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return "";
+  const size_t last = cell.find_last_not_of(" \t");
+  return std::string(cell.substr(first, last - first + 1));
+}
+
 }  // namespace
 
 std::vector<std::vector<double>> ReadCsvColumns(std::string_view text,
@@ -66,6 +73,31 @@ std::vector<std::vector<double>> ReadCsvColumns(std::string_view text,
     }
   }
   return out;
+}
+
+CsvTable ReadCsvTable(std::string_view text, const std::string& what) {
+  CsvTable table;
+  bool have_header = false;
+  size_t pos = 0, line_number = 0;
+  while (pos < text.size()) {
+    size_t end = text.find('\n', pos);
+    if (end == std::string_view::npos) end = text.size();
+    std::string_view line = text.substr(pos, end - pos);
+    pos = end + 1;
+    ++line_number;
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+    if (line.find_first_not_of(" \t") == std::string_view::npos) continue;
+    std::vector<std::string> cells;
+    for (std::string_view c : SplitCells(line)) cells.push_back(Trimmed(c));
+    if (!have_header) {
+      table.header = std::move(cells);
+      have_header = true;
+    } else {
+      table.rows.push_back({line_number, std::move(cells)});
+    }
+  }
+  if (!have_header) throw Error(what + ": no header row (the file is empty)");
+  return table;
 }
 
 }  // namespace qpole

@@ -38,5 +38,18 @@ TEST(CsvTest, NoHeaderOrMissingColumnIsAnError) {
   EXPECT_TRUE(ReadCsvColumns("a\n", {"a"}, "t.csv")[0].empty());
 }
 
+TEST(CsvTest, TableKeepsTextCellsAndTheirLines) {
+  const CsvTable t = ReadCsvTable("point, seed ,x\r\n\nppo,0,1.5\r\n  \ndqn,1\n", "t.csv");
+  EXPECT_EQ(t.header, (std::vector<std::string>{"point", "seed", "x"}));
+  ASSERT_EQ(t.rows.size(), 2u);
+  EXPECT_EQ(t.rows[0].line, 3u);
+  EXPECT_EQ(t.rows[0].cells, (std::vector<std::string>{"ppo", "0", "1.5"}));
+  EXPECT_EQ(t.rows[1].line, 5u);
+  EXPECT_EQ(t.rows[1].cells, (std::vector<std::string>{"dqn", "1"}));
+  EXPECT_TRUE(ReadCsvTable("a,b", "t.csv").rows.empty());
+  EXPECT_EQ(ErrorOf([] { ReadCsvTable("\n \r\n", "t.csv"); }),
+            "t.csv: no header row (the file is empty)");
+}
+
 }  // namespace
 }  // namespace qpole
