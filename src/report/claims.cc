@@ -48,7 +48,7 @@ SettingValues Selector(const TomlTable& sel) {
 
 }  // namespace
 
-std::vector<Claim> LoadClaims(const fs::path& file) {
+std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& options) {
   const TomlDoc doc = TomlDoc::Load(file, "claims file");
   const TomlTable root = doc.Root();
   root.AllowKeys({"claim"});
@@ -67,7 +67,8 @@ std::vector<Claim> LoadClaims(const fs::path& file) {
     }
     c.text = t.RequireString("text");
     c.figure = t.GetString("figure").value_or("");
-    c.study = t.RequireString("study");
+    c.study = options.require_study ? t.RequireString("study")
+                                    : t.GetString("study").value_or("");
     c.metric = t.RequireString("metric");
     const std::string kind = t.RequireString("kind", {"best", "worst", "better", "ratio", "above"});
     c.kind = ParseKind(kind);

@@ -117,7 +117,15 @@ struct Claim {
 // ratio_high with ratio_low > 0, a ratio claim that gives `ratio` without a
 // range (a single value can never hold), or a margin that is not positive
 // (best/worst/better: in (0, 0.5)).
-std::vector<Claim> LoadClaims(const std::filesystem::path& file);
+struct ClaimsFileOptions {
+  // Whether each claim must name its `study`: yes for `qpole report`,
+  // reproduce and --decide, which match claims to studies by it; no for
+  // `qpole judge`, whose claims all concern one values file (a claim
+  // without it gets study "").
+  bool require_study = true;
+};
+std::vector<Claim> LoadClaims(const std::filesystem::path& file,
+                              const ClaimsFileOptions& options = {});
 
 enum class Verdict { kHolds, kDoesNotHold, kNoDifference, kInconclusive, kNotMeasured };
 
