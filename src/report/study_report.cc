@@ -263,6 +263,8 @@ std::string SummaryTable(const StudySection& s) {
   return h;
 }
 
+}  // namespace
+
 Json FindingJson(const Claim& c, const Finding& f) {
   Json j;
   j["id"] = c.id;
@@ -304,7 +306,53 @@ Json FindingJson(const Claim& c, const Finding& f) {
   return j;
 }
 
-}  // namespace
+std::string FindingsTableRowsHtml(const std::vector<Claim>& claims,
+                                  const std::vector<Finding>& findings) {
+  QPOLE_CHECK_EQ(claims.size(), findings.size());
+  std::string h;
+  for (size_t i = 0; i < claims.size(); ++i) {
+    const Claim& c = claims[i];
+    const Finding& f = findings[i];
+    h += "<tr><td>" + std::to_string(i + 1) + "</td><td>" + Esc(c.text);
+    if (!c.note.empty()) h += "<br><span class=\"small\">" + Esc(c.note) + "</span>";
+    h += "<br><span class=\"small\">study <a href=\"#" + Esc(Anchor(c.study)) + "\">" +
+         Esc(c.study) + "</a>, metric <code>" + Esc(c.metric) + "</code>, kind " +
+         Esc(ClaimKindName(c.kind)) +
+         "</span></td><td>" + (c.figure.empty() ? "beyond the report" : "Fig. " + Esc(c.figure)) +
+         "</td><td><ul class=\"measured\">";
+    for (const std::string& m : f.measured) h += "<li>" + Esc(m) + "</li>";
+    h += "</ul>";
+    if (!f.comparison_lines.empty()) {
+      h += "<details><summary class=\"small\">probabilities of improvement (" +
+           std::to_string(f.comparison_lines.size()) + ")</summary><ul class=\"measured\">";
+      for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
+      h += "</ul></details>";
+    }
+    std::string seeds_line;
+    if (f.verdict != Verdict::kNotMeasured) {
+      seeds_line = std::to_string(f.seeds) + " seeds per point";
+      if (f.looks > 0) {
+        seeds_line += ", look " + std::to_string(f.look) + " of " + std::to_string(f.looks);
+      }
+      seeds_line += "; level " + FormatShort(f.alpha) + "; margin " + f.margin;
+      if (f.seeds_needed) {
+        seeds_line += "; a decision would need about " + FormatShort(*f.seeds_needed) +
+                      " seeds per point (an estimate at the observed effect and spread)";
+      }
+    }
+    h += "</td><td><span class=\"verdict " + VerdictClass(f.verdict) + "\">" +
+         Esc(VerdictName(f.verdict)) + "</span><br><span class=\"small\">" + Esc(f.reason) +
+         "</span>" +
+         (seeds_line.empty() ? std::string()
+                             : "<br><span class=\"small\">" + Esc(seeds_line) + "</span>") +
+         "</td></tr>\n";
+  }
+  return h;
+}
+
+std::string_view ReportCss() { return kCss; }
+
+std::string StudyAnchor(const std::string& study) { return Anchor(study); }
 
 std::string QpoleVersion() {
   return std::string(QPOLE_VERSION) + " (git " + QPOLE_GIT_COMMIT + ")";
@@ -552,43 +600,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
     h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">the report's claim</th>"
          "<th>report's figure</th><th style=\"width:38%\">what qpole measured (95% intervals)"
          "</th><th style=\"width:24%\">verdict</th></tr>\n";
-    for (size_t i = 0; i < claims.size(); ++i) {
-      const Claim& c = claims[i];
-      const Finding& f = findings[i];
-      h += "<tr><td>" + std::to_string(i + 1) + "</td><td>" + Esc(c.text);
-      if (!c.note.empty()) h += "<br><span class=\"small\">" + Esc(c.note) + "</span>";
-      h += "<br><span class=\"small\">study <a href=\"#" + Esc(Anchor(c.study)) + "\">" +
-           Esc(c.study) + "</a>, metric <code>" + Esc(c.metric) + "</code>, kind " +
-           Esc(ClaimKindName(c.kind)) +
-           "</span></td><td>" + (c.figure.empty() ? "beyond the report" : "Fig. " + Esc(c.figure)) +
-           "</td><td><ul class=\"measured\">";
-      for (const std::string& m : f.measured) h += "<li>" + Esc(m) + "</li>";
-      h += "</ul>";
-      if (!f.comparison_lines.empty()) {
-        h += "<details><summary class=\"small\">probabilities of improvement (" +
-             std::to_string(f.comparison_lines.size()) + ")</summary><ul class=\"measured\">";
-        for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
-        h += "</ul></details>";
-      }
-      std::string seeds_line;
-      if (f.verdict != Verdict::kNotMeasured) {
-        seeds_line = std::to_string(f.seeds) + " seeds per point";
-        if (f.looks > 0) {
-          seeds_line += ", look " + std::to_string(f.look) + " of " + std::to_string(f.looks);
-        }
-        seeds_line += "; level " + FormatShort(f.alpha) + "; margin " + f.margin;
-        if (f.seeds_needed) {
-          seeds_line += "; a decision would need about " + FormatShort(*f.seeds_needed) +
-                        " seeds per point (an estimate at the observed effect and spread)";
-        }
-      }
-      h += "</td><td><span class=\"verdict " + VerdictClass(f.verdict) + "\">" +
-           Esc(VerdictName(f.verdict)) + "</span><br><span class=\"small\">" + Esc(f.reason) +
-           "</span>" +
-           (seeds_line.empty() ? std::string()
-                               : "<br><span class=\"small\">" + Esc(seeds_line) + "</span>") +
-           "</td></tr>\n";
-    }
+    h += FindingsTableRowsHtml(claims, findings);
     h += "</table>\n";
   }
   h += "<h3>How the verdicts are decided</h3>\n<ul>\n";

@@ -26,7 +26,10 @@
 #include <cstddef>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "plot/figure.h"
 #include "report/findings.h"
@@ -81,6 +84,20 @@ std::string Base64(std::string_view data);
 
 // `text` with &, <, >, " and ' replaced by entities.
 std::string HtmlEscape(std::string_view text);
+
+// The pieces of report.html that other pages reuse (`qpole judge`,
+// report/judge_values.h), so that a verdict reads the same everywhere:
+// findings.json's entry for one claim (the fields in the file comment);
+nlohmann::ordered_json FindingJson(const Claim& claim, const Finding& finding);
+// the findings table's rows (<tr> elements of five cells: number, claim,
+// figure, what was measured, verdict), one per claim (claims[i] judged as
+// findings[i]), each linking its study to the anchor StudyAnchor(c.study);
+// REQUIRES: claims.size() == findings.size();
+std::string FindingsTableRowsHtml(const std::vector<Claim>& claims,
+                                  const std::vector<Finding>& findings);
+std::string StudyAnchor(const std::string& study);
+// and the page's style sheet (the contents of its <style> element).
+std::string_view ReportCss();
 
 }  // namespace qpole
 
