@@ -27,6 +27,13 @@ if(QPOLE_BUILD_TESTS)
   set_tests_properties(report_test PROPERTIES TIMEOUT 900)
 endif()
 if(QPOLE_BUILD_TESTS)
+  # qpole judge on a CSV gives the verdict bytes of qpole report on a study
+  # whose runs carry the same values (two tiny sweeps, then bad input).
+  add_test(NAME judge_test
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/judge_test.sh $<TARGET_FILE:qpole> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(judge_test PROPERTIES TIMEOUT 300)
+endif()
+if(QPOLE_BUILD_TESTS)
   # Issue 10: every NN kernel this CPU runs writes the same bytes, and they
   # equal tests/data/run_checksums.txt (recorded on the development machine).
   add_test(NAME checksums_test

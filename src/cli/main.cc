@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/judge_commands.h"
 #include "cli/render_commands.h"
 #include "cli/report_commands.h"
 #include "cli/sweep_commands.h"
@@ -180,6 +181,7 @@ int Main(int argc, char** argv) {
   SweepCommands sweep_commands(app);
   TuneCommands tune_commands(app);
   ReportCommands report_commands(app);
+  JudgeCommands judge_commands(app);
   RenderCommands render_commands(app);
   // Every subcommand's --help ends by pointing to 'qpole keys', after its
   // own footer where it has one.
@@ -208,6 +210,7 @@ int Main(int argc, char** argv) {
     if (auto rc = sweep_commands.RunIfSelected()) return *rc;
     if (auto rc = tune_commands.RunIfSelected()) return *rc;
     if (auto rc = report_commands.RunIfSelected(argc, argv)) return *rc;
+    if (auto rc = judge_commands.RunIfSelected()) return *rc;
     if (auto rc = render_commands.RunIfSelected()) return *rc;
   } catch (const NumericalError& e) {
     std::fprintf(stderr, "\nqpole: numerical fault: %s\n", e.what());
