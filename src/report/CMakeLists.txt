@@ -15,5 +15,7 @@ set_source_files_properties(study_report.cc PROPERTIES COMPILE_DEFINITIONS
   "QPOLE_GIT_COMMIT=\"${QPOLE_GIT_COMMIT}\";QPOLE_VERSION=\"${PROJECT_VERSION}\"")
 target_link_libraries(qpole_all INTERFACE qpole_study_report)
 qpole_test(study_report_test SOURCES findings_test.cc study_report_test.cc study_figures_test.cc
-           verdict_simulation_test.cc judge_values_test.cc
+           verdict_simulation_test.cc
            LIBS qpole_study_report)
+# qpole judge's values file and its refusals (report/judge_values.h).
+qpole_test(judge_values_test SOURCES judge_values_test.cc LIBS qpole_study_report)
