@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <limits>
 #include <map>
 #include <set>
 #include <utility>
@@ -294,7 +293,6 @@ JudgeOutcome JudgeValues(const JudgeRequest& request) {
   d.study["values"] = request.values.string();
   out.claims = LoadClaims(request.claims, ClaimsFileOptions{.require_study = false});
   const std::string claims_what = "'" + request.claims.string() + "'";
-  if (out.claims.empty()) throw Error(claims_what + " has no claim");
 
   const std::vector<std::string> metrics = d.study.at("metrics").get<std::vector<std::string>>();
   std::vector<std::string> point_names;

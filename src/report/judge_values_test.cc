@@ -7,7 +7,6 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -16,7 +15,6 @@
 
 #include "core/error.h"
 #include "core/error_testing.h"
-#include "report/decide.h"
 
 namespace qpole {
 namespace {
@@ -218,6 +216,8 @@ TEST_F(JudgeRequestTest, VerdictsAreTheVerdictFunctionsOnTheSameSamples) {
 }
 
 TEST_F(JudgeRequestTest, DecideStopsAtTheFirstDecidedLookOnTheFirstSeeds) {
+  // a (100 + k) and b (k) never overlap: some look with the 25 seeds there
+  // are (looks at 5, 10 and 20 of the plan 5, 10, 20, 40) decides it.
   JudgeRequest r = Request(Values(25), Claims(kBetter));
   r.decide = true;
   r.seeds = 5;
@@ -227,15 +227,25 @@ TEST_F(JudgeRequestTest, DecideStopsAtTheFirstDecidedLookOnTheFirstSeeds) {
   EXPECT_EQ(o.plan.seeds, (std::vector<size_t>{5, 10, 20, 40}));
   const Finding& f = o.findings[0];
   EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
-  EXPECT_EQ(f.look, 1u);
   EXPECT_EQ(f.looks, 4u);
-  EXPECT_EQ(f.seeds, 5u);
-  // The same as the sequential rule on a study of these runs at that look.
-  const Finding at_look =
-      JudgeClaim(o.claims[0], ClaimStreamIndex(o.claims[0]), &o.study,
-                 {"a", "b", "c"}, 5, o.plan.levels[0], 0);
-  EXPECT_EQ(f.reason, at_look.reason);
-  EXPECT_EQ(f.measured, at_look.measured);
+  ASSERT_GE(f.look, 1u);
+  ASSERT_LE(f.look, 3u);
+  EXPECT_EQ(f.seeds, o.plan.seeds[f.look - 1]);
+  // Every earlier look, judged alone on its first seeds at its level, is
+  // inconclusive, and the deciding one is that look's judgement.
+  const Claim& c = o.claims[0];
+  const std::vector<std::string> labels = {"a", "b", "c"};
+  for (size_t k = 0; k < f.look; ++k) {
+    const Finding at =
+        JudgeClaim(c, ClaimStreamIndex(c), &o.study, labels, o.plan.seeds[k], o.plan.levels[k], k);
+    if (k + 1 < f.look) {
+      EXPECT_EQ(at.verdict, Verdict::kInconclusive) << "look " << k + 1 << ": " << at.reason;
+    } else {
+      EXPECT_EQ(at.verdict, f.verdict);
+      EXPECT_EQ(at.reason, f.reason);
+      EXPECT_EQ(at.measured, f.measured);
+    }
+  }
 }
 
 TEST_F(JudgeRequestTest, UndecidedWithTooFewValuesStopsAtTheLastLookTheyHave) {
@@ -309,7 +319,8 @@ TEST_F(JudgeRequestTest, RefusesBadOptionsAndFiles) {
   r.seeds = 3;
   EXPECT_NE(RequestError(r).find("--seeds 3 with --decide"), std::string::npos);
   EXPECT_NE(RequestError(Request(dir_ / "missing.csv", dir_ / "claims.toml")), "");
-  EXPECT_EQ(RequestError(Request(Values(6), Claims("# no claims\n"))).empty(), false);
+  EXPECT_NE(RequestError(Request(Values(6), Claims("# no claims\n"))).find("claim"),
+            std::string::npos);
 }
 
 TEST_F(JudgeRequestTest, OutputsAreDeterministicAndNameTheValues) {
