@@ -363,6 +363,7 @@ nlohmann::ordered_json JudgeFindingsJson(const JudgeOutcome& o) {
                                      "summary.json)"},
                      {"stream", "per claim: CRC-32C of its id << 16, plus look << 10"}};
   fj["rules"] = VerdictRules();
+  fj["error_control"] = ReportErrorStatement(o.claims.size());
   fj["seeds"] = Json::array({{{"study", o.study.name},
                               {"seeds_chosen_by_data", o.decided_by_data},
                               {"rule", DescribePlan(o.plan)},
@@ -402,6 +403,7 @@ std::string JudgeReportHtml(const JudgeOutcome& o) {
        " no meaningful difference, " + std::to_string(counts[3]) + " inconclusive" +
        (counts[4] ? ", " + std::to_string(counts[4]) + " not measured" : std::string()) +
        ".</p>\n";
+  h += "<p class=\"small\">" + esc(ReportErrorStatement(o.claims.size())) + "</p>\n";
   h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">the claim</th>"
        "<th>figure</th><th style=\"width:38%\">what qpole measured (95% intervals)</th>"
        "<th style=\"width:24%\">verdict</th></tr>\n";
