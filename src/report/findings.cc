@@ -741,15 +741,16 @@ std::vector<std::string> VerdictRules() {
       "better: does not hold when the second point significantly beats the first; no "
       "meaningful difference when they are equivalent; holds when the first significantly "
       "beats the second; inconclusive otherwise.",
-      "ratio: from the interval of mean(first) / mean(second) (independent resamples): no "
+      "ratio: from the bootstrap-t interval of mean(first) / mean(second) (on the log scale, "
+      "independent resamples): no "
       "meaningful difference when its 1 - 2 alpha interval lies inside [1/1.1, 1.1] (default "
       "margin 10%; only for a claimed range that excludes it); holds when the interval lies "
       "inside the claimed range; does not hold when it lies outside it; inconclusive "
       "otherwise.",
       "above: does not hold when the mean's interval lies below the threshold at some point; "
       "no meaningful difference when the mean is equivalent to the threshold at some point "
-      "(by default |mean - threshold| / sd < 0.2, Cohen's small effect, which Vargha and "
-      "Delaney map to A = 0.56; a claim may give a margin in the metric's units); holds when "
+      "(by default the bootstrap-t interval of (mean - threshold) / sd inside +- 0.2, Cohen's "
+      "small effect; a claim may give a margin in the metric's units); holds when "
       "it lies above at every point (every point of the study when the claim names none); "
       "inconclusive otherwise. At k > 1 points each family of k tests is judged by "
       "Holm-Bonferroni as for best.",

@@ -64,32 +64,32 @@ double Pivot(double resampled, double observed, double resampled_se) {
 
 }  // namespace
 
-double StudentizedStatistic::PivotQuantile(double p) const {
-  QPOLE_CHECK(p > 0 && p < 1);
-  if (pivots.empty()) return StudentTQuantile(p, df);
-  return SortedQuantileOf(pivots, p);
-}
-
 Estimate StudentizedStatistic::Interval(double confidence, double low, double high) const {
   QPOLE_CHECK(confidence > 0 && confidence < 1);
   const double a = 1.0 - confidence;
+  double upper_q = StudentTQuantile(1.0 - a / 2.0, df);
+  double lower_q = -upper_q;
+  if (!pivots.empty()) {
+    upper_q = std::max(upper_q, SortedQuantileOf(pivots, 1.0 - a / 2.0));
+    lower_q = std::min(lower_q, SortedQuantileOf(pivots, a / 2.0));
+  }
   Estimate e;
   e.point = point;
-  e.lower = std::clamp(point - PivotQuantile(1.0 - a / 2.0) * se, low, high);
-  e.upper = std::clamp(point - PivotQuantile(a / 2.0) * se, low, high);
+  e.lower = std::clamp(point - upper_q * se, low, high);
+  e.upper = std::clamp(point - lower_q * se, low, high);
   return e;
 }
 
 double StudentizedStatistic::PAbove(double bound) const {
   const double t = (point - bound) / se;
-  if (pivots.empty()) return 1.0 - StudentTCdf(t, df);
-  return FractionAtOrAbove(pivots, t);
+  const double p = 1.0 - StudentTCdf(t, df);
+  return pivots.empty() ? p : std::max(p, FractionAtOrAbove(pivots, t));
 }
 
 double StudentizedStatistic::PBelow(double bound) const {
   const double t = (point - bound) / se;
-  if (pivots.empty()) return StudentTCdf(t, df);
-  return 1.0 - FractionAtOrAbove(pivots, t);
+  const double p = StudentTCdf(t, df);
+  return pivots.empty() ? p : std::max(p, 1.0 - FractionAtOrAbove(pivots, t));
 }
 
 double StudentizedStatistic::TwoSidedP(double null_value) const {
@@ -160,26 +160,39 @@ std::optional<StudentizedStatistic> StudentizedStandardized(std::span<const doub
   QPOLE_CHECK_GE(values.size(), size_t{2});
   QPOLE_CHECK_GE(b.resamples, 1);
   const size_t n = values.size();
-  const double sd = StdDev(values);
-  if (!(sd > 0)) return std::nullopt;
-  const auto se_of = [n](double d) {
-    return std::sqrt((1.0 + d * d / 2.0) / static_cast<double>(n));
+  // d and its delta-method standard error from the sample's own moments:
+  // var(d) = (1 - d skewness + d^2 (kurtosis - 1) / 4) / n, which is
+  // (1 + d^2 / 2) / n for normal runs; nullopt without spread.
+  const auto distance = [&](std::span<const double> v) -> std::optional<std::pair<double, double>> {
+    const double mean = Mean(v), sd = StdDev(v);
+    if (!(sd > 0)) return std::nullopt;
+    double m3 = 0, m4 = 0;
+    for (double x : v) {
+      const double z = (x - mean) / sd;
+      m3 += z * z * z;
+      m4 += z * z * z * z;
+    }
+    const double skew = m3 / static_cast<double>(n), kurt = m4 / static_cast<double>(n);
+    const double d = (mean - threshold) / sd;
+    const double var = std::max(1e-12, 1.0 - d * skew + d * d * (kurt - 1.0) / 4.0);
+    return std::pair<double, double>{d, std::sqrt(var / static_cast<double>(n))};
   };
+  const auto observed = distance(values);
+  if (!observed) return std::nullopt;
   StudentizedStatistic s;
-  s.point = (Mean(values) - threshold) / sd;
-  s.se = se_of(s.point);
+  s.point = observed->first;
+  s.se = observed->second;
   s.df = static_cast<double>(n - 1);
   Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
   std::vector<double> drawn(n);
   s.pivots.resize(static_cast<size_t>(b.resamples));
   for (double& pivot : s.pivots) {
     for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
-    const double distance = Mean(drawn) - threshold, sd_r = StdDev(drawn);
-    if (sd_r > 0) {
-      const double d = distance / sd_r;
-      pivot = (d - s.point) / se_of(d);
+    if (const auto r = distance(drawn)) {
+      pivot = (r->first - s.point) / r->second;
     } else {
-      pivot = distance == 0 ? -s.point / se_of(0.0) : (distance > 0 ? kHugePivot : -kHugePivot);
+      const double gap = drawn[0] - threshold;
+      pivot = gap == 0 ? -s.point / s.se : (gap > 0 ? kHugePivot : -kHugePivot);
     }
   }
   std::sort(s.pivots.begin(), s.pivots.end());

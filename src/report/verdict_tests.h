@@ -29,18 +29,22 @@ namespace qpole {
 
 // An estimate with its standard error and the law of the pivot (estimate -
 // truth) / se: Student's t with `df` degrees of freedom, or, where `pivots`
-// is not empty, the bootstrap-t law of those resampled pivots.
+// is not empty, the more conservative of that t law and the bootstrap-t law
+// of those resampled pivots, end by end: each interval end is the outer of
+// the two, each one-sided p-value the larger. Bootstrap-t alone corrects the
+// skew of returns with a long tail of failures, but where most runs tie at
+// 500 its pivots come from few distinct resamples and its ends can fall
+// inside the t interval's (measured in docs/statistics.md).
 struct StudentizedStatistic {
   double point = 0.0;
   double se = 0.0;              // > 0
-  double df = 0.0;              // the t law's degrees of freedom (pivots empty)
-  std::vector<double> pivots;   // sorted ascending; empty: Student's t
+  double df = 0.0;              // the t law's degrees of freedom
+  std::vector<double> pivots;   // sorted ascending; empty: Student's t alone
 
-  // The pivot's quantile p (0 < p < 1).
-  double PivotQuantile(double p) const;
   // The two-sided interval at `confidence`: [point - q((1 + c) / 2) se,
-  // point - q((1 - c) / 2) se], q the pivot's quantile, clipped to [low,
-  // high] (the statistic's range: a probability stays in [0, 1]).
+  // point - q((1 - c) / 2) se], q the pivot's quantile (the outer end of
+  // the two laws'), clipped to [low, high] (the statistic's range: a
+  // probability stays in [0, 1]).
   Estimate Interval(double confidence,
                     double low = -std::numeric_limits<double>::infinity(),
                     double high = std::numeric_limits<double>::infinity()) const;
@@ -85,9 +89,10 @@ std::optional<StudentizedStatistic> StudentizedMean(std::span<const double> valu
                                                     uint64_t stream);
 
 // The standardised distance d = (mean - threshold) / sd of `values` with its
-// bootstrap-t law: se(d) = sqrt((1 + d^2 / 2) / n) (its normal-theory
-// standard error, which the bootstrap recalibrates where the runs are not
-// normal), resampled as StudentizedMean; a resample without spread has the
+// bootstrap-t law: se(d) by the delta method from the sample's own moments,
+// sqrt((1 - d skewness + d^2 (kurtosis - 1) / 4) / n) ((1 + d^2 / 2) / n for
+// normal runs; returns that mostly tie at 500 have a large kurtosis, which
+// the normal formula misses), resampled as StudentizedMean; a resample without spread has the
 // pivot +-1e300 by the sign of its distance. Equivalence in units of sd must
 // carry the sd's own uncertainty: a band threshold +- m sd fixed at the
 // sample's sd is too wide whenever that sd comes out high. nullopt when the
