@@ -111,10 +111,10 @@ std::vector<SimulationCase> StandardSimulationCases(double solved, FailureShape 
     }
   }
   // Best's least favourable null: tied with one point, far above the rest
-  // (runs that fail within 30 steps).
+  // (the same shape at a tenth of its scale).
   SimulationCase tied = make("best of 5, tied with one other, far above three",
                              ClaimKind::kBest, {at(solved), at(solved)}, "holds");
-  for (int p = 0; p < 3; ++p) tied.points.push_back({0.0, FailureShape::kLow, 1.0});
+  for (int p = 0; p < 3; ++p) tied.points.push_back(at(solved, 0.1));
   cases.push_back(tied);
   SimulationCase worst_null =
       make("worst of 5, A = 0.5 (no effect)", ClaimKind::kWorst, {}, "holds");

@@ -86,7 +86,7 @@ struct SimulationResult {
 // 5 at no effect, at the equivalence margin (A = 0.56) and at A = 0.6, 0.64
 // and 0.71 (those whose solved fraction stays a probability); best of 5 in
 // its least favourable configuration (tied with one other point, far above
-// the other three); worst of 5 at no effect and at the margin; above with the
+// the other three, which have the same shape at a tenth of its scale); worst of 5 at no effect and at the margin; above with the
 // threshold at the true mean and at the equivalence margin (d = 0.2); ratio
 // with the truth at the edge of the claimed range and at the edge of the
 // no-difference band.
