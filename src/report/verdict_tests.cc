@@ -54,6 +54,23 @@ double Satterthwaite(double a, size_t na, double b, size_t nb) {
   return std::max(1.0, (a + b) * (a + b) / den);
 }
 
+// b.resamples resamples of `values`, each values.size() runs drawn
+// uniformly with replacement from MakeStream(b.seed, kBootstrap, stream),
+// mapped by pivot_of and sorted ascending.
+template <typename PivotOf>
+std::vector<double> SortedPivots(std::span<const double> values, const BootstrapOptions& b,
+                                 uint64_t stream, const PivotOf& pivot_of) {
+  const size_t n = values.size();
+  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
+  std::vector<double> drawn(n), pivots(static_cast<size_t>(b.resamples));
+  for (double& pivot : pivots) {
+    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
+    pivot = pivot_of(std::span<const double>(drawn));
+  }
+  std::sort(pivots.begin(), pivots.end());
+  return pivots;
+}
+
 // The pivot (resampled - observed) / resampled_se, with a zero standard error
 // read as a huge pivot of the difference's sign.
 double Pivot(double resampled, double observed, double resampled_se) {
@@ -142,14 +159,9 @@ std::optional<StudentizedStatistic> StudentizedMean(std::span<const double> valu
   if (!(sd > 0)) return std::nullopt;
   s.se = sd / root_n;
   s.df = static_cast<double>(n - 1);
-  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
-  std::vector<double> drawn(n);
-  s.pivots.resize(static_cast<size_t>(b.resamples));
-  for (double& pivot : s.pivots) {
-    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
-    pivot = Pivot(Mean(drawn), s.point, StdDev(drawn) / root_n);
-  }
-  std::sort(s.pivots.begin(), s.pivots.end());
+  s.pivots = SortedPivots(values, b, stream, [&](std::span<const double> drawn) {
+    return Pivot(Mean(drawn), s.point, StdDev(drawn) / root_n);
+  });
   return s;
 }
 
@@ -183,19 +195,11 @@ std::optional<StudentizedStatistic> StudentizedStandardized(std::span<const doub
   s.point = observed->first;
   s.se = observed->second;
   s.df = static_cast<double>(n - 1);
-  Pcg64 rng = MakeStream(b.seed, Stream::kBootstrap, stream);
-  std::vector<double> drawn(n);
-  s.pivots.resize(static_cast<size_t>(b.resamples));
-  for (double& pivot : s.pivots) {
-    for (size_t i = 0; i < n; ++i) drawn[i] = values[rng.UniformInt(n)];
-    if (const auto r = distance(drawn)) {
-      pivot = (r->first - s.point) / r->second;
-    } else {
-      const double gap = drawn[0] - threshold;
-      pivot = gap == 0 ? -s.point / s.se : (gap > 0 ? kHugePivot : -kHugePivot);
-    }
-  }
-  std::sort(s.pivots.begin(), s.pivots.end());
+  s.pivots = SortedPivots(values, b, stream, [&](std::span<const double> drawn) {
+    if (const auto r = distance(drawn)) return (r->first - s.point) / r->second;
+    const double gap = drawn[0] - threshold;
+    return gap == 0 ? -s.point / s.se : (gap > 0 ? kHugePivot : -kHugePivot);
+  });
   return s;
 }
 
