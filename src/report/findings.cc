@@ -659,9 +659,13 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
       if (claim.kind == ClaimKind::kBetter) {
         return JudgeBetter(*sp, *so, claim.higher_is_better, o);
       }
-      if (!AllFinite(sp->values) || !AllFinite(so->values) ||
-          std::any_of(so->values.begin(), so->values.end(), [](double v) { return v <= 0; })) {
-        f.reason = "a ratio needs finite values and a positive denominator in every run";
+      const auto positive = [](const std::vector<double>& v) {
+        return std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
+      };
+      if (!AllFinite(sp->values) || !AllFinite(so->values) || !positive(sp->values) ||
+          !positive(so->values)) {
+        f.reason = "a ratio's interval (of the log of the ratio of means) needs finite, positive "
+                   "values in every run of both points";
         return f;
       }
       return JudgeRatio(*sp, *so, claim.ratio_low, claim.ratio_high, o);

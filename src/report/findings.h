@@ -225,8 +225,8 @@ Finding JudgeWorst(const std::vector<PointSample>& samples, size_t index,
                    bool higher_is_better, const JudgeOptions& options);
 Finding JudgeBetter(const PointSample& point, const PointSample& other,
                     bool higher_is_better, const JudgeOptions& options);
-// REQUIRES: finite values, mean(other) > 0 and so for every resample (all
-// other.values > 0).
+// REQUIRES: finite values, all > 0 (so that every resample's log ratio of
+// means exists).
 Finding JudgeRatio(const PointSample& point, const PointSample& other, double ratio_low,
                    double ratio_high, const JudgeOptions& options);
 // REQUIRES: finite values.

@@ -345,6 +345,18 @@ TEST(JudgeClaimTest, NotMeasured) {
   Finding missing = JudgeClaim(c, 0, nullptr, {});
   EXPECT_EQ(missing.verdict, Verdict::kNotMeasured);
   EXPECT_NE(missing.reason.find("not run"), std::string::npos);
+  // A ratio needs positive values in both points (its interval is of the
+  // log of the ratio of means): one negative run makes it not measured.
+  StudyData negative = HandMadeStudy();
+  negative.points[0].run_summaries[3]["final_avg_return"] = -5.0;
+  Claim ratio = MakeClaim(ClaimKind::kRatio, "final_avg_return", 0.1);
+  ratio.other = ParseConfigValues("tabular.alpha = 0.5");
+  ratio.ratio_low = 0.1;
+  ratio.ratio_high = 0.5;
+  const Finding r = JudgeClaim(ratio, 0, &negative, kLabels);
+  EXPECT_EQ(r.verdict, Verdict::kNotMeasured);
+  EXPECT_NE(r.reason.find("positive values in every run of both points"), std::string::npos)
+      << r.reason;
   // A selector that matches several points is not a point.
   Claim several = c;
   several.point = ParseConfigValues("dqn.double_q = \"none\"");
