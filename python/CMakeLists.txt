@@ -22,14 +22,14 @@ endif()
 
 set(QPOLE_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/qpole)
 pybind11_add_module(_qpole src/module.cc src/env_bindings.cc src/run_bindings.cc)
-target_link_libraries(_qpole PRIVATE qpole_study_report qpole_reproduce qpole_tune qpole_sweep qpole_run
+target_link_libraries(_qpole PRIVATE qpole_jobs qpole_study_report qpole_tune qpole_sweep qpole_run
                       qpole_render qpole_env)
 set_target_properties(_qpole PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${QPOLE_PYTHON_PACKAGE_DIR})
 
 # The pure-Python layer, its type stubs (*.pyi) and the py.typed marker (PEP
 # 561). configs/ is linked into the build-tree package, as an installed
 # package holds a copy: qpole.configs_dir() and the C++ defaults
-# (ResolveProjectPath, experiment/reproduce.h) find it beside _qpole.
+# (ResolveProjectPath, experiment/project_paths.h) find it beside _qpole.
 file(GLOB QPOLE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qpole/*.py
      ${CMAKE_CURRENT_SOURCE_DIR}/qpole/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/qpole/py.typed)
 add_custom_target(qpole_python ALL

@@ -128,8 +128,10 @@ grep -q "rechecked with many seeds\|the report's claim" fixed/report.html && bad
 "$qpole" report ref/out >/dev/null 2>&1 && grep -q "Seeds: chosen by the data" ref/out/report.html && ok || bad "report of a --decide reproduction"
 
 # Bad options: exit 2, nothing run.
-expect_error "--decide with --index" "cannot be combined with --list or --index" \
+expect_error "--decide with --index" "cannot be combined with --index" \
   "$qpole" sweep studies/fast.toml --out bad --decide --index 0
+expect_error "--decide with --list" "cannot be combined with --list" \
+  "$qpole" sweep studies/fast.toml --out bad --decide --list
 expect_error "--max-seeds without --decide" "--max-seeds is given without --decide" \
   "$qpole" sweep studies/fast.toml --out bad --max-seeds 40
 expect_error "--max-seeds too large" "--max-seeds 5000 is out of range; allowed: at most 1000" \

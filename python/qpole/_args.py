@@ -59,3 +59,14 @@ def number(name: str, value: Any) -> float:
     if isinstance(value, (bool, np.bool_, str, bytes)) or not isinstance(value, (int, float, np.integer, np.floating)):
         _fail(name, value, "a number")
     return float(value)
+
+
+def request(cls: Any, **fields: Any) -> Any:
+    """A job request of the C++ core (``_qpole.SweepRequest`` and the like)
+    with these fields set; a path given as None is left empty (the job's
+    default)."""
+    r = cls()
+    for name, value in fields.items():
+        if value is not None:
+            setattr(r, name, value)
+    return r

@@ -74,10 +74,56 @@ class Policy:
 
 def set_reset_needed(arg0: type[BaseException], /) -> None: ...
 def validate_env_config(arg0: dict[str, Any], /) -> dict[str, Any]: ...
-def train(config: str, sets: list[str], seed: int | None, out: str, resume: str, quiet: bool, forward_stderr: bool) -> dict[str, Any]: ...
+class TrainRequest:
+    def __init__(self) -> None: ...
+    config: str | PathLike[str]
+    sets: list[str]
+    seed: int | None
+    out: str | PathLike[str]
+    resume: str | PathLike[str]
+    progress: bool
+
+def train(request: TrainRequest, forward_stderr: bool) -> dict[str, Any]: ...
 def config_keys() -> str: ...
 def resolved_config(arg0: str, arg1: list[str], /) -> str: ...
-def sweep(study: str, out: str, jobs: int, seeds: int, quick: bool, index: int | None, quiet: bool, forward_stderr: bool, decide: bool, max_seeds: int, claims: str) -> dict[str, Any]: ...
-def tune(space: str, out: str, jobs: int, quiet: bool, forward_stderr: bool) -> dict[str, Any]: ...
+class SweepRequest:
+    def __init__(self) -> None: ...
+    study: str | PathLike[str]
+    out: str | PathLike[str]
+    jobs: int
+    seeds: int
+    quick: bool
+    index: int | None
+    decide: bool
+    max_seeds: int
+    claims: str | PathLike[str]
+    progress: bool
+
+def sweep(request: SweepRequest, forward_stderr: bool) -> dict[str, Any]: ...
+
+class TuneRequest:
+    def __init__(self) -> None: ...
+    space: str | PathLike[str]
+    out: str | PathLike[str]
+    jobs: int
+    trials: int
+    progress: bool
+
+def tune(request: TuneRequest, forward_stderr: bool) -> dict[str, Any]: ...
 def aggregate(arg0: str | PathLike[str], /) -> dict[str, Any]: ...
-def reproduce(out: str, seeds: int, jobs: int, quick: bool, only: list[str], studies: str, report: bool, quiet: bool, forward_stderr: bool, command: str, decide: bool, max_seeds: int, claims: str) -> dict[str, Any]: ...
+class ReproduceRequest:
+    def __init__(self) -> None: ...
+    out: str | PathLike[str]
+    studies: str | PathLike[str]
+    seeds: int
+    jobs: int
+    quick: bool
+    only: list[str]
+    claims: str | PathLike[str]
+    decide: bool
+    max_seeds: int
+    report: bool
+    command: str
+    progress: bool
+
+def reproduce(request: ReproduceRequest, forward_stderr: bool) -> dict[str, Any]: ...

@@ -116,12 +116,14 @@ def train(
         if config is not None:
             raise _qpole.Error(f"config = {config!r}: resume takes the run directory's own config.toml; "
                                "do not give config with it (set may change its budget and output keys)")
-        r = _qpole.train("", sets, seed, "", run_dir, quiet, _forward_stderr())
+        r = _qpole.train(_args.request(_qpole.TrainRequest, sets=sets, seed=seed, resume=run_dir,
+                                       progress=not quiet), _forward_stderr())
     else:
         if config is None:
             raise _qpole.Error("train needs a config file, e.g. configs/seed/dqn.toml")
         config = _args.path("config", config)
-        r = _qpole.train(config, sets, seed, "" if out is None else out, "", quiet, _forward_stderr())
+        r = _qpole.train(_args.request(_qpole.TrainRequest, config=config, sets=sets, seed=seed, out=out,
+                                       progress=not quiet), _forward_stderr())
     return Run(r["dir"])
 
 

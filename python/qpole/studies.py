@@ -45,21 +45,31 @@ def sweep(
     index = _args.integer("index", index, minimum=0, allow_none=True, maximum=_args.INT64_MAX)
     max_seeds = _args.integer("max_seeds", max_seeds, minimum=0, maximum=_args.INT64_MAX)
     claims = _args.path("claims", claims, allow_none=True)
-    r = _qpole.sweep(study, "" if out is None else out, jobs, seeds, _args.boolean("quick", quick), index,
-                     _args.boolean("quiet", quiet), _forward_stderr(), _args.boolean("decide", decide),
-                     max_seeds, "" if claims is None else claims)
+    r = _qpole.sweep(_args.request(_qpole.SweepRequest, study=study, out=out, jobs=jobs, seeds=seeds,
+                                   quick=_args.boolean("quick", quick), index=index,
+                                   progress=not _args.boolean("quiet", quiet),
+                                   decide=_args.boolean("decide", decide), max_seeds=max_seeds,
+                                   claims=claims), _forward_stderr())
     return Study(r["dir"])
 
 
-def tune(space: str | os.PathLike, out: str | os.PathLike, jobs: int = 0, *, quiet: bool = False) -> dict:
+def tune(space: str | os.PathLike, out: str | os.PathLike, jobs: int = 0, *, trials: int | None = None,
+         quiet: bool = False) -> dict:
     """``qpole tune SPACE --out OUT --jobs N``: random search with successive
     halving, then the best and the base config on the held-out seeds
     (resumable; the same bytes for any ``jobs``). Returns ``OUT/tune.json``
     as a dict (trials, rungs, best, held-out results); the preset is
     ``OUT/best.toml``. ``jobs``: runs in parallel, 0 (the default) one per
-    core, as the CLI's default."""
+    core, as the CLI's default. ``trials`` is ``--trials``: configs to draw
+    instead of the space's ``tune.trials``; on an existing tuning, more than
+    it has adds trials to it (the same bytes as a tuning that drew that many
+    from the start)."""
+    space = _args.path("space", space)
+    out = _args.path("out", out)
     jobs = _args.integer("jobs", jobs, minimum=0, maximum=_args.INT32_MAX)
-    r = _qpole.tune(os.fspath(space), os.fspath(out), jobs, _args.boolean("quiet", quiet), _forward_stderr())
+    trials = _args.integer("trials", trials, minimum=1, allow_none=True, maximum=_args.INT64_MAX)
+    r = _qpole.tune(_args.request(_qpole.TuneRequest, space=space, out=out, jobs=jobs, trials=trials,
+                                  progress=not _args.boolean("quiet", quiet)), _forward_stderr())
     return json.loads((Path(r["dir"]) / "tune.json").read_text())
 
 
@@ -107,11 +117,11 @@ def reproduce(
                          max_seeds=max_seeds, claims=claims).items()
         if v
     ) + ")"
-    return _qpole.reproduce(
-        "" if out is None else out, seeds, jobs, quick, list(only or []),
-        "" if studies is None else studies, report, quiet, _forward_stderr(), command,
-        decide, max_seeds, "" if claims is None else claims,
-    )
+    return _qpole.reproduce(_args.request(
+        _qpole.ReproduceRequest, out=out, seeds=seeds, jobs=jobs, quick=quick, only=list(only or []),
+        studies=studies, report=report, progress=not quiet, command=command, decide=decide,
+        max_seeds=max_seeds, claims=claims,
+    ), _forward_stderr())
 
 
 def load_study(study_dir: str | os.PathLike) -> "Study":

@@ -12,15 +12,14 @@
 #include "bindings.h"
 #include "core/error.h"
 #include "experiment/aggregate.h"
-#include "experiment/reproduce.h"
 #include "experiment/run.h"
-#include "experiment/study.h"
-#include "experiment/sweep.h"
-#include "experiment/tune.h"
 #include "render/animation.h"
 #include "render/recording.h"
-#include "report/decide.h"
-#include "report/study_report.h"
+#include "jobs/job.h"
+#include "jobs/reproduce_job.h"
+#include "jobs/sweep_job.h"
+#include "jobs/train_job.h"
+#include "jobs/tune_job.h"
 
 namespace qpole::python {
 namespace {
@@ -29,45 +28,21 @@ namespace fs = std::filesystem;
 // A string as Python writes it (repr), for messages that show a call.
 std::string PyRepr(const std::string& s) { return py::repr(py::str(s)).cast<std::string>(); }
 
-py::dict TrainImpl(const std::string& config, const std::vector<std::string>& sets,
-                   std::optional<int64_t> seed, const std::string& out, const std::string& resume,
-                   bool quiet, bool forward_stderr) {
-  // As cli/main.cc Train(): the same options give the same run directory.
-  BoundRunConfig bound;
-  RunOptions opt;
-  if (!resume.empty()) {
-    // As `qpole train --resume RUN_DIR --set ...`: the overrides may change
-    // budget and output keys; TrainRun refuses any other change.
-    if (!config.empty()) {
-      throw Error("resume takes the run directory's own config.toml; do not give config with it "
-                  "(set may change its budget and output keys, see 'qpole keys')");
-    }
-    std::vector<std::string> all = sets;
-    if (seed) all.push_back("run.seed=" + std::to_string(*seed));
-    opt.out_dir = resume;
-    opt.resume = true;
-    LoadRunConfig(opt.out_dir, bound, all);
-  } else {
-    if (config.empty()) throw Error("train needs a config file (or resume=RUN_DIR)");
-    if (seed && *seed < 0) throw Error("seed = " + std::to_string(*seed) + ", must be >= 0");
-    std::vector<std::string> all = sets;
-    if (seed) all.push_back("run.seed=" + std::to_string(*seed));
-    bound.Load(config, all);
-    opt.out_dir = out.empty() ? fs::path("runs") / (fs::path(config).stem().string() + "-seed" +
-                                                   std::to_string(bound.config().seed))
-                              : fs::path(out);
-  }
-  opt.progress = !quiet;
-  opt.keep_going = InterruptKeepGoing;
-  opt.resume_hint = "qpole.train(resume=True, out=" + PyRepr(opt.out_dir.string()) + ")";
-  RunResult r;
-  RunInterruptible([&] { r = TrainRun(bound, opt); }, forward_stderr);
+py::dict RunTrain(TrainRequest r, bool forward_stderr) {
+  r.keep_going = InterruptKeepGoing;
+  // Called by the job on RunInterruptible's worker thread: repr needs the GIL.
+  r.resume_hint = [](const fs::path& dir) {
+    py::gil_scoped_acquire gil;
+    return "qpole.train(resume=True, out=" + PyRepr(dir.string()) + ")";
+  };
+  TrainOutcome o;
+  RunInterruptible([&] { o = Train(r, FrontEnd::kPython); }, forward_stderr);
   py::dict d;
-  d["dir"] = r.dir.string();
-  d["episodes"] = r.episodes;
-  d["total_steps"] = r.total_steps;
-  d["finished"] = r.finished;
-  d["wall_seconds"] = r.wall_seconds;
+  d["dir"] = o.run.dir.string();
+  d["episodes"] = o.run.episodes;
+  d["total_steps"] = o.run.total_steps;
+  d["finished"] = o.run.finished;
+  d["wall_seconds"] = o.run.wall_seconds;
   return d;
 }
 
@@ -227,20 +202,18 @@ py::dict SweepResultDict(const SweepResult& r) {
   return d;
 }
 
-void ThrowIfFailed(const std::vector<std::string>& failed) {
-  if (failed.empty()) return;
-  std::string list;
-  for (const std::string& f : failed) list += "\n  " + f;
-  throw NumericalError(std::to_string(failed.size()) +
-                       " run(s) stopped on a numerical fault (their directories are left "
-                       "unfinished):" + list);
-}
-
 }  // namespace
 
 void BindRuns(py::module_& m) {
-  m.def("train", &TrainImpl, py::arg("config"), py::arg("sets"), py::arg("seed"), py::arg("out"),
-        py::arg("resume"), py::arg("quiet"), py::arg("forward_stderr"));
+  py::class_<TrainRequest>(m, "TrainRequest")
+      .def(py::init<>())
+      .def_readwrite("config", &TrainRequest::config)
+      .def_readwrite("sets", &TrainRequest::sets)
+      .def_readwrite("seed", &TrainRequest::seed)
+      .def_readwrite("out", &TrainRequest::out)
+      .def_readwrite("resume", &TrainRequest::resume)
+      .def_readwrite("progress", &TrainRequest::progress);
+  m.def("train", &RunTrain, py::arg("request"), py::arg("forward_stderr"));
   m.def("config_keys", [] {
     BoundRunConfig bound;
     return bound.schema().HelpText();
@@ -260,77 +233,50 @@ void BindRuns(py::module_& m) {
            py::arg("fps"))
       .def_property_readonly("num_actions", [](const PyPolicy& p) { return p.policy_->num_actions(); })
       .def_property_readonly("which", [](const PyPolicy& p) { return p.policy_->which(); });
+  py::class_<SweepRequest>(m, "SweepRequest")
+      .def(py::init<>())
+      .def_readwrite("study", &SweepRequest::study)
+      .def_readwrite("out", &SweepRequest::out)
+      .def_readwrite("jobs", &SweepRequest::jobs)
+      .def_readwrite("seeds", &SweepRequest::seeds)
+      .def_readwrite("quick", &SweepRequest::quick)
+      .def_readwrite("index", &SweepRequest::index)
+      .def_readwrite("decide", &SweepRequest::decide)
+      .def_readwrite("max_seeds", &SweepRequest::max_seeds)
+      .def_readwrite("claims", &SweepRequest::claims)
+      .def_readwrite("progress", &SweepRequest::progress);
   m.def(
       "sweep",
-      [](const std::string& study_file, const std::string& out, int jobs, int64_t seeds,
-         bool quick, std::optional<size_t> index, bool quiet, bool forward_stderr, bool decide,
-         int64_t max_seeds, const std::string& claims) {
-        // As cli/sweep_commands.cc: the same checks, the same files.
-        if (!decide && (max_seeds > 0 || !claims.empty())) {
-          throw Error(std::string(max_seeds > 0 ? "max_seeds" : "claims") +
-                      " is given without decide=True");
+      [](SweepRequest r, bool forward_stderr) {
+        r.keep_going = InterruptKeepGoing;
+        SweepOutcome o;
+        RunInterruptible([&] { o = Sweep(r, FrontEnd::kPython); }, forward_stderr);
+        py::dict d = SweepResultDict(o.sweep);
+        if (r.decide) {
+          d["seeds"] = o.seeds;
+          d["looks_run"] = o.looks_run;
         }
-        if (decide && index) {
-          throw Error("decide=True chooses its runs look by look; it cannot be combined with "
-                      "index (run a fixed number of seeds with seeds= for that)");
-        }
-        StudyOptions so;
-        so.quick = quick;
-        so.seeds = decide ? 0 : seeds;
-        Study study = Study::Load(study_file, so);
-        SweepOptions opt;
-        opt.out_dir = out.empty() ? DefaultStudyDir(study) : fs::path(out);
-        opt.jobs = jobs;
-        opt.index = index;
-        opt.progress = !quiet;
-        opt.keep_going = InterruptKeepGoing;
-        SweepResult r;
-        py::dict d;
-        if (decide) {
-          ReportOptions ro = ProjectReportOptions("", claims);
-          StudyOptions look_options;
-          look_options.quick = quick;
-          LooksResult lr;
-          RunInterruptible(
-              [&] {
-                lr = DecideSweep(study, look_options, opt, seeds > 0 ? static_cast<size_t>(seeds) : 10,
-                                 max_seeds > 0 ? static_cast<size_t>(max_seeds) : kDefaultMaxSeeds,
-                                 ro.claims);
-                if (!lr.sweep.stopped) {
-                  ro.progress = !quiet;
-                  WriteReport(opt.out_dir, ro);
-                }
-              },
-              forward_stderr);
-          r = lr.sweep;
-          d = SweepResultDict(r);
-          d["seeds"] = lr.seeds;
-          d["looks_run"] = lr.looks_run;
-        } else {
-          RunInterruptible([&] { r = RunSweep(study, opt); }, forward_stderr);
-          d = SweepResultDict(r);
-        }
-        ThrowIfFailed(r.failed);
-        d["dir"] = opt.out_dir.string();
+        ThrowIfRunsFailed(o.sweep.failed);
+        d["dir"] = o.dir.string();
         return d;
       },
-      py::arg("study"), py::arg("out"), py::arg("jobs"), py::arg("seeds"), py::arg("quick"),
-      py::arg("index"), py::arg("quiet"), py::arg("forward_stderr"), py::arg("decide"),
-      py::arg("max_seeds"), py::arg("claims"));
+      py::arg("request"), py::arg("forward_stderr"));
+  py::class_<TuneRequest>(m, "TuneRequest")
+      .def(py::init<>())
+      .def_readwrite("space", &TuneRequest::space)
+      .def_readwrite("out", &TuneRequest::out)
+      .def_readwrite("jobs", &TuneRequest::jobs)
+      .def_readwrite("trials", &TuneRequest::trials)
+      .def_readwrite("progress", &TuneRequest::progress);
   m.def(
       "tune",
-      [](const std::string& space_file, const std::string& out, int jobs, bool quiet,
-         bool forward_stderr) {
-        const TuneSpace space = TuneSpace::Load(space_file);
-        TuneOptions opt;
-        opt.out_dir = out;
-        opt.jobs = jobs;
-        opt.progress = !quiet;
-        opt.keep_going = InterruptKeepGoing;
-        TuneResult r;
-        RunInterruptible([&] { r = RunTune(space, opt); }, forward_stderr);
+      [](TuneRequest request, bool forward_stderr) {
+        request.keep_going = InterruptKeepGoing;
+        std::optional<TuneOutcome> o;
+        RunInterruptible([&] { o.emplace(Tune(request, FrontEnd::kPython)); }, forward_stderr);
+        const TuneResult& r = o->result;
         py::dict d;
-        d["dir"] = out;
+        d["dir"] = request.out.string();
         d["stopped"] = r.stopped;
         d["best"] = r.best_id;
         d["runs_trained"] = r.runs_trained;
@@ -339,8 +285,7 @@ void BindRuns(py::module_& m) {
         d["wall_seconds"] = r.wall_seconds;
         return d;
       },
-      py::arg("space"), py::arg("out"), py::arg("jobs"), py::arg("quiet"),
-      py::arg("forward_stderr"));
+      py::arg("request"), py::arg("forward_stderr"));
   m.def("aggregate", [](const fs::path& dir) {
     AggregateResult r;
     {
@@ -353,40 +298,34 @@ void BindRuns(py::module_& m) {
     d["runs_finished"] = r.runs_finished;
     return d;
   });
+  py::class_<ReproduceRequest>(m, "ReproduceRequest")
+      .def(py::init<>())
+      .def_readwrite("out", &ReproduceRequest::out)
+      .def_readwrite("studies", &ReproduceRequest::studies)
+      .def_readwrite("seeds", &ReproduceRequest::seeds)
+      .def_readwrite("jobs", &ReproduceRequest::jobs)
+      .def_readwrite("quick", &ReproduceRequest::quick)
+      .def_readwrite("only", &ReproduceRequest::only)
+      .def_readwrite("claims", &ReproduceRequest::claims)
+      .def_readwrite("decide", &ReproduceRequest::decide)
+      .def_readwrite("max_seeds", &ReproduceRequest::max_seeds)
+      .def_readwrite("report", &ReproduceRequest::report)
+      .def_readwrite("command", &ReproduceRequest::command)
+      .def_readwrite("progress", &ReproduceRequest::progress);
   m.def(
       "reproduce",
-      [](const std::string& out, int64_t seeds, int jobs, bool quick,
-         const std::vector<std::string>& only, const std::string& studies, bool report,
-         bool quiet, bool forward_stderr, const std::string& command, bool decide,
-         int64_t max_seeds, const std::string& claims) {
-        ReproduceOptions o = DefaultReproduceOptions(out, studies, quick, seeds);
-        o.jobs = jobs;
-        o.only = only;
-        o.progress = !quiet;
-        o.command = command;
-        o.keep_going = InterruptKeepGoing;
-        // As cli/report_commands.cc Reproduce(): the claims resolve before any run.
-        ReportOptions ro = ProjectReportOptions("", claims);
-        ro.progress = !quiet;
-        if (max_seeds > 0 && !decide) throw Error("max_seeds is given without decide=True");
-        if (report || decide) SetClaimsCheck(o, ro.claims);
-        if (decide) SetDecideLooks(o, seeds, max_seeds, ro.claims);
-        ReproduceResult r;
-        std::string html;
-        RunInterruptible(
-            [&] {
-              r = RunReproduction(o);
-              if (!r.stopped && report) html = WriteReport(o.out_dir, ro).html.string();
-            },
-            forward_stderr);
-        ThrowIfFailed(r.failed);
+      [](ReproduceRequest r, bool forward_stderr) {
+        r.keep_going = InterruptKeepGoing;
+        ReproduceOutcome o;
+        RunInterruptible([&] { o = Reproduce(r, FrontEnd::kPython); }, forward_stderr);
+        ThrowIfRunsFailed(o.run.failed, o.report.has_value());
         py::dict d;
-        d["dir"] = o.out_dir.string();
-        d["stopped"] = r.stopped;
-        d["wall_seconds"] = r.wall_seconds;
-        d["report"] = html;
+        d["dir"] = o.dir.string();
+        d["stopped"] = o.run.stopped;
+        d["wall_seconds"] = o.run.wall_seconds;
+        d["report"] = o.report ? o.report->html.string() : std::string();
         py::list studies_out;
-        for (const StudyOutcome& s : r.studies) {
+        for (const StudyOutcome& s : o.run.studies) {
           py::dict sd = SweepResultDict(s.sweep);
           sd["name"] = s.name;
           sd["dir"] = s.dir.string();
@@ -395,9 +334,7 @@ void BindRuns(py::module_& m) {
         d["studies"] = studies_out;
         return d;
       },
-      py::arg("out"), py::arg("seeds"), py::arg("jobs"), py::arg("quick"), py::arg("only"),
-      py::arg("studies"), py::arg("report"), py::arg("quiet"), py::arg("forward_stderr"),
-      py::arg("command"), py::arg("decide"), py::arg("max_seeds"), py::arg("claims"));
+      py::arg("request"), py::arg("forward_stderr"));
 }
 
 }  // namespace qpole::python

@@ -2,7 +2,7 @@
 
 #include <cstdio>
 
-#include "report/decide.h"
+#include "jobs/decide.h"
 #include "report/judge_values.h"
 
 namespace qpole {

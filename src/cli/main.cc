@@ -1,8 +1,6 @@
 // qpole: the command line. Each subcommand parses its options with CLI11 and
 // calls the library; qpole::Error is caught here, printed, and turned into
 // exit status 2.
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -12,6 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/interrupt.h"
 #include "cli/judge_commands.h"
 #include "cli/render_commands.h"
 #include "cli/report_commands.h"
@@ -20,16 +19,13 @@
 #include "core/error.h"
 #include "env/golden.h"
 #include "experiment/run.h"
+#include "jobs/train_job.h"
 
 namespace qpole {
 namespace {
 namespace fs = std::filesystem;
 
 constexpr int kUserError = 2;
-
-std::atomic<bool> interrupted{false};
-void OnSignal(int) { interrupted = true; }
-bool KeepGoing() { return !interrupted; }
 
 // Every --help ends with this pointer rather than all the keys.
 constexpr char kKeysPointer[] =
@@ -46,49 +42,28 @@ struct TrainArgs {
 };
 
 int Train(const TrainArgs& a) {
-  BoundRunConfig bound;
-  RunOptions opt;
-  if (!a.resume.empty()) {
-    if (!a.config.empty() || !a.out.empty()) {
-      throw Error("--resume takes the run directory's own config.toml; do not "
-                  "give CONFIG or --out with it (--set may change its budget and "
-                  "output keys, see 'qpole keys')");
-    }
-    std::vector<std::string> sets = a.sets;
-    if (a.seed >= 0) sets.push_back("run.seed=" + std::to_string(a.seed));
-    opt.out_dir = a.resume;
-    opt.resume = true;
-    LoadRunConfig(opt.out_dir, bound, sets);
-  } else {
-    if (a.config.empty()) throw Error("train needs a CONFIG file (or --resume RUN_DIR)");
-    std::vector<std::string> sets = a.sets;
-    if (a.seed >= 0) sets.push_back("run.seed=" + std::to_string(a.seed));
-    bound.Load(a.config, sets);
-    opt.out_dir = a.out.empty()
-        ? fs::path("runs") / (fs::path(a.config).stem().string() + "-seed" +
-                              std::to_string(bound.config().seed))
-        : fs::path(a.out);
-  }
-  opt.progress = !a.quiet;
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  opt.keep_going = KeepGoing;
-  RunResult r = TrainRun(bound, opt);
-  if (!r.finished) {
+  TrainRequest r;
+  r.config = a.config;
+  r.sets = a.sets;
+  if (a.seed >= 0) r.seed = a.seed;
+  r.out = a.out;
+  r.resume = a.resume;
+  r.progress = !a.quiet;
+  r.keep_going = StopOnSignal();
+  const TrainOutcome o = qpole::Train(r, FrontEnd::kCli);
+  if (!o.run.finished) {
     std::fprintf(stderr, "interrupted after %lld episodes; resume with: qpole train --resume %s\n",
-                 static_cast<long long>(r.episodes), r.dir.c_str());
+                 static_cast<long long>(o.run.episodes), o.run.dir.c_str());
     return 130;
   }
-  if (r.eval) {
+  if (o.run.eval) {
     std::printf("greedy evaluation (%s): mean %.2f  std %.2f over %lld episodes\n",
-                DescribePolicy(bound.config(), r.eval_network).c_str(), r.eval->mean, r.eval->std,
-                static_cast<long long>(r.eval->episodes));
+                o.policy.c_str(), o.run.eval->mean, o.run.eval->std,
+                static_cast<long long>(o.run.eval->episodes));
   }
-  std::printf("run directory: %s\n", r.dir.c_str());
-  std::printf("  summary:  %s\n", (r.dir / "summary.json").c_str());
-  if (bound.config().output.figures) {
-    std::printf("  figure:   %s\n", (r.dir / "learning_curve.png").c_str());
-  }
+  std::printf("run directory: %s\n", o.run.dir.c_str());
+  std::printf("  summary:  %s\n", (o.run.dir / "summary.json").c_str());
+  if (o.figures) std::printf("  figure:   %s\n", (o.run.dir / "learning_curve.png").c_str());
   return 0;
 }
 

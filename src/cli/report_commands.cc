@@ -1,25 +1,15 @@
 #include "cli/report_commands.h"
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
-#include "core/error.h"
+#include "cli/interrupt.h"
 #include "experiment/progress.h"
-#include "experiment/reproduce.h"
-#include "experiment/sweep.h"
-#include "report/decide.h"
-#include "report/study_report.h"
+#include "report/decide_plan.h"
 
 namespace qpole {
 namespace {
 namespace fs = std::filesystem;
-
-std::atomic<bool> reproduce_interrupted{false};
-void OnReproduceSignal(int) { reproduce_interrupted = true; }
-bool ReproduceKeepGoing() { return !reproduce_interrupted; }
-
 
 void PrintReport(const ReportResult& r) {
   size_t counts[5] = {0, 0, 0, 0, 0};
@@ -58,17 +48,17 @@ ReportCommands::ReportCommands(CLI::App& app) {
                          "seeds per configuration (default 10; with --quick each study's "
                          "quick_seeds)")
       ->check(CLI::PositiveNumber);
-  reproduce_->add_option("--jobs,-j", jobs_, "runs in parallel (default: all cores)")
+  reproduce_->add_option("--jobs,-j", reproduce_request_.jobs, "runs in parallel (default: all cores)")
       ->check(CLI::PositiveNumber);
-  reproduce_->add_flag("--quick", quick_,
+  reproduce_->add_flag("--quick", reproduce_request_.quick,
                        "each study's [quick] settings: few seeds, short budgets (smoke test)");
   reproduce_->add_option("--studies", studies_,
                          "directory of study files (default configs/studies)");
-  reproduce_->add_option("--only", only_, "run only these studies (by name)")->delimiter(',');
+  reproduce_->add_option("--only", reproduce_request_.only, "run only these studies (by name)")->delimiter(',');
   reproduce_->add_option("--claims", reproduce_claims_,
                          "the claims to judge (and with --decide, to decide; default "
                          "configs/claims.toml)");
-  reproduce_->add_flag("--decide", decide_,
+  reproduce_->add_flag("--decide", reproduce_request_.decide,
                        "choose the seeds by the data: run each study at --seeds (default 10), "
                        "then double them at planned looks while one of its claims is "
                        "undecided, up to --max-seeds (group-sequential error control)");
@@ -89,49 +79,38 @@ std::optional<int> ReportCommands::RunIfSelected(int argc, char** argv) {
 }
 
 int ReportCommands::Report() {
-  ReportOptions o = ProjectReportOptions(report_config_, claims_);
-  o.progress = true;
-  PrintReport(WriteReport(report_dir_, o));
+  report_request_.dir = report_dir_;
+  report_request_.report_config = report_config_;
+  report_request_.claims = claims_;
+  PrintReport(qpole::Report(report_request_));
   return 0;
 }
 
 int ReportCommands::Reproduce(int argc, char** argv) {
-  ReproduceOptions o = DefaultReproduceOptions(out_, studies_, quick_, seeds_);
-  o.jobs = jobs_;
-  o.only = only_;
-  o.progress = !quiet_;
-  o.command = "qpole";
-  for (int i = 1; i < argc; ++i) o.command += " " + ShellQuote(argv[i]);
-  // Resolve the report's configs before hours of runs, so a missing file
-  // fails now.
-  ReportOptions ro = ProjectReportOptions("", reproduce_claims_);
-  if (max_seeds_ > 0 && !decide_) throw Error("--max-seeds is given without --decide");
-  SetClaimsCheck(o, ro.claims);
-  if (decide_) SetDecideLooks(o, seeds_, max_seeds_, ro.claims);
-  std::signal(SIGINT, OnReproduceSignal);
-  std::signal(SIGTERM, OnReproduceSignal);
-  o.keep_going = ReproduceKeepGoing;
-  ReproduceResult r = RunReproduction(o);
-  if (r.stopped) {
+  ReproduceRequest& r = reproduce_request_;
+  r.out = out_;
+  r.studies = studies_;
+  r.seeds = seeds_ > 0 ? static_cast<size_t>(seeds_) : 0;
+  r.max_seeds = static_cast<size_t>(max_seeds_);
+  r.claims = reproduce_claims_;
+  r.progress = !quiet_;
+  r.command = "qpole";
+  for (int i = 1; i < argc; ++i) r.command += " " + ShellQuote(argv[i]);
+  r.keep_going = StopOnSignal();
+  const ReproduceOutcome o = qpole::Reproduce(r, FrontEnd::kCli);
+  if (o.run.stopped) {
     std::fprintf(stderr, "interrupted: rerun the same command to continue\n");
     return 130;
   }
   size_t trained = 0, skipped = 0;
-  for (const StudyOutcome& s : r.studies) {
+  for (const StudyOutcome& s : o.run.studies) {
     trained += s.sweep.trained;
     skipped += s.sweep.skipped;
   }
   std::printf("reproduction: %zu studies, %zu run(s) trained, %zu already finished (%s)\n",
-              r.studies.size(), trained, skipped, FormatDuration(r.wall_seconds).c_str());
-  ro.progress = !quiet_;
-  PrintReport(WriteReport(o.out_dir, ro));
-  if (!r.failed.empty()) {
-    std::string list;
-    for (const std::string& f : r.failed) list += "\n  " + f;
-    throw NumericalError(std::to_string(r.failed.size()) +
-                         " run(s) stopped on a numerical fault (their directories are left "
-                         "unfinished; the report covers the others):" + list);
-  }
+              o.run.studies.size(), trained, skipped, FormatDuration(o.run.wall_seconds).c_str());
+  PrintReport(*o.report);
+  ThrowIfRunsFailed(o.run.failed, /*report_written=*/true);
   return 0;
 }
 

@@ -1,5 +1,6 @@
-// The `qpole report` and `qpole reproduce` subcommands
-// (report/study_report.h, experiment/reproduce.h).
+// The `qpole report` and `qpole reproduce` subcommands: their arguments
+// parsed into a ReportRequest or ReproduceRequest (jobs/report_job.h,
+// jobs/reproduce_job.h) and the outcome printed.
 //
 //   qpole report DIR [--report-config FILE] [--claims FILE]
 //   qpole reproduce [--out DIR] [--seeds N] [--jobs N] [--quick]
@@ -8,7 +9,7 @@
 //
 // configs/report.toml, configs/claims.toml and configs/studies/ are looked
 // up in the current directory first, then in the source tree qpole was built
-// from (experiment/reproduce.h ResolveProjectPath).
+// from (experiment/project_paths.h ResolveProjectPath).
 #ifndef QPOLE_CLI_REPORT_COMMANDS_H_
 #define QPOLE_CLI_REPORT_COMMANDS_H_
 
@@ -18,6 +19,9 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+
+#include "jobs/report_job.h"
+#include "jobs/reproduce_job.h"
 
 namespace qpole {
 
@@ -39,19 +43,11 @@ class ReportCommands {
 
   CLI::App* report_;
   CLI::App* reproduce_;
-  // report
-  std::string report_dir_;
-  std::string report_config_;
-  std::string claims_;
-  // reproduce
-  std::string out_;
+  ReportRequest report_request_;
+  std::string report_dir_, report_config_, claims_;
+  ReproduceRequest reproduce_request_;
+  std::string out_, studies_, reproduce_claims_;
   int64_t seeds_ = -1;
-  int jobs_ = 0;
-  bool quick_ = false;
-  std::string studies_;
-  std::vector<std::string> only_;
-  std::string reproduce_claims_;
-  bool decide_ = false;
   int64_t max_seeds_ = 0;
   bool quiet_ = false;
 };

@@ -1,27 +1,15 @@
 #include "cli/sweep_commands.h"
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
-#include "core/error.h"
+#include "cli/interrupt.h"
 #include "experiment/aggregate.h"
 #include "experiment/progress.h"
-#include "experiment/study.h"
-#include "experiment/sweep.h"
-#include "report/decide.h"
-#include "report/study_report.h"
+#include "report/decide_plan.h"
 
 namespace qpole {
-namespace {
 namespace fs = std::filesystem;
-
-std::atomic<bool> sweep_interrupted{false};
-void OnSweepSignal(int) { sweep_interrupted = true; }
-bool SweepKeepGoing() { return !sweep_interrupted; }
-
-}  // namespace
 
 SweepCommands::SweepCommands(CLI::App& app) : app_(&app) {
   sweep_ = app.add_subcommand(
@@ -29,17 +17,17 @@ SweepCommands::SweepCommands(CLI::App& app) : app_(&app) {
   sweep_->add_option("study", study_, "study file (TOML), e.g. configs/studies/tabular_alpha.toml")
       ->required();
   sweep_->add_option("--out", out_, "study directory (default runs/<study name>[-quick])");
-  sweep_->add_option("--jobs,-j", jobs_, "runs in parallel (default: all cores)")
+  sweep_->add_option("--jobs,-j", request_.jobs, "runs in parallel (default: all cores)")
       ->check(CLI::PositiveNumber);
   sweep_->add_option("--seeds", seeds_, "seeds per point instead of the study's")
       ->check(CLI::PositiveNumber);
-  sweep_->add_flag("--quick", quick_, "apply the study's [quick] overrides and quick_seeds");
-  sweep_->add_flag("--list", list_,
+  sweep_->add_flag("--quick", request_.quick, "apply the study's [quick] overrides and quick_seeds");
+  sweep_->add_flag("--list", request_.list,
                    "print one JSON line per run (id, point, seed, the command that runs "
                    "only it) and run nothing");
   sweep_->add_option("--index", index_, "run only run I (see --list); no aggregate")
       ->check(CLI::NonNegativeNumber);
-  sweep_->add_flag("--decide", decide_,
+  sweep_->add_flag("--decide", request_.decide,
                    "choose the seeds by the data: run --seeds (default 10) per point, then "
                    "double them at planned looks while a claim about the study is undecided, "
                    "up to --max-seeds; then judge the claims (report.html in the study "
@@ -69,91 +57,53 @@ std::optional<int> SweepCommands::RunIfSelected() {
 }
 
 int SweepCommands::Sweep() {
-  if (list_ && index_ >= 0) throw Error("give --list or --index, not both");
-  StudyOptions so;
-  so.quick = quick_;
-  so.seeds = seeds_;
-  Study study = Study::Load(study_, so);
-  const fs::path out = out_.empty() ? DefaultStudyDir(study) : fs::path(out_);
-  if (list_) {
-    for (const std::string& line : ListRuns(study, out, app_->get_name())) {
-      std::printf("%s\n", line.c_str());
-    }
+  SweepRequest& r = request_;
+  r.study = study_;
+  r.out = out_;
+  r.seeds = static_cast<size_t>(seeds_);
+  if (index_ >= 0) r.index = static_cast<size_t>(index_);
+  r.max_seeds = static_cast<size_t>(max_seeds_);
+  r.claims = claims_;
+  r.program = app_->get_name();
+  r.progress = !quiet_;
+  r.keep_going = StopOnSignal();
+  const SweepOutcome o = qpole::Sweep(r, FrontEnd::kCli);
+  if (r.list) {
+    for (const std::string& line : o.listed) std::printf("%s\n", line.c_str());
     return 0;
   }
-  SweepOptions opt;
-  opt.out_dir = out;
-  opt.jobs = jobs_;
-  if (index_ >= 0) opt.index = static_cast<size_t>(index_);
-  opt.progress = !quiet_;
-  std::signal(SIGINT, OnSweepSignal);
-  std::signal(SIGTERM, OnSweepSignal);
-  opt.keep_going = SweepKeepGoing;
-  if (!decide_ && (max_seeds_ > 0 || !claims_.empty())) {
-    throw Error(std::string(max_seeds_ > 0 ? "--max-seeds" : "--claims") +
-                " is given without --decide");
-  }
-  if (decide_ && (list_ || index_ >= 0)) {
-    throw Error("--decide chooses its runs look by look; it cannot be combined with --list or "
-                "--index (run a fixed number of seeds with --seeds for those)");
-  }
-  if (decide_) return Decide(study, opt);
-  SweepResult r = RunSweep(study, opt);
-  if (r.stopped) {
-    std::fprintf(stderr,
-                 "interrupted: %zu runs finished; rerun the same command to continue\n",
-                 r.skipped + r.trained);
+  if (o.sweep.stopped) {
+    if (r.decide) {
+      std::fprintf(stderr, "interrupted at look %zu (%zu seeds per point); rerun the same "
+                   "command to continue\n", o.looks_run, o.seeds);
+    } else {
+      std::fprintf(stderr, "interrupted: %zu runs finished; rerun the same command to "
+                   "continue\n", o.sweep.skipped + o.sweep.trained);
+    }
     return 130;
   }
-  std::printf("study %s: %zu point(s) x %zu seed(s); %zu run(s) trained, %zu already "
-              "finished (%s)\n",
-              study.name().c_str(), study.points().size(), study.seeds(), r.trained,
-              r.skipped, FormatDuration(r.wall_seconds).c_str());
-  std::printf("  study directory: %s\n", out.c_str());
-  if (r.aggregated) {
-    std::printf("  summary:         %s\n", (out / "summary.csv").c_str());
+  if (r.decide) {
+    std::printf("study %s: %zu point(s); %zu look(s), %zu seed(s) per point; %zu run(s) "
+                "trained, %zu already finished (%s)\n",
+                o.name.c_str(), o.points, o.looks_run, o.seeds, o.sweep.trained,
+                o.sweep.skipped, FormatDuration(o.sweep.wall_seconds).c_str());
+    for (const auto& v : o.report->verdicts) {
+      std::printf("  %-24s %4zu seeds  %s: %s\n", VerdictName(v.verdict).c_str(), v.seeds,
+                  v.claim_id.c_str(), v.text.c_str());
+    }
+    std::printf("  report:   %s\n  findings: %s\n", o.report->html.c_str(),
+                o.report->findings.c_str());
+  } else {
+    std::printf("study %s: %zu point(s) x %zu seed(s); %zu run(s) trained, %zu already "
+                "finished (%s)\n",
+                o.name.c_str(), o.points, o.seeds, o.sweep.trained, o.sweep.skipped,
+                FormatDuration(o.sweep.wall_seconds).c_str());
+    std::printf("  study directory: %s\n", o.dir.c_str());
+    if (o.sweep.aggregated) {
+      std::printf("  summary:         %s\n", (o.dir / "summary.csv").c_str());
+    }
   }
-  if (!r.failed.empty()) {
-    std::string list;
-    for (const std::string& f : r.failed) list += "\n  " + f;
-    throw NumericalError(std::to_string(r.failed.size()) +
-                         " run(s) stopped on a numerical fault (their directories are left "
-                         "unfinished):" + list);
-  }
-  return 0;
-}
-
-int SweepCommands::Decide(const Study& study, const SweepOptions& opt) {
-  ReportOptions ro = ProjectReportOptions("", claims_);
-  StudyOptions so;
-  so.quick = quick_;
-  const LooksResult r = DecideSweep(study, so, opt, seeds_ > 0 ? static_cast<size_t>(seeds_) : 10,
-                                    max_seeds_ > 0 ? static_cast<size_t>(max_seeds_) : kDefaultMaxSeeds,
-                                    ro.claims);
-  if (r.sweep.stopped) {
-    std::fprintf(stderr, "interrupted at look %zu (%zu seeds per point); rerun the same command "
-                 "to continue\n", r.looks_run, r.seeds);
-    return 130;
-  }
-  std::printf("study %s: %zu point(s); %zu look(s), %zu seed(s) per point; %zu run(s) trained, "
-              "%zu already finished (%s)\n",
-              study.name().c_str(), study.points().size(), r.looks_run, r.seeds, r.sweep.trained,
-              r.sweep.skipped, FormatDuration(r.sweep.wall_seconds).c_str());
-  ro.progress = !quiet_;
-  const ReportResult report = WriteReport(opt.out_dir, ro);
-  for (const auto& v : report.verdicts) {
-    std::printf("  %-24s %4zu seeds  %s: %s\n", VerdictName(v.verdict).c_str(), v.seeds,
-                v.claim_id.c_str(), v.text.c_str());
-  }
-  std::printf("  report:   %s\n  findings: %s\n", report.html.c_str(),
-              report.findings.c_str());
-  if (!r.sweep.failed.empty()) {
-    std::string list;
-    for (const std::string& f : r.sweep.failed) list += "\n  " + f;
-    throw NumericalError(std::to_string(r.sweep.failed.size()) +
-                         " run(s) stopped on a numerical fault (their directories are left "
-                         "unfinished):" + list);
-  }
+  ThrowIfRunsFailed(o.sweep.failed);
   return 0;
 }
 

@@ -1,5 +1,5 @@
-// The `qpole sweep` and `qpole aggregate` subcommands (experiment/sweep.h,
-// experiment/aggregate.h).
+// The `qpole sweep` and `qpole aggregate` subcommands: their arguments parsed
+// into a SweepRequest (jobs/sweep_job.h) and its outcome printed.
 //
 //   qpole sweep STUDY [--out DIR] [--jobs N] [--seeds N] [--quick]
 //                     [--list | --index I] [--decide [--max-seeds N] [--claims FILE]] [-q]
@@ -13,8 +13,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "experiment/study.h"
-#include "experiment/sweep.h"
+#include "jobs/sweep_job.h"
 
 namespace qpole {
 
@@ -32,23 +31,16 @@ class SweepCommands {
 
  private:
   int Sweep();
-  // --decide: the study look by look, then its report.
-  int Decide(const Study& study, const SweepOptions& options);
   int Aggregate();
 
   CLI::App* app_;
   CLI::App* sweep_;
   CLI::App* aggregate_;
-  std::string study_;
-  std::string out_;
-  int jobs_ = 0;
+  SweepRequest request_;
+  std::string study_, out_, claims_;
   int64_t seeds_ = 0;
-  bool quick_ = false;
-  bool list_ = false;
   int64_t index_ = -1;
-  bool decide_ = false;
   int64_t max_seeds_ = 0;
-  std::string claims_;
   bool quiet_ = false;
   std::string aggregate_dir_;
 };

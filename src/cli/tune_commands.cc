@@ -1,21 +1,14 @@
 #include "cli/tune_commands.h"
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 
-#include "core/error.h"
+#include "cli/interrupt.h"
 #include "experiment/progress.h"
-#include "experiment/tune.h"
 
 namespace qpole {
 namespace {
 namespace fs = std::filesystem;
-
-std::atomic<bool> tune_interrupted{false};
-void OnTuneSignal(int) { tune_interrupted = true; }
-bool TuneKeepGoing() { return !tune_interrupted; }
 
 std::string Interval(const HeldoutResult& h) {
   char buf[160];
@@ -31,13 +24,13 @@ TuneCommands::TuneCommands(CLI::App& app) {
       "tune", "tune a config: random search with successive halving, then a held-out check");
   tune_->add_option("space", space_, "space file (TOML), e.g. configs/tune/dqn.toml")->required();
   tune_->add_option("--out", out_, "tuning directory")->required();
-  tune_->add_option("--jobs,-j", jobs_, "runs in parallel (default: all cores)")
+  tune_->add_option("--jobs,-j", request_.jobs, "runs in parallel (default: all cores)")
       ->check(CLI::PositiveNumber);
-  tune_->add_option("--trials", trials_,
+  tune_->add_option("--trials", request_.trials,
                     "configs to draw instead of the space's tune.trials; on an existing "
                     "tuning, more than it has adds trials to it")
       ->check(CLI::PositiveNumber);
-  tune_->add_flag("--list", list_,
+  tune_->add_flag("--list", request_.list,
                   "train nothing: print one JSON line per run of the next study with "
                   "unfinished runs (as sweep --list), each with the command that runs it");
   tune_->add_flag("--quiet,-q", quiet_, "no progress display");
@@ -56,23 +49,19 @@ std::optional<int> TuneCommands::RunIfSelected() {
 }
 
 int TuneCommands::Tune() {
-  const TuneSpace space =
-      TuneSpace::Load(space_, {}, trials_ > 0 ? std::optional<size_t>(trials_) : std::nullopt);
-  TuneOptions opt;
-  opt.out_dir = out_;
-  opt.jobs = jobs_;
-  opt.progress = !quiet_;
-  std::signal(SIGINT, OnTuneSignal);
-  std::signal(SIGTERM, OnTuneSignal);
-  opt.keep_going = TuneKeepGoing;
-  opt.list = list_;
-  opt.program = tune_->get_parent()->get_name();
-  const TuneResult r = RunTune(space, opt);
-  if (list_ && r.stopped && !r.listed.empty()) {
+  request_.space = space_;
+  request_.out = out_;
+  request_.progress = !quiet_;
+  request_.keep_going = StopOnSignal();
+  request_.program = tune_->get_parent()->get_name();
+  const TuneOutcome o = qpole::Tune(request_, FrontEnd::kCli);
+  const TuneSpace& space = o.space;
+  const TuneResult& r = o.result;
+  if (request_.list && r.stopped && !r.listed.empty()) {
     for (const std::string& line : r.listed) std::printf("%s\n", line.c_str());
     return 0;
   }
-  if (list_ && !r.stopped) {
+  if (request_.list && !r.stopped) {
     std::fprintf(stderr, "every run has finished; %s written\n",
                  (fs::path(out_) / "best.toml").c_str());
     return 0;

@@ -1,4 +1,5 @@
-// The `qpole tune` subcommand (experiment/tune.h).
+// The `qpole tune` subcommand: its arguments parsed into a TuneRequest
+// (jobs/tune_job.h) and its outcome printed.
 //
 //   qpole tune SPACE.toml --out DIR [--jobs N] [--list] [--quiet]
 #ifndef QPOLE_CLI_TUNE_COMMANDS_H_
@@ -8,6 +9,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+
+#include "jobs/tune_job.h"
 
 namespace qpole {
 
@@ -25,11 +28,8 @@ class TuneCommands {
   int Tune();
 
   CLI::App* tune_;
-  std::string space_;
-  std::string out_;
-  int jobs_ = 0;
-  size_t trials_ = 0;  // 0: the space file's tune.trials
-  bool list_ = false;
+  TuneRequest request_;
+  std::string space_, out_;
   bool quiet_ = false;
 };
 

@@ -10,25 +10,20 @@ target_link_libraries(qpole_run PUBLIC qpole_tabular qpole_agents qpole_trainer 
 target_link_libraries(qpole_all INTERFACE qpole_run)
 
 # Studies: grid expansion, sweeps (parallel, resumable) and their summaries.
-add_library(qpole_sweep study.cc sweep.cc aggregate.cc)
+add_library(qpole_sweep study.cc sweep.cc aggregate.cc project_paths.cc)
 target_link_libraries(qpole_sweep PUBLIC qpole_run qpole_stats qpole_config qpole_core
-                      PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+                      PkgConfig::TOMLPP nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
+# project_paths.cc falls back to the source tree qpole was built from.
+set_source_files_properties(project_paths.cc PROPERTIES COMPILE_DEFINITIONS
+  "QPOLE_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 target_link_libraries(qpole_all INTERFACE qpole_sweep)
 qpole_test(sweep_test SOURCES study_test.cc sweep_test.cc aggregate_test.cc LIBS qpole_sweep)
 qpole_test(presets_test SOURCES presets_test.cc LIBS qpole_run)
 qpole_test(run_test SOURCES run_test.cc run_config_test.cc LIBS qpole_run)
 
-# Reproducing the seed report: every study of configs/studies/ into one directory.
-add_library(qpole_reproduce reproduce.cc)
-target_link_libraries(qpole_reproduce PUBLIC qpole_sweep qpole_tune qpole_core nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
-target_compile_definitions(qpole_reproduce PRIVATE QPOLE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(qpole_all INTERFACE qpole_reproduce)
-qpole_test(reproduce_test SOURCES reproduce_test.cc LIBS qpole_reproduce)
-
 # Tuning: random search with successive halving over sweeps (tune.h).
-add_library(qpole_tune tune.cc tune_space.cc tune_study.cc)
+add_library(qpole_tune tune.cc tune_space.cc)
 target_link_libraries(qpole_tune PUBLIC qpole_sweep qpole_figure qpole_config qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 target_link_libraries(qpole_all INTERFACE qpole_tune)
 qpole_test(tune_test SOURCES tune_test.cc LIBS qpole_tune)
-qpole_test(tune_study_test SOURCES tune_study_test.cc LIBS qpole_tune qpole_reproduce)

@@ -17,7 +17,7 @@
 //                                     # (fixed seeds; default true), for studies
 //                                     # whose runs cost too much for more looks
 //   tune = "../tune/ablation.toml"    # tune every point first, on this space file
-//                                     # (experiment/tune_study.h); its runs then
+//                                     # (jobs/tune_study.h); its runs then
 //                                     # use their point's best values
 //   on_request = true                 # reproduce runs it only when --only names it
 //                                     # (default false)

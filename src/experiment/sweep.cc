@@ -212,7 +212,7 @@ std::string StudyJson(const Study& s) {
 namespace {
 
 // A tuned study (study.tune) cannot be swept, listed or aggregated before
-// its points have their tuned values (experiment/tune_study.h).
+// its points have their tuned values (jobs/tune_study.h).
 void RequireTuned(const Study& study) {
   if (!study.tuned()) {
     throw Error("study '" + study.name() + "' (" + study.file().string() +

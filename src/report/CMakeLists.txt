@@ -1,7 +1,7 @@
 # The study report: figures per study, the seed report's findings, report.html.
-add_library(qpole_study_report study_data.cc findings.cc verdict_tests.cc claims.cc sequential.cc decide.cc verdict_simulation.cc study_figures.cc study_report.cc animation.cc
+add_library(qpole_study_report study_data.cc findings.cc verdict_tests.cc claims.cc sequential.cc decide_plan.cc verdict_simulation.cc study_figures.cc study_report.cc animation.cc html.cc
             judge_values.cc)
-target_link_libraries(qpole_study_report PUBLIC qpole_reproduce qpole_sweep qpole_render qpole_stats qpole_figure qpole_core
+target_link_libraries(qpole_study_report PUBLIC qpole_sweep qpole_render qpole_stats qpole_figure qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 # The version shown in reports: the git commit at configure time.
 execute_process(COMMAND git rev-parse --short HEAD

@@ -10,6 +10,7 @@
 #include "experiment/run.h"
 #include "render/animation.h"
 #include "render/recording.h"
+#include "report/html.h"
 
 namespace qpole {
 namespace fs = std::filesystem;
@@ -28,16 +29,7 @@ double Score(const nlohmann::ordered_json& summary, bool* ok) {
   return 0;
 }
 
-std::string Esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else o += c;
-  }
-  return o;
-}
+std::string Esc(const std::string& s) { return HtmlEscape(s); }
 
 }  // namespace
 

@@ -15,7 +15,7 @@
 #include "experiment/aggregate.h"
 #include "experiment/stats.h"
 #include "experiment/study.h"
-#include "report/decide.h"
+#include "report/decide_plan.h"
 #include "report/study_report.h"
 
 namespace qpole {
@@ -24,7 +24,6 @@ using Json = nlohmann::ordered_json;
 
 namespace {
 
-constexpr size_t kDefaultFirstSeeds = 10;  // as `qpole sweep --decide`
 
 std::string JoinQuoted(const std::vector<std::string>& names) {
   std::string s;

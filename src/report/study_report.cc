@@ -15,11 +15,11 @@
 #include "core/io.h"
 #include "experiment/aggregate.h"
 #include "experiment/progress.h"
-#include "experiment/reproduce.h"
+#include "experiment/project_paths.h"
 #include "experiment/sweep.h"
 #include "report/study_data.h"
 #include "report/animation.h"
-#include "report/decide.h"
+#include "report/decide_plan.h"
 #include "report/study_figures.h"
 
 #ifndef QPOLE_GIT_COMMIT
@@ -472,22 +472,6 @@ std::string Base64(std::string_view data) {
   return out;
 }
 
-std::string HtmlEscape(std::string_view text) {
-  std::string out;
-  out.reserve(text.size());
-  for (char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
 std::vector<fs::path> FindStudyDirectories(const fs::path& dir,
                                            const std::vector<std::string>& order) {
   std::error_code ec;
@@ -520,12 +504,6 @@ ReportOptions ProjectReportOptions(const std::string& report_config, const std::
                                           : fs::path(report_config);
   o.claims = claims.empty() ? ResolveProjectPath("configs/claims.toml") : fs::path(claims);
   return o;
-}
-
-void SetClaimsCheck(ReproduceOptions& options, const fs::path& claims_file) {
-  options.check_studies = [claims = LoadClaims(claims_file)](const std::vector<Study>& studies) {
-    for (const Study& s : studies) CheckClaimsFitStudy(claims, PlannedStudyData(s));
-  };
 }
 
 ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {

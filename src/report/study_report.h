@@ -1,5 +1,5 @@
 // The report of a study directory or of a reproduction directory
-// (experiment/reproduce.h): one self-contained HTML file.
+// (jobs/reproduce.h): one self-contained HTML file.
 //
 // `dir` is either a study directory (holds study.json) or a directory whose
 // immediate subdirectories are study directories. For each study the report
@@ -36,9 +36,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "experiment/reproduce.h"
 #include "plot/figure.h"
 #include "report/findings.h"
+#include "report/html.h"
 
 namespace qpole {
 
@@ -51,7 +51,7 @@ struct ReportOptions {
 
 // ReportOptions for the project's own report: `report_config` and `claims`
 // as given, or, when empty, configs/report.toml and configs/claims.toml
-// resolved by ResolveProjectPath (experiment/reproduce.h). Throws Error when
+// resolved by ResolveProjectPath (experiment/project_paths.h). Throws Error when
 // a default file is found in neither place. Used by `qpole report`,
 // `qpole reproduce` and Python's qpole.reproduce().
 ReportOptions ProjectReportOptions(const std::string& report_config, const std::string& claims);
@@ -83,23 +83,12 @@ std::vector<std::filesystem::path> FindStudyDirectories(
 // gnuplot failure, or a write error.
 ReportResult WriteReport(const std::filesystem::path& dir, const ReportOptions& options);
 
-// Makes the reproduction `options` refuse, once its studies are loaded and
-// before anything runs or is written, a claim of `claims_file` that does not
-// fit the study it names (CheckClaimsFitStudy on each study's
-// PlannedStudyData), so that a typo in a claim fails before hours of runs,
-// not as "not measured" after them. Throws Error now as LoadClaims does.
-// `qpole reproduce` and Python's qpole.reproduce() call it.
-void SetClaimsCheck(ReproduceOptions& options, const std::filesystem::path& claims_file);
-
 // The qpole version shown in reports: "0.1.0 (git abc1234)", the commit
 // taken at configure time ("unknown" outside a git checkout).
 std::string QpoleVersion();
 
 // Standard base64 (RFC 4648, with padding).
 std::string Base64(std::string_view data);
-
-// `text` with &, <, >, " and ' replaced by entities.
-std::string HtmlEscape(std::string_view text);
 
 // The pieces of report.html that other pages reuse (`qpole judge`,
 // report/judge_values.h), so that a verdict reads the same everywhere:

@@ -17,8 +17,8 @@
 // own heldout_seeds are usually []). The tunings are ordinary tuning
 // directories, TUNE_DIR/<point>/ (the variant's name, or the point id), so a
 // killed tuned study resumes where it stopped and gives the same bytes.
-#ifndef QPOLE_EXPERIMENT_TUNE_STUDY_H_
-#define QPOLE_EXPERIMENT_TUNE_STUDY_H_
+#ifndef QPOLE_JOBS_TUNE_STUDY_H_
+#define QPOLE_JOBS_TUNE_STUDY_H_
 
 #include <filesystem>
 #include <string>
@@ -58,4 +58,4 @@ TunedStudyResult TuneStudyPoints(Study& study, const std::filesystem::path& tune
 
 }  // namespace qpole
 
-#endif  // QPOLE_EXPERIMENT_TUNE_STUDY_H_
+#endif  // QPOLE_JOBS_TUNE_STUDY_H_

@@ -14,8 +14,8 @@
 //
 // Rerunning the same reproduction skips every finished run (RunSweep is
 // resumable), so an interrupted reproduction continues where it stopped.
-#ifndef QPOLE_EXPERIMENT_REPRODUCE_H_
-#define QPOLE_EXPERIMENT_REPRODUCE_H_
+#ifndef QPOLE_JOBS_REPRODUCE_H_
+#define QPOLE_JOBS_REPRODUCE_H_
 
 #include <cstdint>
 #include <filesystem>
@@ -27,21 +27,6 @@
 #include "experiment/sweep.h"
 
 namespace qpole {
-
-// The source tree qpole was built from (QPOLE_SOURCE_DIR at compile time).
-std::filesystem::path SourceDirectory();
-
-// The directories of the files that hold the running qpole code: the shared
-// object this function is linked into (the Python module's _qpole) and the
-// executable. An installed qpole (`pip install .`) keeps configs/ there, as
-// it has no source tree to fall back on. Empty entries are left out.
-std::vector<std::filesystem::path> CodeDirectories();
-
-// `relative` (e.g. "configs/studies") under the current directory when it
-// exists there, else under one of CodeDirectories(), else under
-// SourceDirectory(). Returns the first candidate that exists; throws Error
-// naming every place looked in when none does.
-std::filesystem::path ResolveProjectPath(const std::filesystem::path& relative);
 
 // The study files (*.toml) directly in `dir`, sorted by file name. Throws
 // Error when `dir` is not a directory or holds no study file.
@@ -113,6 +98,14 @@ struct ReproduceResult {
 // faults do not stop the reproduction: they are listed in `failed`.
 ReproduceResult RunReproduction(const ReproduceOptions& options);
 
+// Makes the reproduction `options` refuse, once its studies are loaded and
+// before anything runs or is written, a claim of `claims_file` that does not
+// fit the study it names (CheckClaimsFitStudy on each study's
+// PlannedStudyData), so that a typo in a claim fails before hours of runs,
+// not as "not measured" after them. Throws Error now as LoadClaims does.
+// `qpole reproduce` and Python's qpole.reproduce() call it.
+void SetClaimsCheck(ReproduceOptions& options, const std::filesystem::path& claims_file);
+
 }  // namespace qpole
 
-#endif  // QPOLE_EXPERIMENT_REPRODUCE_H_
+#endif  // QPOLE_JOBS_REPRODUCE_H_

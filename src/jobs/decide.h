@@ -1,51 +1,24 @@
 // Seeds chosen by the data: `qpole sweep --decide` and `qpole reproduce
 // --decide` run a study look by look (experiment/sweep.h RunSweepLooks) and
 // add seeds only while one of its claims is undecided, judged by the
-// group-sequential rule of report/findings.h (LookPlan).
-//
-// A study directory run this way holds decide.json: the plan (first look,
-// cap, alpha and the seeds of every look), written before each look is
-// judged and the same bytes however often the run was interrupted. `qpole
-// report` reads it to judge the study's claims look by look; a directory
-// without it was run at fixed seeds.
-#ifndef QPOLE_REPORT_DECIDE_H_
-#define QPOLE_REPORT_DECIDE_H_
+// group-sequential rule of report/findings.h (LookPlan) under the plan of
+// report/decide_plan.h, which each study directory keeps in decide.json.
+#ifndef QPOLE_JOBS_DECIDE_H_
+#define QPOLE_JOBS_DECIDE_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
-#include <optional>
 #include <vector>
 
-#include "experiment/reproduce.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
+#include "jobs/reproduce.h"
+#include "report/decide_plan.h"
 #include "report/findings.h"
 
 namespace qpole {
-
-// The default cap on seeds per point of --decide, and the largest allowed
-// (run ids keep three digits of seed index below it: experiment/study.h).
-inline constexpr size_t kDefaultMaxSeeds = 320;
-inline constexpr size_t kMaxDecideSeeds = 1000;
-
-// The plan of --decide with `first` seeds at the first look and `max_seeds`
-// as the cap (DoublingLookPlan). Throws Error naming the option when first is
-// 0, max_seeds < first or > kMaxDecideSeeds, or first < kMinRunsForVerdict
-// (no look could decide).
-LookPlan DecidePlan(size_t first, size_t max_seeds);
-
-// decide.json of a study directory: nullopt when there is none (fixed
-// seeds). Throws Error naming the file when it is malformed.
-std::optional<LookPlan> ReadDecidePlan(const std::filesystem::path& study_dir);
-void WriteDecidePlan(const std::filesystem::path& study_dir, const LookPlan& plan);
-
-// The plan is set before the data: throws Error naming both plans (and the
-// options that give the recorded one) when `study_dir` holds a decide.json
-// whose looks or alpha differ from `plan`'s. Judging the same runs again at
-// another cap would re-spend alpha at new levels and void the error rates.
-// DecideSweep and SetDecideLooks call it before anything runs.
-void CheckDecidePlan(const std::filesystem::path& study_dir, const LookPlan& plan);
 
 // The check RunSweepLooks calls after each look of a study: writes the plan
 // to the study directory's decide.json, loads the directory and returns true
@@ -79,4 +52,4 @@ void SetDecideLooks(ReproduceOptions& options, int64_t seeds, int64_t max_seeds,
 
 }  // namespace qpole
 
-#endif  // QPOLE_REPORT_DECIDE_H_
+#endif  // QPOLE_JOBS_DECIDE_H_

@@ -1,6 +1,6 @@
 // Running a directory of studies: each into its own study directory,
 // resumable (a second run trains nothing), checked before anything runs.
-#include "experiment/reproduce.h"
+#include "jobs/reproduce.h"
 
 #include <gtest/gtest.h>
 
@@ -11,6 +11,7 @@
 #include "core/error.h"
 #include "core/error_testing.h"
 #include "core/io.h"
+#include "experiment/project_paths.h"
 
 namespace qpole {
 namespace {

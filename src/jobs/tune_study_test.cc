@@ -1,4 +1,4 @@
-#include "experiment/tune_study.h"
+#include "jobs/tune_study.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,7 +10,7 @@
 #include "core/error.h"
 #include "core/error_testing.h"
 #include "core/io.h"
-#include "experiment/reproduce.h"
+#include "jobs/reproduce.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
 

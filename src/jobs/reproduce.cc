@@ -1,6 +1,4 @@
-#include "experiment/reproduce.h"
-
-#include <dlfcn.h>
+#include "jobs/reproduce.h"
 
 #include <algorithm>
 #include <chrono>
@@ -12,11 +10,10 @@
 #include "core/io.h"
 #include "experiment/progress.h"
 #include "experiment/study.h"
-#include "experiment/tune_study.h"
-
-#ifndef QPOLE_SOURCE_DIR
-#define QPOLE_SOURCE_DIR ""
-#endif
+#include "experiment/project_paths.h"
+#include "jobs/tune_study.h"
+#include "report/findings.h"
+#include "report/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;
@@ -58,42 +55,6 @@ void CheckOutDirectory(const fs::path& dir) {
 }
 
 }  // namespace
-
-fs::path SourceDirectory() { return fs::path(QPOLE_SOURCE_DIR); }
-
-std::vector<fs::path> CodeDirectories() {
-  std::vector<fs::path> dirs;
-  std::error_code ec;
-  auto add = [&](const fs::path& file) {
-    if (file.empty() || !file.has_parent_path()) return;
-    const fs::path dir = fs::weakly_canonical(fs::absolute(file, ec), ec).parent_path();
-    if (ec || dir.empty()) return;
-    if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) dirs.push_back(dir);
-  };
-  Dl_info info;
-  if (dladdr(reinterpret_cast<const void*>(&CodeDirectories), &info) != 0 &&
-      info.dli_fname != nullptr) {
-    add(fs::path(info.dli_fname));  // the shared object (or, for an executable, argv[0])
-  }
-  add(fs::read_symlink("/proc/self/exe", ec));
-  return dirs;
-}
-
-fs::path ResolveProjectPath(const fs::path& relative) {
-  std::error_code ec;
-  const fs::path here = fs::current_path(ec) / relative;
-  if (!ec && fs::exists(here, ec)) return relative;
-  std::string looked = "the current directory";
-  for (const fs::path& dir : CodeDirectories()) {
-    if (fs::exists(dir / relative, ec)) return dir / relative;
-    looked += ", '" + dir.string() + "'";
-  }
-  const fs::path source = SourceDirectory();
-  if (!source.empty() && fs::exists(source / relative, ec)) return source / relative;
-  throw Error("cannot find '" + relative.string() + "' in " + looked + " (beside the qpole code) or " +
-              (source.empty() ? std::string("in the source tree (unknown)")
-                              : "in the source tree '" + source.string() + "'"));
-}
 
 std::vector<fs::path> ListStudyFiles(const fs::path& dir) {
   std::error_code ec;
@@ -186,7 +147,7 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
   WriteFileAtomic(options.out_dir / kReproduceJson, record.dump(2) + "\n");
 
   ReproduceResult result;
-  // Tuned studies (study.tune, experiment/tune_study.h): every point is
+  // Tuned studies (study.tune, jobs/tune_study.h): every point is
   // tuned first, into OUT/tune/<study>/<point>/.
   for (Study& s : studies) {
     if (s.tune_space().empty()) continue;
@@ -258,6 +219,12 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
     WriteFileAtomic(options.out_dir / "timing.json", timing.dump(2) + "\n");
   }
   return result;
+}
+
+void SetClaimsCheck(ReproduceOptions& options, const fs::path& claims_file) {
+  options.check_studies = [claims = LoadClaims(claims_file)](const std::vector<Study>& studies) {
+    for (const Study& s : studies) CheckClaimsFitStudy(claims, PlannedStudyData(s));
+  };
 }
 
 }  // namespace qpole

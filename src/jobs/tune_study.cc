@@ -1,4 +1,4 @@
-#include "experiment/tune_study.h"
+#include "jobs/tune_study.h"
 
 #include <algorithm>
 #include <toml++/toml.h>

@@ -1,0 +1,37 @@
+#include "jobs/reproduce_job.h"
+
+#include "core/error.h"
+#include "jobs/decide.h"
+
+namespace qpole {
+
+ReproduceOutcome Reproduce(const ReproduceRequest& r, FrontEnd front_end) {
+  if (r.max_seeds > 0 && !r.decide) {
+    throw Error(OptionName(front_end, "max_seeds") + " is given without " +
+                FlagName(front_end, "decide"));
+  }
+  ReproduceOptions o = DefaultReproduceOptions(r.out.string(), r.studies.string(), r.quick,
+                                               static_cast<int64_t>(r.seeds));
+  o.jobs = r.jobs;
+  o.only = r.only;
+  o.progress = r.progress;
+  o.command = r.command;
+  o.keep_going = r.keep_going;
+  // The claims resolve, and are checked against the studies, before any run.
+  ReportOptions ro = ProjectReportOptions("", r.claims.string());
+  if (r.report || r.decide) SetClaimsCheck(o, ro.claims);
+  if (r.decide) {
+    SetDecideLooks(o, static_cast<int64_t>(r.seeds), static_cast<int64_t>(r.max_seeds),
+                   ro.claims);
+  }
+  ReproduceOutcome outcome;
+  outcome.dir = o.out_dir;
+  outcome.run = RunReproduction(o);
+  if (!outcome.run.stopped && r.report) {
+    ro.progress = r.progress;
+    outcome.report = WriteReport(o.out_dir, ro);
+  }
+  return outcome;
+}
+
+}  // namespace qpole

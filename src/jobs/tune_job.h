@@ -1,0 +1,42 @@
+// The tune job: `qpole tune` and Python's qpole.tune(). Random search with
+// successive halving, then the held-out check (experiment/tune.h).
+#ifndef QPOLE_JOBS_TUNE_JOB_H_
+#define QPOLE_JOBS_TUNE_JOB_H_
+
+#include <cstddef>
+#include <filesystem>
+#include <string>
+
+#include "experiment/tune.h"
+#include "jobs/job.h"
+
+namespace qpole {
+
+struct TuneRequest {
+  std::filesystem::path space;  // the space file (TOML)
+  std::filesystem::path out;    // the tuning directory; REQUIRED
+  int jobs = 0;                 // runs in parallel; 0: one per core
+  // Configs to draw instead of the space's tune.trials (0: the space's); on
+  // an existing tuning, more than it has adds trials to it.
+  size_t trials = 0;
+  // Train nothing: the next study's unfinished runs as --list lines, each
+  // with the command that runs it, `program` naming the binary.
+  bool list = false;
+  std::string program = "qpole";
+  bool progress = true;
+  bool (*keep_going)() = nullptr;  // as TuneOptions::keep_going
+};
+
+struct TuneOutcome {
+  TuneSpace space;  // as loaded (with `trials` applied)
+  TuneResult result;
+};
+
+// Loads the space (every trial's config checked) and tunes into `out`.
+// Throws Error for an empty `out` (naming it in `front_end`'s words) and as
+// TuneSpace::Load and RunTune do, before any run.
+TuneOutcome Tune(const TuneRequest& request, FrontEnd front_end);
+
+}  // namespace qpole
+
+#endif  // QPOLE_JOBS_TUNE_JOB_H_
