@@ -13,9 +13,8 @@
 #include "core/error.h"
 #include "experiment/aggregate.h"
 #include "experiment/run.h"
-#include "render/animation.h"
-#include "render/recording.h"
 #include "jobs/job.h"
+#include "jobs/policy_job.h"
 #include "jobs/reproduce_job.h"
 #include "jobs/sweep_job.h"
 #include "jobs/train_job.h"
@@ -48,16 +47,9 @@ py::dict RunTrain(TrainRequest r, bool forward_stderr) {
 
 class PyPolicy {
  public:
-  PyPolicy(const fs::path& run_dir, bool final) : bound_(std::make_unique<BoundRunConfig>()) {
-    LoadRunConfig(run_dir, *bound_);
-    const fs::path checkpoint = run_dir / "checkpoint.bin";
-    if (!fs::exists(checkpoint)) {
-      throw Error(checkpoint.string() +
-                  " does not exist (sweeps delete checkpoints unless the study keeps them)");
-    }
-    policy_ = LoadPolicy(bound_->config(), checkpoint,
-                         final ? PolicyChoice::kFinal : PolicyChoice::kKept);
-  }
+  PyPolicy(const fs::path& run_dir, bool final)
+      : run_(run_dir, final ? PolicyChoice::kFinal : PolicyChoice::kKept),
+        policy_(&run_.policy()) {}
 
   using ObsArray = py::array_t<float, py::array::c_style | py::array::forcecast>;
 
@@ -100,21 +92,15 @@ class PyPolicy {
 
   // Greedy evaluation as `qpole eval`: the run's eval settings unless given.
   py::dict Evaluate(std::optional<int64_t> episodes, std::optional<int64_t> seed) {
-    const RunConfig& c = bound_->config();
-    CartPoleConfig env = c.env;
-    env.max_episode_steps = c.eval.max_episode_steps;
-    const int64_t n = episodes ? *episodes : std::max<int64_t>(c.eval.episodes, 1);
-    if (n < 1) throw Error("episodes = " + std::to_string(n) + ", must be >= 1");
-    const int64_t s = SeedOr(seed, c.eval.seed);
-    EvalResult r;
+    EvalOutcome o;
     {
       py::gil_scoped_release release;
-      r = EvaluatePolicy([&](const Observation& o) { return policy_->Act(o); }, env, n,
-                         static_cast<uint64_t>(s));
+      o = qpole::Evaluate(run_, EvalRequest{episodes, seed}, FrontEnd::kPython);
     }
+    const EvalResult& r = o.result;
     py::dict d;
     d["episodes"] = r.episodes;
-    d["seed"] = s;
+    d["seed"] = o.seed;
     d["mean"] = r.mean;
     d["std"] = r.std;
     d["min"] = r.min;
@@ -123,24 +109,14 @@ class PyPolicy {
     return d;
   }
 
-  // Records greedy episodes; writes an animation when `out` is not empty.
-  // Returns a list of dicts with states (T+1, 4), actions (T,), returns (T,).
+  // Records greedy episodes as `qpole render` (an animation when `out` is
+  // not empty). Returns a list of dicts with states (T+1, 4), actions (T,),
+  // returns (T,).
   py::list Record(int episodes, std::optional<int64_t> seed, const std::string& out, int fps) {
-    const RunConfig& c = bound_->config();
-    CartPoleConfig env = c.env;
-    env.max_episode_steps = c.eval.max_episode_steps;
-    if (episodes < 1) throw Error("episodes = " + std::to_string(episodes) + ", must be >= 1");
-    if (env.max_episode_steps <= 0) throw Error("eval.max_episode_steps must be > 0 to record");
-    const int64_t s = SeedOr(seed, c.eval.seed);
     std::vector<RecordedEpisode> eps;
     {
       py::gil_scoped_release release;
-      eps = RecordGreedyEpisodes(*policy_, env, episodes, static_cast<uint64_t>(s));
-      if (!out.empty()) {
-        AnimationOptions o;
-        o.fps = fps;
-        WriteAnimation(eps, env, out, o);
-      }
+      eps = qpole::Record(run_, RecordRequest{episodes, seed, out, fps}, FrontEnd::kPython);
     }
     py::list result;
     for (const RecordedEpisode& ep : eps) {
@@ -156,8 +132,8 @@ class PyPolicy {
     return result;
   }
 
-  std::unique_ptr<BoundRunConfig> bound_;
-  std::unique_ptr<Policy> policy_;
+  RunPolicy run_;
+  Policy* policy_;  // run_'s
 
  private:
   static bool IsSingle(const ObsArray& obs) { return obs.ndim() == 1 && obs.shape(0) == 4; }
@@ -181,12 +157,6 @@ class PyPolicy {
                   ", must be (4,) or (N, 4)");
     }
     return obs.shape(0);
-  }
-  // `seed` when given, else the run's eval seed; throws Error when negative.
-  static int64_t SeedOr(std::optional<int64_t> seed, int64_t run_seed) {
-    const int64_t s = seed ? *seed : run_seed;
-    if (s < 0) throw Error("seed = " + std::to_string(s) + ", must be >= 0");
-    return s;
   }
 };
 

@@ -19,6 +19,7 @@
 #include "core/error.h"
 #include "env/golden.h"
 #include "experiment/run.h"
+#include "jobs/policy_job.h"
 #include "jobs/train_job.h"
 
 namespace qpole {
@@ -77,29 +78,23 @@ struct EvalArgs {
 };
 
 int Eval(const EvalArgs& a) {
-  BoundRunConfig bound;
-  LoadRunConfig(a.run_dir, bound);
-  const RunConfig& c = bound.config();
-  std::unique_ptr<Policy> policy =
-      LoadPolicy(c, fs::path(a.run_dir) / "checkpoint.bin",
-                 a.final_network ? PolicyChoice::kFinal : PolicyChoice::kKept);
-  CartPoleConfig env = c.env;
-  env.max_episode_steps = c.eval.max_episode_steps;
-  int64_t episodes = a.episodes >= 0 ? a.episodes : std::max<int64_t>(c.eval.episodes, 1);
-  if (episodes < 1) throw Error("--episodes = " + std::to_string(episodes) + ": must be >= 1");
-  int64_t seed = a.seed >= 0 ? a.seed : c.eval.seed;
-  EvalResult r = EvaluatePolicy([&](const Observation& o) { return policy->Act(o); }, env, episodes, static_cast<uint64_t>(seed));
+  RunPolicy p(a.run_dir, a.final_network ? PolicyChoice::kFinal : PolicyChoice::kKept);
+  EvalRequest request;
+  if (a.episodes >= 0) request.episodes = a.episodes;
+  if (a.seed >= 0) request.seed = a.seed;
+  const EvalOutcome o = Evaluate(p, request, FrontEnd::kCli);
+  const EvalResult& r = o.result;
   if (a.json) {
-    nlohmann::ordered_json j = {{"run", a.run_dir}, {"network", policy->which()},
-                                {"episodes", r.episodes}, {"seed", seed},
+    nlohmann::ordered_json j = {{"run", a.run_dir}, {"network", p.policy().which()},
+                                {"episodes", r.episodes}, {"seed", o.seed},
                                 {"mean", r.mean},         {"std", r.std},
                                 {"min", r.min},           {"max", r.max}};
     std::printf("%s\n", j.dump().c_str());
   } else {
     std::printf("greedy evaluation of %s (%s): %lld episodes (seed %lld, limit %lld steps)\n",
-                a.run_dir.c_str(), DescribePolicy(c, policy->which()).c_str(),
-                static_cast<long long>(r.episodes), static_cast<long long>(seed),
-                static_cast<long long>(env.max_episode_steps));
+                a.run_dir.c_str(), DescribePolicy(p.config(), p.policy().which()).c_str(),
+                static_cast<long long>(r.episodes), static_cast<long long>(o.seed),
+                static_cast<long long>(o.max_episode_steps));
     std::printf("  mean %.2f  std %.2f  min %.0f  max %.0f\n", r.mean, r.std, r.min, r.max);
   }
   return 0;

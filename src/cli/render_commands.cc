@@ -1,15 +1,10 @@
 #include "cli/render_commands.h"
 
 #include <cstdio>
-#include <filesystem>
 
-#include "core/error.h"
-#include "experiment/run.h"
-#include "render/animation.h"
-#include "render/recording.h"
+#include "jobs/policy_job.h"
 
 namespace qpole {
-namespace fs = std::filesystem;
 
 RenderCommands::RenderCommands(CLI::App& app) {
   render_ = app.add_subcommand(
@@ -34,29 +29,15 @@ std::optional<int> RenderCommands::RunIfSelected() {
 }
 
 int RenderCommands::Render() {
-  BoundRunConfig bound;
-  LoadRunConfig(run_dir_, bound);
-  const RunConfig& c = bound.config();
-  const fs::path checkpoint = fs::path(run_dir_) / "checkpoint.bin";
-  if (!fs::exists(checkpoint)) {
-    throw Error("qpole render: " + checkpoint.string() +
-                " does not exist (sweeps delete checkpoints unless the study keeps them)");
-  }
-  std::unique_ptr<Policy> policy =
-      LoadPolicy(c, checkpoint, final_ ? PolicyChoice::kFinal : PolicyChoice::kKept);
-  CartPoleConfig env = c.env;
-  env.max_episode_steps = c.eval.max_episode_steps;
-  if (env.max_episode_steps <= 0) {
-    throw Error("qpole render: eval.max_episode_steps = " +
-                std::to_string(env.max_episode_steps) + ", must be > 0 to end an episode");
-  }
-  const uint64_t seed = static_cast<uint64_t>(seed_ >= 0 ? seed_ : c.eval.seed);
-  std::vector<RecordedEpisode> eps = RecordGreedyEpisodes(*policy, env, episodes_, seed);
-  AnimationOptions o;
-  o.fps = fps_;
-  WriteAnimation(eps, env, out_, o);
+  RunPolicy p(run_dir_, final_ ? PolicyChoice::kFinal : PolicyChoice::kKept);
+  RecordRequest request;
+  request.episodes = episodes_;
+  if (seed_ >= 0) request.seed = seed_;
+  request.out = out_;
+  request.fps = fps_;
+  const std::vector<RecordedEpisode> eps = Record(p, request, FrontEnd::kCli);
   std::printf("%s: %d episode(s) of the %s policy, returns:", out_.c_str(), episodes_,
-              policy->which().c_str());
+              p.policy().which().c_str());
   for (const RecordedEpisode& ep : eps) std::printf(" %.0f", ep.returns.back());
   std::printf("\n");
   return 0;

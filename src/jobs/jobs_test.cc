@@ -12,6 +12,7 @@
 #include "experiment/study.h"
 #include "experiment/sweep.h"
 #include "jobs/job.h"
+#include "jobs/policy_job.h"
 #include "jobs/reproduce_job.h"
 #include "jobs/sweep_job.h"
 #include "jobs/train_job.h"
@@ -141,6 +142,34 @@ TEST_F(JobsTest, TrainNamesTheRunDirectoryAfterConfigAndSeed) {
   EXPECT_TRUE(o.run.finished);
   EXPECT_TRUE(fs::exists(dir_ / "runs" / "tabular-seed7" / "summary.json"));
   EXPECT_FALSE(o.figures);
+}
+
+TEST_F(JobsTest, PolicyJobsUseTheRunsEvalSettingsUnlessTold) {
+  TrainRequest r;
+  r.config = kRoot / "configs/seed/tabular.toml";
+  r.sets = {"tabular.episodes=20", "eval.episodes=3", "eval.seed=11",
+            "eval.max_episode_steps=40", "output.figures=false"};
+  r.out = dir_ / "run";
+  r.progress = false;
+  Train(r, FrontEnd::kCli);
+  RunPolicy p(dir_ / "run", PolicyChoice::kKept);
+  const EvalOutcome defaults = Evaluate(p, {}, FrontEnd::kCli);
+  EXPECT_EQ(defaults.result.episodes, 3);
+  EXPECT_EQ(defaults.seed, 11);
+  EXPECT_EQ(defaults.max_episode_steps, 40);
+  EXPECT_LE(defaults.result.max, 40);
+  const EvalOutcome told = Evaluate(p, EvalRequest{5, 2}, FrontEnd::kCli);
+  EXPECT_EQ(told.result.episodes, 5);
+  EXPECT_EQ(told.seed, 2);
+  EXPECT_EQ(ErrorOf([&] { Evaluate(p, EvalRequest{0, std::nullopt}, FrontEnd::kCli); }),
+            "--episodes = 0, must be >= 1");
+  EXPECT_EQ(ErrorOf([&] { Record(p, RecordRequest{1, -3, {}, 50}, FrontEnd::kPython); }),
+            "seed = -3, must be >= 0");
+  EXPECT_EQ(Record(p, RecordRequest{2, std::nullopt, {}, 50}, FrontEnd::kCli).size(), 2u);
+  fs::remove(dir_ / "run" / "checkpoint.bin");
+  EXPECT_EQ(ErrorOf([&] { RunPolicy(dir_ / "run", PolicyChoice::kKept); }),
+            (dir_ / "run" / "checkpoint.bin").string() +
+                " does not exist (sweeps delete checkpoints unless the study keeps them)");
 }
 
 TEST_F(JobsTest, ReproduceRefusesMaxSeedsWithoutDecideBeforeWriting) {
