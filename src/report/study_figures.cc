@@ -566,9 +566,10 @@ ReportConfig LoadReportConfig(const fs::path& file) {
   root.AllowKeys({"study"});
   ReportConfig config;
   for (const TomlTable& t : root.GetTableArray("study")) {
-    t.AllowKeys({"name", "title", "label", "names", "figure"});
+    t.AllowKeys({"name", "title", "label", "note", "names", "figure"});
     StudySpec s;
     s.name = t.RequireString("name");
+    s.note = t.GetString("note").value_or("");
     if (s.name.empty()) t.Fail("name", "the name is empty", "a study's name");
     if (config.Find(s.name)) {
       t.Fail("name", "study \"" + s.name + "\" is listed twice", "each study once");

@@ -47,6 +47,9 @@ struct FigureSpec {
 struct StudySpec {
   std::string name;
   std::string title;  // "" = the study's name
+  // Shown under the study's description: what the page's reader must know
+  // of how the study departs from what it reproduces ("" = nothing).
+  std::string note;
   // Point names: text with {config.key} placeholders ("" = the sweep label).
   std::string label;
   // config key -> (value as SettingValue::ToString -> name).

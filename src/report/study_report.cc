@@ -335,6 +335,12 @@ std::string PageTop(const std::vector<StudySection>& sections, size_t figures, b
               : std::string()) +
        ". " + Plural(sections.size(), "study", "studies") + ", " +
        Plural(figures, "figure", "figures") + ". <span id=\"render-check\" class=\"small\"></span></p>\n";
+  if (seed) {
+    h += "<p>Where qpole departs from the report (the seeds, the episode cap, greedy "
+         "evaluations, the target networks of Fig. 9, ...), each departure and its reason "
+         "is listed in one table: <i>Where qpole departs from the report</i> in qpole's "
+         "docs/reproduction.md.</p>\n";
+  }
   if (reproduce && reproduce->contains("command")) {
     h += "<p>Produced by <code>" + Esc(reproduce->at("command").get<std::string>()) + "</code>";
     if (reproduce_timing) {
@@ -676,7 +682,9 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
     const StudyData& d = s.data;
     h += "<h2 id=\"" + Esc(Anchor(d.name)) + "\">" +
          Esc(s.spec->title.empty() ? d.name : s.spec->title) + "</h2>\n";
-    h += "<p>" + Esc(d.description) + "</p>\n<p class=\"small\">Study <code>" + Esc(d.name) +
+    h += "<p>" + Esc(d.description) + "</p>\n";
+    if (!s.spec->note.empty()) h += "<p class=\"note\">" + Esc(s.spec->note) + "</p>\n";
+    h += "<p class=\"small\">Study <code>" + Esc(d.name) +
          "</code>: " + std::to_string(d.points.size()) + " point(s), " +
          std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
          " runs finished. Curves: the rolling 100-episode average return, mean over seeds, "

@@ -157,6 +157,7 @@ class StudyReportTest : public testing::Test {
 name = "tiny_tab"
 title = "Tiny tabular"
 label = "α = {tabular.alpha}"
+note = "A note on <departures>."
 [[study.figure]]
 kind = "metric"
 number = "3"
@@ -364,6 +365,9 @@ TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
   EXPECT_EQ(html.find(seed_title), std::string::npos);
   EXPECT_EQ(html.find(seed_column), std::string::npos);
   EXPECT_EQ(html.find("Each experiment of the seed report"), std::string::npos);
+  EXPECT_EQ(html.find("Where qpole departs from the report"), std::string::npos);
+  // A study's note from report.toml stands under its description, escaped.
+  EXPECT_NE(html.find("<p class=\"note\">A note on &lt;departures&gt;.</p>"), std::string::npos);
   html = ReadFile(WriteReport(out, Options()).html);
   EXPECT_NE(html.find("<h1>tiny_tab, tiny_dqn: findings</h1>"), std::string::npos);
   EXPECT_EQ(html.find(seed_column), std::string::npos);
@@ -386,6 +390,9 @@ TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
     EXPECT_NE(html.find("<title>qpole: reproduction of the CartPole Q-learning report</title>"),
               std::string::npos);
     EXPECT_NE(html.find("<p>Each experiment of the seed report (<i>AMS 691.04"),
+              std::string::npos);
+    EXPECT_NE(html.find("<i>Where qpole departs from the report</i> in qpole's "
+                        "docs/reproduction.md"),
               std::string::npos);
   }
   fs::remove(out / "reproduce.json");
