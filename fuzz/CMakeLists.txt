@@ -8,7 +8,7 @@
 set(QPOLE_FUZZ_TARGETS
   "run_config:qpole_run"
   "study:qpole_sweep"
-  "claims:qpole_study_report"
+  "claims:qpole_verdicts"
   "report_config:qpole_study_report"
   "golden:qpole_env"
   "csv:qpole_sweep"

@@ -1,9 +1,4 @@
 # experiment
-add_library(qpole_stats stats.cc)
-target_link_libraries(qpole_stats PUBLIC qpole_core)
-target_link_libraries(qpole_all INTERFACE qpole_stats)
-qpole_test(stats_test SOURCES stats_test.cc LIBS qpole_stats)
-
 add_library(qpole_run run_config.cc run.cc progress.cc)
 target_link_libraries(qpole_run PUBLIC qpole_tabular qpole_agents qpole_trainer qpole_stats qpole_figure
                       qpole_config nlohmann_json::nlohmann_json)
@@ -32,3 +27,10 @@ target_link_libraries(qpole_tune PUBLIC qpole_sweep qpole_figure qpole_config qp
 target_link_libraries(qpole_all INTERFACE qpole_tune)
 qpole_test(tune_test SOURCES tune_test.cc LIBS qpole_tune)
 qpole_test(tune_study_test SOURCES tune_study_test.cc LIBS qpole_tune qpole_reproduce)
+
+# A study directory as its readers see it: study.json, summary.json and each
+# finished run's summary.json (study_data.h), for the verdicts and the report.
+add_library(qpole_study_data study_data.cc)
+target_link_libraries(qpole_study_data PUBLIC qpole_sweep qpole_figure qpole_config qpole_core
+                      PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
+target_link_libraries(qpole_all INTERFACE qpole_study_data)

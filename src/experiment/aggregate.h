@@ -49,7 +49,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/stats.h"
+#include "stats/stats.h"
 
 namespace qpole {
 

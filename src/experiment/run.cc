@@ -10,9 +10,9 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/progress.h"
-#include "experiment/stats.h"
 #include "nn/kernel.h"
 #include "plot/figure.h"
+#include "stats/stats.h"
 #include "tabular/q_learning.h"
 
 namespace qpole {

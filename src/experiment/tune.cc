@@ -19,10 +19,10 @@
 #include "experiment/aggregate.h"
 #include "experiment/progress.h"
 #include "experiment/run_config.h"
-#include "experiment/stats.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
 #include "plot/figure.h"
+#include "stats/stats.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -1,7 +1,8 @@
 # The study report: figures per study, the seed report's findings, report.html.
-add_library(qpole_study_report study_data.cc findings.cc verdict_tests.cc claims.cc sequential.cc decide.cc verdict_simulation.cc study_figures.cc study_report.cc animation.cc
+add_library(qpole_study_report decide.cc study_figures.cc study_report.cc animation.cc
             judge_values.cc)
-target_link_libraries(qpole_study_report PUBLIC qpole_reproduce qpole_sweep qpole_render qpole_stats qpole_figure qpole_core
+target_link_libraries(qpole_study_report PUBLIC qpole_verdicts qpole_study_data qpole_reproduce
+                      qpole_sweep qpole_render qpole_stats qpole_figure qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 # The version shown in reports: the git commit at configure time.
 execute_process(COMMAND git rev-parse --short HEAD
@@ -14,8 +15,7 @@ endif()
 set_source_files_properties(study_report.cc PROPERTIES COMPILE_DEFINITIONS
   "QPOLE_GIT_COMMIT=\"${QPOLE_GIT_COMMIT}\";QPOLE_VERSION=\"${PROJECT_VERSION}\"")
 target_link_libraries(qpole_all INTERFACE qpole_study_report)
-qpole_test(study_report_test SOURCES findings_test.cc study_report_test.cc study_figures_test.cc
-           verdict_simulation_test.cc verdict_tests_test.cc
+qpole_test(study_report_test SOURCES study_report_test.cc study_figures_test.cc
            LIBS qpole_study_report)
 # qpole judge's values file and its refusals (report/judge_values.h).
 qpole_test(judge_values_test SOURCES judge_values_test.cc LIBS qpole_study_report)

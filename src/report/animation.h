@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "report/study_data.h"
+#include "experiment/study_data.h"
 
 namespace qpole {
 

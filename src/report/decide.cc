@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
-#include "report/study_data.h"
+#include "experiment/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -20,7 +20,7 @@
 #include "experiment/reproduce.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
-#include "report/findings.h"
+#include "stats/findings.h"
 
 namespace qpole {
 

@@ -13,10 +13,10 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
-#include "experiment/stats.h"
 #include "experiment/study.h"
 #include "report/decide.h"
 #include "report/study_report.h"
+#include "stats/stats.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -46,8 +46,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "report/findings.h"
-#include "report/study_data.h"
+#include "experiment/study_data.h"
+#include "stats/findings.h"
 
 namespace qpole {
 

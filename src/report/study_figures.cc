@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "experiment/aggregate.h"
-#include "experiment/stats.h"
+#include "stats/stats.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "experiment/study_data.h"
 #include "plot/figure.h"
-#include "report/study_data.h"
 
 namespace qpole {
 

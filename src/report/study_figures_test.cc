@@ -18,7 +18,7 @@
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
-#include "report/findings.h"
+#include "stats/findings.h"
 
 namespace qpole {
 namespace {

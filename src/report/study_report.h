@@ -38,7 +38,7 @@
 
 #include "experiment/reproduce.h"
 #include "plot/figure.h"
-#include "report/findings.h"
+#include "stats/findings.h"
 
 namespace qpole {
 

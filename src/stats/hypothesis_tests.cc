@@ -1,4 +1,4 @@
-#include "report/verdict_tests.h"
+#include "stats/hypothesis_tests.h"
 
 #include <algorithm>
 #include <cmath>
@@ -16,7 +16,7 @@ namespace {
 constexpr double kHugePivot = 1e300;
 
 // Quantile q of ascending `sorted`, interpolated between order statistics
-// (as the percentile intervals of experiment/stats.h).
+// (as the percentile intervals of stats/stats.h).
 double SortedQuantileOf(const std::vector<double>& sorted, double q) {
   const double pos = q * static_cast<double>(sorted.size() - 1);
   const size_t lo = static_cast<size_t>(std::floor(pos));

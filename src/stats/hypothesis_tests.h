@@ -1,4 +1,4 @@
-// The statistical building blocks of the verdict rules (report/findings.h):
+// The statistical building blocks of the verdict rules (stats/findings.h):
 // studentized statistics (an estimate, its standard error and the law of
 // its pivot) with their intervals and p-values; Brunner and Munzel (2000)'s
 // test of P(X > Y), whose variance keeps a floor where runs tie (at 500, the
@@ -13,8 +13,8 @@
 // and the interval shrinks to [1/2, 1/2], inside any equivalence margin, and
 // at 10 seeds its tails are too thin for the small levels of the first looks
 // (docs/statistics.md gives the measured error rates of both).
-#ifndef QPOLE_REPORT_VERDICT_TESTS_H_
-#define QPOLE_REPORT_VERDICT_TESTS_H_
+#ifndef QPOLE_STATS_HYPOTHESIS_TESTS_H_
+#define QPOLE_STATS_HYPOTHESIS_TESTS_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -23,7 +23,7 @@
 #include <span>
 #include <vector>
 
-#include "experiment/stats.h"
+#include "stats/stats.h"
 
 namespace qpole {
 
@@ -158,4 +158,4 @@ std::optional<double> SeedsEstimate(double seeds);
 
 }  // namespace qpole
 
-#endif  // QPOLE_REPORT_VERDICT_TESTS_H_
+#endif  // QPOLE_STATS_HYPOTHESIS_TESTS_H_

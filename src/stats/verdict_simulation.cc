@@ -1,4 +1,4 @@
-#include "report/verdict_simulation.h"
+#include "stats/verdict_simulation.h"
 
 #include <cmath>
 #include <thread>

@@ -2,7 +2,7 @@
 // does not, overlapping samples are inconclusive), claim selection on a
 // hand-made study, the claims file parser, and that the shipped
 // configs/claims.toml matches the shipped studies.
-#include "report/findings.h"
+#include "stats/findings.h"
 
 #include <gtest/gtest.h>
 
@@ -18,7 +18,7 @@
 #include "core/io.h"
 #include "core/random.h"
 #include "experiment/study.h"
-#include "report/study_data.h"
+#include "experiment/study_data.h"
 
 namespace qpole {
 namespace {
@@ -512,7 +512,7 @@ TEST(LoadClaimsTest, BadInputIsAnErrorNamingFileLineAndKey) {
 }
 
 // Samples shaped like returns with a known probability of improvement: 500
-// with probability `solved`, else 500 u^2 (report/verdict_simulation.h).
+// with probability `solved`, else 500 u^2 (stats/verdict_simulation.h).
 std::vector<double> Returns(uint64_t seed, double solved, size_t n) {
   Pcg64 rng = MakeStream(seed, Stream::kAgent, 0);
   std::vector<double> v;

@@ -1,4 +1,4 @@
-#include "experiment/stats.h"
+#include "stats/stats.h"
 
 #include <algorithm>
 #include <cmath>

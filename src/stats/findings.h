@@ -10,7 +10,7 @@
 //
 // Each judgement is made at a level alpha (kFamilyAlpha with fixed seeds; a
 // look's share of it with --decide, see JudgeClaimSequential). The tests
-// and intervals are report/verdict_tests.h's. For every comparison:
+// and intervals are stats/hypothesis_tests.h's. For every comparison:
 //   "X beats Y" uses the probability of improvement P(X > Y) (Agarwal et al.
 //   2021, Sec. 4.3; ties count 1/2, "lower is better" metrics are negated)
 //   with Brunner and Munzel (2000)'s t interval, its variance floored by two
@@ -61,8 +61,8 @@
 // diverged: summary.json holds null) counts as the worst outcome in a
 // rank-based comparison (best, worst, better) and makes a mean-based one
 // (ratio, above) not measured; the measured lines count such runs.
-#ifndef QPOLE_REPORT_FINDINGS_H_
-#define QPOLE_REPORT_FINDINGS_H_
+#ifndef QPOLE_STATS_FINDINGS_H_
+#define QPOLE_STATS_FINDINGS_H_
 
 #include <cstdint>
 #include <cstddef>
@@ -73,8 +73,8 @@
 #include <string>
 #include <vector>
 
-#include "experiment/stats.h"
-#include "report/study_data.h"
+#include "experiment/study_data.h"
+#include "stats/stats.h"
 
 namespace qpole {
 
@@ -339,4 +339,4 @@ std::string ReportErrorStatement(size_t claims);
 
 }  // namespace qpole
 
-#endif  // QPOLE_REPORT_FINDINGS_H_
+#endif  // QPOLE_STATS_FINDINGS_H_

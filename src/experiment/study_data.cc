@@ -1,4 +1,4 @@
-#include "report/study_data.h"
+#include "experiment/study_data.h"
 
 #include <charconv>
 #include <cmath>

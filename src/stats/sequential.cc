@@ -1,11 +1,11 @@
-// The group-sequential rule of report/findings.h: the look plan (Lan and
+// The group-sequential rule of stats/findings.h: the look plan (Lan and
 // DeMets 1983's Pocock-type spending) and judging a claim look by look.
 #include <cstdio>
 #include <string>
 #include <utility>
 
 #include "core/error.h"
-#include "report/findings.h"
+#include "stats/findings.h"
 
 namespace qpole {
 

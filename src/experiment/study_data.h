@@ -1,8 +1,8 @@
 // A study directory (experiment/sweep.h) as the report reads it: its
 // study.json, its summary.json (experiment/aggregate.h) and each finished
 // run's summary.json, with lookups by config value.
-#ifndef QPOLE_REPORT_STUDY_DATA_H_
-#define QPOLE_REPORT_STUDY_DATA_H_
+#ifndef QPOLE_EXPERIMENT_STUDY_DATA_H_
+#define QPOLE_EXPERIMENT_STUDY_DATA_H_
 
 #include <cstddef>
 #include <filesystem>
@@ -121,4 +121,4 @@ std::string FormatShort(double value);
 
 }  // namespace qpole
 
-#endif  // QPOLE_REPORT_STUDY_DATA_H_
+#endif  // QPOLE_EXPERIMENT_STUDY_DATA_H_

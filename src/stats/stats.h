@@ -16,8 +16,8 @@
 //
 // Every random draw comes from MakeStream(seed, Stream::kBootstrap, index), so
 // the same inputs and options give the same bits on every platform.
-#ifndef QPOLE_EXPERIMENT_STATS_H_
-#define QPOLE_EXPERIMENT_STATS_H_
+#ifndef QPOLE_STATS_STATS_H_
+#define QPOLE_STATS_STATS_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -269,4 +269,4 @@ double StudentTCdf(double t, double dof);
 
 }  // namespace qpole
 
-#endif  // QPOLE_EXPERIMENT_STATS_H_
+#endif  // QPOLE_STATS_STATS_H_

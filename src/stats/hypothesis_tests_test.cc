@@ -1,7 +1,7 @@
 // The verdict rules' building blocks: Brunner and Munzel's statistic and its
 // variance floor, the bootstrap-t statistics, and the agreement of their
 // intervals with their p-values.
-#include "report/verdict_tests.h"
+#include "stats/hypothesis_tests.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Reading configs/claims.toml (report/findings.h LoadClaims) and checking
+// Reading configs/claims.toml (stats/findings.h LoadClaims) and checking
 // its claims against a study before it runs (CheckClaimsFitStudy).
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,7 @@
 #include "core/error.h"
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
-#include "report/findings.h"
+#include "stats/findings.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

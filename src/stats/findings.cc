@@ -1,4 +1,4 @@
-#include "report/findings.h"
+#include "stats/findings.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,7 @@
 #include "core/portable_math.h"
 #include "core/random.h"
 #include "experiment/aggregate.h"
-#include "report/verdict_tests.h"
+#include "stats/hypothesis_tests.h"
 
 namespace qpole {
 namespace fs = std::filesystem;
