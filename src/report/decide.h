@@ -20,7 +20,8 @@
 #include "experiment/reproduce.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
-#include "stats/findings.h"
+#include "stats/claims.h"
+#include "stats/sequential.h"
 
 namespace qpole {
 

@@ -47,7 +47,9 @@
 #include <nlohmann/json.hpp>
 
 #include "experiment/study_data.h"
+#include "stats/claims.h"
 #include "stats/findings.h"
+#include "stats/sequential.h"
 
 namespace qpole {
 

@@ -18,6 +18,7 @@
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
+#include "stats/claims.h"
 #include "stats/findings.h"
 
 namespace qpole {

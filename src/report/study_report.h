@@ -38,6 +38,7 @@
 
 #include "experiment/reproduce.h"
 #include "plot/figure.h"
+#include "stats/claims.h"
 #include "stats/findings.h"
 
 namespace qpole {

@@ -1,5 +1,5 @@
-// Reading configs/claims.toml (stats/findings.h LoadClaims) and checking
-// its claims against a study before it runs (CheckClaimsFitStudy).
+#include "stats/claims.h"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -12,10 +12,20 @@
 #include "core/error.h"
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
-#include "stats/findings.h"
 
 namespace qpole {
 namespace fs = std::filesystem;
+
+std::string ClaimKindName(ClaimKind kind) {
+  switch (kind) {
+    case ClaimKind::kBest: return "best";
+    case ClaimKind::kWorst: return "worst";
+    case ClaimKind::kBetter: return "better";
+    case ClaimKind::kRatio: return "ratio";
+    case ClaimKind::kAbove: return "above";
+  }
+  return "";
+}
 
 namespace {
 

@@ -212,17 +212,6 @@ Finding JudgeExtreme(const std::vector<PointSample>& samples, size_t index,
 
 }  // namespace
 
-std::string ClaimKindName(ClaimKind kind) {
-  switch (kind) {
-    case ClaimKind::kBest: return "best";
-    case ClaimKind::kWorst: return "worst";
-    case ClaimKind::kBetter: return "better";
-    case ClaimKind::kRatio: return "ratio";
-    case ClaimKind::kAbove: return "above";
-  }
-  return "";
-}
-
 std::string VerdictName(Verdict verdict) {
   switch (verdict) {
     case Verdict::kHolds: return "holds";

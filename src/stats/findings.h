@@ -1,5 +1,5 @@
-// The seed report's findings as data (configs/claims.toml) and their
-// verdicts from a study's runs.
+// The verdict of a claim (stats/claims.h) from a study's runs, and the
+// verdicts on plain samples that it rests on.
 //
 // A claim compares grid points of one study on one metric. Verdicts are
 // decided by intervals, never by point estimates alone, and a claim gets one
@@ -9,7 +9,7 @@
 // Lakens 2017); or inconclusive (none of these at this number of seeds).
 //
 // Each judgement is made at a level alpha (kFamilyAlpha with fixed seeds; a
-// look's share of it with --decide, see JudgeClaimSequential). The tests
+// look's share of it with --decide: stats/sequential.h). The tests
 // and intervals are stats/hypothesis_tests.h's. For every comparison:
 //   "X beats Y" uses the probability of improvement P(X > Y) (Agarwal et al.
 //   2021, Sec. 4.3; ties count 1/2, "lower is better" metrics are negated)
@@ -64,90 +64,17 @@
 #ifndef QPOLE_STATS_FINDINGS_H_
 #define QPOLE_STATS_FINDINGS_H_
 
-#include <cstdint>
 #include <cstddef>
-#include <filesystem>
-#include <functional>
-#include <map>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "experiment/study_data.h"
+#include "stats/claims.h"
 #include "stats/stats.h"
 
 namespace qpole {
-
-enum class ClaimKind { kBest, kWorst, kBetter, kRatio, kAbove };
-
-// "best", "worst", "better", "ratio", "above" (as in claims.toml).
-std::string ClaimKindName(ClaimKind kind);
-
-// One claim of the seed report (see configs/claims.toml for the fields).
-struct Claim {
-  std::string id;
-  std::string text;
-  std::string figure;  // the seed report's figure number; "" beyond it
-  std::string study;
-  std::string metric;
-  bool higher_is_better = true;
-  ClaimKind kind = ClaimKind::kBest;
-  SettingValues point;  // best/worst/above: the point; better/ratio: the first
-  SettingValues other;  // better/ratio: the second point
-  // best/worst: the points `point` is compared with (it is one of them or
-  // added); empty = every point of the study. Those the study lacks are left
-  // out of the comparison, and the verdict's reason names them.
-  std::vector<SettingValues> among;
-  double ratio = 2.0, ratio_low = 2.0, ratio_high = 2.0;  // ratio
-  double threshold = 0.0;                                 // above
-  // The equivalence margin (`margin` in claims.toml): best/worst/better the
-  // largest |P(X > Y) - 1/2| that counts as no difference; ratio the largest
-  // |ratio - 1| (as [1 / (1 + m), 1 + m]); above the largest |mean -
-  // threshold|, in the metric's units. nullopt: the kind's default.
-  std::optional<double> margin;
-  std::string note;
-  // Where LoadClaims read it, for messages: its table ("claim[2]") and the
-  // FILE:LINE of the table and of each key given ("" key: the table).
-  // Empty for a claim made in code.
-  std::string table;
-  std::map<std::string, std::string> where;
-};
-
-// Reads a claims file. Throws Error naming the file, the claim and the key
-// for invalid TOML, an unknown key, a missing id/text/study/metric/kind, a
-// duplicate id, an unknown kind or `better`, a kind that lacks `point` or
-// `other`, `among` on a kind other than best/worst or with fewer than two
-// points, or a ratio range that does not hold ratio_low <= ratio <=
-// ratio_high with ratio_low > 0, a ratio claim that gives `ratio` without a
-// range (a single value can never hold), or a margin that is not positive
-// (best/worst/better: in (0, 0.5)).
-struct ClaimsFileOptions {
-  // Whether each claim must name its `study`: yes for `qpole report`,
-  // reproduce and --decide, which match claims to studies by it; no for
-  // `qpole judge`, whose claims all concern one values file (a claim
-  // without it gets study "").
-  bool require_study = true;
-};
-std::vector<Claim> LoadClaims(const std::filesystem::path& file,
-                              const ClaimsFileOptions& options = {});
-
-// Checks, before anything runs, the claims about `study` (those whose
-// `study` is its name; the others are left alone) against what it has:
-// `study` is PlannedStudyData of a study about to run or LoadStudyData of a
-// study directory. Throws Error naming the claim's file, line and key, for
-// the first claim whose `point` or `other` selects no single point (naming
-// the points the study has, the nearest first, or the nearest config key
-// when the selector's key is in no point), whose `among` leaves fewer than
-// two points (a point of `among` the study lacks is left out, as
-// JudgeClaim does), a best or worst claim on a one-point study, or a metric
-// the study does not record at a point it compares: recorded means present
-// in a finished run's summary.json, or, at a point with no finished run, a
-// standard metric (experiment/study.h; eval_mean needs eval.episodes > 0,
-// eval_auc dqn.eval_every > 0) or one of the study's `metrics`.
-// Used by qpole sweep --decide, qpole reproduce (with and without --decide),
-// qpole report and their Python forms, so that a typo in a claim never costs
-// a study's training.
-void CheckClaimsFitStudy(const std::vector<Claim>& claims, const StudyData& study);
 
 enum class Verdict { kHolds, kDoesNotHold, kNoDifference, kInconclusive, kNotMeasured };
 
@@ -273,51 +200,6 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
                    const std::vector<std::string>& point_labels,
                    size_t seed_limit = SIZE_MAX, double alpha = kFamilyAlpha,
                    size_t look = 0);
-
-// A group-sequential plan: the seeds per point at each planned look, and the
-// level of each look. Each look's tests are made at that look's increment of
-// the alpha spent by Lan and DeMets (1983)'s Pocock-type spending function
-// alpha(t) = alpha ln(1 + (e - 1) t), t = seeds / the last look's seeds; by
-// Bonferroni's inequality over the looks, the chance of any wrong decision
-// of a kind is then at most alpha over all looks, whatever the correlation
-// between them (conservative: the exact boundaries integrate the joint
-// normal law of the looks' statistics, which a bootstrap does not give).
-struct LookPlan {
-  std::vector<size_t> seeds;   // increasing; the last is the cap
-  std::vector<double> levels;  // per look, summing to alpha
-  double alpha = kFamilyAlpha;
-};
-
-// Looks at first, 2 first, 4 first, ... while below max_seeds, then
-// max_seeds. REQUIRES: 1 <= first <= max_seeds, 0 < alpha < 1.
-LookPlan DoublingLookPlan(size_t first, size_t max_seeds, double alpha = kFamilyAlpha);
-// One look at `seeds` at level alpha: the fixed-seed judgement.
-LookPlan FixedSeedPlan(size_t seeds, double alpha = kFamilyAlpha);
-// The rule as one sentence for the report.
-std::string DescribePlan(const LookPlan& plan);
-
-// The look-by-look rule on any judgement: judge_at(k) judges look k (0-based)
-// on the runs with seed index < plan.seeds[k] at level plan.levels[k]; the
-// first verdict that is not inconclusive is returned, with look = k + 1 and
-// looks = plan.seeds.size(). Only the first `looks_available` looks are
-// judged; seeds_needed is kept only from the last planned look.
-// REQUIRES: plan.seeds.size() > 1, 1 <= looks_available <= plan.seeds.size().
-Finding JudgeSequential(const LookPlan& plan, size_t looks_available,
-                        const std::function<Finding(size_t look)>& judge_at);
-
-// Judges `claim` look by look: at look k on the runs with seed index <
-// plan.seeds[k] at plan.levels[k], and stops at the first verdict that is
-// not inconclusive (its `look` says which). Looks whose seeds the study does
-// not have yet (study.json's "seeds" below plan.seeds[k]) are not judged:
-// the result is then the last judged look's, inconclusive. Inconclusive at
-// the last planned look gets seeds_needed. With a one-look plan this is
-// JudgeClaim at that level.
-Finding JudgeClaimSequential(const Claim& claim, size_t claim_index, const StudyData* study,
-                             const std::vector<std::string>& point_labels,
-                             const LookPlan& plan);
-
-// Seeds per point a study has: study.json's "seeds" (0 when absent).
-size_t StudySeeds(const StudyData& study);
 
 // The claim_index a report passes for `claim`: CRC-32C of its id, so that a
 // claim's bootstrap streams do not depend on its place in the claims file or

@@ -2,7 +2,9 @@
 // does not, overlapping samples are inconclusive), claim selection on a
 // hand-made study, the claims file parser, and that the shipped
 // configs/claims.toml matches the shipped studies.
+#include "stats/claims.h"
 #include "stats/findings.h"
+#include "stats/sequential.h"
 
 #include <gtest/gtest.h>
 

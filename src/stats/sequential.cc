@@ -1,11 +1,10 @@
-// The group-sequential rule of stats/findings.h: the look plan (Lan and
-// DeMets 1983's Pocock-type spending) and judging a claim look by look.
+#include "stats/sequential.h"
+
 #include <cstdio>
 #include <string>
 #include <utility>
 
 #include "core/error.h"
-#include "stats/findings.h"
 
 namespace qpole {
 

@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/portable_math.h"
 #include "core/random.h"
+#include "stats/sequential.h"
 
 namespace qpole {
 
