@@ -399,6 +399,84 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
   return f;
 }
 
+namespace {
+
+// Per point of an above claim, the statistics its verdict tests: the
+// bootstrap-t law of the mean against the threshold and, for equivalence,
+// that of the mean inside threshold +- margin (in the metric's units), or by
+// default that of the standardised distance (mean - threshold) / sd inside
+// +- margin (Cohen's d). A point whose runs have no spread can be judged
+// neither way: its statistics get an infinite standard error.
+struct AboveStatistics {
+  std::vector<StudentizedStatistic> means, distances;
+  std::vector<double> lows, highs;  // each distance's equivalence band
+  std::vector<bool> spread;         // whether the point's runs have spread
+  std::vector<std::string> flat;    // the points without spread, for the reason
+};
+
+// The statistics of `samples`, each from its own stream from b.stream_index.
+AboveStatistics MeasureAbove(const std::vector<PointSample>& samples, double threshold,
+                             double margin, bool in_units, BootstrapOptions b) {
+  const size_t m = samples.size();
+  AboveStatistics a;
+  a.means.resize(m);
+  a.distances.resize(m);
+  a.lows.resize(m);
+  a.highs.resize(m);
+  a.spread.resize(m);
+  const auto unbounded = [](double point, size_t n) {
+    StudentizedStatistic t;
+    t.point = point;
+    t.se = kInf;
+    t.df = static_cast<double>(n - 1);
+    return t;
+  };
+  for (size_t i = 0; i < m; ++i) {
+    const PointSample& s = samples[i];
+    const size_t n = s.values.size();
+    std::optional<StudentizedStatistic> t = StudentizedMean(s.values, b, b.stream_index++);
+    a.spread[i] = t.has_value();
+    if (!t) a.flat.push_back(s.label + " (every run " + Fmt(s.values.front()) + ")");
+    a.means[i] = t ? std::move(*t) : unbounded(Mean(s.values), n);
+    if (in_units) {
+      a.distances[i] = a.means[i];
+      a.lows[i] = threshold - margin;
+      a.highs[i] = threshold + margin;
+    } else {
+      std::optional<StudentizedStatistic> d =
+          StudentizedStandardized(s.values, threshold, b, b.stream_index++);
+      a.distances[i] = d ? std::move(*d) : unbounded(0.0, n);
+      a.lows[i] = -margin;
+      a.highs[i] = margin;
+    }
+  }
+  return a;
+}
+
+// For an inconclusive above verdict at `seeds` runs per point: the nearest
+// decision at the observed effects, one test per point at alpha / m
+// (Bonferroni).
+std::optional<double> AboveSeedsNeeded(const AboveStatistics& a, size_t seeds, double alpha,
+                                       double threshold, double margin, bool in_units) {
+  const size_t m = a.means.size();
+  const double level = alpha / static_cast<double>(m);
+  const double z2 = NormalQuantile(1.0 - level / 2.0), z1 = NormalQuantile(1.0 - level);
+  double holds = 0, refuted = kInf, negligible = kInf;
+  for (size_t i = 0; i < m; ++i) {
+    const double se = a.means[i].se;
+    const double effect = a.means[i].point - threshold;
+    holds = effect > 0 ? std::max(holds, SeedsFor(seeds, se, effect, z2)) : kInf;
+    if (effect < 0) refuted = std::min(refuted, SeedsFor(seeds, se, -effect, z2));
+    const StudentizedStatistic& d = a.distances[i];
+    const double centre = in_units ? threshold : 0.0;
+    negligible =
+        std::min(negligible, SeedsFor(seeds, d.se, margin - std::fabs(d.point - centre), z1));
+  }
+  return SeedsEstimate(std::min({holds, refuted, negligible}));
+}
+
+}  // namespace
+
 Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
                    const JudgeOptions& options) {
   QPOLE_CHECK(!samples.empty());
@@ -419,44 +497,10 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
   std::vector<const PointSample*> all;
   for (const PointSample& s : samples) all.push_back(&s);
   if (TooFewRuns(all, f)) return f;
-  // Per point, the bootstrap-t law of its mean against the threshold; for
-  // equivalence, that of the mean inside threshold +- margin (in the
-  // metric's units), or by default that of the standardised distance (mean
-  // - threshold) / sd inside +- margin (Cohen's d). A point whose runs have
-  // no spread can be judged neither way.
-  std::vector<StudentizedStatistic> statistics(m), distances(m);
-  std::vector<double> lows(m), highs(m);
-  std::vector<bool> spread(m);
-  std::vector<std::string> flat;
-  const auto unbounded = [](double point, size_t n) {
-    StudentizedStatistic t;
-    t.point = point;
-    t.se = kInf;
-    t.df = static_cast<double>(n - 1);
-    return t;
-  };
-  for (size_t i = 0; i < m; ++i) {
-    const PointSample& s = samples[i];
-    const size_t n = s.values.size();
-    std::optional<StudentizedStatistic> t = StudentizedMean(s.values, b, b.stream_index++);
-    spread[i] = t.has_value();
-    if (!t) flat.push_back(s.label + " (every run " + Fmt(s.values.front()) + ")");
-    statistics[i] = t ? std::move(*t) : unbounded(Mean(s.values), n);
-    if (in_units) {
-      distances[i] = statistics[i];
-      lows[i] = threshold - margin;
-      highs[i] = threshold + margin;
-    } else {
-      std::optional<StudentizedStatistic> d =
-          StudentizedStandardized(s.values, threshold, b, b.stream_index++);
-      distances[i] = d ? std::move(*d) : unbounded(0.0, n);
-      lows[i] = -margin;
-      highs[i] = margin;
-    }
-  }
-  const std::vector<HolmTest> tests = HolmStepDown(statistics, threshold, options.alpha);
+  const AboveStatistics a = MeasureAbove(samples, threshold, margin, in_units, b);
+  const std::vector<HolmTest> tests = HolmStepDown(a.means, threshold, options.alpha);
   const std::vector<EquivalenceTest> equiv =
-      HolmEquivalence(distances, lows, highs, options.alpha);
+      HolmEquivalence(a.distances, a.lows, a.highs, options.alpha);
   std::vector<std::string> below, unclear, equivalent;
   for (size_t i = 0; i < m; ++i) {
     const Estimate& e = tests[i].interval;
@@ -469,7 +513,7 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
                                  Interval(e) + " vs " + Fmt(threshold) + " (" + level + ")");
     // What was measured is the interval the verdict judged, at its level
     // (Holm's step of this look's alpha), not the summary's 95% one.
-    if (spread[i]) {
+    if (a.spread[i]) {
       f.measured[i] = samples[i].label + ": mean " + Fmt(e.point) + " " + Interval(e) + " (" +
                       level + "), n = " + std::to_string(samples[i].values.size());
     }
@@ -483,8 +527,8 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
       equivalent.push_back(samples[i].label + " (" +
                            (in_units ? "mean's " : "(mean - threshold) / sd's ") +
                            Percent(1.0 - 2.0 * equiv[i].step.level) + " interval " +
-                           Interval(equiv[i].interval) + " inside (" + Fmt(lows[i]) + ", " +
-                           Fmt(highs[i]) + "))");
+                           Interval(equiv[i].interval) + " inside (" + Fmt(a.lows[i]) + ", " +
+                           Fmt(a.highs[i]) + "))");
     }
   }
   const std::string t = Fmt(threshold);
@@ -503,24 +547,11 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
     f.reason = "the mean's interval" + adjusted + " contains " + t + " for " + unclear.front() +
                (m > 1 ? " (or an earlier Holm step was not significant)" : "") +
                ", and it is not shown to be within the margin";
-    if (!flat.empty()) {
-      f.reason += "; no interval at " + Join(flat) +
+    if (!a.flat.empty()) {
+      f.reason += "; no interval at " + Join(a.flat) +
                   ": runs without spread bound no mean (more seeds will)";
     }
-    const double a = f.alpha / static_cast<double>(m);
-    const double z2 = NormalQuantile(1.0 - a / 2.0), z1 = NormalQuantile(1.0 - a);
-    double holds = 0, refuted = kInf, negligible = kInf;
-    for (size_t i = 0; i < m; ++i) {
-      const double se = statistics[i].se;
-      const double effect = statistics[i].point - threshold;
-      holds = effect > 0 ? std::max(holds, SeedsFor(f.seeds, se, effect, z2)) : kInf;
-      if (effect < 0) refuted = std::min(refuted, SeedsFor(f.seeds, se, -effect, z2));
-      const StudentizedStatistic& d = distances[i];
-      const double centre = in_units ? threshold : 0.0;
-      negligible = std::min(
-          negligible, SeedsFor(f.seeds, d.se, margin - std::fabs(d.point - centre), z1));
-    }
-    f.seeds_needed = SeedsEstimate(std::min({holds, refuted, negligible}));
+    f.seeds_needed = AboveSeedsNeeded(a, f.seeds, f.alpha, threshold, margin, in_units);
   } else {
     f.verdict = Verdict::kHolds;
     f.reason = "the mean's interval" + adjusted + " lies above " + t +
@@ -529,169 +560,227 @@ Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
   return f;
 }
 
-Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* study,
-                   const std::vector<std::string>& point_labels, size_t seed_limit,
-                   double alpha, size_t look) {
-  Finding f;
-  f.alpha = alpha;
-  f.margin = DescribeMargin(claim.kind, claim.margin);
-  if (!study) {
-    f.reason = "study '" + claim.study + "' was not run";
-    return f;
+namespace {
+
+// "tabular.alpha = 0.5, dqn.gamma = 0.99".
+std::string DescribeSelector(const SettingValues& sel) {
+  std::string s;
+  for (const auto& [k, v] : sel) s += (s.empty() ? "" : ", ") + k + " = " + v.ToString();
+  return s;
+}
+
+// The mean with its interval that the study's summary.json has for `metric`
+// at `point`, when it summarises exactly `runs` runs; else nullopt.
+std::optional<Estimate> SummaryMean(const PointData& point, const std::string& metric,
+                                    size_t runs) {
+  const nlohmann::ordered_json& m = point.summary.contains("metrics")
+                                        ? point.summary.at("metrics")
+                                        : nlohmann::ordered_json();
+  if (!m.is_object() || !m.contains(metric)) return std::nullopt;
+  const nlohmann::ordered_json& e = m.at(metric);
+  if (e.value("n", size_t{0}) == runs && e.contains("mean") && e.at("mean").is_number() &&
+      e.contains("mean_ci") && e.at("mean_ci").is_array() && e.at("mean_ci").size() == 2 &&
+      e.at("mean_ci")[0].is_number()) {
+    return Estimate{e.at("mean").get<double>(), e.at("mean_ci")[0].get<double>(),
+                    e.at("mean_ci")[1].get<double>()};
   }
-  QPOLE_CHECK_EQ(point_labels.size(), study->points.size());
-  auto describe = [](const SettingValues& sel) {
-    std::string s;
-    for (const auto& [k, v] : sel) s += (s.empty() ? "" : ", ") + k + " = " + v.ToString();
-    return s;
-  };
-  auto find = [&](const SettingValues& sel) -> std::optional<size_t> {
-    auto p = study->FindPoint(sel);
-    if (!p) f.reason = "no single point of '" + claim.study + "' has " + describe(sel);
+  return std::nullopt;
+}
+
+// A claim's points in its study, as one judgement reads them (JudgeClaim).
+// A lookup that fails says why in `missing`: the claim is then not measured.
+struct ClaimPoints {
+  const Claim& claim;
+  const StudyData& study;
+  const std::vector<std::string>& labels;  // one per point of the study
+  size_t seed_limit;                       // runs with a lower seed index count
+  std::string missing;
+
+  // The point `sel` selects; nullopt when none or several do.
+  std::optional<size_t> Find(const SettingValues& sel) {
+    auto p = study.FindPoint(sel);
+    if (!p) missing = "no single point of '" + claim.study + "' has " + DescribeSelector(sel);
     return p;
-  };
-  const bool rank_based = claim.kind == ClaimKind::kBest || claim.kind == ClaimKind::kWorst ||
-                          claim.kind == ClaimKind::kBetter;
-  auto sample = [&](size_t p) -> std::optional<PointSample> {
-    const PointData& point = study->points[p];
+  }
+
+  // Point `p`'s values of the claim's metric, a diverged run counted as the
+  // worst outcome of a rank-based comparison; nullopt when it has no finished
+  // run with the metric, or diverged runs in a mean-based claim.
+  std::optional<PointSample> Sample(size_t p) {
+    const bool rank_based = claim.kind == ClaimKind::kBest || claim.kind == ClaimKind::kWorst ||
+                            claim.kind == ClaimKind::kBetter;
+    const PointData& point = study.points[p];
     const PointMetric pm = PointMetricSample(point, claim.metric, seed_limit);
-    PointSample s{point_labels[p], pm.values};
+    PointSample s{labels[p], pm.values};
     s.diverged = pm.diverged;
     if (pm.diverged > 0 && !rank_based) {
-      f.reason = std::to_string(pm.diverged) + " run(s) of " + point_labels[p] +
-                 " diverged (metric '" + claim.metric + "' not finite), which a " +
-                 ClaimKindName(claim.kind) + " claim, built on means, cannot use";
+      missing = std::to_string(pm.diverged) + " run(s) of " + labels[p] + " diverged (metric '" +
+                claim.metric + "' not finite), which a " + ClaimKindName(claim.kind) +
+                " claim, built on means, cannot use";
       return std::nullopt;
     }
-    // A diverged run is the worst outcome of a rank-based comparison.
     for (size_t i = 0; i < pm.diverged; ++i) {
       s.values.push_back(claim.higher_is_better ? -kInf : kInf);
     }
     if (s.values.empty()) {
-      f.reason = "no finished run of " + point_labels[p] + " has metric '" + claim.metric + "'";
+      missing = "no finished run of " + labels[p] + " has metric '" + claim.metric + "'";
       return std::nullopt;
     }
     // The summary's interval, when it summarises these very values.
-    const nlohmann::ordered_json& m = point.summary.contains("metrics")
-                                          ? point.summary.at("metrics")
-                                          : nlohmann::ordered_json();
-    if (pm.diverged == 0 && m.is_object() && m.contains(claim.metric)) {
-      const nlohmann::ordered_json& e = m.at(claim.metric);
-      if (e.value("n", size_t{0}) == s.values.size() && e.contains("mean") &&
-          e.at("mean").is_number() && e.contains("mean_ci") && e.at("mean_ci").is_array() &&
-          e.at("mean_ci").size() == 2 && e.at("mean_ci")[0].is_number()) {
-        s.mean = Estimate{e.at("mean").get<double>(), e.at("mean_ci")[0].get<double>(),
-                          e.at("mean_ci")[1].get<double>()};
-      }
-    }
+    if (pm.diverged == 0) s.mean = SummaryMean(point, claim.metric, s.values.size());
     return s;
-  };
+  }
+};
+
+// How JudgeClaim judges look `look` of claim `claim_index`: at `alpha`, with
+// the claim's margin, on bootstrap streams of its own.
+JudgeOptions ClaimJudgeOptions(const Claim& claim, size_t claim_index, double alpha,
+                               size_t look) {
   JudgeOptions o;
   o.alpha = alpha;
   o.margin = claim.margin;
   o.bootstrap.seed = kFindingsBootstrapSeed;
   o.bootstrap.stream_index = (static_cast<uint64_t>(claim_index) << 16) +
                              (static_cast<uint64_t>(look) << 10);
+  return o;
+}
 
-  switch (claim.kind) {
-    case ClaimKind::kBest:
-    case ClaimKind::kWorst: {
-      auto p = find(claim.point);
-      if (!p) return f;
-      if (study->points.size() < 2) {
-        f.reason = "study '" + claim.study + "' has only one point";
-        return f;
-      }
-      // The compared points: `among` (with `point`), else all, in study order.
-      std::vector<size_t> compared;
-      std::string left_out;
-      if (claim.among.empty()) {
-        for (size_t i = 0; i < study->points.size(); ++i) compared.push_back(i);
-      } else {
-        // A point of `among` that the study lacks (e.g. a component not yet
-        // in its variants) is left out, and the verdict says so.
-        std::vector<bool> in(study->points.size(), false);
-        in[*p] = true;
-        for (const SettingValues& sel : claim.among) {
-          if (auto q = study->FindPoint(sel)) {
-            in[*q] = true;
-          } else {
-            left_out += (left_out.empty() ? "" : ", ") + describe(sel);
-          }
-        }
-        for (size_t i = 0; i < in.size(); ++i) {
-          if (in[i]) compared.push_back(i);
-        }
-        if (compared.size() < 2) {
-          f.reason = "no point of 'among' is in study '" + claim.study + "'";
-          return f;
-        }
-      }
-      std::vector<PointSample> all;
-      size_t index = 0;
-      for (size_t i : compared) {
-        auto s = sample(i);
-        if (!s) return f;
-        if (i == *p) index = all.size();
-        all.push_back(*s);
-      }
-      Finding judged = claim.kind == ClaimKind::kBest
-                           ? JudgeBest(all, index, claim.higher_is_better, o)
-                           : JudgeWorst(all, index, claim.higher_is_better, o);
-      if (!left_out.empty()) {
-        judged.reason += " (not in the study, so not compared: " + left_out + ")";
-      }
-      return judged;
-    }
-    case ClaimKind::kBetter:
-    case ClaimKind::kRatio: {
-      auto p = find(claim.point);
-      if (!p) return f;
-      auto o2 = find(claim.other);
-      if (!o2) return f;
-      auto sp = sample(*p);
-      if (!sp) return f;
-      auto so = sample(*o2);
-      if (!so) return f;
-      if (claim.kind == ClaimKind::kBetter) {
-        return JudgeBetter(*sp, *so, claim.higher_is_better, o);
-      }
-      const auto positive = [](const std::vector<double>& v) {
-        return std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
-      };
-      if (!AllFinite(sp->values) || !AllFinite(so->values) || !positive(sp->values) ||
-          !positive(so->values)) {
-        f.reason = "a ratio's interval (of the log of the ratio of means) needs finite, positive "
-                   "values in every run of both points";
-        return f;
-      }
-      return JudgeRatio(*sp, *so, claim.ratio_low, claim.ratio_high, o);
-    }
-    case ClaimKind::kAbove: {
-      std::vector<PointSample> samples;
-      if (!claim.point.empty()) {
-        auto p = find(claim.point);
-        if (!p) return f;
-        auto s = sample(*p);
-        if (!s) return f;
-        samples.push_back(*s);
-      } else {
-        for (size_t i = 0; i < study->points.size(); ++i) {
-          auto s = sample(i);
-          if (!s) return f;
-          samples.push_back(*s);
-        }
-      }
-      for (const PointSample& s : samples) {
-        if (!AllFinite(s.values)) {
-          f.reason = "metric '" + claim.metric + "' is not finite in every run";
-          return f;
-        }
-      }
-      return JudgeAbove(samples, claim.threshold, o);
+// The points a best or worst claim compares, in study order: `point` (index
+// `point`) and those of `among`, or every point when `among` is empty. A
+// point of `among` that the study lacks (e.g. a component not yet in its
+// variants) is left out and named in `left_out`.
+std::vector<size_t> ComparedPoints(const Claim& claim, const StudyData& study, size_t point,
+                                   std::string& left_out) {
+  std::vector<size_t> compared;
+  if (claim.among.empty()) {
+    for (size_t i = 0; i < study.points.size(); ++i) compared.push_back(i);
+    return compared;
+  }
+  std::vector<bool> in(study.points.size(), false);
+  in[point] = true;
+  for (const SettingValues& sel : claim.among) {
+    if (auto q = study.FindPoint(sel)) {
+      in[*q] = true;
+    } else {
+      left_out += (left_out.empty() ? "" : ", ") + DescribeSelector(sel);
     }
   }
-  return f;
+  for (size_t i = 0; i < in.size(); ++i) {
+    if (in[i]) compared.push_back(i);
+  }
+  return compared;
+}
+
+// best, worst: JudgeBest or JudgeWorst over the compared points.
+std::optional<Finding> JudgeExtremeClaim(ClaimPoints& points, const JudgeOptions& options) {
+  const Claim& claim = points.claim;
+  auto p = points.Find(claim.point);
+  if (!p) return std::nullopt;
+  if (points.study.points.size() < 2) {
+    points.missing = "study '" + claim.study + "' has only one point";
+    return std::nullopt;
+  }
+  std::string left_out;
+  const std::vector<size_t> compared = ComparedPoints(claim, points.study, *p, left_out);
+  if (compared.size() < 2) {
+    points.missing = "no point of 'among' is in study '" + claim.study + "'";
+    return std::nullopt;
+  }
+  std::vector<PointSample> all;
+  size_t index = 0;
+  for (size_t i : compared) {
+    auto s = points.Sample(i);
+    if (!s) return std::nullopt;
+    if (i == *p) index = all.size();
+    all.push_back(*s);
+  }
+  Finding judged = claim.kind == ClaimKind::kBest
+                       ? JudgeBest(all, index, claim.higher_is_better, options)
+                       : JudgeWorst(all, index, claim.higher_is_better, options);
+  if (!left_out.empty()) {
+    judged.reason += " (not in the study, so not compared: " + left_out + ")";
+  }
+  return judged;
+}
+
+// better, ratio: JudgeBetter or JudgeRatio of `point` against `other`.
+std::optional<Finding> JudgePairClaim(ClaimPoints& points, const JudgeOptions& options) {
+  const Claim& claim = points.claim;
+  auto p = points.Find(claim.point);
+  if (!p) return std::nullopt;
+  auto o = points.Find(claim.other);
+  if (!o) return std::nullopt;
+  auto sp = points.Sample(*p);
+  if (!sp) return std::nullopt;
+  auto so = points.Sample(*o);
+  if (!so) return std::nullopt;
+  if (claim.kind == ClaimKind::kBetter) {
+    return JudgeBetter(*sp, *so, claim.higher_is_better, options);
+  }
+  const auto positive = [](const std::vector<double>& v) {
+    return std::all_of(v.begin(), v.end(), [](double x) { return x > 0; });
+  };
+  if (!AllFinite(sp->values) || !AllFinite(so->values) || !positive(sp->values) ||
+      !positive(so->values)) {
+    points.missing = "a ratio's interval (of the log of the ratio of means) needs finite, "
+                     "positive values in every run of both points";
+    return std::nullopt;
+  }
+  return JudgeRatio(*sp, *so, claim.ratio_low, claim.ratio_high, options);
+}
+
+// above: JudgeAbove at `point`, or at every point when the claim names none.
+std::optional<Finding> JudgeAboveClaim(ClaimPoints& points, const JudgeOptions& options) {
+  const Claim& claim = points.claim;
+  std::vector<PointSample> samples;
+  if (!claim.point.empty()) {
+    auto p = points.Find(claim.point);
+    if (!p) return std::nullopt;
+    auto s = points.Sample(*p);
+    if (!s) return std::nullopt;
+    samples.push_back(*s);
+  } else {
+    for (size_t i = 0; i < points.study.points.size(); ++i) {
+      auto s = points.Sample(i);
+      if (!s) return std::nullopt;
+      samples.push_back(*s);
+    }
+  }
+  for (const PointSample& s : samples) {
+    if (!AllFinite(s.values)) {
+      points.missing = "metric '" + claim.metric + "' is not finite in every run";
+      return std::nullopt;
+    }
+  }
+  return JudgeAbove(samples, claim.threshold, options);
+}
+
+}  // namespace
+
+Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* study,
+                   const std::vector<std::string>& point_labels, size_t seed_limit,
+                   double alpha, size_t look) {
+  Finding not_measured;
+  not_measured.alpha = alpha;
+  not_measured.margin = DescribeMargin(claim.kind, claim.margin);
+  if (!study) {
+    not_measured.reason = "study '" + claim.study + "' was not run";
+    return not_measured;
+  }
+  QPOLE_CHECK_EQ(point_labels.size(), study->points.size());
+  ClaimPoints points{claim, *study, point_labels, seed_limit, {}};
+  const JudgeOptions options = ClaimJudgeOptions(claim, claim_index, alpha, look);
+  std::optional<Finding> judged;
+  switch (claim.kind) {
+    case ClaimKind::kBest:
+    case ClaimKind::kWorst: judged = JudgeExtremeClaim(points, options); break;
+    case ClaimKind::kBetter:
+    case ClaimKind::kRatio: judged = JudgePairClaim(points, options); break;
+    case ClaimKind::kAbove: judged = JudgeAboveClaim(points, options); break;
+  }
+  if (judged) return std::move(*judged);
+  not_measured.reason = points.missing;
+  return not_measured;
 }
 
 uint64_t ClaimStreamIndex(const Claim& claim) { return Crc32c(claim.id); }
