@@ -76,6 +76,10 @@
 
 namespace qpole {
 
+// Family-wise error rate of the comparisons behind one verdict, for each kind
+// of wrong decision, over all looks.
+inline constexpr double kFamilyAlpha = 0.05;
+
 enum class Verdict { kHolds, kDoesNotHold, kNoDifference, kInconclusive, kNotMeasured };
 
 // "holds", "does not hold", "no meaningful difference", "inconclusive",
@@ -111,10 +115,6 @@ struct Comparison {
   double equivalence_p_value = 1.0;
   bool equivalent = false;
 };
-
-// Family-wise error rate of the comparisons behind one verdict, for each kind
-// of wrong decision, over all looks.
-inline constexpr double kFamilyAlpha = 0.05;
 
 // Default equivalence margins (see the file comment and Claim::margin).
 inline constexpr double kProbabilityMargin = 0.06;    // |P(X > Y) - 1/2|
