@@ -5,7 +5,7 @@
 
 #include "cli/interrupt.h"
 #include "experiment/progress.h"
-#include "report/decide_plan.h"
+#include "stats/decide_plan.h"
 
 namespace qpole {
 namespace {

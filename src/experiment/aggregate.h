@@ -1,6 +1,6 @@
 // Summaries of a study directory (experiment/sweep.h) over whatever runs have
 // finished: per point and metric, robust aggregates with stratified bootstrap
-// intervals (experiment/stats.h), censored summaries of the time to reach a
+// intervals (stats/stats.h), censored summaries of the time to reach a
 // threshold, and a mean learning curve with a band across seeds.
 //
 // Files written into the study directory (each atomically):
@@ -49,7 +49,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/stats.h"
+#include "stats/stats.h"
 
 namespace qpole {
 
@@ -148,7 +148,7 @@ double EvalCurveAuc(const EvalCurve& curve);
 nlohmann::ordered_json ReadRunSummary(const std::filesystem::path& run_dir);
 
 // Per grid index, the interquartile mean across runs with a stratified
-// bootstrap percentile interval (experiment/stats.h, Agarwal et al. 2021),
+// bootstrap percentile interval (stats/stats.h, Agarwal et al. 2021),
 // index i drawn from stream bootstrap.stream_index + i. Returned in
 // CurveBand's fields (mean = the IQM). REQUIRES: !curves.empty(), all curves
 // of one length.

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "report/study_data.h"
+#include "experiment/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -1,8 +1,8 @@
 // Seeds chosen by the data: `qpole sweep --decide` and `qpole reproduce
 // --decide` run a study look by look (experiment/sweep.h RunSweepLooks) and
 // add seeds only while one of its claims is undecided, judged by the
-// group-sequential rule of report/findings.h (LookPlan) under the plan of
-// report/decide_plan.h, which each study directory keeps in decide.json.
+// group-sequential rule of stats/sequential.h (LookPlan) under the plan of
+// stats/decide_plan.h, which each study directory keeps in decide.json.
 #ifndef QPOLE_JOBS_DECIDE_H_
 #define QPOLE_JOBS_DECIDE_H_
 
@@ -15,8 +15,9 @@
 #include "experiment/study.h"
 #include "experiment/sweep.h"
 #include "jobs/reproduce.h"
-#include "report/decide_plan.h"
-#include "report/findings.h"
+#include "stats/claims.h"
+#include "stats/decide_plan.h"
+#include "stats/sequential.h"
 
 namespace qpole {
 

@@ -12,8 +12,8 @@
 #include "experiment/study.h"
 #include "experiment/project_paths.h"
 #include "jobs/tune_study.h"
-#include "report/findings.h"
-#include "report/study_data.h"
+#include "stats/claims.h"
+#include "experiment/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

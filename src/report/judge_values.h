@@ -1,4 +1,4 @@
-// `qpole judge`: the verdict rules of report/findings.h applied to runs that
+// `qpole judge`: the verdict rules of stats/findings.h applied to runs that
 // qpole did not make, e.g. per-seed results of Stable-Baselines3 or CleanRL,
 // given as a values file (CSV, long format, one row per run):
 //
@@ -46,8 +46,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "report/findings.h"
-#include "report/study_data.h"
+#include "experiment/study_data.h"
+#include "stats/claims.h"
+#include "stats/findings.h"
+#include "stats/sequential.h"
 
 namespace qpole {
 

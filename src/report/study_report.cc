@@ -16,10 +16,10 @@
 #include "experiment/aggregate.h"
 #include "experiment/progress.h"
 #include "experiment/project_paths.h"
+#include "experiment/study_data.h"
 #include "experiment/sweep.h"
-#include "report/study_data.h"
 #include "report/animation.h"
-#include "report/decide_plan.h"
+#include "stats/decide_plan.h"
 #include "report/study_figures.h"
 
 #ifndef QPOLE_GIT_COMMIT

@@ -7,7 +7,7 @@
 //     or covers other runs than those finished now,
 //   * draws its figures (configs/report.toml; report/study_figures.h) into
 //     <study dir>/figures/ (emptied first: the directory is the report's),
-// then judges every claim (configs/claims.toml; report/findings.h; for a
+// then judges every claim (configs/claims.toml; stats/findings.h; for a
 // single study directory only the claims about that study) and writes
 //   dir/findings.json  per claim: id, text, figure, study, metric, kind,
 //                      verdict, reason, measured lines, comparisons (the
@@ -37,8 +37,9 @@
 #include <nlohmann/json.hpp>
 
 #include "plot/figure.h"
-#include "report/findings.h"
 #include "report/html.h"
+#include "stats/claims.h"
+#include "stats/findings.h"
 
 namespace qpole {
 

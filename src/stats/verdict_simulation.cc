@@ -1,4 +1,4 @@
-#include "report/verdict_simulation.h"
+#include "stats/verdict_simulation.h"
 
 #include <cmath>
 #include <thread>
@@ -7,6 +7,7 @@
 #include "core/error.h"
 #include "core/portable_math.h"
 #include "core/random.h"
+#include "stats/sequential.h"
 
 namespace qpole {
 

@@ -1,11 +1,11 @@
-#include "report/decide_plan.h"
+#include "stats/decide_plan.h"
 
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/error.h"
 #include "core/io.h"
-#include "report/study_data.h"
+#include "experiment/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;
