@@ -25,8 +25,9 @@ target_compile_definitions(qpole_reproduce PRIVATE QPOLE_SOURCE_DIR="${PROJECT_S
 target_link_libraries(qpole_all INTERFACE qpole_reproduce)
 qpole_test(reproduce_test SOURCES reproduce_test.cc LIBS qpole_reproduce)
 
-# Tuning: random search with successive halving over sweeps (tune.h).
-add_library(qpole_tune tune.cc tune_space.cc tune_study.cc)
+# Tuning: random search with successive halving over sweeps (successive_halving.h,
+# tune_space.h, tune.h).
+add_library(qpole_tune successive_halving.cc tune_space.cc tune.cc tune_study.cc)
 target_link_libraries(qpole_tune PUBLIC qpole_sweep qpole_figure qpole_config qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 target_link_libraries(qpole_all INTERFACE qpole_tune)

@@ -1,4 +1,4 @@
-#include "experiment/tune.h"
+#include "experiment/tune_space.h"
 
 #include <algorithm>
 #include <charconv>
@@ -15,7 +15,7 @@
 #include "experiment/run_config.h"
 #include "experiment/study.h"
 
-// Space files of qpole tune (tune.h): reading and checking one, and drawing
+// Space files of qpole tune (tune_space.h): reading and checking one, and drawing
 // its trials. The tuning itself is in tune.cc.
 
 namespace qpole {

@@ -18,6 +18,8 @@
 #include "experiment/aggregate.h"
 #include "experiment/run.h"
 #include "experiment/run_config.h"
+#include "experiment/successive_halving.h"
+#include "experiment/tune_space.h"
 
 namespace qpole {
 namespace {
