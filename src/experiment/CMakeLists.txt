@@ -10,7 +10,7 @@ target_link_libraries(qpole_run PUBLIC qpole_tabular qpole_agents qpole_trainer 
 target_link_libraries(qpole_all INTERFACE qpole_run)
 
 # Studies: grid expansion, sweeps (parallel, resumable) and their summaries.
-add_library(qpole_sweep study.cc sweep.cc aggregate.cc)
+add_library(qpole_sweep loader_checks.cc study.cc sweep.cc aggregate.cc)
 target_link_libraries(qpole_sweep PUBLIC qpole_run qpole_stats qpole_config qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 target_link_libraries(qpole_all INTERFACE qpole_sweep)

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/io.h"
 #include "core/random.h"
+#include "experiment/loader_checks.h"
 
 namespace qpole {
 namespace fs = std::filesystem;
@@ -24,12 +25,7 @@ namespace {
 void CheckConfigKey(const Schema& schema, const TomlTable::Leaf& leaf,
                     const std::string& table) {
   const std::string shown = table + "." + leaf.key;
-  if (!schema.HasKey(leaf.key)) {
-    const std::string near = NearestKey(leaf.key, schema.Keys());
-    ThrowKeyError(leaf.where, shown,
-                  "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)"),
-                  "the run config's keys ('qpole keys' lists them)");
-  }
+  RequireRunConfigKey(schema, leaf.key, leaf.where, shown, "unknown key");
   if (leaf.key == "run.seed") {
     ThrowKeyError(leaf.where, shown,
                   "run.seed may not be set here: each run's seed is derived from "
@@ -103,24 +99,15 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   // [study]
   study.AllowKeys({"name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds",
                    "metrics", "keep_checkpoints", "sequential", "tune", "on_request"});
-  const std::string plain_name = "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'";
   s.name_ = study.RequireString("name");
-  if (!IsPlainName(s.name_)) {
-    study.Fail("name", QuoteToml(s.name_) + " is not a plain name (it names the output directory)",
-               plain_name);
-  }
+  RequirePlainName(study, "name", s.name_, QuoteToml(s.name_), " (it names the output directory)");
   s.description_ = study.GetString("description").value_or("");
   if (s.description_.find('\n') != std::string::npos) {
     study.Fail("description", "the text has a line break", "one line of text");
   }
   s.base_as_written_ = study.RequireString("base");
-  s.base_ = (file.parent_path() / s.base_as_written_).lexically_normal();
-  std::error_code ec;
-  if (!fs::exists(s.base_, ec) || fs::is_directory(s.base_, ec)) {
-    study.Fail("base", QuoteToml(s.base_as_written_) + " (" + s.base_.string() +
-                           ") does not exist",
-               "a run config file, relative to the study file");
-  }
+  s.base_ = RequireFileBeside(study, "base", s.base_as_written_, file,
+                              "a run config file, relative to the study file");
   s.base_text_ = ReadFile(s.base_);
   s.seed_ = static_cast<uint64_t>(study.GetInt("seed", Range::AtLeast(0)).value_or(0));
   s.keep_checkpoints_ = study.GetBool("keep_checkpoints").value_or(s.keep_checkpoints_);
@@ -128,11 +115,8 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   s.on_request_ = study.GetBool("on_request").value_or(false);
   if (std::optional<std::string> tune = study.GetString("tune")) {
     s.tune_as_written_ = *tune;
-    s.tune_space_ = (file.parent_path() / *tune).lexically_normal();
-    if (!fs::exists(s.tune_space_, ec) || fs::is_directory(s.tune_space_, ec)) {
-      study.Fail("tune", QuoteToml(*tune) + " (" + s.tune_space_.string() + ") does not exist",
-                 "a space file (qpole tune), relative to the study file");
-    }
+    s.tune_space_ = RequireFileBeside(study, "tune", *tune, file,
+                                      "a space file (qpole tune), relative to the study file");
     if (s.sequential_) {
       study.Fail("tune", "a tuned study must set 'study.sequential = false'",
                  "sequential = false: --decide cannot add seeds to it (its points' values come "
@@ -148,14 +132,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   if (!has_list && !study.Has("seeds")) study.Fail("seeds", "missing (required)", seeds_allowed);
   int64_t seeds = 0;
   if (has_list) {
-    const std::vector<int64_t> list = *study.GetIntList("seed_list", Range::AtLeast(0), 1);
-    for (int64_t v : list) {
-      if (std::find(s.seed_list_.begin(), s.seed_list_.end(), v) != s.seed_list_.end()) {
-        study.Fail("seed_list", "names seed " + std::to_string(v) + " twice",
-                   "distinct integers >= 0");
-      }
-      s.seed_list_.push_back(v);
-    }
+    s.seed_list_ = RequireDistinctSeeds(study, "seed_list", 1);
     seeds = static_cast<int64_t>(s.seed_list_.size());
   } else {
     seeds = *study.GetInt("seeds", Range::AtLeast(1));
@@ -188,9 +165,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
       if (std::find(standard.begin(), standard.end(), v) == standard.end()) {
         std::string near = NearestKey(v, standard);
         if (!near.empty() || v.empty()) {
-          study.Fail("metrics",
-                     "unknown metric '" + v + "'" +
-                         (near.empty() ? "" : "; did you mean '" + near + "'?"),
+          study.Fail("metrics", UnknownMetric(v, near),
                      standard_list + ", or a field of the runs' summary.json");
         }
         // Otherwise a field of the runs' summary.json (e.g. an algorithm's
@@ -223,9 +198,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
     // Each variant name = { keys }, in file order.
     StudyAxis axis{kVariantAxis, {}, {}};
     for (const auto& [name, node] : variants_table->Entries()) {
-      if (!IsPlainName(name)) {
-        variants_table->Fail(name, "'" + name + "' is not a plain name", plain_name);
-      }
+      RequirePlainName(*variants_table, name, name, "'" + name + "'");
       if (!node->is_table()) {
         variants_table->Fail(name, DescribeTomlValue(*node) + " is not a table of config keys",
                              "a table of config keys, e.g. { \"dqn.n_step\" = 3 } ({} for none)");

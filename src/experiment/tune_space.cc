@@ -12,6 +12,7 @@
 #include "core/portable_math.h"
 #include "core/random.h"
 #include "experiment/aggregate.h"
+#include "experiment/loader_checks.h"
 #include "experiment/run_config.h"
 #include "experiment/study.h"
 
@@ -154,10 +155,7 @@ const SummaryField& ObjectiveField(const TomlTable& objective, const std::string
                                [&](const SummaryField& f) { return path == f.name; });
   if (it == fields.end()) {
     const std::string near = NearestKey(metric, numbers);
-    objective.Fail("metric",
-                   "unknown metric '" + metric + "'" +
-                       (near.empty() ? "" : "; did you mean '" + near + "'?"),
-                   allowed);
+    objective.Fail("metric", UnknownMetric(metric, near), allowed);
   }
   if (!it->number) {
     // A table: suggest its mean where it has one (eval.mean), else its first number.
@@ -242,18 +240,10 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   tune.AllowKeys({"name", "base", "seed", "trials", "eta", "rungs", "steps", "budget_key",
                   "tuning_seeds", "last_rung_seeds", "heldout_seeds", "base_trial"});
   s.name_ = tune.RequireString("name");
-  if (!IsPlainName(s.name_)) {
-    tune.Fail("name", QuoteToml(s.name_) + " is not a plain name",
-              "a plain name of [A-Za-z0-9_.-], not starting with '.' or '-'");
-  }
+  RequirePlainName(tune, "name", s.name_, QuoteToml(s.name_));
   s.base_as_written_ = tune.RequireString("base");
-  const fs::path base = (file.parent_path() / s.base_as_written_).lexically_normal();
-  std::error_code ec;
-  if (!fs::exists(base, ec) || fs::is_directory(base, ec)) {
-    tune.Fail("base", QuoteToml(s.base_as_written_) + " (" + base.string() + ") does not exist",
-              "a run config file, relative to the space file");
-  }
-  s.base_text_ = ReadFile(base);
+  s.base_text_ = ReadFile(RequireFileBeside(tune, "base", s.base_as_written_, file,
+                                            "a run config file, relative to the space file"));
   s.seed_ = static_cast<uint64_t>(tune.GetInt("seed", Range::AtLeast(0)).value_or(0));
   auto require_int = [&](const std::string& key, const Range& range,
                          const std::string& allowed) {
@@ -283,16 +273,7 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   }
   auto read_seeds = [&](const std::string& key, size_t min_size) {
     if (!tune.Has(key)) tune.Fail(key, "missing (required)", "a list of distinct integers >= 0");
-    std::vector<int64_t> list = *tune.GetIntList(key, Range::AtLeast(0), min_size);
-    for (size_t i = 0; i < list.size(); ++i) {
-      for (size_t j = 0; j < i; ++j) {
-        if (list[i] == list[j]) {
-          tune.Fail(key, "names seed " + std::to_string(list[i]) + " twice",
-                    "distinct integers >= 0");
-        }
-      }
-    }
-    return list;
+    return RequireDistinctSeeds(tune, key, min_size);
   };
   s.tuning_seeds_ = read_seeds("tuning_seeds", 1);
   if (tune.Has("last_rung_seeds")) s.last_rung_seeds_ = read_seeds("last_rung_seeds", 1);
@@ -321,13 +302,7 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   const Schema& schema = probe.schema();
   auto check_key = [&](const std::string& key, const std::string& where,
                        const std::string& shown) {
-    if (!schema.HasKey(key)) {
-      const std::string near = NearestKey(key, schema.Keys());
-      ThrowKeyError(where, shown,
-                    "unknown config key '" + key + "'" +
-                        (near.empty() ? "" : " (did you mean '" + near + "'?)"),
-                    "the run config's keys ('qpole keys' lists them)");
-    }
+    RequireRunConfigKey(schema, key, where, shown, "unknown config key '" + key + "'");
     if (key == "run.seed") {
       ThrowKeyError(where, shown, "run.seed is set from 'tune.tuning_seeds' and 'tune.heldout_seeds'",
                     "any run config key but run.seed and the budget key");
