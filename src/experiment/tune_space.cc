@@ -221,10 +221,151 @@ std::optional<size_t> TuneSpace::TrialsOfCopy(const std::string& copy) const {
   return n;
 }
 
+namespace {
+
+// The required integer `key` of `tune`, in `range`.
+int64_t RequireInt(const TomlTable& tune, const std::string& key, const Range& range,
+                   const std::string& allowed) {
+  std::optional<int64_t> v = tune.GetInt(key, range);
+  if (!v) tune.Fail(key, "missing (required)", allowed);
+  return *v;
+}
+
+// The rungs of the schedule, refused through tune.rungs where HalvingRungs
+// refuses them.
+std::vector<Rung> ScheduleRungs(const TomlTable& tune, size_t trials, int64_t eta,
+                                int64_t rungs, int64_t steps) {
+  try {
+    return HalvingRungs(trials, steps, static_cast<size_t>(rungs), eta);
+  } catch (const Error& e) {
+    tune.Fail("rungs",
+              std::to_string(rungs) + " rungs with trials = " + std::to_string(trials) +
+                  ", eta = " + std::to_string(eta) + " and steps = " + std::to_string(steps) +
+                  ": " + e.what(),
+              "rungs, trials, eta and steps with trials >= eta^(rungs - 1) and "
+              "steps / eta^(rungs - 1) >= 1 (every rung trains a trial with a budget >= 1)");
+  }
+}
+
+// The required seed list `key` of `tune`.
+std::vector<int64_t> RequireSeeds(const TomlTable& tune, const std::string& key, size_t min_size) {
+  if (!tune.Has(key)) tune.Fail(key, "missing (required)", "a list of distinct integers >= 0");
+  return RequireDistinctSeeds(tune, key, min_size);
+}
+
+// Refuses a held-out seed that is also a tuning or a last-rung seed.
+void RefuseHeldoutOverlap(const TomlTable& tune, const std::vector<int64_t>& heldout,
+                          const std::vector<int64_t>& tuning,
+                          const std::vector<int64_t>& last_rung) {
+  for (const bool last : {false, true}) {
+    const std::vector<int64_t>& seen = last ? last_rung : tuning;
+    const std::string key = last ? "last_rung_seeds" : "tuning_seeds";
+    for (int64_t v : heldout) {
+      if (std::find(seen.begin(), seen.end(), v) == seen.end()) continue;
+      tune.Fail("heldout_seeds",
+                "seed " + std::to_string(v) + " is also a " +
+                    (last ? "last-rung seed" : "tuning seed") + " (" + tune.Where(key) +
+                    "): a held-out evaluation must use seeds that tuning never saw",
+                "seeds disjoint from 'tune.tuning_seeds' and 'tune.last_rung_seeds'");
+    }
+  }
+}
+
+// A key that [set], an extra setting or [space] names: a run config key,
+// and neither run.seed nor the budget key.
+void CheckSpaceKey(const Schema& schema, const std::string& budget_key, const std::string& key,
+                   const std::string& where, const std::string& shown) {
+  RequireRunConfigKey(schema, key, where, shown, "unknown config key '" + key + "'");
+  if (key == "run.seed") {
+    ThrowKeyError(where, shown, "run.seed is set from 'tune.tuning_seeds' and 'tune.heldout_seeds'",
+                  "any run config key but run.seed and the budget key");
+  }
+  if (key == budget_key) {
+    ThrowKeyError(where, shown,
+                  "the budget key '" + key + "' is set by successive halving (see 'tune.steps')",
+                  "any run config key but run.seed and the budget key");
+  }
+}
+
+constexpr char kDistributionAllowed[] =
+    "KEY = { choice = [v1, v2, ...] }, { uniform = [low, high] }, "
+    "{ log_uniform = [low, high] } (0 < low) or { integer = [low, high] } (inclusive)";
+
+// The searched key and the kind of distribution of a [space] leaf
+// KEY.<distribution>, without its values.
+SearchKey SearchKeyOf(const TomlTable::Leaf& leaf, const std::string& shown) {
+  const size_t dot = leaf.key.rfind('.');
+  const std::string dist = dot == std::string::npos ? "" : leaf.key.substr(dot + 1);
+  SearchKey k;
+  if (dist == "choice") {
+    k.kind = SearchKey::Kind::kChoice;
+  } else if (dist == "uniform") {
+    k.kind = SearchKey::Kind::kUniform;
+  } else if (dist == "log_uniform") {
+    k.kind = SearchKey::Kind::kLogUniform;
+  } else if (dist == "integer") {
+    k.kind = SearchKey::Kind::kInteger;
+  } else {
+    ThrowKeyError(leaf.where, shown, "not a distribution ('" + dist + "')", kDistributionAllowed);
+  }
+  k.key = leaf.key.substr(0, dot);
+  k.where = leaf.where;
+  return k;
+}
+
+// Reads the choices or the bounds of `k` from its leaf, each checked as a
+// value of the config key.
+void ReadDistribution(const TomlTable::Leaf& leaf, const std::string& shown, SearchKey& k) {
+  BoundRunConfig one;
+  if (k.kind == SearchKey::Kind::kChoice) {
+    const toml::array* a = leaf.node->as_array();
+    if (!a || a->empty()) {
+      ThrowKeyError(leaf.where, shown, DescribeTomlValue(*leaf.node) + " is not a non-empty list",
+                    "a non-empty list of distinct values, e.g. [32, 64, 128]");
+    }
+    for (size_t i = 0; i < a->size(); ++i) {
+      std::string text = TomlValueText(*a->get(i), leaf.where, shown + "[" + std::to_string(i) + "]");
+      if (std::find(k.choices.begin(), k.choices.end(), text) != k.choices.end()) {
+        ThrowKeyError(leaf.where, shown, "the list has " + text + " twice",
+                      "a non-empty list of distinct values");
+      }
+      one.schema().SetFromText(k.key, text, leaf.where);
+      k.choices.push_back(std::move(text));
+    }
+  } else if (k.kind == SearchKey::Kind::kInteger) {
+    std::vector<int64_t> b = ReadTomlIntList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
+    if (b[0] >= b[1]) {
+      ThrowKeyError(leaf.where, shown,
+                    "[" + std::to_string(b[0]) + ", " + std::to_string(b[1]) +
+                        "] is not an interval with low < high",
+                    "[low, high] with low < high (both included)");
+    }
+    k.int_low = b[0];
+    k.int_high = b[1];
+    one.schema().SetFromText(k.key, std::to_string(b[0]), leaf.where);
+    one.schema().SetFromText(k.key, std::to_string(b[1]), leaf.where);
+  } else {
+    std::vector<double> b =
+        ReadTomlDoubleList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
+    const bool log = k.kind == SearchKey::Kind::kLogUniform;
+    if (b[0] >= b[1] || (log && b[0] <= 0)) {
+      ThrowKeyError(leaf.where, shown,
+                    "[" + FormatDouble(b[0]) + ", " + FormatDouble(b[1]) +
+                        "] is not an interval with " + (log ? "0 < low < high" : "low < high"),
+                    log ? "[low, high] with 0 < low < high" : "[low, high] with low < high");
+    }
+    k.low = b[0];
+    k.high = b[1];
+    one.schema().SetFromText(k.key, FormatDouble(b[0]), leaf.where);
+    one.schema().SetFromText(k.key, FormatDouble(b[1]), leaf.where);
+  }
+}
+
+}  // namespace
+
 TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>& extra,
                           std::optional<size_t> trials) {
   const TomlDoc doc = TomlDoc::Load(file, "space file");
-  const std::string f = file.string();
   const TomlTable root = doc.Root();
   root.AllowKeys({"tune", "objective", "set", "space"});
   const TomlTable tune = root.RequireTable("tune");
@@ -235,61 +376,8 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   TuneSpace s;
   s.file_ = file;
   s.text_ = ReadFile(file);
-
-  // [tune]
-  tune.AllowKeys({"name", "base", "seed", "trials", "eta", "rungs", "steps", "budget_key",
-                  "tuning_seeds", "last_rung_seeds", "heldout_seeds", "base_trial"});
-  s.name_ = tune.RequireString("name");
-  RequirePlainName(tune, "name", s.name_, QuoteToml(s.name_));
-  s.base_as_written_ = tune.RequireString("base");
-  s.base_text_ = ReadFile(RequireFileBeside(tune, "base", s.base_as_written_, file,
-                                            "a run config file, relative to the space file"));
-  s.seed_ = static_cast<uint64_t>(tune.GetInt("seed", Range::AtLeast(0)).value_or(0));
-  auto require_int = [&](const std::string& key, const Range& range,
-                         const std::string& allowed) {
-    std::optional<int64_t> v = tune.GetInt(key, range);
-    if (!v) tune.Fail(key, "missing (required)", allowed);
-    return *v;
-  };
-  s.file_trials_ = static_cast<size_t>(require_int("trials", Range::AtLeast(1), "an integer >= 1"));
-  s.trials_ = trials.value_or(s.file_trials_);
-  if (s.trials_ < 1) throw Error("--trials 0: allowed: an integer >= 1");
-  s.base_trial_ = tune.GetBool("base_trial").value_or(false);
-  s.eta_ = tune.GetInt("eta", Range::Closed(2, 1000)).value_or(3);
-  const int64_t rungs = require_int("rungs", Range::AtLeast(1), "an integer >= 1");
-  const int64_t steps = require_int("steps", Range::AtLeast(1), "an integer >= 1");
-  s.budget_key_ = tune.GetString("budget_key", {"dqn.total_steps", "dqn.episodes",
-                                                "tabular.episodes"})
-                      .value_or("dqn.total_steps");
-  try {
-    s.rungs_ = HalvingRungs(s.trials_, steps, static_cast<size_t>(rungs), s.eta_);
-  } catch (const Error& e) {
-    tune.Fail("rungs",
-              std::to_string(rungs) + " rungs with trials = " + std::to_string(s.trials_) +
-                  ", eta = " + std::to_string(s.eta_) + " and steps = " + std::to_string(steps) +
-                  ": " + e.what(),
-              "rungs, trials, eta and steps with trials >= eta^(rungs - 1) and "
-              "steps / eta^(rungs - 1) >= 1 (every rung trains a trial with a budget >= 1)");
-  }
-  auto read_seeds = [&](const std::string& key, size_t min_size) {
-    if (!tune.Has(key)) tune.Fail(key, "missing (required)", "a list of distinct integers >= 0");
-    return RequireDistinctSeeds(tune, key, min_size);
-  };
-  s.tuning_seeds_ = read_seeds("tuning_seeds", 1);
-  if (tune.Has("last_rung_seeds")) s.last_rung_seeds_ = read_seeds("last_rung_seeds", 1);
-  s.heldout_seeds_ = read_seeds("heldout_seeds", 0);
-  for (const bool last : {false, true}) {
-    const std::vector<int64_t>& seen = last ? s.last_rung_seeds_ : s.tuning_seeds_;
-    const std::string key = last ? "last_rung_seeds" : "tuning_seeds";
-    for (int64_t v : s.heldout_seeds_) {
-      if (std::find(seen.begin(), seen.end(), v) == seen.end()) continue;
-      tune.Fail("heldout_seeds",
-                "seed " + std::to_string(v) + " is also a " +
-                    (last ? "last-rung seed" : "tuning seed") + " (" + tune.Where(key) +
-                    "): a held-out evaluation must use seeds that tuning never saw",
-                "seeds disjoint from 'tune.tuning_seeds' and 'tune.last_rung_seeds'");
-    }
-  }
+  s.ReadTune(tune, trials);
+  s.ReadSeeds(tune);
 
   // [objective]
   objective.AllowKeys({"metric", "direction", "aggregate"});
@@ -299,131 +387,10 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   s.aggregate_ = objective.GetString("aggregate", {"mean", "median", "iqm"}).value_or("mean");
 
   BoundRunConfig probe;
-  const Schema& schema = probe.schema();
-  auto check_key = [&](const std::string& key, const std::string& where,
-                       const std::string& shown) {
-    RequireRunConfigKey(schema, key, where, shown, "unknown config key '" + key + "'");
-    if (key == "run.seed") {
-      ThrowKeyError(where, shown, "run.seed is set from 'tune.tuning_seeds' and 'tune.heldout_seeds'",
-                    "any run config key but run.seed and the budget key");
-    }
-    if (key == s.budget_key_) {
-      ThrowKeyError(where, shown,
-                    "the budget key '" + key + "' is set by successive halving (see 'tune.steps')",
-                    "any run config key but run.seed and the budget key");
-    }
-  };
-
-  // [set]
-  if (set_table) {
-    for (const TomlTable::Leaf& leaf : set_table->Leaves()) {
-      check_key(leaf.key, leaf.where, "set." + leaf.key);
-      s.settings_.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
-      s.setting_where_.push_back(leaf.where);
-    }
-  }
-  for (const SpaceSetting& e : extra) {
-    check_key(e.key, e.where, e.key);
-    s.text_ += "# [set] " + e.key + " = " + e.text + " (" + e.where + ")\n";
-    auto it = std::find_if(s.settings_.begin(), s.settings_.end(),
-                           [&](const auto& kv) { return kv.first == e.key; });
-    if (it == s.settings_.end()) {
-      s.settings_.emplace_back(e.key, e.text);
-      s.setting_where_.push_back(e.where);
-    } else {
-      it->second = e.text;
-      s.setting_where_[it - s.settings_.begin()] = e.where;
-    }
-  }
-
+  s.ReadSettings(set_table, extra, probe.schema());
   s.plain_text_ = s.text_;
   if (s.trials_ != s.file_trials_) s.text_ += TrialsLine(s.trials_);
-
-  // [space]: each leaf is KEY.<distribution>.
-  const std::string dist_allowed =
-      "KEY = { choice = [v1, v2, ...] }, { uniform = [low, high] }, "
-      "{ log_uniform = [low, high] } (0 < low) or { integer = [low, high] } (inclusive)";
-  for (const TomlTable::Leaf& leaf : space.Leaves()) {
-    const std::string shown = "space." + leaf.key;
-    const size_t dot = leaf.key.rfind('.');
-    const std::string dist = dot == std::string::npos ? "" : leaf.key.substr(dot + 1);
-    SearchKey k;
-    if (dist == "choice") {
-      k.kind = SearchKey::Kind::kChoice;
-    } else if (dist == "uniform") {
-      k.kind = SearchKey::Kind::kUniform;
-    } else if (dist == "log_uniform") {
-      k.kind = SearchKey::Kind::kLogUniform;
-    } else if (dist == "integer") {
-      k.kind = SearchKey::Kind::kInteger;
-    } else {
-      ThrowKeyError(leaf.where, shown, "not a distribution ('" + dist + "')", dist_allowed);
-    }
-    k.key = leaf.key.substr(0, dot);
-    k.where = leaf.where;
-    check_key(k.key, leaf.where, shown);
-    for (const SearchKey& other : s.keys_) {
-      if (other.key == k.key) {
-        ThrowKeyError(leaf.where, shown,
-                      "'" + k.key + "' is searched twice (also at " + other.where + ")",
-                      "one distribution per key");
-      }
-    }
-    for (size_t i = 0; i < s.settings_.size(); ++i) {
-      if (s.settings_[i].first == k.key) {
-        ThrowKeyError(leaf.where, shown,
-                      "'" + k.key + "' is also set in [set] (" + s.setting_where_[i] + ")",
-                      "a key either searched or set, not both");
-      }
-    }
-    BoundRunConfig one;
-    if (k.kind == SearchKey::Kind::kChoice) {
-      const toml::array* a = leaf.node->as_array();
-      if (!a || a->empty()) {
-        ThrowKeyError(leaf.where, shown, DescribeTomlValue(*leaf.node) + " is not a non-empty list",
-                      "a non-empty list of distinct values, e.g. [32, 64, 128]");
-      }
-      for (size_t i = 0; i < a->size(); ++i) {
-        std::string text = TomlValueText(*a->get(i), leaf.where, shown + "[" + std::to_string(i) + "]");
-        if (std::find(k.choices.begin(), k.choices.end(), text) != k.choices.end()) {
-          ThrowKeyError(leaf.where, shown, "the list has " + text + " twice",
-                        "a non-empty list of distinct values");
-        }
-        one.schema().SetFromText(k.key, text, leaf.where);
-        k.choices.push_back(std::move(text));
-      }
-    } else if (k.kind == SearchKey::Kind::kInteger) {
-      std::vector<int64_t> b = ReadTomlIntList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
-      if (b[0] >= b[1]) {
-        ThrowKeyError(leaf.where, shown,
-                      "[" + std::to_string(b[0]) + ", " + std::to_string(b[1]) +
-                          "] is not an interval with low < high",
-                      "[low, high] with low < high (both included)");
-      }
-      k.int_low = b[0];
-      k.int_high = b[1];
-      one.schema().SetFromText(k.key, std::to_string(b[0]), leaf.where);
-      one.schema().SetFromText(k.key, std::to_string(b[1]), leaf.where);
-    } else {
-      std::vector<double> b =
-          ReadTomlDoubleList(*leaf.node, leaf.where, shown, Range::Any(), 2, 2);
-      const bool log = k.kind == SearchKey::Kind::kLogUniform;
-      if (b[0] >= b[1] || (log && b[0] <= 0)) {
-        ThrowKeyError(leaf.where, shown,
-                      "[" + FormatDouble(b[0]) + ", " + FormatDouble(b[1]) +
-                          "] is not an interval with " + (log ? "0 < low < high" : "low < high"),
-                      log ? "[low, high] with 0 < low < high" : "[low, high] with low < high");
-      }
-      k.low = b[0];
-      k.high = b[1];
-      one.schema().SetFromText(k.key, FormatDouble(b[0]), leaf.where);
-      one.schema().SetFromText(k.key, FormatDouble(b[1]), leaf.where);
-    }
-    s.keys_.push_back(std::move(k));
-  }
-  if (s.keys_.empty()) {
-    ThrowKeyError(space.Where(), "space", "no key to search", dist_allowed);
-  }
+  s.ReadSpace(space, probe.schema());
   RefuseMoreTrialsThanConfigs(tune, s.trials_, s.keys_);
 
   // The base's value of each searched key, for the base trial's row.
@@ -432,22 +399,108 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
     s.ApplyBaseAndSet(bound.schema());
     for (const SearchKey& k : s.keys_) s.base_values_.push_back(bound.schema().ValueText(k.key));
   }
+  s.CheckTrialConfigs(objective, objective_field);
+  return s;
+}
 
+void TuneSpace::ReadTune(const TomlTable& tune, std::optional<size_t> trials) {
+  tune.AllowKeys({"name", "base", "seed", "trials", "eta", "rungs", "steps", "budget_key",
+                  "tuning_seeds", "last_rung_seeds", "heldout_seeds", "base_trial"});
+  name_ = tune.RequireString("name");
+  RequirePlainName(tune, "name", name_, QuoteToml(name_));
+  base_as_written_ = tune.RequireString("base");
+  base_text_ = ReadFile(RequireFileBeside(tune, "base", base_as_written_, file_,
+                                          "a run config file, relative to the space file"));
+  seed_ = static_cast<uint64_t>(tune.GetInt("seed", Range::AtLeast(0)).value_or(0));
+  file_trials_ =
+      static_cast<size_t>(RequireInt(tune, "trials", Range::AtLeast(1), "an integer >= 1"));
+  trials_ = trials.value_or(file_trials_);
+  if (trials_ < 1) throw Error("--trials 0: allowed: an integer >= 1");
+  base_trial_ = tune.GetBool("base_trial").value_or(false);
+  eta_ = tune.GetInt("eta", Range::Closed(2, 1000)).value_or(3);
+  const int64_t rungs = RequireInt(tune, "rungs", Range::AtLeast(1), "an integer >= 1");
+  const int64_t steps = RequireInt(tune, "steps", Range::AtLeast(1), "an integer >= 1");
+  budget_key_ = tune.GetString("budget_key", {"dqn.total_steps", "dqn.episodes",
+                                              "tabular.episodes"})
+                    .value_or("dqn.total_steps");
+  rungs_ = ScheduleRungs(tune, trials_, eta_, rungs, steps);
+}
+
+void TuneSpace::ReadSeeds(const TomlTable& tune) {
+  tuning_seeds_ = RequireSeeds(tune, "tuning_seeds", 1);
+  if (tune.Has("last_rung_seeds")) last_rung_seeds_ = RequireSeeds(tune, "last_rung_seeds", 1);
+  heldout_seeds_ = RequireSeeds(tune, "heldout_seeds", 0);
+  RefuseHeldoutOverlap(tune, heldout_seeds_, tuning_seeds_, last_rung_seeds_);
+}
+
+void TuneSpace::ReadSettings(const std::optional<TomlTable>& set_table,
+                             const std::vector<SpaceSetting>& extra, const Schema& schema) {
+  if (set_table) {
+    for (const TomlTable::Leaf& leaf : set_table->Leaves()) {
+      CheckSpaceKey(schema, budget_key_, leaf.key, leaf.where, "set." + leaf.key);
+      settings_.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
+      setting_where_.push_back(leaf.where);
+    }
+  }
+  for (const SpaceSetting& e : extra) {
+    CheckSpaceKey(schema, budget_key_, e.key, e.where, e.key);
+    text_ += "# [set] " + e.key + " = " + e.text + " (" + e.where + ")\n";
+    auto it = std::find_if(settings_.begin(), settings_.end(),
+                           [&](const auto& kv) { return kv.first == e.key; });
+    if (it == settings_.end()) {
+      settings_.emplace_back(e.key, e.text);
+      setting_where_.push_back(e.where);
+    } else {
+      it->second = e.text;
+      setting_where_[it - settings_.begin()] = e.where;
+    }
+  }
+}
+
+void TuneSpace::ReadSpace(const TomlTable& space, const Schema& schema) {
+  for (const TomlTable::Leaf& leaf : space.Leaves()) {
+    const std::string shown = "space." + leaf.key;
+    SearchKey k = SearchKeyOf(leaf, shown);
+    CheckSpaceKey(schema, budget_key_, k.key, leaf.where, shown);
+    for (const SearchKey& other : keys_) {
+      if (other.key == k.key) {
+        ThrowKeyError(leaf.where, shown,
+                      "'" + k.key + "' is searched twice (also at " + other.where + ")",
+                      "one distribution per key");
+      }
+    }
+    for (size_t i = 0; i < settings_.size(); ++i) {
+      if (settings_[i].first == k.key) {
+        ThrowKeyError(leaf.where, shown,
+                      "'" + k.key + "' is also set in [set] (" + setting_where_[i] + ")",
+                      "a key either searched or set, not both");
+      }
+    }
+    ReadDistribution(leaf, shown, k);
+    keys_.push_back(std::move(k));
+  }
+  if (keys_.empty()) {
+    ThrowKeyError(space.Where(), "space", "no key to search", kDistributionAllowed);
+  }
+}
+
+void TuneSpace::CheckTrialConfigs(const TomlTable& objective,
+                                  const SummaryField& objective_field) const {
   // Every trial's config, and the base's at the full budget, built and
   // finalized now, so that a bad combination, or an objective that some
   // trial's runs would not write, is reported before anything runs.
-  for (size_t t = 0; t <= s.trials_; ++t) {
-    const bool is_base = t == s.trials_;
+  for (size_t t = 0; t <= trials_; ++t) {
+    const bool is_base = t == trials_;
     const std::string which = is_base ? std::string("the base config")
-                                      : "trial " + TrialId(t, s.trials_) + " (" +
-                                            s.TrialInlineTable(t) + ")";
+                                      : "trial " + TrialId(t, trials_) + " (" +
+                                            TrialInlineTable(t) + ")";
     BoundRunConfig bound;
     try {
-      s.Bind(is_base ? std::vector<std::string>{} : s.Sample(t), s.rungs_.back().budget, bound);
+      Bind(is_base ? std::vector<std::string>{} : Sample(t), rungs_.back().budget, bound);
     } catch (const NumericalError&) {
       throw;
     } catch (const Error& e) {
-      throw Error(f + ", " + which + ": " + e.what());
+      throw Error(file_.string() + ", " + which + ": " + e.what());
     }
     const RunConfig& c = bound.config();
     if (!objective_field.written(c)) {
@@ -456,13 +509,12 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
         if (field.number && field.written(c)) written += (written.empty() ? "" : ", ") + std::string(field.name);
       }
       objective.Fail("metric",
-                     "'" + s.metric_ + "' is not in the summary.json of a run of " + which +
+                     "'" + metric_ + "' is not in the summary.json of a run of " + which +
                          ", a run.algo = \"" + c.algo + "\" run: a run writes it only with " +
                          objective_field.when,
                      "a number these runs write: " + written);
     }
   }
-  return s;
 }
 
 const std::vector<int64_t>& TuneSpace::RungSeeds(size_t k) const {

@@ -22,6 +22,7 @@
 namespace qpole {
 
 class Schema;          // config/schema.h
+class TomlTable;       // config/toml_doc.h
 struct RunConfig;      // experiment/run_config.h
 class BoundRunConfig;  // experiment/run_config.h
 
@@ -149,6 +150,14 @@ class TuneSpace {
 
  private:
   TuneSpace() = default;
+  // The steps of Load, in its order; each reads one part of the file into
+  // this space and throws Load's errors for that part.
+  void ReadTune(const TomlTable& tune, std::optional<size_t> trials);
+  void ReadSeeds(const TomlTable& tune);
+  void ReadSettings(const std::optional<TomlTable>& set_table,
+                    const std::vector<SpaceSetting>& extra, const Schema& schema);
+  void ReadSpace(const TomlTable& space, const Schema& schema);
+  void CheckTrialConfigs(const TomlTable& objective, const SummaryField& objective_field) const;
   // Applies the base config and then [set] to `schema`.
   void ApplyBaseAndSet(Schema& schema) const;
   // Binds ResolvedConfig's config into `bound` and finalizes it.
