@@ -69,6 +69,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -76,6 +77,8 @@
 #include "experiment/run_config.h"
 
 namespace qpole {
+
+class TomlTable;  // config/toml_doc.h
 
 // One grid axis: a config key and the values it takes.
 struct StudyAxis {
@@ -202,6 +205,12 @@ class Study {
 
  private:
   Study() = default;
+  // The steps of Load that fill this study: [study] but its seeds and
+  // metrics, the seeds (with `options`), and the settings of [set] or
+  // [quick] (`table`), each checked against `schema`.
+  void ReadStudy(const TomlTable& study);
+  void ReadSeeds(const TomlTable& study, const StudyOptions& options);
+  void ReadSettings(const std::optional<TomlTable>& table, const Schema& schema);
   void ApplyPoint(size_t point, BoundRunConfig& bound) const;
   // Point `point`'s resolved config with run.seed 0 (PointConfig), built and
   // finalized; Error names the file, the point and `context`.
