@@ -519,17 +519,17 @@ void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& di
 
 }  // namespace
 
-TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
-  const fs::path& dir = opt.out_dir;
-  PrepareTuneDirectory(space, dir);
-  Progress clock(false);
-  TuneResult result;
-  const std::vector<Rung>& rungs = space.rungs();
-  // Per trial, per rung, the values over the tuning seeds.
-  std::vector<std::vector<std::vector<double>>> seed_values(
-      space.candidates(), std::vector<std::vector<double>>(rungs.size()));
+namespace {
 
-  bool stopped = false;
+// Per trial, per rung, the objective's values over the rung's seeds.
+using SeedValues = std::vector<std::vector<std::vector<double>>>;
+
+// Runs successive halving on `space`, each rung a generated study in `dir`.
+// Sets `stopped` when a rung's study stopped (keep_going, options.list);
+// the scores of that rung and the later ones are then NaN.
+HalvingResult HalveTrials(const TuneSpace& space, const TuneOptions& opt, TuneResult& result,
+                          SeedValues& seed_values, bool& stopped) {
+  const fs::path& dir = opt.out_dir;
   RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) {
     std::vector<double> scores(trials.size(), kNaN);
     if (stopped) return scores;
@@ -553,51 +553,103 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   };
   std::optional<size_t> finalist;
   if (space.base_trial()) finalist = space.trials();
-  result.halving = SuccessiveHalving(rungs, space.maximize(), evaluate, finalist);
-  if (stopped) {
-    result.stopped = true;
-    return result;
-  }
+  return SuccessiveHalving(space.rungs(), space.maximize(), evaluate, finalist);
+}
+
+// Held-out: the best and the base config at the full budget; the base
+// alone when it is the best, rather than the same runs twice. Fills
+// result.best, result.base and result.warning; returns false when the
+// held-out study stopped (keep_going, options.list).
+bool RunHeldout(const TuneSpace& space, const TuneOptions& opt, TuneResult& result) {
+  const fs::path& dir = opt.out_dir;
   const size_t best = result.halving.best;
-  result.best_id = space.TrialName(best);
-  result.base_won = space.base_trial() && best == space.trials();
-
-  // Held-out: the best and the base config at the full budget; the base
-  // alone when it is the best, rather than the same runs twice.
-  if (!space.heldout_seeds().empty()) {
-    if (opt.progress) {
-      if (result.base_won) {
-        std::fprintf(stderr, "held-out: the base config (the best) on %zu seeds\n",
-                     space.heldout_seeds().size());
-      } else {
-        std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n",
-                     result.best_id.c_str(), space.heldout_seeds().size());
-      }
+  if (opt.progress) {
+    if (result.base_won) {
+      std::fprintf(stderr, "held-out: the base config (the best) on %zu seeds\n",
+                   space.heldout_seeds().size());
+    } else {
+      std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n",
+                   result.best_id.c_str(), space.heldout_seeds().size());
     }
-    std::vector<std::pair<std::string, std::string>> variants = {{"base", ""}};
-    if (!result.base_won) variants.insert(variants.begin(), {"best", space.TrialInlineTable(best)});
-    StudyOutcome held = RunGeneratedStudy(
-        space,
-        StudyFileText(space, space.name() + ".heldout",
-                      "qpole tune " + space.name() +
-                          (result.base_won ? ": the base config, the best, on the held-out seeds"
-                                           : ": best (" + result.best_id +
-                                                 ") and base on the held-out seeds"),
-                      space.heldout_seeds(), rungs.back().budget, variants),
-        dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
-    if (held.stopped) {
-      result.stopped = true;
-      return result;
-    }
-    const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
-    result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
-    result.base = result.base_won ? result.best
-                                  : ReadHeldout(summary, 1, space.metric(), space.aggregate(),
-                                                held.values[1]);
-    result.warning = HeldoutWarning(space, result);
   }
+  std::vector<std::pair<std::string, std::string>> variants = {{"base", ""}};
+  if (!result.base_won) variants.insert(variants.begin(), {"best", space.TrialInlineTable(best)});
+  StudyOutcome held = RunGeneratedStudy(
+      space,
+      StudyFileText(space, space.name() + ".heldout",
+                    "qpole tune " + space.name() +
+                        (result.base_won ? ": the base config, the best, on the held-out seeds"
+                                         : ": best (" + result.best_id +
+                                               ") and base on the held-out seeds"),
+                    space.heldout_seeds(), space.rungs().back().budget, variants),
+      dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
+  if (held.stopped) return false;
+  const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
+  result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
+  result.base = result.base_won ? result.best
+                                : ReadHeldout(summary, 1, space.metric(), space.aggregate(),
+                                              held.values[1]);
+  result.warning = HeldoutWarning(space, result);
+  return true;
+}
 
-  // tune.json
+// tune.json's "keys": each searched key and its distribution.
+Json KeysJson(const TuneSpace& space) {
+  Json keys = Json::array();
+  for (const SearchKey& k : space.keys()) {
+    Json jk = {{"key", k.key}, {"kind", SearchKindName(k.kind)}};
+    if (k.kind == SearchKey::Kind::kChoice) {
+      Json c = Json::array();
+      for (const std::string& v : k.choices) c.push_back(TomlTextToJson(v));
+      jk["choices"] = c;
+    } else if (k.kind == SearchKey::Kind::kInteger) {
+      jk["low"] = k.int_low;
+      jk["high"] = k.int_high;
+    } else {
+      jk["low"] = k.low;
+      jk["high"] = k.high;
+    }
+    keys.push_back(jk);
+  }
+  return keys;
+}
+
+// tune.json's "trials": per trial its values, the rungs it reached and its
+// scores and per-seed values there.
+Json TrialsJson(const TuneSpace& space, const TuneResult& result, const SeedValues& seed_values) {
+  Json trials = Json::array();
+  for (size_t t = 0; t < space.candidates(); ++t) {
+    const std::vector<std::string> v = space.Sample(t);
+    Json values = Json::object();
+    for (size_t i = 0; i < v.size(); ++i) values[space.keys()[i].key] = TomlTextToJson(v[i]);
+    Json scores = Json::array(), per_seed = Json::array();
+    size_t last = 0;
+    for (size_t k = 0; k < space.rungs().size(); ++k) {
+      const auto& ts = result.halving.trials[k];
+      auto it = std::find(ts.begin(), ts.end(), t);
+      if (it == ts.end() && t == space.trials()) {
+        // The base trial skips the rungs before the last: null there.
+        scores.push_back(nullptr);
+        per_seed.push_back(Json::array());
+        continue;
+      }
+      if (it == ts.end()) break;
+      last = k;
+      scores.push_back(NumJson(result.halving.scores[k][it - ts.begin()]));
+      Json sv = Json::array();
+      for (double x : seed_values[t][k]) sv.push_back(NumJson(x));
+      per_seed.push_back(sv);
+    }
+    trials.push_back({{"id", space.TrialName(t)}, {"index", t}, {"values", values},
+                      {"last_rung", last}, {"scores", scores}, {"seed_values", per_seed}});
+  }
+  return trials;
+}
+
+// The text of tune.json (format kFormat).
+std::string TuneJson(const TuneSpace& space, const TuneResult& result,
+                     const SeedValues& seed_values) {
+  const std::vector<Rung>& rungs = space.rungs();
   Json j;
   j["format"] = kFormat;
   j["name"] = space.name();
@@ -619,50 +671,10 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   j["objective"] = {{"metric", space.metric()},
                     {"direction", space.maximize() ? "maximize" : "minimize"},
                     {"aggregate", space.aggregate()}};
-  Json keys = Json::array();
-  for (const SearchKey& k : space.keys()) {
-    Json jk = {{"key", k.key}, {"kind", SearchKindName(k.kind)}};
-    if (k.kind == SearchKey::Kind::kChoice) {
-      Json c = Json::array();
-      for (const std::string& v : k.choices) c.push_back(TomlTextToJson(v));
-      jk["choices"] = c;
-    } else if (k.kind == SearchKey::Kind::kInteger) {
-      jk["low"] = k.int_low;
-      jk["high"] = k.int_high;
-    } else {
-      jk["low"] = k.low;
-      jk["high"] = k.high;
-    }
-    keys.push_back(jk);
-  }
-  j["keys"] = keys;
-  Json trials = Json::array();
-  for (size_t t = 0; t < space.candidates(); ++t) {
-    const std::vector<std::string> v = space.Sample(t);
-    Json values = Json::object();
-    for (size_t i = 0; i < v.size(); ++i) values[space.keys()[i].key] = TomlTextToJson(v[i]);
-    Json scores = Json::array(), per_seed = Json::array();
-    size_t last = 0;
-    for (size_t k = 0; k < rungs.size(); ++k) {
-      const auto& ts = result.halving.trials[k];
-      auto it = std::find(ts.begin(), ts.end(), t);
-      if (it == ts.end() && t == space.trials()) {
-        // The base trial skips the rungs before the last: null there.
-        scores.push_back(nullptr);
-        per_seed.push_back(Json::array());
-        continue;
-      }
-      if (it == ts.end()) break;
-      last = k;
-      scores.push_back(NumJson(result.halving.scores[k][it - ts.begin()]));
-      Json sv = Json::array();
-      for (double x : seed_values[t][k]) sv.push_back(NumJson(x));
-      per_seed.push_back(sv);
-    }
-    trials.push_back({{"id", space.TrialName(t)}, {"index", t}, {"values", values},
-                      {"last_rung", last}, {"scores", scores}, {"seed_values", per_seed}});
-  }
+  j["keys"] = KeysJson(space);
+  const Json trials = TrialsJson(space, result, seed_values);
   j["trials"] = trials;
+  const size_t best = result.halving.best;
   j["best"] = {{"id", result.best_id},
                {"index", best},
                {"values", trials[best]["values"]},
@@ -676,7 +688,31 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
                     {"base", HeldoutJson(result.base)}};
     if (!result.warning.empty()) j["heldout"]["warning"] = result.warning;
   }
-  WriteFileAtomic(dir / "tune.json", j.dump(2) + "\n");
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
+  const fs::path& dir = opt.out_dir;
+  PrepareTuneDirectory(space, dir);
+  Progress clock(false);
+  TuneResult result;
+  SeedValues seed_values(space.candidates(),
+                         std::vector<std::vector<double>>(space.rungs().size()));
+  bool stopped = false;
+  result.halving = HalveTrials(space, opt, result, seed_values, stopped);
+  if (stopped) {
+    result.stopped = true;
+    return result;
+  }
+  result.best_id = space.TrialName(result.halving.best);
+  result.base_won = space.base_trial() && result.halving.best == space.trials();
+  if (!space.heldout_seeds().empty() && !RunHeldout(space, opt, result)) {
+    result.stopped = true;
+    return result;
+  }
+  WriteFileAtomic(dir / "tune.json", TuneJson(space, result, seed_values));
   WriteFileAtomic(dir / "best.toml", BestToml(space, result));
   if (opt.report) WriteReport(space, result, dir);
   result.wall_seconds = clock.ElapsedSeconds();
