@@ -155,188 +155,170 @@ MetricSummary SummarizeMetric(const std::vector<RunMetric>& values, bool censore
   return s;
 }
 
-AggregateResult AggregateStudy(const fs::path& dir, const AggregateOptions& options) {
+namespace {
+
+// The study.json of the study directory `dir`, parsed.
+Json ReadStudyJson(const fs::path& dir) {
   const fs::path study_file = dir / "study.json";
   std::error_code ec;
   if (!fs::exists(study_file, ec)) {
     throw Error("'" + dir.string() + "' is not a study directory (no study.json); "
                 "'qpole sweep STUDY --out DIR' makes one");
   }
-  Json study;
   try {
-    study = Json::parse(ReadFile(study_file));
+    return Json::parse(ReadFile(study_file));
   } catch (const Json::exception& e) {
     throw Error("'" + study_file.string() + "' is not valid JSON: " + e.what());
   }
-  const Json& points = study.at("points");
-  const Json& runs = study.at("runs");
-  const std::vector<std::string> metrics = study.at("metrics").get<std::vector<std::string>>();
-  const uint64_t study_seed = study.at("seed").get<uint64_t>();
-  std::vector<std::string> axis_keys;
-  for (const Json& a : study.at("axes")) axis_keys.push_back(a.at("key").get<std::string>());
+}
 
-  BootstrapOptions boot;
-  boot.resamples = options.resamples;
-  boot.confidence = options.confidence;
-  const std::array<uint64_t, 1> boot_path = {kBootstrapPath};
-  boot.seed = DeriveSeed(study_seed, boot_path);
-
-  AggregateResult result;
-  result.points = points.size();
-  result.runs_planned = runs.size();
-
-  // Per point: finished runs in seed order (runs are listed seed-major).
-  std::vector<std::vector<const Json*>> finished(points.size());
-  for (const Json& r : runs) {
+// Per point, the finished runs (those with a summary.json) in seed order
+// (study.json lists its runs seed-major); counts them in result.runs_finished.
+std::vector<std::vector<const Json*>> FinishedRuns(const Json& study, const fs::path& dir,
+                                                   AggregateResult& result) {
+  const size_t points = study.at("points").size();
+  std::vector<std::vector<const Json*>> finished(points);
+  std::error_code ec;
+  for (const Json& r : study.at("runs")) {
     const size_t p = r.at("point").get<size_t>();
-    if (p >= points.size()) throw Error("'" + study_file.string() + "' is malformed");
+    if (p >= points) throw Error("'" + (dir / "study.json").string() + "' is malformed");
     if (fs::exists(dir / "runs" / r.at("id").get<std::string>() / "summary.json", ec)) {
       finished[p].push_back(&r);
       ++result.runs_finished;
     }
   }
+  return finished;
+}
 
-  std::vector<bool> metric_seen(metrics.size(), false);
-  Json out_points = Json::array();
-  std::string csv = "point,label";
-  for (const std::string& k : axis_keys) csv.append(",").append(CsvField(k));
-  csv += ",metric,n,mean,median,iqm,std,mean_ci_low,mean_ci_high,iqm_ci_low,iqm_ci_high,"
-         "reached,fraction_reached\n";
-  std::vector<std::pair<fs::path, std::string>> curve_files;
+// What a point's finished runs wrote, read back.
+struct PointRuns {
+  std::vector<Json> summaries;
+  std::vector<Curve> curves;
+  Json ids = Json::array(), seeds = Json::array();
+  int64_t window = 100;  // the last run's summary.json window
+};
 
-  for (size_t p = 0; p < points.size(); ++p) {
-    const Json& point = points[p];
-    const std::string pid = point.at("id").get<std::string>();
-    std::vector<Json> summaries;
-    std::vector<Curve> curves;
-    Json ids = Json::array(), seeds = Json::array();
-    int64_t window = 100;
-    for (const Json* r : finished[p]) {
-      const fs::path run_dir = dir / "runs" / r->at("id").get<std::string>();
-      Json j = ReadRunSummary(run_dir);
-      window = j.value("window", int64_t{100});
-      summaries.push_back(std::move(j));
-      curves.push_back(ReadEpisodes(run_dir / "episodes.csv"));
-      ids.push_back(r->at("id"));
-      seeds.push_back(r->at("seed"));
-    }
-
-    Json jp;
-    jp["id"] = pid;
-    jp["index"] = p;
-    jp["label"] = point.at("label");
-    jp["axes"] = point.at("axes");
-    jp["runs_planned"] = runs.size() / std::max<size_t>(points.size(), 1);
-    jp["runs_finished"] = finished[p].size();
-    jp["runs"] = ids;
-    jp["seeds"] = seeds;
-
-    // The mean learning curve.
-    if (!curves.empty()) {
-      size_t length = curves[0].returns.size();
-      for (const Curve& c : curves) length = std::min(length, c.returns.size());
-      if (length > 0) {
-        std::vector<std::vector<double>> rolling;
-        for (const Curve& c : curves) {
-          std::vector<double> r(c.returns.begin(), c.returns.begin() + length);
-          rolling.push_back(RollingMean(r, static_cast<size_t>(std::max<int64_t>(window, 1))));
-        }
-        CurveBand band = MeanBand(rolling, options.confidence);
-        std::string ccsv = "episode,mean,lower,upper,env_steps_mean,runs\n";
-        for (size_t i = 0; i < length; ++i) {
-          double steps = 0;
-          for (const Curve& c : curves) steps += c.total_steps[i];
-          steps /= static_cast<double>(curves.size());
-          ccsv += std::to_string(i + 1) + "," + Num(band.mean[i]) + "," + Num(band.lower[i]) +
-                  "," + Num(band.upper[i]) + "," + Num(steps) + "," +
-                  std::to_string(curves.size()) + "\n";
-        }
-        curve_files.emplace_back(dir / "curves" / (pid + ".csv"), std::move(ccsv));
-        jp["curve"] = {{"file", "curves/" + pid + ".csv"},
-                       {"episodes", length},
-                       {"window", window},
-                       {"band", "Student-t " + Num(options.confidence * 100) +
-                                    "% interval of the mean across runs"}};
-      }
-    }
-    if (!jp.contains("curve")) jp["curve"] = nullptr;
-
-    Json jm = Json::object();
-    for (size_t m = 0; m < metrics.size(); ++m) {
-      const std::string& name = metrics[m];
-      const bool censored = IsCensoredMetric(name);
-      std::vector<RunMetric> values;
-      Json per_run = Json::array();
-      for (const Json& j : summaries) {
-        RunMetric v = ReadMetricFrom(j, name);
-        metric_seen[m] = metric_seen[m] || v.present;
-        values.push_back(v);
-        per_run.push_back(v.present && v.reached ? Json(v.value) : Json(nullptr));
-      }
-      BootstrapOptions b = boot;
-      b.stream_index = (p * metrics.size() + m) * 2;
-      MetricSummary s = SummarizeMetric(values, censored, b);
-      const bool any = s.n > 0;
-      Json e;
-      e["n"] = s.n;
-      std::vector<std::string> row = {pid, point.at("label").get<std::string>()};
-      for (const std::string& key : axis_keys) {
-        const Json& v = point.at("axes").at(key);
-        row.push_back(v.is_string() ? v.get<std::string>() : v.dump());
-      }
-      row.push_back(name);
-      row.push_back(std::to_string(s.n));
-      auto num = [&](double v) { return any ? Num(v) : std::string(); };
-      if (censored) {
-        e["reached"] = s.reached;
-        e["fraction_reached"] = any ? Json(s.fraction_reached) : Json(nullptr);
-        e["median"] = any && s.median_reached ? Json(s.median) : Json(nullptr);
-        e["median_reached"] = any && s.median_reached;
-        e["censoring"] =
-            "runs that never reached the threshold count as +inf; the median is null "
-            "(not reached) unless more than half of the runs reached it";
-        // mean, median, iqm, std, four interval ends, reached, fraction.
-        for (const std::string& f : {std::string(), num(s.median), std::string(),
-                                     std::string(), std::string(), std::string(),
-                                     std::string(), std::string(),
-                                     std::to_string(s.reached), num(s.fraction_reached)}) {
-          row.push_back(f);
-        }
-      } else {
-        e["mean"] = any ? JNum(s.mean) : Json(nullptr);
-        e["median"] = any ? JNum(s.median) : Json(nullptr);
-        e["iqm"] = any ? JNum(s.iqm) : Json(nullptr);
-        e["std"] = any ? JNum(s.std) : Json(nullptr);
-        e["mean_ci"] = any ? Interval(s.mean_ci) : Json(nullptr);
-        e["iqm_ci"] = any ? Interval(s.iqm_ci) : Json(nullptr);
-        for (double v : {s.mean, s.median, s.iqm, s.std, s.mean_ci.lower, s.mean_ci.upper,
-                         s.iqm_ci.lower, s.iqm_ci.upper}) {
-          row.push_back(num(v));
-        }
-        row.push_back("");
-        row.push_back("");
-      }
-      for (size_t i = 0; i < row.size(); ++i) {
-        if (i) csv.push_back(',');
-        csv.append(CsvField(row[i]));
-      }
-      csv.push_back('\n');
-      e["values"] = per_run;
-      jm[name] = e;
-    }
-    jp["metrics"] = jm;
-    out_points.push_back(jp);
+PointRuns ReadPointRuns(const std::vector<const Json*>& finished, const fs::path& dir) {
+  PointRuns out;
+  for (const Json* r : finished) {
+    const fs::path run_dir = dir / "runs" / r->at("id").get<std::string>();
+    Json j = ReadRunSummary(run_dir);
+    out.window = j.value("window", int64_t{100});
+    out.summaries.push_back(std::move(j));
+    out.curves.push_back(ReadEpisodes(run_dir / "episodes.csv"));
+    out.ids.push_back(r->at("id"));
+    out.seeds.push_back(r->at("seed"));
   }
+  return out;
+}
 
-  const auto& standard = StandardMetrics();
-  for (size_t m = 0; m < metrics.size(); ++m) {
-    if (!metric_seen[m] && result.runs_finished > 0 &&
-        std::find(standard.begin(), standard.end(), metrics[m]) == standard.end()) {
-      throw Error("metric '" + metrics[m] + "' (study.metrics) is in no finished run's "
-                  "summary.json");
-    }
+// The mean learning curve of point `pid`'s runs: appends curves/<pid>.csv
+// to `curve_files` and returns summary.json's "curve" entry; null where no
+// run has an episode.
+Json MeanCurve(const PointRuns& runs, const std::string& pid, double confidence,
+               const fs::path& dir, std::vector<std::pair<fs::path, std::string>>& curve_files) {
+  const std::vector<Curve>& curves = runs.curves;
+  if (curves.empty()) return nullptr;
+  size_t length = curves[0].returns.size();
+  for (const Curve& c : curves) length = std::min(length, c.returns.size());
+  if (length == 0) return nullptr;
+  std::vector<std::vector<double>> rolling;
+  for (const Curve& c : curves) {
+    std::vector<double> r(c.returns.begin(), c.returns.begin() + length);
+    rolling.push_back(RollingMean(r, static_cast<size_t>(std::max<int64_t>(runs.window, 1))));
   }
+  CurveBand band = MeanBand(rolling, confidence);
+  std::string ccsv = "episode,mean,lower,upper,env_steps_mean,runs\n";
+  for (size_t i = 0; i < length; ++i) {
+    double steps = 0;
+    for (const Curve& c : curves) steps += c.total_steps[i];
+    steps /= static_cast<double>(curves.size());
+    ccsv += std::to_string(i + 1) + "," + Num(band.mean[i]) + "," + Num(band.lower[i]) +
+            "," + Num(band.upper[i]) + "," + Num(steps) + "," +
+            std::to_string(curves.size()) + "\n";
+  }
+  curve_files.emplace_back(dir / "curves" / (pid + ".csv"), std::move(ccsv));
+  return {{"file", "curves/" + pid + ".csv"},
+          {"episodes", length},
+          {"window", runs.window},
+          {"band", "Student-t " + Num(confidence * 100) + "% interval of the mean across runs"}};
+}
 
+// One metric of one point: its summary.json entry and its summary.csv row.
+struct PointMetric {
+  Json entry;
+  std::string csv_row;   // with its line end
+  bool present = false;  // some run's summary.json has the metric
+};
+
+PointMetric SummarizePointMetric(const Json& point, const std::vector<std::string>& axis_keys,
+                                 const std::string& name, const std::vector<Json>& summaries,
+                                 const BootstrapOptions& boot) {
+  PointMetric out;
+  const bool censored = IsCensoredMetric(name);
+  std::vector<RunMetric> values;
+  Json per_run = Json::array();
+  for (const Json& j : summaries) {
+    RunMetric v = ReadMetricFrom(j, name);
+    out.present = out.present || v.present;
+    values.push_back(v);
+    per_run.push_back(v.present && v.reached ? Json(v.value) : Json(nullptr));
+  }
+  MetricSummary s = SummarizeMetric(values, censored, boot);
+  const bool any = s.n > 0;
+  Json& e = out.entry;
+  e["n"] = s.n;
+  std::vector<std::string> row = {point.at("id").get<std::string>(),
+                                  point.at("label").get<std::string>()};
+  for (const std::string& key : axis_keys) {
+    const Json& v = point.at("axes").at(key);
+    row.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+  }
+  row.push_back(name);
+  row.push_back(std::to_string(s.n));
+  auto num = [&](double v) { return any ? Num(v) : std::string(); };
+  if (censored) {
+    e["reached"] = s.reached;
+    e["fraction_reached"] = any ? Json(s.fraction_reached) : Json(nullptr);
+    e["median"] = any && s.median_reached ? Json(s.median) : Json(nullptr);
+    e["median_reached"] = any && s.median_reached;
+    e["censoring"] =
+        "runs that never reached the threshold count as +inf; the median is null "
+        "(not reached) unless more than half of the runs reached it";
+    // mean, median, iqm, std, four interval ends, reached, fraction.
+    for (const std::string& f : {std::string(), num(s.median), std::string(),
+                                 std::string(), std::string(), std::string(),
+                                 std::string(), std::string(),
+                                 std::to_string(s.reached), num(s.fraction_reached)}) {
+      row.push_back(f);
+    }
+  } else {
+    e["mean"] = any ? JNum(s.mean) : Json(nullptr);
+    e["median"] = any ? JNum(s.median) : Json(nullptr);
+    e["iqm"] = any ? JNum(s.iqm) : Json(nullptr);
+    e["std"] = any ? JNum(s.std) : Json(nullptr);
+    e["mean_ci"] = any ? Interval(s.mean_ci) : Json(nullptr);
+    e["iqm_ci"] = any ? Interval(s.iqm_ci) : Json(nullptr);
+    for (double v : {s.mean, s.median, s.iqm, s.std, s.mean_ci.lower, s.mean_ci.upper,
+                     s.iqm_ci.lower, s.iqm_ci.upper}) {
+      row.push_back(num(v));
+    }
+    row.push_back("");
+    row.push_back("");
+  }
+  for (size_t i = 0; i < row.size(); ++i) {
+    if (i) out.csv_row.push_back(',');
+    out.csv_row.append(CsvField(row[i]));
+  }
+  out.csv_row.push_back('\n');
+  e["values"] = per_run;
+  return out;
+}
+
+// summary.json's whole document.
+Json SummaryJson(const Json& study, const AggregateResult& result,
+                 const AggregateOptions& options, uint64_t bootstrap_seed,
+                 const std::vector<std::string>& metrics, Json points) {
   Json out;
   out["format"] = "qpole-summary/1";
   out["study"] = {{"name", study.at("name")},
@@ -355,14 +337,82 @@ AggregateResult AggregateStudy(const fs::path& dir, const AggregateOptions& opti
   out["bootstrap"] = {{"method", "stratified bootstrap percentile interval"},
                       {"resamples", options.resamples},
                       {"confidence", options.confidence},
-                      {"seed", boot.seed}};
+                      {"seed", bootstrap_seed}};
   Json jmetrics = Json::array();
   for (const std::string& m : metrics) {
     jmetrics.push_back({{"name", m}, {"censored", IsCensoredMetric(m)}});
   }
   out["metrics"] = jmetrics;
-  out["points"] = out_points;
+  out["points"] = std::move(points);
+  return out;
+}
 
+}  // namespace
+
+AggregateResult AggregateStudy(const fs::path& dir, const AggregateOptions& options) {
+  const Json study = ReadStudyJson(dir);
+  const Json& points = study.at("points");
+  const Json& runs = study.at("runs");
+  const std::vector<std::string> metrics = study.at("metrics").get<std::vector<std::string>>();
+  const uint64_t study_seed = study.at("seed").get<uint64_t>();
+  std::vector<std::string> axis_keys;
+  for (const Json& a : study.at("axes")) axis_keys.push_back(a.at("key").get<std::string>());
+
+  BootstrapOptions boot;
+  boot.resamples = options.resamples;
+  boot.confidence = options.confidence;
+  const std::array<uint64_t, 1> boot_path = {kBootstrapPath};
+  boot.seed = DeriveSeed(study_seed, boot_path);
+
+  AggregateResult result;
+  result.points = points.size();
+  result.runs_planned = runs.size();
+  const std::vector<std::vector<const Json*>> finished = FinishedRuns(study, dir, result);
+
+  std::vector<bool> metric_seen(metrics.size(), false);
+  Json out_points = Json::array();
+  std::string csv = "point,label";
+  for (const std::string& k : axis_keys) csv.append(",").append(CsvField(k));
+  csv += ",metric,n,mean,median,iqm,std,mean_ci_low,mean_ci_high,iqm_ci_low,iqm_ci_high,"
+         "reached,fraction_reached\n";
+  std::vector<std::pair<fs::path, std::string>> curve_files;
+  for (size_t p = 0; p < points.size(); ++p) {
+    const Json& point = points[p];
+    const std::string pid = point.at("id").get<std::string>();
+    const PointRuns point_runs = ReadPointRuns(finished[p], dir);
+    Json jp;
+    jp["id"] = pid;
+    jp["index"] = p;
+    jp["label"] = point.at("label");
+    jp["axes"] = point.at("axes");
+    jp["runs_planned"] = runs.size() / std::max<size_t>(points.size(), 1);
+    jp["runs_finished"] = finished[p].size();
+    jp["runs"] = point_runs.ids;
+    jp["seeds"] = point_runs.seeds;
+    jp["curve"] = MeanCurve(point_runs, pid, options.confidence, dir, curve_files);
+    Json jm = Json::object();
+    for (size_t m = 0; m < metrics.size(); ++m) {
+      BootstrapOptions b = boot;
+      b.stream_index = (p * metrics.size() + m) * 2;
+      PointMetric pm = SummarizePointMetric(point, axis_keys, metrics[m], point_runs.summaries, b);
+      metric_seen[m] = metric_seen[m] || pm.present;
+      csv += pm.csv_row;
+      jm[metrics[m]] = std::move(pm.entry);
+    }
+    jp["metrics"] = jm;
+    out_points.push_back(jp);
+  }
+
+  const auto& standard = StandardMetrics();
+  for (size_t m = 0; m < metrics.size(); ++m) {
+    if (!metric_seen[m] && result.runs_finished > 0 &&
+        std::find(standard.begin(), standard.end(), metrics[m]) == standard.end()) {
+      throw Error("metric '" + metrics[m] + "' (study.metrics) is in no finished run's "
+                  "summary.json");
+    }
+  }
+
+  const Json out = SummaryJson(study, result, options, boot.seed, metrics, std::move(out_points));
   EnsureWritableDirectory(dir / "curves");
   for (const auto& [file, text] : curve_files) WriteFileAtomic(file, text);
   WriteFileAtomic(dir / "summary.csv", csv);
