@@ -254,13 +254,152 @@ void WriteLearningCurve(const std::vector<double>& returns, int64_t window,
   WriteFigure(f, dir, "learning_curve");
 }
 
-RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
-  const RunConfig& c = bound.config();
-  const fs::path& dir = opt.out_dir;
+namespace {
+
+// What a run has logged: its episodes.csv rows and each episode's return and
+// total env steps.
+struct EpisodeLog {
   std::vector<std::string> rows;
   std::vector<double> returns;
   std::vector<int64_t> steps;
-  std::unique_ptr<Trainer> trainer;
+};
+
+// The trainer of the unfinished run in `dir`, continued (RunOptions::resume),
+// with the episodes it has logged in `log`. Throws Error for a finished run,
+// one of another config (CheckResumable), or an episodes.csv that has fewer
+// rows than its checkpoint. Rewrites config.toml where the resolved config
+// changed.
+std::unique_ptr<Trainer> ResumeRun(const BoundRunConfig& bound, const fs::path& dir,
+                                   EpisodeLog& log) {
+  std::error_code ec;
+  if (fs::exists(dir / kSummary, ec)) {
+    throw Error("run '" + dir.string() + "' is already finished (summary.json exists)");
+  }
+  // Compare with the config the run started with (runs made before
+  // config.start.toml existed: with their config.toml).
+  BoundRunConfig trained;
+  trained.Load(fs::exists(dir / kStartConfig, ec) ? dir / kStartConfig
+                                                   : dir / "config.toml",
+               {});
+  CheckResumable(trained, bound, dir.string());
+  const std::string resolved = bound.ResolvedToml();
+  if (ReadFile(dir / "config.toml") != resolved) {
+    WriteFileAtomic(dir / "config.toml", resolved);
+  }
+  const RunConfig& c = bound.config();
+  std::unique_ptr<Trainer> trainer = fs::exists(dir / kCheckpoint, ec)
+                                         ? ResumeTrainer(c, dir / kCheckpoint)
+                                         : MakeTrainer(c);
+  if (trainer->episodes_done() > 0) {
+    for (EpisodeRow& r : ParseEpisodeRows(ReadFile(dir / kEpisodes),
+                                          static_cast<size_t>(trainer->episodes_done()),
+                                          (dir / kEpisodes).string())) {
+      log.rows.push_back(std::move(r.text));
+      log.returns.push_back(r.ret);
+      log.steps.push_back(r.total_steps);
+    }
+    if (static_cast<int64_t>(log.rows.size()) != trainer->episodes_done()) {
+      throw Error("run '" + dir.string() + "': episodes.csv has fewer rows than the checkpoint");
+    }
+  }
+  return trainer;
+}
+
+// The trainer of a new run in `dir`, which must be empty or absent; writes
+// the run's config.start.toml and config.toml.
+std::unique_ptr<Trainer> StartRun(const BoundRunConfig& bound, const fs::path& dir) {
+  if (!IsEmptyDir(dir)) {
+    throw Error("output directory '" + dir.string() +
+                "' already exists and is not empty; choose another --out, or "
+                "continue it with --resume");
+  }
+  EnsureWritableDirectory(dir);
+  WriteFileAtomic(dir / kStartConfig, bound.ResolvedToml());
+  WriteFileAtomic(dir / "config.toml", bound.ResolvedToml());
+  return MakeTrainer(bound.config());
+}
+
+// The progress display's text after episode `s`.
+std::string ProgressText(const EpisodeStats& s, const std::vector<double>& returns,
+                         double elapsed, int64_t start_steps) {
+  const size_t n = std::min<size_t>(returns.size(), 100);
+  double avg = 0;
+  for (size_t i = returns.size() - n; i < returns.size(); ++i) avg += returns[i];
+  avg /= static_cast<double>(n);
+  char text[160];
+  std::snprintf(text, sizeof text, "episode %lld  eps %.3f  avg100 %.1f  %.2fM steps/s",
+                static_cast<long long>(s.episode + 1), s.epsilon, avg,
+                elapsed > 0 ? (s.total_steps - start_steps) / elapsed / 1e6 : 0.0);
+  return text;
+}
+
+// Whether output.checkpoint_every (episodes) or checkpoint_every_steps
+// falls due with episode `s`, the one `trainer` has just run.
+bool CheckpointDue(const RunConfig& c, const Trainer& trainer, const EpisodeStats& s) {
+  const bool by_episodes = c.output.checkpoint_every > 0 &&
+                           trainer.episodes_done() % c.output.checkpoint_every == 0;
+  const bool by_steps =
+      c.output.checkpoint_every_steps > 0 &&
+      trainer.total_steps() / c.output.checkpoint_every_steps !=
+          (trainer.total_steps() - s.length) / c.output.checkpoint_every_steps;
+  return by_episodes || by_steps;
+}
+
+// A finished run's summary.json (run.h), its greedy evaluations included:
+// sets result.eval and result.eval_network.
+nlohmann::ordered_json RunSummary(const RunConfig& c, Trainer& trainer, const EpisodeLog& log,
+                                  RunResult& result) {
+  const std::vector<double>& returns = log.returns;
+  nlohmann::ordered_json j;
+  j["algo"] = c.algo;
+  j["seed"] = c.seed;
+  j["episodes"] = result.episodes;
+  j["env_steps"] = result.total_steps;
+  const size_t window = static_cast<size_t>(c.output.window);
+  const size_t n = std::min(returns.size(), window);
+  std::vector<double> last(returns.end() - n, returns.end());
+  std::vector<double> rolling = RollingMean(returns, window);
+  j["final_avg_return"] = Mean(last);
+  j["best_avg_return"] = returns.size() >= window
+      ? *std::max_element(rolling.begin() + (window - 1), rolling.end())
+      : Mean(returns);
+  j["window"] = window;
+  j["auc"] = AreaUnderCurve(returns);
+  j["avg_195"] = Crossing(returns, log.steps, 195.0, window);
+  j["avg_475"] = Crossing(returns, log.steps, 475.0, window);
+  if (c.eval.episodes > 0) {
+    CartPoleConfig eval_env = c.env;
+    eval_env.max_episode_steps = c.eval.max_episode_steps;
+    auto evaluate = [&](bool kept) {
+      return EvaluatePolicy(
+          [&](const Observation& o) {
+            return kept ? trainer.BestGreedyAction(o) : trainer.GreedyAction(o);
+          },
+          eval_env, c.eval.episodes, static_cast<uint64_t>(c.eval.seed));
+    };
+    auto to_json = [&](const EvalResult& e, const char* network) {
+      return nlohmann::ordered_json{{"network", network}, {"episodes", e.episodes},
+                                    {"seed", c.eval.seed}, {"mean", e.mean},
+                                    {"std", e.std},       {"min", e.min},
+                                    {"max", e.max}};
+    };
+    // The run's result is the network it keeps (PolicyChoice::kKept): the
+    // best-evaluated one where it kept one, else the final one.
+    const bool best = trainer.HasBestPolicy();
+    result.eval = evaluate(best);
+    result.eval_network = best ? "best" : "final";
+    j["eval"] = to_json(*result.eval, best ? "best" : "final");
+    if (best) j["eval_final"] = to_json(evaluate(false), "final");
+  }
+  for (const auto& [name, value] : trainer.SummaryMetrics()) j[name] = value;
+  return j;
+}
+
+}  // namespace
+
+RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
+  const RunConfig& c = bound.config();
+  const fs::path& dir = opt.out_dir;
   // Validates QPOLE_KERNEL before anything is written (nn/kernel.h).
   const bool uses_nn = c.algo == "dqn";
   const NnKernel kernel = uses_nn ? ActiveNnKernel() : NnKernel::kGeneric;
@@ -272,56 +411,14 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
                 std::to_string(c.env.max_episode_steps) +
                 " is out of range: must be >= 1 (training needs a time limit)");
   }
-  if (opt.resume) {
-    std::error_code ec;
-    if (fs::exists(dir / kSummary, ec)) {
-      throw Error("run '" + dir.string() + "' is already finished (summary.json exists)");
-    }
-    // Compare with the config the run started with (runs made before
-    // config.start.toml existed: with their config.toml).
-    BoundRunConfig trained;
-    trained.Load(fs::exists(dir / kStartConfig, ec) ? dir / kStartConfig
-                                                     : dir / "config.toml",
-                 {});
-    CheckResumable(trained, bound, dir.string());
-    const std::string resolved = bound.ResolvedToml();
-    if (ReadFile(dir / "config.toml") != resolved) {
-      WriteFileAtomic(dir / "config.toml", resolved);
-    }
-    trainer = fs::exists(dir / kCheckpoint, ec) ? ResumeTrainer(c, dir / kCheckpoint)
-                                                : MakeTrainer(c);
-    if (trainer->episodes_done() > 0) {
-      for (EpisodeRow& r : ParseEpisodeRows(ReadFile(dir / kEpisodes),
-                                            static_cast<size_t>(trainer->episodes_done()),
-                                            (dir / kEpisodes).string())) {
-        rows.push_back(std::move(r.text));
-        returns.push_back(r.ret);
-        steps.push_back(r.total_steps);
-      }
-      if (static_cast<int64_t>(rows.size()) != trainer->episodes_done()) {
-        throw Error("run '" + dir.string() + "': episodes.csv has fewer rows than the checkpoint");
-      }
-    }
-  } else {
-    if (!IsEmptyDir(dir)) {
-      throw Error("output directory '" + dir.string() +
-                  "' already exists and is not empty; choose another --out, or "
-                  "continue it with --resume");
-    }
-    EnsureWritableDirectory(dir);
-    WriteFileAtomic(dir / kStartConfig, bound.ResolvedToml());
-    WriteFileAtomic(dir / "config.toml", bound.ResolvedToml());
-    trainer = MakeTrainer(c);
-  }
+  EpisodeLog log;
+  std::unique_ptr<Trainer> trainer = opt.resume ? ResumeRun(bound, dir, log) : StartRun(bound, dir);
 
   const std::string header = CsvHeader(*trainer);
-  auto write_episodes = [&] {
-    std::string csv = header;
-    for (const auto& r : rows) csv += r;
-    WriteFileAtomic(dir / kEpisodes, csv);
-  };
   auto write_logs = [&] {
-    write_episodes();
+    std::string csv = header;
+    for (const auto& r : log.rows) csv += r;
+    WriteFileAtomic(dir / kEpisodes, csv);
     for (const auto& [name, contents] : trainer->LogFiles()) {
       WriteFileAtomic(dir / name, contents);
     }
@@ -354,28 +451,14 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
     // An early stop inside an episode ends training without a finished
     // episode: no row (its steps count in the summary's env_steps).
     if (s.unfinished) break;
-    rows.push_back(CsvRow(s));
-    returns.push_back(s.ret);
-    steps.push_back(s.total_steps);
+    log.rows.push_back(CsvRow(s));
+    log.returns.push_back(s.ret);
+    log.steps.push_back(s.total_steps);
     if (opt.progress) {
-      const size_t n = std::min<size_t>(returns.size(), 100);
-      double avg = 0;
-      for (size_t i = returns.size() - n; i < returns.size(); ++i) avg += returns[i];
-      avg /= static_cast<double>(n);
-      double elapsed = progress.ElapsedSeconds();
-      char text[160];
-      std::snprintf(text, sizeof text, "episode %lld  eps %.3f  avg100 %.1f  %.2fM steps/s",
-                    static_cast<long long>(s.episode + 1), s.epsilon, avg,
-                    elapsed > 0 ? (s.total_steps - start_steps) / elapsed / 1e6 : 0.0);
-      progress.Update(trainer->Progress(), text);
+      progress.Update(trainer->Progress(),
+                      ProgressText(s, log.returns, progress.ElapsedSeconds(), start_steps));
     }
-    const bool by_episodes = c.output.checkpoint_every > 0 &&
-                             trainer->episodes_done() % c.output.checkpoint_every == 0;
-    const bool by_steps =
-        c.output.checkpoint_every_steps > 0 &&
-        trainer->total_steps() / c.output.checkpoint_every_steps !=
-            (trainer->total_steps() - s.length) / c.output.checkpoint_every_steps;
-    if ((by_episodes || by_steps) && !trainer->Finished()) checkpoint();
+    if (CheckpointDue(c, *trainer, s) && !trainer->Finished()) checkpoint();
     if (opt.keep_going && !opt.keep_going()) {
       stopped = true;
       break;
@@ -397,56 +480,15 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   progress.Finish("trained " + std::to_string(result.episodes) + " episodes, " +
                   std::to_string(result.total_steps) + " steps");
 
-  nlohmann::ordered_json j;
-  j["algo"] = c.algo;
-  j["seed"] = c.seed;
-  j["episodes"] = result.episodes;
-  j["env_steps"] = result.total_steps;
-  const size_t window = static_cast<size_t>(c.output.window);
-  const size_t n = std::min(returns.size(), window);
-  std::vector<double> last(returns.end() - n, returns.end());
-  std::vector<double> rolling = RollingMean(returns, window);
-  j["final_avg_return"] = Mean(last);
-  j["best_avg_return"] = returns.size() >= window
-      ? *std::max_element(rolling.begin() + (window - 1), rolling.end())
-      : Mean(returns);
-  j["window"] = window;
-  j["auc"] = AreaUnderCurve(returns);
-  j["avg_195"] = Crossing(returns, steps, 195.0, window);
-  j["avg_475"] = Crossing(returns, steps, 475.0, window);
-  if (c.eval.episodes > 0) {
-    CartPoleConfig eval_env = c.env;
-    eval_env.max_episode_steps = c.eval.max_episode_steps;
-    auto evaluate = [&](bool kept) {
-      return EvaluatePolicy(
-          [&](const Observation& o) {
-            return kept ? trainer->BestGreedyAction(o) : trainer->GreedyAction(o);
-          },
-          eval_env, c.eval.episodes, static_cast<uint64_t>(c.eval.seed));
-    };
-    auto to_json = [&](const EvalResult& e, const char* network) {
-      return nlohmann::ordered_json{{"network", network}, {"episodes", e.episodes},
-                                    {"seed", c.eval.seed}, {"mean", e.mean},
-                                    {"std", e.std},       {"min", e.min},
-                                    {"max", e.max}};
-    };
-    // The run's result is the network it keeps (PolicyChoice::kKept): the
-    // best-evaluated one where it kept one, else the final one.
-    const bool best = trainer->HasBestPolicy();
-    result.eval = evaluate(best);
-    result.eval_network = best ? "best" : "final";
-    j["eval"] = to_json(*result.eval, best ? "best" : "final");
-    if (best) j["eval_final"] = to_json(evaluate(false), "final");
-  }
-  for (const auto& [name, value] : trainer->SummaryMetrics()) j[name] = value;
+  const nlohmann::ordered_json summary = RunSummary(c, *trainer, log, result);
   if (c.output.figures) {
     std::vector<GreedyEvalPoint> evals;
     for (const auto& [name, contents] : trainer->LogFiles()) {
       if (name == "eval.csv") evals = ParseEvalCsv(contents, (dir / name).string());
     }
-    WriteLearningCurve(returns, c.output.window,
+    WriteLearningCurve(log.returns, c.output.window,
                        c.algo + " seed " + std::to_string(c.seed) + ": return over " +
-                           std::to_string(window) + " episodes",
+                           std::to_string(static_cast<size_t>(c.output.window)) + " episodes",
                        dir, evals);
   }
   nlohmann::ordered_json timing;
@@ -454,7 +496,7 @@ RunResult TrainRun(const BoundRunConfig& bound, const RunOptions& opt) {
   timing["env_steps_per_second"] =
       result.wall_seconds > 0 ? (result.total_steps - start_steps) / result.wall_seconds : 0;
   WriteFileAtomic(dir / "timing.json", timing.dump(2) + "\n");
-  WriteFileAtomic(dir / kSummary, j.dump(2) + "\n");
+  WriteFileAtomic(dir / kSummary, summary.dump(2) + "\n");
   result.finished = true;
   return result;
 }
