@@ -26,7 +26,6 @@ class TomlTable;       // config/toml_doc.h
 struct RunConfig;      // experiment/run_config.h
 class BoundRunConfig;  // experiment/run_config.h
 
-
 // A config key added to a space's [set] by its caller (a point of a tuned
 // study, experiment/tune_study.h): applied after the file's [set], replacing
 // a key it sets.
