@@ -5,7 +5,7 @@ target_link_libraries(qpole_run PUBLIC qpole_tabular qpole_agents qpole_trainer 
 target_link_libraries(qpole_all INTERFACE qpole_run)
 
 # Studies: grid expansion, sweeps (parallel, resumable) and their summaries.
-add_library(qpole_sweep study.cc sweep.cc aggregate.cc project_paths.cc)
+add_library(qpole_sweep loader_checks.cc study.cc sweep.cc aggregate.cc project_paths.cc)
 target_link_libraries(qpole_sweep PUBLIC qpole_run qpole_stats qpole_config qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 # project_paths.cc falls back to the source tree qpole was built from.
@@ -16,8 +16,9 @@ qpole_test(sweep_test SOURCES study_test.cc sweep_test.cc aggregate_test.cc LIBS
 qpole_test(presets_test SOURCES presets_test.cc LIBS qpole_run)
 qpole_test(run_test SOURCES run_test.cc run_config_test.cc LIBS qpole_run)
 
-# Tuning: random search with successive halving over sweeps (tune.h).
-add_library(qpole_tune tune.cc tune_space.cc)
+# Tuning: random search with successive halving over sweeps (successive_halving.h,
+# tune_space.h, tune.h).
+add_library(qpole_tune successive_halving.cc tune_space.cc tune.cc)
 target_link_libraries(qpole_tune PUBLIC qpole_sweep qpole_figure qpole_config qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 target_link_libraries(qpole_all INTERFACE qpole_tune)
