@@ -97,7 +97,7 @@ TEST(LoadReportConfigTest, BadInputIsAnErrorNamingFileLineAndKey) {
                "@:5: key 'study[1].figure[1].metric': 'episodes_to_195' is censored");
   // Unknown key.
   expect_error("[[study]]\nname = \"a\"\nwidth = 3\n",
-               "@:3: key 'study[1].width': unknown key; allowed: name, title, label, names, figure");
+               "@:3: key 'study[1].width': unknown key; allowed: name, title, label, note, names, figure");
   expect_error(fig + "kind = \"curves\"\nlogx = true\n",
                "@:5: key 'study[1].figure[1].logx': unknown key (did you mean "
                "'study[1].figure[1].log_x'?)");
