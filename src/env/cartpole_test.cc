@@ -328,6 +328,51 @@ TEST(CartPoleStepTest, ObservationIsFloat32CastOfState) {
   }
 }
 
+// Step(action, cos, sin) is the step the Python envs take with
+// trig="numpy": given std::cos and std::sin it must be Step(action) bit for
+// bit, and the values given must be the ones used.
+TEST(CartPoleStepTest, GivenCosSinOfTheCLibraryEqualsStep) {
+  for (const Integrator integrator : {Integrator::kEuler, Integrator::kSemiImplicitEuler}) {
+    CartPoleConfig config;
+    config.integrator = integrator;
+    CartPole a(config), b(config);
+    a.Reset(21);
+    b.Reset(21);
+    int episodes = 0;
+    for (int t = 0; t < 3000; ++t) {
+      const int action = (t * 7 / 3) % 2;
+      const double theta = b.state()[2];
+      const StepResult ra = a.Step(action);
+      const StepResult rb = b.Step(action, std::cos(theta), std::sin(theta));
+      for (int k = 0; k < 4; ++k) {
+        ASSERT_EQ(std::bit_cast<uint64_t>(a.state()[k]), std::bit_cast<uint64_t>(b.state()[k]))
+            << "t " << t << " k " << k;
+        ASSERT_EQ(std::bit_cast<uint32_t>(ra.obs[k]), std::bit_cast<uint32_t>(rb.obs[k]));
+      }
+      ASSERT_EQ(ra.reward, rb.reward);
+      ASSERT_EQ(ra.terminated, rb.terminated);
+      ASSERT_EQ(ra.truncated, rb.truncated);
+      if (ra.terminated || ra.truncated) {
+        a.Reset();
+        b.Reset();
+        ++episodes;
+      }
+    }
+    EXPECT_GT(episodes, 10);
+  }
+}
+
+TEST(CartPoleStepTest, GivenCosSinAreTheOnesUsed) {
+  CartPole a, b;
+  a.Reset(5);
+  b.Reset(5);
+  const double theta = b.state()[2];
+  a.Step(1);
+  // One ULP off in the cosine: a different state.
+  b.Step(1, std::nextafter(std::cos(theta), 2.0), std::sin(theta));
+  EXPECT_NE(a.state(), b.state());
+}
+
 // Validation: each bad value is rejected with a message naming the field and
 // the value.
 void ExpectRejected(const CartPoleConfig& config, const std::string& field,

@@ -208,19 +208,27 @@ void VectorCartPole::Reset(float* obs, double low, double high) {
 }
 
 void VectorCartPole::StepRange(int64_t begin, int64_t end,
-                               const int64_t* actions, float* obs,
+                               const int64_t* actions, const double* costheta,
+                               const double* sintheta, float* obs,
                                double* reward, bool* terminated,
                                bool* truncated) {
   // In blocks: first the cosines and sines of the block's pole angles (one
-  // independent library call each), then the steps, whose arithmetic chains
-  // are independent from env to env.
+  // independent library call each, unless given), then the steps, whose
+  // arithmetic chains are independent from env to env.
   constexpr int64_t kBlock = 64;
-  double cos_theta[kBlock], sin_theta[kBlock];
+  double cos_block[kBlock], sin_block[kBlock];
   for (int64_t block = begin; block < end; block += kBlock) {
     const int64_t block_end = std::min(end, block + kBlock);
-    for (int64_t i = block; i < block_end; ++i) {
-      if (!prev_done_[i]) {
-        CartPole::CosSin(envs_[i].state()[2], &cos_theta[i - block], &sin_theta[i - block]);
+    const double* cos_theta = cos_block;
+    const double* sin_theta = sin_block;
+    if (costheta != nullptr) {
+      cos_theta = costheta + block;
+      sin_theta = sintheta + block;
+    } else {
+      for (int64_t i = block; i < block_end; ++i) {
+        if (!prev_done_[i]) {
+          CartPole::CosSin(envs_[i].state()[2], &cos_block[i - block], &sin_block[i - block]);
+        }
       }
     }
     for (int64_t i = block; i < block_end; ++i) {
@@ -247,6 +255,13 @@ void VectorCartPole::StepRange(int64_t begin, int64_t end,
 
 void VectorCartPole::Step(const int64_t* actions, float* obs, double* reward,
                           bool* terminated, bool* truncated) {
+  Step(actions, nullptr, nullptr, obs, reward, terminated, truncated);
+}
+
+void VectorCartPole::Step(const int64_t* actions, const double* costheta,
+                          const double* sintheta, float* obs, double* reward,
+                          bool* terminated, bool* truncated) {
+  QPOLE_CHECK((costheta == nullptr) == (sintheta == nullptr));
   if (!was_reset_) throw Error("step() called before reset()");
   const int64_t n = num_envs();
   for (int64_t i = 0; i < n; ++i) {
@@ -257,7 +272,8 @@ void VectorCartPole::Step(const int64_t* actions, float* obs, double* reward,
   }
   ParallelFor(
       [&](int64_t begin, int64_t end) {
-        StepRange(begin, end, actions, obs, reward, terminated, truncated);
+        StepRange(begin, end, actions, costheta, sintheta, obs, reward,
+                  terminated, truncated);
       },
       /*timed=*/true);
 }

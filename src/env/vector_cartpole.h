@@ -88,6 +88,14 @@ class VectorCartPole {
   // was called.
   void Step(const int64_t* actions, float* obs, double* reward,
             bool* terminated, bool* truncated);
+  // Step() with the cosine and sine of each sub-environment's pole angle
+  // env(i).state()[2] given, num_envs values each (those of sub-environments
+  // being autoreset are not read): e.g. numpy's, where they differ from the
+  // C library's. The same result, bit for bit, as Step() when they are
+  // CartPole::CosSin's.
+  void Step(const int64_t* actions, const double* costheta,
+            const double* sintheta, float* obs, double* reward,
+            bool* terminated, bool* truncated);
 
   // True for sub-environments whose next Step() resets them.
   bool autoreset_pending(int64_t i) const { return prev_done_[i] != 0; }
@@ -106,9 +114,10 @@ class VectorCartPole {
   static constexpr int64_t kClaimEnvs = 128;
 
  private:
+  // costheta, sintheta: Step's given values, or nullptr to compute them.
   void StepRange(int64_t begin, int64_t end, const int64_t* actions,
-                 float* obs, double* reward, bool* terminated,
-                 bool* truncated);
+                 const double* costheta, const double* sintheta, float* obs,
+                 double* reward, bool* terminated, bool* truncated);
   // Runs fn(begin, end) over [0, num_envs) in blocks of kClaimEnvs. Each
   // thread (the workers and the calling thread) has a home chunk of
   // contiguous blocks, the same at every step (its envs stay in its cache),

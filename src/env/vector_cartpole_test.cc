@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <memory>
 #include <thread>
 #include <vector>
 
@@ -88,6 +90,56 @@ TEST(VectorCartPoleTest, OversubscribedPoolGivesTheSameResults) {
   // long runs switch to inline stretches and back; every number must still
   // equal the scalar envs'.
   ExpectVectorEqualsScalar(8 * VectorCartPole::kMinEnvsPerThread + 3, 8, 400);
+}
+
+// Step with each sub-environment's std::cos and std::sin given (what
+// trig="numpy" passes, numpy's values there) equals Step bit for bit,
+// through autoresets and a split batch; other values change the states.
+TEST(VectorCartPoleTest, GivenCosSinOfTheCLibraryEqualsStep) {
+  const int64_t n = 2 * VectorCartPole::kMinEnvsPerThread + 70;
+  CartPoleConfig config;
+  config.max_episode_steps = 40;
+  VectorCartPole a(n, config, 2), b(n, config, 2);
+  std::vector<float> obs_a(4 * n), obs_b(4 * n);
+  std::vector<double> reward_a(n), reward_b(n), cos_theta(n), sin_theta(n);
+  std::unique_ptr<bool[]> term_a(new bool[n]), trunc_a(new bool[n]), term_b(new bool[n]),
+      trunc_b(new bool[n]);
+  a.Reset(uint64_t{77}, obs_a.data());
+  b.Reset(uint64_t{77}, obs_b.data());
+  std::vector<int64_t> actions(n);
+  int64_t resets = 0;
+  for (int64_t t = 0; t < 120; ++t) {
+    for (int64_t i = 0; i < n; ++i) {
+      actions[i] = PatternAction(i, t);
+      const double theta = b.env(i).state()[2];
+      cos_theta[i] = std::cos(theta);
+      sin_theta[i] = std::sin(theta);
+      resets += b.autoreset_pending(i);
+    }
+    a.Step(actions.data(), obs_a.data(), reward_a.data(), term_a.get(), trunc_a.get());
+    b.Step(actions.data(), cos_theta.data(), sin_theta.data(), obs_b.data(), reward_b.data(),
+           term_b.get(), trunc_b.get());
+    for (int64_t i = 0; i < n; ++i) {
+      ASSERT_EQ(a.env(i).state(), b.env(i).state()) << "env " << i << " t " << t;
+      for (int k = 0; k < 4; ++k) ASSERT_EQ(obs_a[4 * i + k], obs_b[4 * i + k]);
+      ASSERT_EQ(reward_a[i], reward_b[i]);
+      ASSERT_EQ(term_a[i], term_b[i]);
+      ASSERT_EQ(trunc_a[i], trunc_b[i]);
+    }
+  }
+  EXPECT_GT(resets, 0);
+  for (int64_t i = 0; i < n; ++i) {
+    actions[i] = 0;
+    const double theta = b.env(i).state()[2];
+    cos_theta[i] = std::cos(theta);
+    sin_theta[i] = std::sin(theta) + 1e-9;
+  }
+  a.Step(actions.data(), obs_a.data(), reward_a.data(), term_a.get(), trunc_a.get());
+  b.Step(actions.data(), cos_theta.data(), sin_theta.data(), obs_b.data(), reward_b.data(),
+         term_b.get(), trunc_b.get());
+  int64_t differ = 0;
+  for (int64_t i = 0; i < n; ++i) differ += a.env(i).state() != b.env(i).state();
+  EXPECT_GT(differ, n / 2);
 }
 
 // Feeds `jobs` jobs to `pay`, each taking parallel_s or inline_s by its
