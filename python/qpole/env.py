@@ -17,6 +17,26 @@ ENV_DEFAULTS: dict[str, Any] = dict(_qpole.validate_env_config({}), max_episode_
 
 _qpole.set_reset_needed(_compat.ResetNeeded)
 
+# Where a step's cos(theta) and sin(theta) come from (the ``trig`` argument).
+_TRIG_CHOICES = ("libm", "numpy")
+
+
+def _check_trig(trig: Any) -> str:
+    """The ``trig`` argument, checked: "libm" or "numpy"."""
+    if not isinstance(trig, str) or trig not in _TRIG_CHOICES:
+        raise _qpole.Error(
+            f"trig = {trig!r}, must be 'libm' (the C library's cos and sin, the default) or 'numpy' "
+            "(np.cos and np.sin of float64, as Gymnasium's CartPole computes them)"
+        )
+    return trig
+
+
+def _set_trig(core: Any, trig: str) -> None:
+    """Gives the core numpy's cos and sin for trig="numpy" (looked up now, so
+    a numpy.cos patched before the env is made is the one it calls)."""
+    if trig == "numpy":
+        core.set_trig(np.cos, np.sin)
+
 
 def _reset_bounds(options: dict | None, low: float, high: float) -> tuple[float, float]:
     """Gymnasium's reset options (utils.maybe_parse_reset_bounds): "low" and
@@ -47,6 +67,13 @@ class CartPole(_compat.EnvBase):
     ``theta_threshold_radians``, ``x_threshold``, ``max_episode_steps``,
     ``reset_low``/``reset_high`` and ``sutton_barto_reward``.
     A bad value raises ``qpole.Error`` (a ``ValueError``) naming it.
+
+    ``trig``: where each step's ``cos(theta)`` and ``sin(theta)`` come from.
+    ``"libm"`` (the default): the C library's, computed in C++. ``"numpy"``:
+    ``np.cos`` and ``np.sin`` of the float64 angle, as Gymnasium's CartPole
+    computes them, so that the env equals Gymnasium's bit for bit with this
+    numpy also where numpy's differ from the C library's (numpy 1.24's SVML
+    loops on AVX-512 CPUs); each step then makes two numpy calls.
     ``max_episode_steps`` is an integer >= 1 or None (no limit); 0 is refused,
     as Gymnasium's ``TimeLimit(env, 0)`` refuses it.
 
@@ -68,12 +95,13 @@ class CartPole(_compat.EnvBase):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
 
-    def __init__(self, render_mode: str | None = None, **params: Any):
+    def __init__(self, render_mode: str | None = None, *, trig: str = "libm", **params: Any):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise _qpole.Error(
                 f"render_mode = {render_mode!r}, must be None or 'rgb_array' ('human' is not supported)"
             )
         self.render_mode = render_mode
+        self._trig = _check_trig(trig)
         params.setdefault("max_episode_steps", None)
         self._make_core(params)
         config = self._core.config
@@ -95,6 +123,7 @@ class CartPole(_compat.EnvBase):
     def _make_core(self, params: dict) -> None:
         self._core = _qpole.CartPoleCore(params)
         self._core.warn = _compat.warn
+        _set_trig(self._core, self._trig)
         # The bound C++ method directly: no Python frame per step.
         self.step = self._core.step
 
@@ -211,6 +240,12 @@ class CartPole(_compat.EnvBase):
         return self._np_random_seed
 
     @property
+    def trig(self) -> str:
+        """Where the step's cos and sin come from: "libm" or "numpy" (the
+        ``trig`` argument)."""
+        return self._trig
+
+    @property
     def elapsed_steps(self) -> int:
         """Steps since the last reset (what ``max_episode_steps`` truncates on)."""
         return self._core.elapsed_steps
@@ -229,6 +264,7 @@ class CartPole(_compat.EnvBase):
     def __setstate__(self, d):
         d = dict(d)
         config, state, rng, episode = d.pop("_core_state")
+        d.setdefault("_trig", "libm")  # pickled before trig existed
         self.__dict__.update(d)
         self._make_core(config)
         self._core.state = state

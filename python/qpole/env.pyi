@@ -40,6 +40,7 @@ class CartPole(gymnasium.Env[NDArray[np.float32], np.int64]):  # type: ignore[mi
         self,
         render_mode: Literal["rgb_array"] | None = ...,
         *,
+        trig: Literal["libm", "numpy"] = ...,  # where cos and sin come from
         gravity: float = ...,
         masscart: float = ...,
         masspole: float = ...,
@@ -76,6 +77,8 @@ class CartPole(gymnasium.Env[NDArray[np.float32], np.int64]):  # type: ignore[mi
     def np_random(self, value: np.random.Generator) -> None: ...
     @property
     def np_random_seed(self) -> int: ...
+    @property
+    def trig(self) -> Literal["libm", "numpy"]: ...
     @property
     def elapsed_steps(self) -> int: ...
     def __enter__(self) -> CartPole: ...

@@ -11,7 +11,7 @@ from . import _args
 from . import _compat
 from . import _qpole
 from .env import CartPole as _ScalarCartPole
-from .env import _reset_bounds
+from .env import _check_trig, _reset_bounds, _set_trig
 
 __all__ = ["CartPole"]
 
@@ -43,21 +43,28 @@ class CartPole(_compat.VectorEnvBase):
     * Batches of 1024 or more are split over ``threads`` worker threads
       (default: one per core) with the GIL released; results do not depend on
       the thread count.
+    * ``trig="numpy"``: each step's cosines and sines are ``np.cos`` and
+      ``np.sin`` of the (num_envs,) float64 array of pole angles, one call
+      each per step, as Gymnasium's CartPoleVectorEnv computes them (the
+      scalar env's ``trig``; default ``"libm"``, the C library's).
 
     Keyword arguments are those of ``qpole.CartPole``.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 50, "autoreset_mode": None}
 
-    def __init__(self, num_envs: int = 1, render_mode: str | None = None, threads: int = 0, **params: Any):
+    def __init__(
+        self, num_envs: int = 1, render_mode: str | None = None, threads: int = 0, *, trig: str = "libm",
+        **params: Any,
+    ):
         if render_mode is not None and render_mode != "rgb_array":
             raise _qpole.Error(f"render_mode = {render_mode!r}, must be None or 'rgb_array'")
         num_envs = _args.integer("num_envs", num_envs, minimum=1)
         threads = _args.integer("threads", threads, minimum=0)
+        self._trig = _check_trig(trig)
         params.setdefault("max_episode_steps", 500)
         self._threads = threads
-        self._core = _qpole.VectorCartPoleCore(num_envs, params, threads)
-        self.step = self._core.step
+        self._make_core(num_envs, params)
         self.num_envs = int(num_envs)
         self.render_mode = render_mode
         single = _ScalarCartPole(**params)
@@ -79,6 +86,18 @@ class CartPole(_compat.VectorEnvBase):
         self._unseeded = np.ones(self.num_envs, dtype=bool)
         # np_random_seed: None until read or set by a seeded reset.
         self._np_random_seed: int | None = None
+
+    def _make_core(self, num_envs: int, params: dict) -> None:
+        self._core = _qpole.VectorCartPoleCore(num_envs, params, self._threads)
+        _set_trig(self._core, self._trig)
+        # The bound C++ method directly: no Python frame per step.
+        self.step = self._core.step
+
+    @property
+    def trig(self) -> str:
+        """Where the step's cos and sin come from: "libm" or "numpy" (the
+        ``trig`` argument)."""
+        return self._trig
 
     def reset(self, *, seed: int | list | None = None, options: dict | None = None):
         """Returns (obs (num_envs, 4), info {}).
@@ -186,7 +205,7 @@ class CartPole(_compat.VectorEnvBase):
     def __setstate__(self, d):
         d = dict(d)
         config, snapshot = d.pop("_core_state")
+        d.setdefault("_trig", "libm")  # pickled before trig existed
         self.__dict__.update(d)
-        self._core = _qpole.VectorCartPoleCore(self.num_envs, config, self._threads)
-        self.step = self._core.step
+        self._make_core(self.num_envs, config)
         self._core.restore(snapshot)

@@ -44,6 +44,7 @@ class CartPole(gymnasium.vector.VectorEnv[NDArray[np.float32], NDArray[np.int64]
         render_mode: Literal["rgb_array"] | None = ...,
         threads: int = ...,
         *,
+        trig: Literal["libm", "numpy"] = ...,  # where cos and sin come from
         gravity: float = ...,
         masscart: float = ...,
         masspole: float = ...,
@@ -78,4 +79,6 @@ class CartPole(gymnasium.vector.VectorEnv[NDArray[np.float32], NDArray[np.int64]
     def state(self, value: ArrayLike) -> None: ...
     @property
     def np_random_seed(self) -> int: ...
+    @property
+    def trig(self) -> Literal["libm", "numpy"]: ...
     def close(self, **kwargs: Any) -> None: ...

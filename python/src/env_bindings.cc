@@ -208,6 +208,41 @@ long ActionValue(py::handle action, bool* ok) {
               ", must be 0 (push left) or 1 (push right): action_space is Discrete(2)");
 }
 
+// fn(theta, out) for a function given by set_trig (np.cos or np.sin), of a
+// one-element float64 array, as a double: a ufunc writes into `out` and
+// returns it, which costs half of what np.cos(float) does (no array made);
+// another function may return a new array or a float instead. `name` (e.g.
+// "cos") is in the message.
+double TrigValue(const py::object& fn, const py::array_t<double>& theta, py::array_t<double>& out,
+                 const char* name) {
+  const py::object value = fn(theta, out);
+  if (value.ptr() == out.ptr()) return out.data()[0];
+  if (PyFloat_Check(value.ptr())) return PyFloat_AS_DOUBLE(value.ptr());
+  using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  const Array a = Array::ensure(value);
+  if (!a || a.size() != 1) {
+    PyErr_Clear();
+    throw Error(std::string("trig: ") + name + " returned " + std::string(py::repr(value)) +
+                ", must return a float or one float64 value");
+  }
+  return a.data()[0];
+}
+
+// cos(values) or sin(values) from a function given by set_trig, as a
+// contiguous float64 array of n values.
+py::array_t<double, py::array::c_style | py::array::forcecast> TrigArray(const py::object& fn,
+                                                                        const py::array_t<double>& values,
+                                                                        int64_t n, const char* name) {
+  using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  Array out = Array::ensure(fn(values));
+  if (!out || out.ndim() != 1 || out.shape(0) != n) {
+    PyErr_Clear();
+    throw Error(std::string("trig: ") + name + " of " + std::to_string(n) +
+                " angles must return a float64 array of shape (" + std::to_string(n) + ",)");
+  }
+  return out;
+}
+
 class PyCartPole {
  public:
   explicit PyCartPole(const py::dict& kwargs) : env_(ConfigFromDict(kwargs)) {}
@@ -234,7 +269,16 @@ class PyCartPole {
     const long a = ActionValue(action, &ok);
     if (!ok || (a != 0 && a != 1)) BadAction(action);
     const std::optional<int64_t> beyond = env_.steps_beyond_terminated();
-    const StepResult r = env_.Step(static_cast<int>(a));
+    StepResult r;
+    if (cos_.is_none()) {
+      r = env_.Step(static_cast<int>(a));
+    } else {
+      // Gymnasium: costheta = np.cos(theta); sintheta = np.sin(theta).
+      theta_.mutable_data()[0] = env_.state()[2];
+      const double costheta = TrigValue(cos_, theta_, trig_out_, "cos");
+      const double sintheta = TrigValue(sin_, theta_, trig_out_, "sin");
+      r = env_.Step(static_cast<int>(a), costheta, sintheta);
+    }
     // Gymnasium warns on the first step after termination only.
     if (r.terminated && beyond == int64_t{0} && !warn_.is_none()) {
       warn_(
@@ -308,10 +352,22 @@ class PyCartPole {
     return FrameArray(img);
   }
 
+  // Where the step's cos(theta) and sin(theta) come from: the C library
+  // (None, the default) or these functions, called as fn(theta, out) with
+  // one-element float64 arrays (np.cos and np.sin for trig="numpy").
+  void SetTrig(py::object cos, py::object sin) {
+    if (cos.is_none() != sin.is_none()) throw Error("set_trig: give both cos and sin, or neither (None)");
+    cos_ = std::move(cos);
+    sin_ = std::move(sin);
+  }
+
   CartPole env_;
   // False until reset() or a state assignment: step() then raises.
   bool has_state_ = false;
   py::object warn_ = py::none();
+  py::object cos_ = py::none(), sin_ = py::none();
+  py::array_t<double> theta_ = py::array_t<double>(1);  // their arguments
+  py::array_t<double> trig_out_ = py::array_t<double>(1);
 };
 
 // One CartPole's whole state for pickling: (state, rng words, elapsed_steps,
@@ -458,8 +514,22 @@ class PyVectorCartPole {
     py::array_t<float> reward(n);
     py::array_t<bool> terminated(n), truncated(n);
     reward_buffer_.resize(static_cast<size_t>(n));
+    // trig="numpy": the cosines and sines of every pole angle in one call
+    // each, as Gymnasium's CartPoleVectorEnv computes them (np.cos(theta) of
+    // the (num_envs,) array).
+    using TrigArrayT = py::array_t<double, py::array::c_style | py::array::forcecast>;
+    std::optional<TrigArrayT> cos_theta, sin_theta;
+    if (!cos_.is_none()) {
+      py::array_t<double> theta(n);
+      double* th = theta.mutable_data();
+      for (int64_t i = 0; i < n; ++i) th[i] = env_.env(i).state()[2];
+      cos_theta = TrigArray(cos_, theta, n, "cos");
+      sin_theta = TrigArray(sin_, theta, n, "sin");
+    }
+    const double* costheta = cos_theta ? cos_theta->data() : nullptr;
+    const double* sintheta = sin_theta ? sin_theta->data() : nullptr;
     auto step = [&] {
-      env_.Step(actions.data(), obs.mutable_data(), reward_buffer_.data(),
+      env_.Step(actions.data(), costheta, sintheta, obs.mutable_data(), reward_buffer_.data(),
                 terminated.mutable_data(), truncated.mutable_data());
       float* r = reward.mutable_data();
       for (int64_t i = 0; i < n; ++i) r[i] = static_cast<float>(reward_buffer_[i]);
@@ -533,8 +603,17 @@ class PyVectorCartPole {
     env_.set_was_reset(t[2].cast<bool>());
   }
 
+  // As PyCartPole::SetTrig; the functions take and return (num_envs,)
+  // float64 arrays.
+  void SetTrig(py::object cos, py::object sin) {
+    if (cos.is_none() != sin.is_none()) throw Error("set_trig: give both cos and sin, or neither (None)");
+    cos_ = std::move(cos);
+    sin_ = std::move(sin);
+  }
+
   VectorCartPole env_;
   std::vector<double> reward_buffer_;
+  py::object cos_ = py::none(), sin_ = py::none();
 };
 
 }  // namespace
@@ -554,7 +633,10 @@ void BindEnv(py::module_& m) {
       .def_property_readonly("has_state", [](const PyCartPole& e) { return e.has_state_; })
       .def_property_readonly("elapsed_steps", [](const PyCartPole& e) { return e.env_.elapsed_steps(); })
       .def_property_readonly("config", [](const PyCartPole& e) { return ConfigToDict(e.env_.config()); })
-      .def_readwrite("warn", &PyCartPole::warn_);
+      .def_readwrite("warn", &PyCartPole::warn_)
+      .def("set_trig", &PyCartPole::SetTrig, py::arg("cos"), py::arg("sin"),
+           "The step's cos(theta) and sin(theta): these functions, called as fn(theta, out) with one-element "
+           "float64 arrays (None, None: the C library's).");
   py::class_<PyVectorCartPole> vector_env(m, "VectorCartPoleCore");
   vector_env
       .def(py::init<int64_t, const py::dict&, int>(), py::arg("num_envs"), py::arg("config"),
@@ -567,6 +649,9 @@ void BindEnv(py::module_& m) {
       .def_property_readonly("was_reset", [](PyVectorCartPole& e) { return e.env_.was_reset(); })
       .def("snapshot", &PyVectorCartPole::Snapshot)
       .def("restore", &PyVectorCartPole::Restore)
+      .def("set_trig", &PyVectorCartPole::SetTrig, py::arg("cos"), py::arg("sin"),
+           "The step's cos(theta) and sin(theta): these functions of a (num_envs,) float64 array, called once "
+           "per step (None, None: the C library's).")
       .def_property_readonly("num_envs", [](const PyVectorCartPole& e) { return e.env_.num_envs(); })
       .def_property_readonly("config", [](const PyVectorCartPole& e) { return ConfigToDict(e.env_.config()); });
   {

@@ -28,7 +28,8 @@ def episode_return(env: qpole.CartPole, seed: int) -> float:
 
 
 def vector_steps(num_envs: int, steps: int) -> NDArray[np.float32]:
-    venv = qpole.vector.CartPole(num_envs, threads=1, max_episode_steps=200)
+    venv = qpole.vector.CartPole(num_envs, threads=1, max_episode_steps=200, trig="numpy")
+    assert venv.trig == "numpy"
     obs, _ = venv.reset(seed=[1] * num_envs)
     actions = np.zeros(num_envs, dtype=np.int64)
     for _ in range(steps):
@@ -48,6 +49,8 @@ def vector_steps(num_envs: int, steps: int) -> NDArray[np.float32]:
 
 def main() -> int:
     env = qpole.CartPole(gravity=9.8, max_episode_steps=None, kinematics_integrator="euler")
+    trig: str = qpole.CartPole(trig="numpy").trig
+    assert trig == "numpy"
     limit: int | None = env.max_episode_steps
     assert limit is None
     try:

@@ -15,6 +15,7 @@ obs, reward, terminated, truncated, info = env.step("left")  # error
 name: str = reward  # error
 env2 = qpole.CartPole(gravty=9.8)  # error
 env3 = qpole.CartPole(kinematics_integrator="rk4")  # error
+env4 = qpole.CartPole(trig="math")  # error
 venv = qpole.vector.CartPole(4, render_mode="human")  # error
 rows: int = venv.reset(seed=0)[0]  # error
 venv.reset(seed=np.array([0, 1, 2, 3]))  # error
