@@ -7,7 +7,7 @@ fixed pre-drawn action batch per step (their autoreset is internal). Prints one
 line per measurement and a Markdown table. Not a test: timings are only
 reported.
 
-    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--quick] [--busy]
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py [--quick] [--busy] [--trig]
 
 --busy runs a busy-loop process beside the measurements (one core taken, as
 when a user trains in the same process or runs two experiments at once).
@@ -15,6 +15,10 @@ The vector rows at 1,024 and 4,096 envs are measured in turn (qpole's
 default, threads=1, Gymnasium, round by round, best of --repeats each), in
 long loops and in short ones (1,000 qpole steps against 300 and 100
 Gymnasium steps, each loop with its reset(seed=0)).
+
+--trig measures only the cost of trig="numpy" (each step's cos and sin from
+numpy instead of the C library): the scalar env's Python loop and the vector
+env at 1,024 envs (long loop), default and trig="numpy" timed round by round.
 
 Gymnasium is taken from ../shared/peers/gymnasium-1.4.0 beside the source
 tree (or anywhere importable); without it only qpole is measured.
@@ -97,17 +101,40 @@ def main():
     ap.add_argument("--quick", action="store_true", help="fewer steps (a smoke run)")
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--busy", action="store_true", help="a busy-loop process runs beside the measurements")
+    ap.add_argument("--trig", action="store_true", help='only the cost of trig="numpy" against the default')
     args = ap.parse_args()
     busy = None
     if args.busy:
         busy = subprocess.Popen([sys.executable, "-c", "while True: pass"])
         print("(a busy-loop process runs beside every measurement)", flush=True)
     try:
-        measure(args)
+        measure_trig(args) if args.trig else measure(args)
     finally:
         if busy:
             busy.kill()
             busy.wait()
+
+
+def measure_trig(args):
+    """Default (the C library's cos and sin) against trig="numpy"."""
+    scale = 0.05 if args.quick else 1.0
+    steps = int(200_000 * scale)
+    n, vsteps = 1024, max(int(5_000 * scale), 10)
+    cases = [
+        ("scalar (Python loop)", steps, [scalar_loop(qpole.CartPole(max_episode_steps=500, trig=t), steps)
+                                          for t in ("libm", "numpy")]),
+        (f"vector, {n} envs", n * vsteps, [vector_loop(qpole.vector.CartPole(n, trig=t), n, vsteps)
+                                            for t in ("libm", "numpy")]),
+        (f"vector, {n} envs, threads=1", n * vsteps,
+         [vector_loop(qpole.vector.CartPole(n, threads=1, trig=t), n, vsteps) for t in ("libm", "numpy")]),
+    ]
+    print('| loop | default (libm) | trig="numpy" | numpy / default |\n|---|---|---|---|', flush=True)
+    for name, work, fns in cases:
+        libm, numpy_trig = best_in_turn(fns, args.repeats)
+        unit = "steps" if name.startswith("scalar") else "env-steps"
+        print(f"| {name} | {work / libm / 1e6:.3f} M {unit}/s | {work / numpy_trig / 1e6:.3f} M {unit}/s "
+              f"| {libm / numpy_trig:.2f} |", flush=True)
+    print(f"\n(load average at the end: {os.getloadavg()[0]:.2f}, {os.cpu_count()} CPUs)")
 
 
 def measure(args):
