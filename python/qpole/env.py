@@ -67,6 +67,8 @@ class CartPole(_compat.EnvBase):
     ``theta_threshold_radians``, ``x_threshold``, ``max_episode_steps``,
     ``reset_low``/``reset_high`` and ``sutton_barto_reward``.
     A bad value raises ``qpole.Error`` (a ``ValueError``) naming it.
+    ``max_episode_steps`` is an integer >= 1 or None (no limit); 0 is refused,
+    as Gymnasium's ``TimeLimit(env, 0)`` refuses it.
 
     ``trig``: where each step's ``cos(theta)`` and ``sin(theta)`` come from.
     ``"libm"`` (the default): the C library's, computed in C++. ``"numpy"``:
@@ -74,8 +76,6 @@ class CartPole(_compat.EnvBase):
     computes them, so that the env equals Gymnasium's bit for bit with this
     numpy also where numpy's differ from the C library's (numpy 1.24's SVML
     loops on AVX-512 CPUs); each step then makes two numpy calls.
-    ``max_episode_steps`` is an integer >= 1 or None (no limit); 0 is refused,
-    as Gymnasium's ``TimeLimit(env, 0)`` refuses it.
 
     Time limit: like CartPoleEnv, the class has none by default
     (``max_episode_steps=None``), so ``TimeLimit(qpole.CartPole(), N)``
