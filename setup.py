@@ -66,7 +66,10 @@ class CMakeBuildPy(build_py):
             script += 'cmake -S "$1" -B "$2" -DCMAKE_BUILD_TYPE=Release "${launcher[@]}" -DPython3_EXECUTABLE="$3"\n'
         script += 'cmake --build "$2" -j"$(nproc)" --target _qpole qpole qpole_python\n'
         python = os.path.realpath(sys.executable)  # the interpreter behind a venv's python
-        print(f"qpole: CMake build in {build}", flush=True)
+        # CMake's output is not captured: it streams to pip, which shows it
+        # line by line with `pip install -v .` (without -v only its spinner).
+        print(f"qpole: CMake build of the module and the CLI in {build} "
+              f"({'reusing it' if source else 'a new build: minutes on 2 cores'})", flush=True)
         subprocess.run(["bash", "-c", script, "build", str(ROOT), str(build), python], check=True)
 
         package = Path(self.build_lib) / "qpole"

@@ -93,10 +93,14 @@ installed_checks() {  # installed_checks VENV LABEL
 # 1. pip install . into a venv.
 "$python" -m venv --system-site-packages "$tmp/venv"
 started=$SECONDS
-check "pip install --no-build-isolation ." \
-  bash -c "cd '$src' && '$tmp/venv/bin/python' -m pip install --no-build-isolation -q ."
+check "pip install --no-build-isolation -v ." \
+  bash -c "cd '$src' && '$tmp/venv/bin/python' -m pip install --no-build-isolation -v . >'$tmp/pip.log' 2>&1 || { tail -30 '$tmp/pip.log'; exit 1; }"
 # The time docs/python.md quotes (the CMake build is reused when up to date).
 echo "time: pip install . took $((SECONDS - started)) s"
+# -v shows the build's progress: setup.py's line and CMake's own (streamed,
+# not captured by setup.py).
+check "pip install -v shows the CMake build's progress" \
+  bash -c "grep -q '^ *qpole: CMake build of the module' '$tmp/pip.log' && grep -q 'Built target _qpole' '$tmp/pip.log'"
 [[ $fail -eq 0 ]] && installed_checks "$tmp/venv" pip
 
 # 2. python3 -m build: a wheel (installed into a second venv) and an sdist.
