@@ -46,12 +46,6 @@ std::string JoinInts(const std::vector<int64_t>& v) {
   return s + "]";
 }
 
-std::string Num(double v, const char* format = "%.6g") {
-  if (std::isnan(v)) return "n/a";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, format, v);
-  return buf;
-}
 
 double AggregateValues(const std::string& aggregate, const std::vector<double>& values) {
   for (double v : values) {
@@ -267,7 +261,8 @@ std::string HeldoutWarning(const TuneSpace& space, const TuneResult& r) {
                                       : r.best.ci_low > r.base.ci_high;  // false on NaN
   if (!worse) return "";
   auto interval = [](const HeldoutResult& h) {
-    return Num(h.mean) + " [" + Num(h.ci_low) + ", " + Num(h.ci_high) + "]";
+    return FormatScore(h.mean) + " [" + FormatScore(h.ci_low) + ", " + FormatScore(h.ci_high) +
+           "]";
   };
   return "Warning: on the held-out seeds the winner " + r.best_id + " does worse than the base "
          "config: its mean " + space.metric() + " " + interval(r.best) + " lies entirely " +
@@ -316,12 +311,24 @@ std::string Describe(const SearchKey& k) {
   return s + "[" + FormatDouble(k.low) + ", " + FormatDouble(k.high) + "]";
 }
 
-std::string HeldoutLine(const TuneSpace& space, const HeldoutResult& h) {
-  std::string s = space.aggregate() == "mean" ? ""
-                                               : space.aggregate() + " " + Num(h.score) + ", ";
-  return s + "mean " + Num(h.mean) + ", 95% bootstrap interval [" + Num(h.ci_low) + ", " +
-         Num(h.ci_high) + "] over " + std::to_string(h.values.size()) + " seeds";
+}  // namespace
+
+std::string FormatScore(double v) {
+  if (std::isnan(v)) return "n/a";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
+
+std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h) {
+  std::string s =
+      space.aggregate() == "mean" ? "" : space.aggregate() + " " + FormatScore(h.score) + ", ";
+  return s + "mean " + FormatScore(h.mean) + ", 95% bootstrap interval [" +
+         FormatScore(h.ci_low) + ", " + FormatScore(h.ci_high) + "] over " +
+         std::to_string(h.values.size()) + " seeds";
+}
+
+namespace {
 
 std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   const std::vector<Rung>& rungs = space.rungs();
@@ -348,7 +355,8 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
        " seeds of " + space.metric() + "\n";
   const auto& last_trials = r.halving.trials.back();
   const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
-  h += "# Best: trial " + r.best_id + ", objective " + Num(r.halving.scores.back()[at]) + " at " +
+  h += "# Best: trial " + r.best_id + ", objective " +
+       FormatScore(r.halving.scores.back()[at]) + " at " +
        space.budget_key() + " = " + std::to_string(rungs.back().budget) + "\n";
   if (space.heldout_seeds().empty()) {
     h += "# Held-out seeds: none (not evaluated here)\n";
@@ -356,165 +364,14 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
     h += "# Held-out seeds: " + JoinInts(space.heldout_seeds()) + "\n";
     h += "# Held-out " + space.metric() + " at " + space.budget_key() + " = " +
          std::to_string(rungs.back().budget) + ":\n";
-    h += "#   this config: " + HeldoutLine(space, r.best) + "\n";
+    h += "#   this config: " + DescribeHeldout(space, r.best) + "\n";
     h += "#   base config: " +
-         (r.base_won ? std::string("this config (the base trial won)") : HeldoutLine(space, r.base)) +
+         (r.base_won ? std::string("this config (the base trial won)")
+                     : DescribeHeldout(space, r.base)) +
          "\n";
     if (!r.warning.empty()) h += "# " + r.warning + "\n";
   }
   return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
-}
-
-// Ticks of a logarithmic axis over [low, high]: 1, 2 and 5 times the powers
-// of ten inside it, or every digit times them where that gives fewer than
-// three (gnuplot's own log ticks are the powers of ten alone, often only one
-// inside a searched range). REQUIRES: 0 < low < high.
-std::vector<std::pair<double, std::string>> LogAxisTicks(double low, double high) {
-  std::vector<std::pair<double, std::string>> ticks;
-  const int first = static_cast<int>(std::floor(std::log10(low)));
-  const int last = static_cast<int>(std::ceil(std::log10(high)));
-  for (const std::vector<int>& mantissas : {std::vector<int>{1, 2, 5},
-                                            std::vector<int>{1, 2, 3, 4, 5, 6, 7, 8, 9}}) {
-    ticks.clear();
-    for (int e = first; e <= last; ++e) {
-      for (int m : mantissas) {
-        const std::string label = Num(m * std::pow(10.0, e), "%g");
-        const double v = std::strtod(label.c_str(), nullptr);  // 5e-06, not 4.99...e-06
-        if (v < low * (1 - 1e-9) || v > high * (1 + 1e-9)) continue;
-        ticks.emplace_back(v, label);
-      }
-    }
-    if (ticks.size() >= 3) break;
-  }
-  return ticks;
-}
-
-// x position of a trial's value for key k's figure; choices are placed at
-// their index, and a value that is none of them (the base trial's may not
-// be) is NaN, left out of the figure.
-double FigureX(const SearchKey& k, const std::string& text) {
-  if (k.kind == SearchKey::Kind::kChoice) {
-    const auto it = std::find(k.choices.begin(), k.choices.end(), text);
-    return it == k.choices.end() ? kNaN : static_cast<double>(it - k.choices.begin());
-  }
-  return ParseNumber(text);
-}
-
-std::string HtmlEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
-}
-
-void WriteReport(const TuneSpace& space, const TuneResult& r, const fs::path& dir) {
-  const std::vector<Rung>& rungs = space.rungs();
-  const HalvingResult& hr = r.halving;
-  std::vector<std::vector<std::string>> values(space.candidates());
-  for (size_t t = 0; t < space.candidates(); ++t) values[t] = space.Sample(t);
-  std::string html =
-      "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>qpole tune " +
-      HtmlEscape(space.name()) +
-      "</title>\n<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}"
-      "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #ccc;padding:2px 6px;"
-      "text-align:right}tr.best{background:#e6f4ea}img{max-width:100%}</style></head><body>\n";
-  html += "<h1>qpole tune " + HtmlEscape(space.name()) + "</h1>\n<p>Space file <code>" +
-          HtmlEscape(space.file().string()) + "</code>, base <code>" +
-          HtmlEscape(space.base_as_written()) + "</code>. Objective: " +
-          (space.maximize() ? "maximize" : "minimize") + " the " + space.aggregate() +
-          " of <code>" + HtmlEscape(space.metric()) + "</code> over tuning seeds " +
-          JoinInts(space.tuning_seeds()) +
-          (space.last_rung_seeds().empty()
-               ? std::string()
-               : " (the last rung: " + JoinInts(space.last_rung_seeds()) + ")") +
-          ". Successive halving (Li et al. 2017), eta " +
-          std::to_string(space.eta()) + ":";
-  for (size_t k = 0; k < rungs.size(); ++k) {
-    html += (k ? "," : "") + std::string(" ") + std::to_string(hr.trials[k].size()) + " trials at " +
-            HtmlEscape(space.budget_key()) + " = " + std::to_string(rungs[k].budget);
-  }
-  html += ".</p>\n<p>Best: <b>" + r.best_id + "</b>. ";
-  if (space.heldout_seeds().empty()) {
-    html += "No held-out seeds.</p>\n";
-  } else {
-    html += "Held-out seeds " + JoinInts(space.heldout_seeds()) + ": best config " +
-            HtmlEscape(HeldoutLine(space, r.best)) + "; base config " +
-            (r.base_won ? std::string("the same (the base trial won)")
-                        : HtmlEscape(HeldoutLine(space, r.base))) +
-            ".</p>\n";
-    if (!r.warning.empty()) {
-      html += "<p class=\"warning\"><b>" + HtmlEscape(r.warning) + "</b></p>\n";
-    }
-  }
-
-  // Figures: the objective against each key, one series per rung.
-  const fs::path figures = dir / "figures";
-  for (const SearchKey& k : space.keys()) {
-    Figure fig;
-    fig.title = space.metric() + " against " + k.key;
-    fig.x_label = k.key;
-    fig.y_label = space.aggregate() + " of " + space.metric() + " over tuning seeds";
-    fig.log_x = k.kind == SearchKey::Kind::kLogUniform;
-    if (fig.log_x) {
-      fig.x_ticks = LogAxisTicks(k.low, k.high);
-      fig.x_range = AxisRange{k.low, k.high};
-    }
-    fig.legend = LegendPosition::kOutsideRight;
-    if (k.kind == SearchKey::Kind::kChoice) {
-      for (size_t i = 0; i < k.choices.size(); ++i) {
-        fig.x_ticks.emplace_back(static_cast<double>(i), k.choices[i]);
-      }
-      fig.x_range = AxisRange{-0.5, static_cast<double>(k.choices.size()) - 0.5};
-    }
-    const size_t ki = static_cast<size_t>(&k - space.keys().data());
-    for (size_t g = 0; g < hr.trials.size(); ++g) {
-      Series s;
-      s.name = "rung " + std::to_string(g) + " (" + std::to_string(rungs[g].budget) + ")";
-      s.style = SeriesStyle::kPoints;
-      for (size_t i = 0; i < hr.trials[g].size(); ++i) {
-        const double x = FigureX(k, values[hr.trials[g][i]][ki]);
-        if (std::isnan(hr.scores[g][i]) || std::isnan(x)) continue;
-        s.x.push_back(x);
-        s.y.push_back(hr.scores[g][i]);
-      }
-      if (!s.x.empty()) fig.series.push_back(std::move(s));
-    }
-    if (fig.series.empty()) continue;
-    WriteFigure(fig, figures, k.key);
-    html += "<h2>" + HtmlEscape(k.key) + "</h2>\n<img src=\"figures/" + HtmlEscape(k.key) +
-            ".svg\" alt=\"" + HtmlEscape(fig.title) + "\">\n";
-  }
-
-  // The trial table.
-  html += "<h2>Trials</h2>\n<table>\n<tr><th>trial</th>";
-  for (const SearchKey& k : space.keys()) html += "<th>" + HtmlEscape(k.key) + "</th>";
-  for (size_t g = 0; g < rungs.size(); ++g) {
-    html += "<th>rung " + std::to_string(g) + "<br>" + std::to_string(rungs[g].budget) + "</th>";
-  }
-  html += "</tr>\n";
-  for (size_t t = 0; t < space.candidates(); ++t) {
-    html += std::string("<tr") + (t == hr.best ? " class=\"best\"" : "") + "><td>" +
-            space.TrialName(t) + "</td>";
-    for (const std::string& v : values[t]) html += "<td>" + HtmlEscape(v) + "</td>";
-    for (size_t g = 0; g < hr.trials.size(); ++g) {
-      auto it = std::find(hr.trials[g].begin(), hr.trials[g].end(), t);
-      html += "<td>" +
-              (it == hr.trials[g].end() ? std::string()
-                                        : Num(hr.scores[g][it - hr.trials[g].begin()])) +
-              "</td>";
-    }
-    html += "</tr>\n";
-  }
-  html += "</table>\n<p>Machine-readable: <code>tune.json</code>; the preset: "
-          "<code>best.toml</code>.</p>\n</body></html>\n";
-  WriteFileAtomic(dir / "report.html", html);
 }
 
 }  // namespace
@@ -714,7 +571,6 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
   }
   WriteFileAtomic(dir / "tune.json", TuneJson(space, result, seed_values));
   WriteFileAtomic(dir / "best.toml", BestToml(space, result));
-  if (opt.report) WriteReport(space, result, dir);
   result.wall_seconds = clock.ElapsedSeconds();
   std::sort(result.failed.begin(), result.failed.end());
   return result;

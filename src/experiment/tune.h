@@ -16,7 +16,8 @@
 //   best.toml               the best config as a preset, with a comment
 //                           header that records how it was tuned
 //   report.html, figures/   the trial table and the objective against each
-//                           key (TuneOptions::report)
+//                           key, written by the tune job after RunTune
+//                           (report/tune_report.h)
 // Every study file is a function of the space and the earlier rungs'
 // results, so a rerun keeps the finished runs, redoes the unfinished ones
 // and writes the same bytes as an uninterrupted tuning, with any --jobs. A
@@ -40,7 +41,6 @@ struct TuneOptions {
   std::filesystem::path out_dir;  // the tuning directory (created if needed)
   int jobs = 0;                   // worker threads; 0: hardware_concurrency()
   bool progress = true;           // per-rung lines and sweep's progress display
-  bool report = true;             // write report.html and figures/ (gnuplot)
   // Train nothing: stop at the first study (rung, then held-out) with an
   // unfinished run and return its runs as sweep's --list lines (ListRuns),
   // each with the `qpole sweep ... --index I` command that runs only it,
@@ -79,6 +79,14 @@ struct TuneResult {
   std::vector<std::string> failed;  // "rung-1/p03-s001: <message>"
   double wall_seconds = 0;
 };
+
+// A score or interval bound as best.toml and the tuning's report page write
+// it: "%.6g", and "n/a" for NaN (a failed trial).
+std::string FormatScore(double v);
+
+// A held-out result in words: "mean 181.9, 95% bootstrap interval [168.8,
+// 194.1] over 20 seeds" (with the aggregate first when it is not the mean).
+std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h);
 
 // Runs the tuning of `space` into options.out_dir (the directory above).
 // Throws Error, before anything is written, when out_dir holds a different

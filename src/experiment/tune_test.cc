@@ -20,6 +20,8 @@
 #include "experiment/run_config.h"
 #include "experiment/successive_halving.h"
 #include "experiment/tune_space.h"
+#include "report/html.h"
+#include "report/tune_report.h"
 
 namespace qpole {
 namespace {
@@ -208,14 +210,12 @@ class TuneSpaceTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  // Options for a tuning into `out` with `jobs` workers, no progress and no
-  // report (gnuplot).
+  // Options for a tuning into `out` with `jobs` workers and no progress.
   static TuneOptions Quiet(const fs::path& out, int jobs) {
     TuneOptions o;
     o.out_dir = out;
     o.jobs = jobs;
     o.progress = false;
-    o.report = false;
     return o;
   }
 
@@ -423,8 +423,9 @@ TEST_F(TuneSpaceTest, WarnsWhenTheWinnerLosesToTheBaseOnHeldOutSeeds) {
   text.replace(text.find(line), line.size(), "base = \"base.toml\"");
   std::ofstream(dir_ / "space.toml") << text;
   TuneOptions o = Quiet(dir_ / "out", 2);
-  o.report = true;
-  const TuneResult r = RunTune(TuneSpace::Load(dir_ / "space.toml"), o);
+  const TuneSpace space = TuneSpace::Load(dir_ / "space.toml");
+  const TuneResult r = RunTune(space, o);
+  WriteTuneReport(space, r, o.out_dir);
   ASSERT_FALSE(r.base_won);
   ASSERT_LT(r.best.ci_high, r.base.ci_low) << r.best.mean << " against " << r.base.mean;
   EXPECT_NE(r.warning.find("Warning: on the held-out seeds the winner " + r.best_id +
@@ -435,7 +436,7 @@ TEST_F(TuneSpaceTest, WarnsWhenTheWinnerLosesToTheBaseOnHeldOutSeeds) {
   const std::string best = ReadFile(o.out_dir / "best.toml");
   EXPECT_NE(best.find("\n# " + r.warning + "\n"), std::string::npos) << best;
   EXPECT_NE(best.find("# Base: base.toml (relative to the space file).\n"), std::string::npos);
-  EXPECT_NE(ReadFile(o.out_dir / "report.html").find(r.warning), std::string::npos);
+  EXPECT_NE(ReadFile(o.out_dir / "report.html").find(HtmlEscape(r.warning)), std::string::npos);
   const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
   EXPECT_EQ(j["heldout"]["warning"], r.warning);
   const std::string gp = ReadFile(o.out_dir / "figures" / "tabular.epsilon_decay.gp");

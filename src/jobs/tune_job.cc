@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "core/error.h"
+#include "report/tune_report.h"
 
 namespace qpole {
 
@@ -21,6 +22,7 @@ TuneOutcome Tune(const TuneRequest& r, FrontEnd front_end) {
   opt.list = r.list;
   opt.program = r.program;
   outcome.result = RunTune(outcome.space, opt);
+  if (!outcome.result.stopped) WriteTuneReport(outcome.space, outcome.result, r.out);
   return outcome;
 }
 

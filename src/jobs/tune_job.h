@@ -32,7 +32,9 @@ struct TuneOutcome {
   TuneResult result;
 };
 
-// Loads the space (every trial's config checked) and tunes into `out`.
+// Loads the space (every trial's config checked), tunes into `out` and,
+// once every run has finished, writes the tuning's report page
+// (report/tune_report.h).
 // Throws Error for an empty `out` (naming it in `front_end`'s words) and as
 // TuneSpace::Load and RunTune do, before any run.
 TuneOutcome Tune(const TuneRequest& request, FrontEnd front_end);

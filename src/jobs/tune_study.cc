@@ -6,6 +6,7 @@
 #include "config/toml_doc.h"
 #include "core/error.h"
 #include "core/io.h"
+#include "report/tune_report.h"
 
 namespace qpole {
 
@@ -78,7 +79,7 @@ std::vector<TuneSpace> PointSpaces(const Study& study) {
 }
 
 TunedStudyResult TuneStudyPoints(Study& study, const fs::path& tune_dir,
-                                 const TuneOptions& options) {
+                                 const TuneOptions& options, bool write_reports) {
   QPOLE_CHECK(!options.list);
   // Everything is checked before the first tuning starts.
   const std::vector<TuneSpace> spaces = PointSpaces(study);
@@ -94,6 +95,7 @@ TunedStudyResult TuneStudyPoints(Study& study, const fs::path& tune_dir,
                    study.points()[p].label.c_str(), p + 1, spaces.size(), o.out_dir.c_str());
     }
     const TuneResult r = RunTune(space, o);
+    if (write_reports && !r.stopped) WriteTuneReport(space, r, o.out_dir);
     result.runs_trained += r.runs_trained;
     result.runs_skipped += r.runs_skipped;
     const std::string point_dir = o.out_dir.filename().string();

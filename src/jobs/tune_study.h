@@ -52,9 +52,10 @@ std::vector<TuneSpace> PointSpaces(const Study& study);
 // PointTuneDirectory(study, p, tune_dir) with `options` (its out_dir is
 // ignored, list must be false) and sets each point's tuned values
 // (Study::SetTunedValues). Throws PointSpaces' errors before anything is
-// trained. When stopped, no point's values are set.
+// trained. When stopped, no point's values are set. With write_reports,
+// each finished tuning gets its report page (report/tune_report.h).
 TunedStudyResult TuneStudyPoints(Study& study, const std::filesystem::path& tune_dir,
-                                 const TuneOptions& options);
+                                 const TuneOptions& options, bool write_reports = true);
 
 }  // namespace qpole
 

@@ -57,7 +57,6 @@ class TunedStudyTest : public ::testing::Test {
     TuneOptions o;
     o.jobs = jobs;
     o.progress = false;
-    o.report = false;
     return o;
   }
 
@@ -75,7 +74,8 @@ TEST_F(TunedStudyTest, EveryPointRunsWithItsOwnBestValues) {
   EXPECT_NE(ErrorOf([&] { ListRuns(s, dir_ / "untuned", "qpole"); }).find("tunes its points first"),
             std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "untuned"));
-  const TunedStudyResult r = TuneStudyPoints(s, dir_ / "tune", Options(2));
+  const TunedStudyResult r =
+      TuneStudyPoints(s, dir_ / "tune", Options(2), /*write_reports=*/false);
   EXPECT_FALSE(r.stopped);
   EXPECT_TRUE(s.tuned());
   ASSERT_EQ(r.best_ids.size(), 2u);
@@ -113,13 +113,14 @@ TEST_F(TunedStudyTest, EveryPointRunsWithItsOwnBestValues) {
   // The tunings are kept: a second call trains nothing and gives the same
   // values, with any jobs.
   Study again = Study::Load(WriteStudy());
-  const TunedStudyResult r2 = TuneStudyPoints(again, dir_ / "tune", Options(1));
+  const TunedStudyResult r2 =
+      TuneStudyPoints(again, dir_ / "tune", Options(1), /*write_reports=*/false);
   EXPECT_EQ(r2.runs_trained, 0u);
   EXPECT_EQ(r2.best_ids, r.best_ids);
   EXPECT_EQ(again.PointConfig(0), s.PointConfig(0));
   EXPECT_EQ(again.PointConfig(1), s.PointConfig(1));
   Study other = Study::Load(WriteStudy());
-  TuneStudyPoints(other, dir_ / "tune1", Options(1));
+  TuneStudyPoints(other, dir_ / "tune1", Options(1), /*write_reports=*/false);
   EXPECT_EQ(ReadFile(dir_ / "tune1" / "fine" / "tune.json"),
             ReadFile(dir_ / "tune" / "fine" / "tune.json"));
   EXPECT_EQ(other.PointConfig(1), s.PointConfig(1));
