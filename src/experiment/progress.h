@@ -35,6 +35,19 @@ class Progress {
   double fraction_ = 0.0;  // the last fraction given to Update
 };
 
+// How a long call runs, shared by every options struct and job request
+// that trains many runs (SweepOptions, TuneOptions, ReproduceOptions and
+// their requests in jobs/): how many at once, whether it shows progress, and
+// how Ctrl-C reaches it.
+struct Execution {
+  int jobs = 0;          // runs in parallel; 0: hardware_concurrency()
+  bool progress = true;  // progress display on stderr
+  // Polled after every episode of every run and before each new run;
+  // returning false stops the call (runs in progress stay unfinished and
+  // are redone by the next call with the same arguments).
+  bool (*keep_going)() = nullptr;
+};
+
 // "1.2 s", "3 min 05 s".
 std::string FormatDuration(double seconds);
 

@@ -31,20 +31,15 @@
 #include <string>
 #include <vector>
 
+#include "experiment/progress.h"
 #include "experiment/study.h"
 
 namespace qpole {
 
-struct SweepOptions {
+struct SweepOptions : Execution {
   std::filesystem::path out_dir;  // the study directory (created if needed)
-  int jobs = 0;                   // worker threads; 0: hardware_concurrency()
   std::optional<size_t> index;    // run only this run (--index); no aggregate
-  bool progress = true;           // one progress display on stderr
   bool aggregate = true;          // aggregate after a full sweep that finished
-  // Polled after every episode of every run and before each new run;
-  // returning false stops the sweep (runs in progress stay unfinished and are
-  // redone by the next sweep).
-  bool (*keep_going)() = nullptr;
 };
 
 struct SweepResult {

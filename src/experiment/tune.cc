@@ -170,9 +170,7 @@ StudyOutcome RunGeneratedStudy(const TuneSpace& space, const std::string& text,
   }
   SweepOptions so;
   so.out_dir = dir;
-  so.jobs = opt.jobs;
-  so.progress = opt.progress;
-  so.keep_going = opt.keep_going;
+  static_cast<Execution&>(so) = opt;
   SweepResult sr = RunSweep(study, so);
   result.runs_trained += sr.trained;
   result.runs_skipped += sr.skipped;

@@ -32,15 +32,14 @@
 #include <string>
 #include <vector>
 
+#include "experiment/progress.h"
 #include "experiment/successive_halving.h"
 #include "experiment/tune_space.h"
 
 namespace qpole {
 
-struct TuneOptions {
+struct TuneOptions : Execution {
   std::filesystem::path out_dir;  // the tuning directory (created if needed)
-  int jobs = 0;                   // worker threads; 0: hardware_concurrency()
-  bool progress = true;           // per-rung lines and sweep's progress display
   // Train nothing: stop at the first study (rung, then held-out) with an
   // unfinished run and return its runs as sweep's --list lines (ListRuns),
   // each with the `qpole sweep ... --index I` command that runs only it,
@@ -48,9 +47,6 @@ struct TuneOptions {
   // completed as without `list` (promotions, held-out summary, outputs).
   bool list = false;
   std::string program = "qpole";
-  // Polled as RunSweep polls it; returning false stops the tuning (runs in
-  // progress stay unfinished and are redone by the next call).
-  bool (*keep_going)() = nullptr;
 };
 
 struct HeldoutResult {

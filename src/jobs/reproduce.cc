@@ -156,9 +156,7 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
                    s.points().size(), s.tune_as_written().c_str());
     }
     TuneOptions t;
-    t.jobs = options.jobs;
-    t.progress = options.progress;
-    t.keep_going = options.keep_going;
+    static_cast<Execution&>(t) = options;
     const TunedStudyResult tr = TuneStudyPoints(s, options.out_dir / "tune" / s.name(), t);
     for (const std::string& f : tr.failed) result.failed.push_back("tune/" + s.name() + "/" + f);
     if (tr.stopped) {
@@ -177,9 +175,7 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
     }
     SweepOptions sw;
     sw.out_dir = options.out_dir / s.name();
-    sw.jobs = options.jobs;
-    sw.progress = options.progress;
-    sw.keep_going = options.keep_going;
+    static_cast<Execution&>(sw) = options;
     StudyOutcome outcome;
     outcome.name = s.name();
     outcome.file = s.file();

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "experiment/progress.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
 
@@ -32,23 +33,18 @@ namespace qpole {
 // Error when `dir` is not a directory or holds no study file.
 std::vector<std::filesystem::path> ListStudyFiles(const std::filesystem::path& dir);
 
-struct ReproduceOptions {
+struct ReproduceOptions : Execution {
   std::filesystem::path studies_dir;  // study files; REQUIRES: non-empty
   std::filesystem::path out_dir;      // the reproduction directory; REQUIRES: non-empty
   // Seeds per point for every study; 0: each study's own count (quick_seeds
   // with `quick`).
   int64_t seeds = 10;
-  int jobs = 0;          // worker threads per sweep; 0: hardware_concurrency()
   bool quick = false;    // each study's [quick] settings and quick_seeds
   // Only the studies with these names (empty: all). An unknown name is an
   // error.
   std::vector<std::string> only;
-  bool progress = true;  // a line per study and each sweep's progress on stderr
   // The command line recorded in reproduce.json (display only).
   std::string command;
-  // As SweepOptions::keep_going: returning false stops after the current
-  // episodes; the next reproduction continues.
-  bool (*keep_going)() = nullptr;
   // Seeds chosen by the data (--decide): non-empty, each study runs look by
   // look at these seeds per point (RunSweepLooks), going on to the next look
   // only while undecided(study directory) is true; `seeds` is then looks[0].

@@ -12,11 +12,9 @@ ReproduceOutcome Reproduce(const ReproduceRequest& r, FrontEnd front_end) {
   }
   ReproduceOptions o = DefaultReproduceOptions(r.out.string(), r.studies.string(), r.quick,
                                                static_cast<int64_t>(r.seeds));
-  o.jobs = r.jobs;
+  static_cast<Execution&>(o) = r;
   o.only = r.only;
-  o.progress = r.progress;
   o.command = r.command;
-  o.keep_going = r.keep_going;
   // The claims resolve, and are checked against the studies, before any run.
   ReportOptions ro = ProjectReportOptions("", r.claims.string());
   if (r.report || r.decide) SetClaimsCheck(o, ro.claims);

@@ -16,7 +16,7 @@
 
 namespace qpole {
 
-struct ReproduceRequest {
+struct ReproduceRequest : Execution {
   // The reproduction directory; empty: runs/reproduce (runs/reproduce-quick
   // with `quick`).
   std::filesystem::path out;
@@ -24,7 +24,6 @@ struct ReproduceRequest {
   // Seeds per point; 0: 10 (with `quick`, each study's quick_seeds); with
   // `decide`, the first look's (0: kDefaultFirstSeeds).
   size_t seeds = 0;
-  int jobs = 0;                   // runs in parallel; 0: one per core
   bool quick = false;             // each study's [quick] settings
   std::vector<std::string> only;  // only these studies (by name); empty: all
   std::filesystem::path claims;   // the claims; empty: the project's configs/claims.toml
@@ -32,8 +31,6 @@ struct ReproduceRequest {
   size_t max_seeds = 0;           // with decide; 0: kDefaultMaxSeeds
   bool report = true;             // write report.html once every study has run
   std::string command;            // recorded in reproduce.json (display only)
-  bool progress = true;
-  bool (*keep_going)() = nullptr;  // as ReproduceOptions::keep_going
 };
 
 struct ReproduceOutcome {

@@ -62,10 +62,8 @@ SweepOutcome Sweep(const SweepRequest& r, FrontEnd front_end) {
   }
   SweepOptions opt;
   opt.out_dir = outcome.dir;
-  opt.jobs = r.jobs;
+  static_cast<Execution&>(opt) = r;
   opt.index = r.index;
-  opt.progress = r.progress;
-  opt.keep_going = r.keep_going;
   if (r.decide) {
     DecideAndReport(study, r, opt, outcome);
   } else {

@@ -10,17 +10,17 @@
 #include <string>
 #include <vector>
 
+#include "experiment/progress.h"
 #include "experiment/sweep.h"
 #include "jobs/job.h"
 #include "report/study_report.h"
 
 namespace qpole {
 
-struct SweepRequest {
+struct SweepRequest : Execution {
   std::filesystem::path study;  // the study file (TOML)
   // The study directory; empty: runs/<study name>[-quick] (DefaultStudyDir).
   std::filesystem::path out;
-  int jobs = 0;          // runs in parallel; 0: one per core
   // Seeds per point; 0: the study's own (quick_seeds with `quick`); with
   // `decide`, the first look's (0: kDefaultFirstSeeds).
   size_t seeds = 0;
@@ -36,8 +36,6 @@ struct SweepRequest {
   bool decide = false;
   size_t max_seeds = 0;
   std::filesystem::path claims;
-  bool progress = true;            // progress displays on stderr
-  bool (*keep_going)() = nullptr;  // as SweepOptions::keep_going
 };
 
 struct SweepOutcome {

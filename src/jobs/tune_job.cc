@@ -16,9 +16,7 @@ TuneOutcome Tune(const TuneRequest& r, FrontEnd front_end) {
       TuneResult()};
   TuneOptions opt;
   opt.out_dir = r.out;
-  opt.jobs = r.jobs;
-  opt.progress = r.progress;
-  opt.keep_going = r.keep_going;
+  static_cast<Execution&>(opt) = r;
   opt.list = r.list;
   opt.program = r.program;
   outcome.result = RunTune(outcome.space, opt);

@@ -12,10 +12,9 @@
 
 namespace qpole {
 
-struct TuneRequest {
+struct TuneRequest : Execution {
   std::filesystem::path space;  // the space file (TOML)
   std::filesystem::path out;    // the tuning directory; REQUIRED
-  int jobs = 0;                 // runs in parallel; 0: one per core
   // Configs to draw instead of the space's tune.trials (0: the space's); on
   // an existing tuning, more than it has adds trials to it.
   size_t trials = 0;
@@ -23,8 +22,6 @@ struct TuneRequest {
   // with the command that runs it, `program` naming the binary.
   bool list = false;
   std::string program = "qpole";
-  bool progress = true;
-  bool (*keep_going)() = nullptr;  // as TuneOptions::keep_going
 };
 
 struct TuneOutcome {
