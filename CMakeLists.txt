@@ -90,11 +90,9 @@ add_subdirectory(src/tabular)
 add_subdirectory(src/nn)
 add_subdirectory(src/replay)
 add_subdirectory(src/agents)
-add_subdirectory(src/experiment)
-# After the studies: the verdicts judge a study's data. Its qpole_stats is
-# below the run loop (qpole_run links it; CMake resolves names when it
-# generates, so the order of folders only has to read well).
 add_subdirectory(src/stats)
+add_subdirectory(src/experiment)
+add_subdirectory(src/verdicts)
 add_subdirectory(src/report)
 add_subdirectory(src/jobs)
 add_subdirectory(src/cli)

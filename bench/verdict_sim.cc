@@ -1,4 +1,4 @@
-// The verdict rules' error rates by simulation (stats/verdict_simulation.h):
+// The verdict rules' error rates by simulation (verdicts/verdict_simulation.h):
 // for each standard case, the rates of each verdict over --studies simulated
 // studies with seeds chosen by the data, and the mean seeds per point used.
 // Prints a Markdown table (docs/statistics.md's). Not a test: the test suite
@@ -10,7 +10,7 @@
 //                           [--only TEXT]
 //
 // --solved is the reference point's fraction of runs at 500 (the tie mass),
-// --failures the shape of the other runs (stats/verdict_simulation.h);
+// --failures the shape of the other runs (verdicts/verdict_simulation.h);
 // --first N --max-seeds N judges once at N seeds, at 0.05 (a fixed-seed
 // report). --only runs the cases whose name contains TEXT ("best",
 // "A = 0.64"); each case's studies have the same seeds whatever else runs.
@@ -20,7 +20,7 @@
 #include <cstring>
 #include <string>
 
-#include "stats/verdict_simulation.h"
+#include "verdicts/verdict_simulation.h"
 
 int main(int argc, char** argv) {
   qpole::SimulationOptions o;

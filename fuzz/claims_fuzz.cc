@@ -1,7 +1,7 @@
 // Fuzzes claims files (configs/claims.toml) through LoadClaims; every
 // rejection names the file and a line.
 #include "fuzz_support.h"
-#include "stats/claims.h"
+#include "verdicts/claims.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace qpole;

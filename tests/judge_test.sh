@@ -235,7 +235,7 @@ one_line "missing claims file" "/nonexistent.toml" tiny.csv --claims /nonexisten
 mkdir -p tiny2 && cp -r tiny/. tiny2/
 expect_error "report without study" "study" "$qpole" report tiny2 --claims judge_claims.toml
 # A diverged run counts as the worst in a rank claim, and a mean claim on it
-# is not measured (the study's rule, stats/findings.h).
+# is not measured (the study's rule, verdicts/findings.h).
 sed '/^mid,0,/s/^\([a-z]*,[0-9]*,[^,]*\),[^,]*,/\1,diverged,/' tiny.csv >diverged.csv
 "$qpole" judge diverged.csv --claims judge_claims.toml --json >div.json 2>"$work/err" && ok || { bad "judge diverged"; cat "$work/err"; }
 python3 - div.json <<'EOF' && ok || bad "a diverged run is not judged as in a study"

@@ -5,7 +5,7 @@
 
 #include "cli/interrupt.h"
 #include "experiment/progress.h"
-#include "stats/decide_plan.h"
+#include "verdicts/decide_plan.h"
 
 namespace qpole {
 namespace {

@@ -6,7 +6,7 @@
 #include "cli/interrupt.h"
 #include "experiment/aggregate.h"
 #include "experiment/progress.h"
-#include "stats/decide_plan.h"
+#include "verdicts/decide_plan.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

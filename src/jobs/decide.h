@@ -1,8 +1,8 @@
 // Seeds chosen by the data: `qpole sweep --decide` and `qpole reproduce
 // --decide` run a study look by look (experiment/sweep.h RunSweepLooks) and
 // add seeds only while one of its claims is undecided, judged by the
-// group-sequential rule of stats/sequential.h (LookPlan) under the plan of
-// stats/decide_plan.h, which each study directory keeps in decide.json.
+// group-sequential rule of verdicts/sequential.h (LookPlan) under the plan of
+// verdicts/decide_plan.h, which each study directory keeps in decide.json.
 #ifndef QPOLE_JOBS_DECIDE_H_
 #define QPOLE_JOBS_DECIDE_H_
 
@@ -15,9 +15,9 @@
 #include "experiment/study.h"
 #include "experiment/sweep.h"
 #include "jobs/reproduce.h"
-#include "stats/claims.h"
-#include "stats/decide_plan.h"
-#include "stats/sequential.h"
+#include "verdicts/claims.h"
+#include "verdicts/decide_plan.h"
+#include "verdicts/sequential.h"
 
 namespace qpole {
 

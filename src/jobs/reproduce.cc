@@ -12,7 +12,7 @@
 #include "experiment/study.h"
 #include "experiment/project_paths.h"
 #include "jobs/tune_study.h"
-#include "stats/claims.h"
+#include "verdicts/claims.h"
 #include "experiment/study_data.h"
 
 namespace qpole {

@@ -3,7 +3,7 @@
 #include "core/error.h"
 #include "experiment/study.h"
 #include "jobs/decide.h"
-#include "stats/decide_plan.h"
+#include "verdicts/decide_plan.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

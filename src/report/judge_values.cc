@@ -14,7 +14,7 @@
 #include "core/io.h"
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
-#include "stats/decide_plan.h"
+#include "verdicts/decide_plan.h"
 #include "report/study_report.h"
 #include "stats/stats.h"
 
@@ -255,7 +255,7 @@ StudyData StudyDataFromValues(std::string_view text, const std::string& what,
       seeds.push_back(runs[k].seed);
     }
     // No "metrics": a values file has no summary.json, so every interval is
-    // bootstrapped by the findings (stats/findings.h PointSample::mean).
+    // bootstrapped by the findings (verdicts/findings.h PointSample::mean).
     point.summary = {{"id", point.id},       {"index", p},
                      {"label", point.label}, {"axes", point.axes},
                      {"runs_finished", runs.size()}, {"runs", ids},
@@ -355,7 +355,7 @@ nlohmann::ordered_json JudgeFindingsJson(const JudgeOutcome& o) {
   Json fj;
   fj["format"] = "qpole-findings/1";
   // The methods are stated by the rules themselves (VerdictRules), which
-  // follow stats/findings.h wherever it changes.
+  // follow verdicts/findings.h wherever it changes.
   fj["bootstrap"] = {{"resamples", BootstrapOptions{}.resamples},
                      {"seed", kFindingsBootstrapSeed},
                      {"point_means", "computed here with this seed (a values file has no "

@@ -1,4 +1,4 @@
-// `qpole judge`: the verdict rules of stats/findings.h applied to runs that
+// `qpole judge`: the verdict rules of verdicts/findings.h applied to runs that
 // qpole did not make, e.g. per-seed results of Stable-Baselines3 or CleanRL,
 // given as a values file (CSV, long format, one row per run):
 //
@@ -47,9 +47,9 @@
 #include <nlohmann/json.hpp>
 
 #include "experiment/study_data.h"
-#include "stats/claims.h"
-#include "stats/findings.h"
-#include "stats/sequential.h"
+#include "verdicts/claims.h"
+#include "verdicts/findings.h"
+#include "verdicts/sequential.h"
 
 namespace qpole {
 

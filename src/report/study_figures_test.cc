@@ -18,8 +18,8 @@
 #include "experiment/aggregate.h"
 #include "experiment/study.h"
 #include "experiment/sweep.h"
-#include "stats/claims.h"
-#include "stats/findings.h"
+#include "verdicts/claims.h"
+#include "verdicts/findings.h"
 
 namespace qpole {
 namespace {

@@ -19,7 +19,7 @@
 #include "experiment/study_data.h"
 #include "experiment/sweep.h"
 #include "report/animation.h"
-#include "stats/decide_plan.h"
+#include "verdicts/decide_plan.h"
 #include "report/study_figures.h"
 
 #ifndef QPOLE_GIT_COMMIT

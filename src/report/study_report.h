@@ -7,7 +7,7 @@
 //     or covers other runs than those finished now,
 //   * draws its figures (configs/report.toml; report/study_figures.h) into
 //     <study dir>/figures/ (emptied first: the directory is the report's),
-// then judges every claim (configs/claims.toml; stats/findings.h; for a
+// then judges every claim (configs/claims.toml; verdicts/findings.h; for a
 // single study directory only the claims about that study) and writes
 //   dir/findings.json  per claim: id, text, figure, study, metric, kind,
 //                      verdict, reason, measured lines, comparisons (the
@@ -38,8 +38,8 @@
 
 #include "plot/figure.h"
 #include "report/html.h"
-#include "stats/claims.h"
-#include "stats/findings.h"
+#include "verdicts/claims.h"
+#include "verdicts/findings.h"
 
 namespace qpole {
 

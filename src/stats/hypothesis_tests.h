@@ -1,4 +1,4 @@
-// The statistical building blocks of the verdict rules (stats/findings.h):
+// The statistical building blocks of the verdict rules (verdicts/findings.h):
 // studentized statistics (an estimate, its standard error and the law of
 // its pivot) with their intervals and p-values; Brunner and Munzel (2000)'s
 // test of P(X > Y), whose variance keeps a floor where runs tie (at 500, the

@@ -117,7 +117,7 @@ def test_decide_options_are_checked(tmp_path):
 
 def test_claims_that_do_not_fit_the_study_are_refused_before_running(tmp_path):
     # qpole.sweep(decide=True) and qpole.reproduce() check the claims against
-    # the study before the first run, as the CLI does (stats/claims.h
+    # the study before the first run, as the CLI does (verdicts/claims.h
     # CheckClaimsFitStudy): nothing is trained or written.
     studies = tmp_path / "studies"
     studies.mkdir()

@@ -3,7 +3,7 @@
 // seldom says "holds", at the equivalence margin it seldom says "no meaningful
 // difference", at a large effect it mostly holds; the same for "best" over 5
 // points; and the simulation is deterministic whatever the thread count.
-#include "stats/verdict_simulation.h"
+#include "verdicts/verdict_simulation.h"
 
 #include <gtest/gtest.h>
 

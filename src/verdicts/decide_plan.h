@@ -4,14 +4,14 @@
 // judged and the same bytes however often the run was interrupted. `qpole
 // report` reads it to judge the study's claims look by look; a directory
 // without it was run at fixed seeds. The look loop itself is jobs/decide.h.
-#ifndef QPOLE_STATS_DECIDE_PLAN_H_
-#define QPOLE_STATS_DECIDE_PLAN_H_
+#ifndef QPOLE_VERDICTS_DECIDE_PLAN_H_
+#define QPOLE_VERDICTS_DECIDE_PLAN_H_
 
 #include <cstddef>
 #include <filesystem>
 #include <optional>
 
-#include "stats/sequential.h"
+#include "verdicts/sequential.h"
 
 namespace qpole {
 
@@ -42,4 +42,4 @@ void CheckDecidePlan(const std::filesystem::path& study_dir, const LookPlan& pla
 
 }  // namespace qpole
 
-#endif  // QPOLE_STATS_DECIDE_PLAN_H_
+#endif  // QPOLE_VERDICTS_DECIDE_PLAN_H_

@@ -1,4 +1,4 @@
-#include "stats/findings.h"
+#include "verdicts/findings.h"
 
 #include <algorithm>
 #include <cmath>

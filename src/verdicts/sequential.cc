@@ -1,4 +1,4 @@
-#include "stats/sequential.h"
+#include "verdicts/sequential.h"
 
 #include <cstdio>
 #include <string>

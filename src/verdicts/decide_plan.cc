@@ -1,4 +1,4 @@
-#include "stats/decide_plan.h"
+#include "verdicts/decide_plan.h"
 
 #include <nlohmann/json.hpp>
 #include <string>

@@ -1,9 +1,9 @@
 // The seed report's findings as data: a claim (configs/claims.toml)
 // compares grid points of one study on one metric. LoadClaims reads a
 // claims file and CheckClaimsFitStudy checks its claims against a study
-// before anything runs; stats/findings.h judges them.
-#ifndef QPOLE_STATS_CLAIMS_H_
-#define QPOLE_STATS_CLAIMS_H_
+// before anything runs; verdicts/findings.h judges them.
+#ifndef QPOLE_VERDICTS_CLAIMS_H_
+#define QPOLE_VERDICTS_CLAIMS_H_
 
 #include <filesystem>
 #include <map>
@@ -88,4 +88,4 @@ void CheckClaimsFitStudy(const std::vector<Claim>& claims, const StudyData& stud
 
 }  // namespace qpole
 
-#endif  // QPOLE_STATS_CLAIMS_H_
+#endif  // QPOLE_VERDICTS_CLAIMS_H_

@@ -13,8 +13,8 @@
 // exactly (the continuous parts are identically distributed, so each wins
 // half of their pairs), which sets the effect of rank-based cases: q_x =
 // q_y + 2 (A - 1/2) for a probability of improvement A.
-#ifndef QPOLE_STATS_VERDICT_SIMULATION_H_
-#define QPOLE_STATS_VERDICT_SIMULATION_H_
+#ifndef QPOLE_VERDICTS_VERDICT_SIMULATION_H_
+#define QPOLE_VERDICTS_VERDICT_SIMULATION_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "stats/findings.h"
+#include "verdicts/findings.h"
 
 namespace qpole {
 
@@ -99,4 +99,4 @@ SimulationResult SimulateVerdicts(const SimulationCase& sim, const SimulationOpt
 
 }  // namespace qpole
 
-#endif  // QPOLE_STATS_VERDICT_SIMULATION_H_
+#endif  // QPOLE_VERDICTS_VERDICT_SIMULATION_H_

@@ -1,4 +1,4 @@
-#include "stats/claims.h"
+#include "verdicts/claims.h"
 
 #include <algorithm>
 #include <cmath>

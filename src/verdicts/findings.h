@@ -1,4 +1,4 @@
-// The verdict of a claim (stats/claims.h) from a study's runs, and the
+// The verdict of a claim (verdicts/claims.h) from a study's runs, and the
 // verdicts on plain samples that it rests on.
 //
 // A claim compares grid points of one study on one metric. Verdicts are
@@ -9,7 +9,7 @@
 // Lakens 2017); or inconclusive (none of these at this number of seeds).
 //
 // Each judgement is made at a level alpha (kFamilyAlpha with fixed seeds; a
-// look's share of it with --decide: stats/sequential.h). The tests
+// look's share of it with --decide: verdicts/sequential.h). The tests
 // and intervals are stats/hypothesis_tests.h's. For every comparison:
 //   "X beats Y" uses the probability of improvement P(X > Y) (Agarwal et al.
 //   2021, Sec. 4.3; ties count 1/2, "lower is better" metrics are negated)
@@ -61,8 +61,8 @@
 // diverged: summary.json holds null) counts as the worst outcome in a
 // rank-based comparison (best, worst, better) and makes a mean-based one
 // (ratio, above) not measured; the measured lines count such runs.
-#ifndef QPOLE_STATS_FINDINGS_H_
-#define QPOLE_STATS_FINDINGS_H_
+#ifndef QPOLE_VERDICTS_FINDINGS_H_
+#define QPOLE_VERDICTS_FINDINGS_H_
 
 #include <cstddef>
 #include <cstdint>
@@ -71,7 +71,7 @@
 #include <vector>
 
 #include "experiment/study_data.h"
-#include "stats/claims.h"
+#include "verdicts/claims.h"
 #include "stats/stats.h"
 
 namespace qpole {
@@ -221,4 +221,4 @@ std::string ReportErrorStatement(size_t claims);
 
 }  // namespace qpole
 
-#endif  // QPOLE_STATS_FINDINGS_H_
+#endif  // QPOLE_VERDICTS_FINDINGS_H_

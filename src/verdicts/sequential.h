@@ -1,8 +1,8 @@
 // Seeds chosen by the data (--decide): a group-sequential plan of looks and
 // the look-by-look judgement of a claim, each look's verdict that of
-// stats/findings.h at the look's share of alpha.
-#ifndef QPOLE_STATS_SEQUENTIAL_H_
-#define QPOLE_STATS_SEQUENTIAL_H_
+// verdicts/findings.h at the look's share of alpha.
+#ifndef QPOLE_VERDICTS_SEQUENTIAL_H_
+#define QPOLE_VERDICTS_SEQUENTIAL_H_
 
 #include <cstddef>
 #include <functional>
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "experiment/study_data.h"
-#include "stats/claims.h"
-#include "stats/findings.h"
+#include "verdicts/claims.h"
+#include "verdicts/findings.h"
 
 namespace qpole {
 
@@ -62,4 +62,4 @@ size_t StudySeeds(const StudyData& study);
 
 }  // namespace qpole
 
-#endif  // QPOLE_STATS_SEQUENTIAL_H_
+#endif  // QPOLE_VERDICTS_SEQUENTIAL_H_

@@ -1,4 +1,4 @@
-#include "stats/verdict_simulation.h"
+#include "verdicts/verdict_simulation.h"
 
 #include <cmath>
 #include <thread>
@@ -7,7 +7,7 @@
 #include "core/error.h"
 #include "core/portable_math.h"
 #include "core/random.h"
-#include "stats/sequential.h"
+#include "verdicts/sequential.h"
 
 namespace qpole {
 

@@ -2,9 +2,9 @@
 // does not, overlapping samples are inconclusive), claim selection on a
 // hand-made study, the claims file parser, and that the shipped
 // configs/claims.toml matches the shipped studies.
-#include "stats/claims.h"
-#include "stats/findings.h"
-#include "stats/sequential.h"
+#include "verdicts/claims.h"
+#include "verdicts/findings.h"
+#include "verdicts/sequential.h"
 
 #include <gtest/gtest.h>
 
@@ -514,7 +514,7 @@ TEST(LoadClaimsTest, BadInputIsAnErrorNamingFileLineAndKey) {
 }
 
 // Samples shaped like returns with a known probability of improvement: 500
-// with probability `solved`, else 500 u^2 (stats/verdict_simulation.h).
+// with probability `solved`, else 500 u^2 (verdicts/verdict_simulation.h).
 std::vector<double> Returns(uint64_t seed, double solved, size_t n) {
   Pcg64 rng = MakeStream(seed, Stream::kAgent, 0);
   std::vector<double> v;
