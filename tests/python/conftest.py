@@ -32,6 +32,38 @@ except ImportError as e:
 needs_gymnasium = pytest.mark.skipif(not HAVE_GYMNASIUM, reason=GYMNASIUM_REASON)
 
 
+def replay_golden_cases(**env_kwargs) -> int:
+    """Replays every recorded Gymnasium trajectory of GOLDEN on a
+    qpole.CartPole made with the case's parameters and `env_kwargs`,
+    asserting states, observations, rewards and flags bit for bit; returns
+    the number of steps checked."""
+    import json
+
+    import numpy as np
+    import qpole
+
+    checked = 0
+    for case in json.loads(GOLDEN.read_text())["cases"]:
+        env = qpole.CartPole(
+            kinematics_integrator=case["integrator"],
+            sutton_barto_reward=case["sutton_barto_reward"],
+            reset_low=case["init_range"][0],
+            reset_high=case["init_range"][1],
+            max_episode_steps=500,  # the recordings' TimeLimit (gymnasium.make("CartPole-v1"))
+            **env_kwargs,
+        )
+        env.reset(seed=case["id"])
+        env.state = case["initial_state"]
+        for s in case["steps"]:
+            obs, reward, terminated, truncated, _ = env.step(s["action"])
+            np.testing.assert_array_equal(env.state, np.array(s["state"]))
+            np.testing.assert_array_equal(obs, np.array(s["obs"], dtype=np.float32))
+            assert reward == s["reward"]
+            assert terminated == s["terminated"] and truncated == s["truncated"]
+            checked += 1
+    return checked
+
+
 def run_python(code: str, env_extra=None) -> subprocess.CompletedProcess:
     """Runs `code` in a fresh interpreter with this one's sys.path."""
     env = dict(os.environ)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import qpole
-from conftest import GOLDEN
+from conftest import GOLDEN, replay_golden_cases
 
 
 def test_types_shapes_and_spaces():
@@ -59,26 +59,7 @@ def test_reset_seed_matches_gymnasium_recordings():
 
 
 def test_golden_trajectories_bit_for_bit():
-    golden = json.loads(GOLDEN.read_text())
-    checked = 0
-    for case in golden["cases"]:
-        env = qpole.CartPole(
-            kinematics_integrator=case["integrator"],
-            sutton_barto_reward=case["sutton_barto_reward"],
-            reset_low=case["init_range"][0],
-            reset_high=case["init_range"][1],
-            max_episode_steps=500,  # the recordings' TimeLimit (gymnasium.make("CartPole-v1"))
-        )
-        env.reset(seed=case["id"])
-        env.state = case["initial_state"]
-        for s in case["steps"]:
-            obs, reward, terminated, truncated, _ = env.step(s["action"])
-            np.testing.assert_array_equal(env.state, np.array(s["state"]))
-            np.testing.assert_array_equal(obs, np.array(s["obs"], dtype=np.float32))
-            assert reward == s["reward"]
-            assert terminated == s["terminated"] and truncated == s["truncated"]
-            checked += 1
-    assert checked > 1000
+    assert replay_golden_cases() > 1000
 
 
 def test_unseeded_reset_continues_the_generator():

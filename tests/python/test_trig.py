@@ -81,22 +81,10 @@ def test_numpy_trig_equals_golden_and_default_where_numpy_is_libm():
 import json, math, sys
 import numpy as np, qpole, qpole.vector
 sys.path.insert(0, %r)
-from conftest import GOLDEN
+from conftest import GOLDEN, replay_golden_cases
 from test_trig import numpy_differs_from_libm, scalar_trajectory, vector_trajectory, assert_trajectories_equal
 assert not numpy_differs_from_libm(), "NPY_DISABLE_CPU_FEATURES left numpy's AVX-512 cos/sin on"
-checked = 0
-for case in json.loads(GOLDEN.read_text())["cases"]:
-    env = qpole.CartPole(trig="numpy", kinematics_integrator=case["integrator"],
-                         sutton_barto_reward=case["sutton_barto_reward"], reset_low=case["init_range"][0],
-                         reset_high=case["init_range"][1], max_episode_steps=500)
-    env.reset(seed=case["id"])
-    env.state = case["initial_state"]
-    for s in case["steps"]:
-        obs, reward, terminated, truncated, _ = env.step(s["action"])
-        np.testing.assert_array_equal(env.state, np.array(s["state"]))
-        np.testing.assert_array_equal(obs, np.array(s["obs"], dtype=np.float32))
-        assert (reward, terminated, truncated) == (s["reward"], s["terminated"], s["truncated"])
-        checked += 1
+checked = replay_golden_cases(trig="numpy")
 assert checked > 1000
 assert_trajectories_equal(scalar_trajectory(qpole.CartPole(trig="numpy"), 3, 6000),
                           scalar_trajectory(qpole.CartPole(), 3, 6000))

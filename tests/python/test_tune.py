@@ -7,11 +7,18 @@ import qpole
 from conftest import QPOLE_BINARY, SOURCE_DIR
 
 
-def test_tune_equals_cli(tmp_path):
+def tiny_space(tmp_path, heldout_seeds="[7, 8, 9]"):
+    """configs/tune/tiny.toml in tmp_path, its base made absolute."""
     space = tmp_path / "tiny.toml"
     text = (SOURCE_DIR / "configs" / "tune" / "tiny.toml").read_text()
     space.write_text(text.replace('base = "../tuned/dqn.toml"',
-                                  f'base = "{SOURCE_DIR / "configs" / "tuned" / "dqn.toml"}"'))
+                                  f'base = "{SOURCE_DIR / "configs" / "tuned" / "dqn.toml"}"')
+                     .replace("heldout_seeds = [7, 8, 9]", f"heldout_seeds = {heldout_seeds}"))
+    return space
+
+
+def test_tune_equals_cli(tmp_path):
+    space = tiny_space(tmp_path)
     table = qpole.tune(space, tmp_path / "py", jobs=2, quiet=True)
     assert table["format"] == "qpole-tune/1"
     assert len(table["trials"]) == 4 and table["best"]["id"].startswith("t")
@@ -24,11 +31,7 @@ def test_tune_equals_cli(tmp_path):
 
 
 def test_tune_refuses_overlapping_seeds(tmp_path):
-    space = tmp_path / "overlap.toml"
-    text = (SOURCE_DIR / "configs" / "tune" / "tiny.toml").read_text()
-    space.write_text(text.replace('base = "../tuned/dqn.toml"',
-                                  f'base = "{SOURCE_DIR / "configs" / "tuned" / "dqn.toml"}"')
-                     .replace("heldout_seeds = [7, 8, 9]", "heldout_seeds = [7, 0]"))
+    space = tiny_space(tmp_path, heldout_seeds="[7, 0]")
     try:
         qpole.tune(space, tmp_path / "out", quiet=True)
     except qpole.Error as e:
@@ -39,11 +42,7 @@ def test_tune_refuses_overlapping_seeds(tmp_path):
 
 
 def test_tune_trials_is_the_cli_trials_option(tmp_path):
-    space = tmp_path / "tiny.toml"
-    text = (SOURCE_DIR / "configs" / "tune" / "tiny.toml").read_text()
-    space.write_text(text.replace('base = "../tuned/dqn.toml"',
-                                  f'base = "{SOURCE_DIR / "configs" / "tuned" / "dqn.toml"}"')
-                     .replace("heldout_seeds = [7, 8, 9]", "heldout_seeds = []"))
+    space = tiny_space(tmp_path, heldout_seeds="[]")
     for bad in (0, -1, 1.5, True):
         try:
             qpole.tune(space, tmp_path / "bad", trials=bad, quiet=True)
