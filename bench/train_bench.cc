@@ -10,7 +10,7 @@
 #include <filesystem>
 
 #include "agents/dqn.h"
-#include "experiment/run_config.h"
+#include "run/run_config.h"
 #include "tabular/q_learning.h"
 
 namespace qpole {

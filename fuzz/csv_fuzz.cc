@@ -1,13 +1,13 @@
 // Fuzzes the readers of files a run or a sweep wrote: CSV columns
 // (core/csv.h, both cell modes), the rows --resume reads back from
-// episodes.csv and eval.csv (experiment/run.h), and a run's summary.json
+// episodes.csv and eval.csv (run/run.h), and a run's summary.json
 // (ReadMetric, every standard metric).
 #include <cmath>
 
 #include "core/csv.h"
-#include "experiment/aggregate.h"
-#include "experiment/run.h"
-#include "experiment/study.h"
+#include "studies/aggregate.h"
+#include "run/run.h"
+#include "studies/study.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

@@ -3,7 +3,7 @@
 // resolve to TOML that loads again to the same resolved TOML.
 #include <string>
 
-#include "experiment/run_config.h"
+#include "run/run_config.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

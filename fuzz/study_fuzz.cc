@@ -1,6 +1,6 @@
 // Fuzzes study files through Study::Load. The study sits beside a small valid
 // base config, base.toml, that seed inputs name with base = "base.toml".
-#include "experiment/study.h"
+#include "studies/study.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

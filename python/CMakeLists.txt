@@ -29,7 +29,7 @@ set_target_properties(_qpole PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${QPOLE_PYTHON_
 # The pure-Python layer, its type stubs (*.pyi) and the py.typed marker (PEP
 # 561). configs/ is linked into the build-tree package, as an installed
 # package holds a copy: qpole.configs_dir() and the C++ defaults
-# (ResolveProjectPath, experiment/project_paths.h) find it beside _qpole.
+# (ResolveProjectPath, studies/project_paths.h) find it beside _qpole.
 file(GLOB QPOLE_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/qpole/*.py
      ${CMAKE_CURRENT_SOURCE_DIR}/qpole/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/qpole/py.typed)
 add_custom_target(qpole_python ALL

@@ -113,7 +113,7 @@ EOF
 grep -v '^study = ' claims.toml >judge_claims.toml
 
 # export_values STUDY_DIR CSV: one row per finished run, its metrics as the
-# report reads them (experiment/aggregate.h ReadMetric): episodes_to_195 is
+# report reads them (studies/aggregate.h ReadMetric): episodes_to_195 is
 # avg_195.episode + 1, inf when never reached; a null metric is 'diverged'.
 export_values() {
   python3 - "$1" "$2" <<'EOF'

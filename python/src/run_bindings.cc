@@ -11,8 +11,8 @@
 
 #include "bindings.h"
 #include "core/error.h"
-#include "experiment/aggregate.h"
-#include "experiment/run.h"
+#include "studies/aggregate.h"
+#include "run/run.h"
 #include "jobs/job.h"
 #include "jobs/policy_job.h"
 #include "jobs/reproduce_job.h"

@@ -18,7 +18,7 @@
 #include "cli/tune_commands.h"
 #include "core/error.h"
 #include "env/golden.h"
-#include "experiment/run.h"
+#include "run/run.h"
 #include "jobs/policy_job.h"
 #include "jobs/train_job.h"
 

@@ -9,7 +9,7 @@
 //
 // configs/report.toml, configs/claims.toml and configs/studies/ are looked
 // up in the current directory first, then in the source tree qpole was built
-// from (experiment/project_paths.h ResolveProjectPath).
+// from (studies/project_paths.h ResolveProjectPath).
 #ifndef QPOLE_CLI_REPORT_COMMANDS_H_
 #define QPOLE_CLI_REPORT_COMMANDS_H_
 

@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "cli/interrupt.h"
-#include "experiment/aggregate.h"
-#include "experiment/progress.h"
+#include "studies/aggregate.h"
+#include "run/progress.h"
 #include "verdicts/decide_plan.h"
 
 namespace qpole {

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "cli/interrupt.h"
-#include "experiment/progress.h"
+#include "run/progress.h"
 
 namespace qpole {
 namespace {

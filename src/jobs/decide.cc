@@ -4,7 +4,7 @@
 #include <string>
 
 #include "core/error.h"
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

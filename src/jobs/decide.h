@@ -1,5 +1,5 @@
 // Seeds chosen by the data: `qpole sweep --decide` and `qpole reproduce
-// --decide` run a study look by look (experiment/sweep.h RunSweepLooks) and
+// --decide` run a study look by look (studies/sweep.h RunSweepLooks) and
 // add seeds only while one of its claims is undecided, judged by the
 // group-sequential rule of verdicts/sequential.h (LookPlan) under the plan of
 // verdicts/decide_plan.h, which each study directory keeps in decide.json.
@@ -12,8 +12,8 @@
 #include <functional>
 #include <vector>
 
-#include "experiment/study.h"
-#include "experiment/sweep.h"
+#include "studies/study.h"
+#include "studies/sweep.h"
 #include "jobs/reproduce.h"
 #include "verdicts/claims.h"
 #include "verdicts/decide_plan.h"

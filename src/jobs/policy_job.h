@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "experiment/run.h"
-#include "experiment/run_config.h"
+#include "run/run.h"
+#include "run/run_config.h"
 #include "jobs/job.h"
 #include "render/recording.h"
 #include "rl/trainer.h"

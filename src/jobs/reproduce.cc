@@ -8,12 +8,12 @@
 
 #include "core/error.h"
 #include "core/io.h"
-#include "experiment/progress.h"
-#include "experiment/study.h"
-#include "experiment/project_paths.h"
+#include "run/progress.h"
+#include "studies/study.h"
+#include "studies/project_paths.h"
 #include "jobs/tune_study.h"
 #include "verdicts/claims.h"
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

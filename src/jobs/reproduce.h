@@ -9,7 +9,7 @@
 //   timing.json         wall time of the last reproduction that trained runs,
 //                       in total and per study (not deterministic, so kept
 //                       apart)
-//   <study name>/       a study directory (experiment/sweep.h)
+//   <study name>/       a study directory (studies/sweep.h)
 //   report.html         written by the report (report/study_report.h)
 //
 // Rerunning the same reproduction skips every finished run (RunSweep is
@@ -23,9 +23,9 @@
 #include <string>
 #include <vector>
 
-#include "experiment/progress.h"
-#include "experiment/study.h"
-#include "experiment/sweep.h"
+#include "run/progress.h"
+#include "studies/study.h"
+#include "studies/sweep.h"
 
 namespace qpole {
 

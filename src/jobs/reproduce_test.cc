@@ -11,7 +11,7 @@
 #include "core/error.h"
 #include "core/error_testing.h"
 #include "core/io.h"
-#include "experiment/project_paths.h"
+#include "studies/project_paths.h"
 
 namespace qpole {
 namespace {

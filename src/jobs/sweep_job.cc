@@ -1,7 +1,7 @@
 #include "jobs/sweep_job.h"
 
 #include "core/error.h"
-#include "experiment/study.h"
+#include "studies/study.h"
 #include "jobs/decide.h"
 #include "verdicts/decide_plan.h"
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "experiment/progress.h"
-#include "experiment/sweep.h"
+#include "run/progress.h"
+#include "studies/sweep.h"
 #include "jobs/job.h"
 #include "report/study_report.h"
 

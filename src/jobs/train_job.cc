@@ -1,7 +1,7 @@
 #include "jobs/train_job.h"
 
 #include "core/error.h"
-#include "experiment/run_config.h"
+#include "run/run_config.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

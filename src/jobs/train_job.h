@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/run.h"
+#include "run/run.h"
 #include "jobs/job.h"
 
 namespace qpole {

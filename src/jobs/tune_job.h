@@ -1,5 +1,5 @@
 // The tune job: `qpole tune` and Python's qpole.tune(). Random search with
-// successive halving, then the held-out check (experiment/tune.h).
+// successive halving, then the held-out check (tuning/tune.h).
 #ifndef QPOLE_JOBS_TUNE_JOB_H_
 #define QPOLE_JOBS_TUNE_JOB_H_
 
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "experiment/tune.h"
+#include "tuning/tune.h"
 #include "jobs/job.h"
 
 namespace qpole {

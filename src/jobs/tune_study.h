@@ -1,8 +1,8 @@
 // Tuned studies: every point tuned on one space file before its runs.
 //
-// A study whose [study] table names `tune = "SPACE.toml"` (experiment/
+// A study whose [study] table names `tune = "SPACE.toml"` (studies/
 // study.h) compares its points each at its best: before any of its runs,
-// every point is tuned with `qpole tune` on that space (experiment/tune.h),
+// every point is tuned with `qpole tune` on that space (tuning/tune.h),
 // with the point's own keys (its variant's keys, its axis values) and the
 // study's [set] added to the space's [set], and its runs then use the best
 // trial's values. This is the "each variant tuned" design of Jordan et al.
@@ -24,8 +24,8 @@
 #include <string>
 #include <vector>
 
-#include "experiment/study.h"
-#include "experiment/tune.h"
+#include "studies/study.h"
+#include "tuning/tune.h"
 
 namespace qpole {
 

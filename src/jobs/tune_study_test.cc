@@ -11,8 +11,8 @@
 #include "core/error_testing.h"
 #include "core/io.h"
 #include "jobs/reproduce.h"
-#include "experiment/study.h"
-#include "experiment/sweep.h"
+#include "studies/study.h"
+#include "studies/sweep.h"
 
 namespace qpole {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
-#include "experiment/run.h"
+#include "run/run.h"
 #include "render/animation.h"
 #include "render/recording.h"
 #include "report/html.h"

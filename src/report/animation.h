@@ -8,7 +8,7 @@
 #include <optional>
 #include <string>
 
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 
 namespace qpole {
 

@@ -12,8 +12,8 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/io.h"
-#include "experiment/aggregate.h"
-#include "experiment/study.h"
+#include "studies/aggregate.h"
+#include "studies/study.h"
 #include "verdicts/decide_plan.h"
 #include "report/study_report.h"
 #include "stats/stats.h"
@@ -72,7 +72,7 @@ Cell ParseCell(const std::string& cell, const std::string& metric, bool censored
   return {Cell::Kind::kValue, v};
 }
 
-// Stores `cell` where ReadSummaryMetric (experiment/aggregate.h) reads
+// Stores `cell` where ReadSummaryMetric (studies/aggregate.h) reads
 // `metric` in a run's summary.json.
 void StoreMetric(Json& summary, const std::string& metric, const Cell& cell) {
   for (const char* t : {"195", "475"}) {

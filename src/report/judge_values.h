@@ -12,7 +12,7 @@
 // integer, and every other column is a metric, which claims name by its
 // header. Cells are trimmed of spaces and tabs; empty lines are skipped. A
 // cell is a finite number, or
-//   inf        in a censored metric (experiment/aggregate.h
+//   inf        in a censored metric (studies/aggregate.h
 //              IsCensoredMetric: episodes_to_195, env_steps_to_475, ...):
 //              the run never reached the threshold;
 //   diverged   in any other metric: the run's value is not finite, which a
@@ -46,7 +46,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 #include "verdicts/claims.h"
 #include "verdicts/findings.h"
 #include "verdicts/sequential.h"

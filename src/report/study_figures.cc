@@ -12,7 +12,7 @@
 #include "core/csv.h"
 #include "core/error.h"
 #include "core/io.h"
-#include "experiment/aggregate.h"
+#include "studies/aggregate.h"
 #include "stats/stats.h"
 
 namespace qpole {

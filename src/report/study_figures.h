@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 #include "plot/figure.h"
 
 namespace qpole {

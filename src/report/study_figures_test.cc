@@ -15,9 +15,9 @@
 #include "core/error.h"
 #include "core/error_testing.h"
 #include "core/io.h"
-#include "experiment/aggregate.h"
-#include "experiment/study.h"
-#include "experiment/sweep.h"
+#include "studies/aggregate.h"
+#include "studies/study.h"
+#include "studies/sweep.h"
 #include "verdicts/claims.h"
 #include "verdicts/findings.h"
 

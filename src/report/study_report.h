@@ -3,7 +3,7 @@
 //
 // `dir` is either a study directory (holds study.json) or a directory whose
 // immediate subdirectories are study directories. For each study the report
-//   * aggregates it (experiment/aggregate.h) when its summary.json is missing
+//   * aggregates it (studies/aggregate.h) when its summary.json is missing
 //     or covers other runs than those finished now,
 //   * draws its figures (configs/report.toml; report/study_figures.h) into
 //     <study dir>/figures/ (emptied first: the directory is the report's),
@@ -52,7 +52,7 @@ struct ReportOptions {
 
 // ReportOptions for the project's own report: `report_config` and `claims`
 // as given, or, when empty, configs/report.toml and configs/claims.toml
-// resolved by ResolveProjectPath (experiment/project_paths.h). Throws Error when
+// resolved by ResolveProjectPath (studies/project_paths.h). Throws Error when
 // a default file is found in neither place. Used by `qpole report`,
 // `qpole reproduce` and Python's qpole.reproduce().
 ReportOptions ProjectReportOptions(const std::string& report_config, const std::string& claims);

@@ -15,8 +15,8 @@
 #include "core/error.h"
 #include "core/error_testing.h"
 #include "core/io.h"
-#include "experiment/study.h"
-#include "experiment/sweep.h"
+#include "studies/study.h"
+#include "studies/sweep.h"
 #include "report/study_figures.h"
 
 namespace qpole {

@@ -1,12 +1,12 @@
 // The tuning's report page: report.html and figures/ of a tuning directory
-// (experiment/tune.h), the trial table and the objective against each
+// (tuning/tune.h), the trial table and the objective against each
 // searched key, one series per rung.
 #ifndef QPOLE_REPORT_TUNE_REPORT_H_
 #define QPOLE_REPORT_TUNE_REPORT_H_
 
 #include <filesystem>
 
-#include "experiment/tune.h"
+#include "tuning/tune.h"
 
 namespace qpole {
 

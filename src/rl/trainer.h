@@ -1,4 +1,4 @@
-// What every learning algorithm offers the run loop (experiment/run.h):
+// What every learning algorithm offers the run loop (run/run.h):
 // episodes one at a time, a greedy policy, and a checkpoint. Algorithms see
 // only CartPole's interface; the run loop sees only this one.
 #ifndef QPOLE_RL_TRAINER_H_

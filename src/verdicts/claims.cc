@@ -10,8 +10,8 @@
 #include "config/schema.h"
 #include "config/toml_doc.h"
 #include "core/error.h"
-#include "experiment/aggregate.h"
-#include "experiment/study.h"
+#include "studies/aggregate.h"
+#include "studies/study.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 
 namespace qpole {
 
@@ -79,7 +79,7 @@ std::vector<Claim> LoadClaims(const std::filesystem::path& file,
 // JudgeClaim does), a best or worst claim on a one-point study, or a metric
 // the study does not record at a point it compares: recorded means present
 // in a finished run's summary.json, or, at a point with no finished run, a
-// standard metric (experiment/study.h; eval_mean needs eval.episodes > 0,
+// standard metric (studies/study.h; eval_mean needs eval.episodes > 0,
 // eval_auc dqn.eval_every > 0) or one of the study's `metrics`.
 // Used by qpole sweep --decide, qpole reproduce (with and without --decide),
 // qpole report and their Python forms, so that a typo in a claim never costs

@@ -5,7 +5,7 @@
 
 #include "core/error.h"
 #include "core/io.h"
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 
 namespace qpole {
 namespace fs = std::filesystem;

@@ -18,7 +18,7 @@ namespace qpole {
 // The first look's seeds per point when --decide is given no --seeds.
 inline constexpr size_t kDefaultFirstSeeds = 10;
 // The default cap on seeds per point of --decide, and the largest allowed
-// (run ids keep three digits of seed index below it: experiment/study.h).
+// (run ids keep three digits of seed index below it: studies/study.h).
 inline constexpr size_t kDefaultMaxSeeds = 320;
 inline constexpr size_t kMaxDecideSeeds = 1000;
 

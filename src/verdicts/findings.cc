@@ -10,7 +10,7 @@
 #include "core/io.h"
 #include "core/portable_math.h"
 #include "core/random.h"
-#include "experiment/aggregate.h"
+#include "studies/aggregate.h"
 #include "stats/hypothesis_tests.h"
 
 namespace qpole {

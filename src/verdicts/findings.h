@@ -70,7 +70,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 #include "verdicts/claims.h"
 #include "stats/stats.h"
 

@@ -19,8 +19,8 @@
 #include "core/error_testing.h"
 #include "core/io.h"
 #include "core/random.h"
-#include "experiment/study.h"
-#include "experiment/study_data.h"
+#include "studies/study.h"
+#include "studies/study_data.h"
 
 namespace qpole {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "experiment/study_data.h"
+#include "studies/study_data.h"
 #include "verdicts/claims.h"
 #include "verdicts/findings.h"
 

@@ -1,0 +1,577 @@
+#include "tuning/tune.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include "config/schema.h"
+#include "config/toml_doc.h"
+#include "core/error.h"
+#include "core/io.h"
+#include "core/portable_math.h"
+#include "core/random.h"
+#include "studies/aggregate.h"
+#include "run/progress.h"
+#include "run/run_config.h"
+#include "studies/study.h"
+#include "studies/sweep.h"
+#include "plot/figure.h"
+#include "stats/stats.h"
+
+namespace qpole {
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+
+namespace {
+
+constexpr char kFormat[] = "qpole-tune/1";
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The number a value's TOML text holds (0 where it holds none).
+double ParseNumber(const std::string& text) {
+  double v = 0;
+  std::from_chars(text.data(), text.data() + text.size(), v);
+  return v;
+}
+
+std::string JoinInts(const std::vector<int64_t>& v) {
+  std::string s = "[";
+  for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
+  return s + "]";
+}
+
+
+double AggregateValues(const std::string& aggregate, const std::vector<double>& values) {
+  for (double v : values) {
+    if (std::isnan(v)) return kNaN;
+  }
+  if (values.empty()) return kNaN;
+  if (aggregate == "median") return Median(values);
+  if (aggregate == "iqm") return InterquartileMean(values);
+  return Mean(values);
+}
+
+// The text of a generated study file.
+std::string StudyFileText(const TuneSpace& space, const std::string& name,
+                          const std::string& description, const std::vector<int64_t>& seeds,
+                          int64_t budget,
+                          const std::vector<std::pair<std::string, std::string>>& variants) {
+  std::string t = "# Written by qpole tune from " + space.file().string() +
+                  "; rerun 'qpole tune' rather than editing it.\n";
+  t += "[study]\n";
+  t += "name = " + QuoteToml(name) + "\n";
+  t += "description = " + QuoteToml(description) + "\n";
+  t += "base = \"../base.toml\"\n";
+  t += "seed_list = " + JoinInts(seeds) + "\n";
+  t += "metrics = [" + QuoteToml(TuneStudyMetric(space.metric())) + "]\n";
+  t += "keep_checkpoints = false\n\n[set]\n";
+  for (const auto& [key, text] : space.settings()) t += QuoteToml(key) + " = " + text + "\n";
+  t += QuoteToml(space.budget_key()) + " = " + std::to_string(budget) + "\n\n[variants]\n";
+  for (const auto& [vname, body] : variants) t += vname + " = { " + body + " }\n";
+  return t;
+}
+
+std::string RungDescription(const TuneSpace& space, size_t k, size_t trials) {
+  return "qpole tune " + space.name() + ": rung " + std::to_string(k + 1) + " of " +
+         std::to_string(space.rungs().size()) + ", " + std::to_string(trials) + " trials at " +
+         space.budget_key() + " = " + std::to_string(space.rungs()[k].budget);
+}
+
+// The study file of rung k, training `trials` (trial indices).
+std::string RungStudyText(const TuneSpace& space, size_t k, const std::vector<size_t>& trials) {
+  std::vector<std::pair<std::string, std::string>> variants;
+  for (size_t t : trials) variants.emplace_back(space.TrialName(t), space.TrialInlineTable(t));
+  return StudyFileText(space, space.name() + ".rung-" + std::to_string(k),
+                       RungDescription(space, k, trials.size()), space.RungSeeds(k),
+                       space.rungs()[k].budget, variants);
+}
+
+// Turns `dir`, a tuning of `space` with fewer trials (another --trials),
+// into the start of one with space.trials(): rung 0 keeps its finished runs,
+// since a trial's values, the rung-0 budget and seeds do not depend on the
+// trial count, and gets the new rung-0 study; everything after rung 0 (whose
+// promotions change) and the outputs are removed, to be made again. Each
+// step can be redone, so a run killed here is finished by the next.
+void ExtendTuning(const TuneSpace& space, const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name == "space.toml" || name == "base.toml" || name == "studies" || name == "rung-0") continue;
+    fs::remove_all(e.path());
+  }
+  for (const auto& e : fs::directory_iterator(dir / "studies")) {
+    if (e.path().filename() != "rung-0.toml") fs::remove_all(e.path());
+  }
+  const fs::path file = dir / "studies" / "rung-0.toml", rung0 = dir / "rung-0";
+  if (!fs::exists(file, ec)) {
+    fs::remove_all(rung0);
+    return;
+  }
+  std::vector<size_t> first(space.rungs()[0].trials);
+  for (size_t i = 0; i < first.size(); ++i) first[i] = i;
+  if (space.base_trial() && space.rungs().size() == 1) first.push_back(space.trials());
+  const Study old = Study::Load(file);
+  WriteFileAtomic(file, RungStudyText(space, 0, first));
+  const Study now = Study::Load(file);
+  // An old run is kept where the new study has the same run (id, trial and
+  // seed): always, unless the point ids grew a digit (past 100 trials) or
+  // a one-rung tuning's base trial moved.
+  bool same = old.seeds() == now.seeds();
+  for (const StudyRun& r : old.runs()) {
+    if (!same || r.point >= now.points().size()) {
+      same = false;
+      break;
+    }
+    const StudyRun& n = now.runs()[r.seed_index * now.points().size() + r.point];
+    same = n.id == r.id && n.seed == r.seed &&
+           now.points()[r.point].label == old.points()[r.point].label;
+  }
+  if (!same || !fs::exists(rung0 / "runs", ec)) {
+    fs::remove_all(rung0);
+    return;
+  }
+  for (const auto& e : fs::directory_iterator(rung0)) {
+    if (e.path().filename() != "runs") fs::remove_all(e.path());
+  }
+  WriteFileAtomic(rung0 / "study.json", StudyJson(now));
+}
+
+// Runs the study in `study_file` (written first when its contents changed)
+// into `dir`; returns, per point, the metric's value for each seed (NaN for a
+// failed run). `stopped` is set when keep_going stopped it.
+struct StudyOutcome {
+  std::vector<std::vector<double>> values;  // points x seeds
+  bool stopped = false;
+};
+
+StudyOutcome RunGeneratedStudy(const TuneSpace& space, const std::string& text,
+                               const fs::path& study_file, const fs::path& dir,
+                               const TuneOptions& opt, TuneResult& result) {
+  if (!fs::exists(study_file) || ReadFile(study_file) != text) {
+    WriteFileAtomic(study_file, text);
+  }
+  const Study study = Study::Load(study_file);
+  StudyOutcome out;
+  if (opt.list) {
+    std::error_code ec;
+    for (const StudyRun& r : study.runs()) {
+      if (fs::exists(dir / "runs" / r.id / "summary.json", ec)) continue;
+      PrepareStudyDirectory(study, dir);
+      result.listed = ListRuns(study, dir, opt.program);
+      out.stopped = true;
+      return out;
+    }
+  }
+  SweepOptions so;
+  so.out_dir = dir;
+  static_cast<Execution&>(so) = opt;
+  SweepResult sr = RunSweep(study, so);
+  result.runs_trained += sr.trained;
+  result.runs_skipped += sr.skipped;
+  for (const std::string& f : sr.failed) result.failed.push_back(dir.filename().string() + "/" + f);
+  if (sr.stopped) {
+    out.stopped = true;
+    return out;
+  }
+  const size_t points = study.points().size();
+  out.values.assign(points, std::vector<double>(study.seeds(), kNaN));
+  for (const StudyRun& r : study.runs()) {
+    const fs::path summary = dir / "runs" / r.id / "summary.json";
+    std::error_code ec;
+    if (!fs::exists(summary, ec)) continue;  // a failed run
+    RunMetric m =
+        ReadSummaryMetric(ReadRunSummary(dir / "runs" / r.id), TuneStudyMetric(space.metric()));
+    if (!m.present) {
+      throw Error("objective metric '" + space.metric() + "' (" + space.file().string() +
+                  ", objective.metric) is not in " + summary.string());
+    }
+    out.values[r.point][r.seed_index] = m.value;
+  }
+  return out;
+}
+
+// The base config as the space file names it: "../base/dqn.toml (relative
+// to the space file)", or an absolute path as it is.
+std::string BaseAsNamed(const TuneSpace& space) {
+  return space.base_as_written() + (fs::path(space.base_as_written()).is_absolute()
+                                        ? std::string(" (an absolute path)")
+                                        : std::string(" (relative to the space file)"));
+}
+
+void PrepareTuneDirectory(const TuneSpace& space, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path copy = dir / "space.toml";
+  if (fs::exists(dir, ec) && !fs::is_directory(dir, ec)) {
+    throw Error("output directory '" + dir.string() + "' exists and is not a directory");
+  }
+  bool extend = false;
+  if (fs::exists(copy, ec)) {
+    const std::string held = ReadFile(copy);
+    const std::optional<size_t> had = held == space.text() ? std::nullopt : space.TrialsOfCopy(held);
+    if (held != space.text() && !had) {
+      throw Error("output directory '" + dir.string() + "' holds a tuning of another space "
+                  "file (its space.toml differs from " + space.file().string() +
+                  "); nothing was changed. Choose another --out (or delete that directory)");
+    }
+    if (had && *had > space.trials()) {
+      throw Error("output directory '" + dir.string() + "' holds a tuning of " +
+                  std::to_string(*had) + " trials, more than " + std::to_string(space.trials()) +
+                  "; --trials can add trials to a tuning, not remove them: give --trials " +
+                  std::to_string(*had) + " or more (or choose another --out)");
+    }
+    extend = had.has_value();
+  } else if (fs::exists(dir, ec) && !fs::is_empty(dir, ec)) {
+    throw Error("output directory '" + dir.string() + "' is not empty and holds no space.toml, "
+                "so it is not a tuning directory; choose another --out");
+  }
+  const fs::path base = dir / "base.toml";
+  if (fs::exists(base, ec) && ReadFile(base) != space.base_text()) {
+    throw Error("output directory '" + dir.string() + "' holds a tuning of another base config "
+                "(its base.toml differs from " + space.base_as_written() +
+                (fs::path(space.base_as_written()).is_absolute()
+                     ? std::string()
+                     : ", relative to " + space.file().string()) +
+                "); nothing was changed. Choose another --out");
+  }
+  EnsureWritableDirectory(dir);
+  EnsureWritableDirectory(dir / "studies");
+  if (!fs::exists(base, ec)) WriteFileAtomic(base, space.base_text());
+  if (extend) {
+    ExtendTuning(space, dir);
+    WriteFileAtomic(copy, space.text());  // last: until then a rerun extends again
+  }
+  if (!fs::exists(copy, ec)) WriteFileAtomic(copy, space.text());
+}
+
+// The warning a tuning gives when its winner does worse on the held-out
+// seeds than the base: the winner's 95% bootstrap interval of the held-out
+// mean lies entirely below the base's (entirely above when minimizing).
+// Empty otherwise, and when the base won or an interval is undefined.
+std::string HeldoutWarning(const TuneSpace& space, const TuneResult& r) {
+  if (r.base_won || space.heldout_seeds().empty()) return "";
+  const bool worse = space.maximize() ? r.best.ci_high < r.base.ci_low
+                                      : r.best.ci_low > r.base.ci_high;  // false on NaN
+  if (!worse) return "";
+  auto interval = [](const HeldoutResult& h) {
+    return FormatScore(h.mean) + " [" + FormatScore(h.ci_low) + ", " + FormatScore(h.ci_high) +
+           "]";
+  };
+  return "Warning: on the held-out seeds the winner " + r.best_id + " does worse than the base "
+         "config: its mean " + space.metric() + " " + interval(r.best) + " lies entirely " +
+         (space.maximize() ? "below" : "above") + " the base's " + interval(r.base) +
+         " (95% bootstrap intervals); the base may be the better preset.";
+}
+
+HeldoutResult ReadHeldout(const Json& summary, size_t point, const std::string& metric,
+                          const std::string& aggregate, const std::vector<double>& values) {
+  HeldoutResult h;
+  h.values = values;
+  h.score = AggregateValues(aggregate, values);
+  const Json& m = summary.at("points").at(point).at("metrics").at(TuneStudyMetric(metric));
+  auto num = [](const Json& j) { return j.is_number() ? j.get<double>() : kNaN; };
+  h.mean = num(m.at("mean"));
+  if (m.at("mean_ci").is_array()) {
+    h.ci_low = num(m.at("mean_ci").at(0));
+    h.ci_high = num(m.at("mean_ci").at(1));
+  } else {
+    h.ci_low = h.ci_high = kNaN;
+  }
+  return h;
+}
+
+Json NumJson(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
+
+Json HeldoutJson(const HeldoutResult& h) {
+  Json values = Json::array();
+  for (double v : h.values) values.push_back(NumJson(v));
+  return {{"score", NumJson(h.score)},
+          {"mean", NumJson(h.mean)},
+          {"mean_ci", Json::array({NumJson(h.ci_low), NumJson(h.ci_high)})},
+          {"values", values}};
+}
+
+std::string Describe(const SearchKey& k) {
+  std::string s = std::string(SearchKindName(k.kind)) + " ";
+  if (k.kind == SearchKey::Kind::kChoice) {
+    s += "[";
+    for (size_t i = 0; i < k.choices.size(); ++i) s += (i ? ", " : "") + k.choices[i];
+    return s + "]";
+  }
+  if (k.kind == SearchKey::Kind::kInteger) {
+    return s + "[" + std::to_string(k.int_low) + ", " + std::to_string(k.int_high) + "]";
+  }
+  return s + "[" + FormatDouble(k.low) + ", " + FormatDouble(k.high) + "]";
+}
+
+}  // namespace
+
+std::string FormatScore(double v) {
+  if (std::isnan(v)) return "n/a";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h) {
+  std::string s =
+      space.aggregate() == "mean" ? "" : space.aggregate() + " " + FormatScore(h.score) + ", ";
+  return s + "mean " + FormatScore(h.mean) + ", 95% bootstrap interval [" +
+         FormatScore(h.ci_low) + ", " + FormatScore(h.ci_high) + "] over " +
+         std::to_string(h.values.size()) + " seeds";
+}
+
+namespace {
+
+std::string BestToml(const TuneSpace& space, const TuneResult& r) {
+  const std::vector<Rung>& rungs = space.rungs();
+  const size_t best = r.halving.best;
+  std::string h;
+  h += "# Made by 'qpole tune " + space.file().string() + "': random search with successive\n";
+  h += "# halving (Li et al. 2017), the best of " + std::to_string(space.trials()) +
+       " configs drawn with seed " + std::to_string(space.seed()) +
+       (space.base_trial() ? ",\n# and the base config" : "") + ".\n";
+  h += "# Base: " + BaseAsNamed(space) + ".\n";
+  h += "# Searched:\n";
+  for (const SearchKey& k : space.keys()) h += "#   " + k.key + ": " + Describe(k) + "\n";
+  h += "# Budget (" + space.budget_key() + ", eta " + std::to_string(space.eta()) + "):";
+  for (size_t k = 0; k < rungs.size(); ++k) {
+    h += (k ? "," : "") + std::string(" ") + std::to_string(r.halving.trials[k].size()) + " x " +
+         std::to_string(rungs[k].budget);
+  }
+  h += "\n# Tuning seeds: " + JoinInts(space.tuning_seeds()) + "\n";
+  if (!space.last_rung_seeds().empty()) {
+    h += "# Last rung's seeds: " + JoinInts(space.last_rung_seeds()) + "\n";
+  }
+  h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
+       space.aggregate() + (space.last_rung_seeds().empty() ? " over the tuning" : " over each rung's") +
+       " seeds of " + space.metric() + "\n";
+  const auto& last_trials = r.halving.trials.back();
+  const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
+  h += "# Best: trial " + r.best_id + ", objective " +
+       FormatScore(r.halving.scores.back()[at]) + " at " +
+       space.budget_key() + " = " + std::to_string(rungs.back().budget) + "\n";
+  if (space.heldout_seeds().empty()) {
+    h += "# Held-out seeds: none (not evaluated here)\n";
+  } else {
+    h += "# Held-out seeds: " + JoinInts(space.heldout_seeds()) + "\n";
+    h += "# Held-out " + space.metric() + " at " + space.budget_key() + " = " +
+         std::to_string(rungs.back().budget) + ":\n";
+    h += "#   this config: " + DescribeHeldout(space, r.best) + "\n";
+    h += "#   base config: " +
+         (r.base_won ? std::string("this config (the base trial won)")
+                     : DescribeHeldout(space, r.base)) +
+         "\n";
+    if (!r.warning.empty()) h += "# " + r.warning + "\n";
+  }
+  return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
+}
+
+}  // namespace
+
+namespace {
+
+// Per trial, per rung, the objective's values over the rung's seeds.
+using SeedValues = std::vector<std::vector<std::vector<double>>>;
+
+// Runs successive halving on `space`, each rung a generated study in `dir`.
+// Sets `stopped` when a rung's study stopped (keep_going, options.list);
+// the scores of that rung and the later ones are then NaN.
+HalvingResult HalveTrials(const TuneSpace& space, const TuneOptions& opt, TuneResult& result,
+                          SeedValues& seed_values, bool& stopped) {
+  const fs::path& dir = opt.out_dir;
+  RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) {
+    std::vector<double> scores(trials.size(), kNaN);
+    if (stopped) return scores;
+    const std::string rung = "rung-" + std::to_string(k);
+    const std::vector<int64_t>& seeds = space.RungSeeds(k);
+    if (opt.progress) {
+      std::fprintf(stderr, "%s (%zu seeds, %zu runs)\n", RungDescription(space, k, trials.size()).c_str(),
+                   seeds.size(), trials.size() * seeds.size());
+    }
+    StudyOutcome o = RunGeneratedStudy(space, RungStudyText(space, k, trials),
+                                       dir / "studies" / (rung + ".toml"), dir / rung, opt, result);
+    if (o.stopped) {
+      stopped = true;
+      return scores;
+    }
+    for (size_t i = 0; i < trials.size(); ++i) {
+      seed_values[trials[i]][k] = o.values[i];
+      scores[i] = AggregateValues(space.aggregate(), o.values[i]);
+    }
+    return scores;
+  };
+  std::optional<size_t> finalist;
+  if (space.base_trial()) finalist = space.trials();
+  return SuccessiveHalving(space.rungs(), space.maximize(), evaluate, finalist);
+}
+
+// Held-out: the best and the base config at the full budget; the base
+// alone when it is the best, rather than the same runs twice. Fills
+// result.best, result.base and result.warning; returns false when the
+// held-out study stopped (keep_going, options.list).
+bool RunHeldout(const TuneSpace& space, const TuneOptions& opt, TuneResult& result) {
+  const fs::path& dir = opt.out_dir;
+  const size_t best = result.halving.best;
+  if (opt.progress) {
+    if (result.base_won) {
+      std::fprintf(stderr, "held-out: the base config (the best) on %zu seeds\n",
+                   space.heldout_seeds().size());
+    } else {
+      std::fprintf(stderr, "held-out: best (%s) and base on %zu seeds\n",
+                   result.best_id.c_str(), space.heldout_seeds().size());
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> variants = {{"base", ""}};
+  if (!result.base_won) variants.insert(variants.begin(), {"best", space.TrialInlineTable(best)});
+  StudyOutcome held = RunGeneratedStudy(
+      space,
+      StudyFileText(space, space.name() + ".heldout",
+                    "qpole tune " + space.name() +
+                        (result.base_won ? ": the base config, the best, on the held-out seeds"
+                                         : ": best (" + result.best_id +
+                                               ") and base on the held-out seeds"),
+                    space.heldout_seeds(), space.rungs().back().budget, variants),
+      dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
+  if (held.stopped) return false;
+  const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
+  result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
+  result.base = result.base_won ? result.best
+                                : ReadHeldout(summary, 1, space.metric(), space.aggregate(),
+                                              held.values[1]);
+  result.warning = HeldoutWarning(space, result);
+  return true;
+}
+
+// tune.json's "keys": each searched key and its distribution.
+Json KeysJson(const TuneSpace& space) {
+  Json keys = Json::array();
+  for (const SearchKey& k : space.keys()) {
+    Json jk = {{"key", k.key}, {"kind", SearchKindName(k.kind)}};
+    if (k.kind == SearchKey::Kind::kChoice) {
+      Json c = Json::array();
+      for (const std::string& v : k.choices) c.push_back(TomlTextToJson(v));
+      jk["choices"] = c;
+    } else if (k.kind == SearchKey::Kind::kInteger) {
+      jk["low"] = k.int_low;
+      jk["high"] = k.int_high;
+    } else {
+      jk["low"] = k.low;
+      jk["high"] = k.high;
+    }
+    keys.push_back(jk);
+  }
+  return keys;
+}
+
+// tune.json's "trials": per trial its values, the rungs it reached and its
+// scores and per-seed values there.
+Json TrialsJson(const TuneSpace& space, const TuneResult& result, const SeedValues& seed_values) {
+  Json trials = Json::array();
+  for (size_t t = 0; t < space.candidates(); ++t) {
+    const std::vector<std::string> v = space.Sample(t);
+    Json values = Json::object();
+    for (size_t i = 0; i < v.size(); ++i) values[space.keys()[i].key] = TomlTextToJson(v[i]);
+    Json scores = Json::array(), per_seed = Json::array();
+    size_t last = 0;
+    for (size_t k = 0; k < space.rungs().size(); ++k) {
+      const auto& ts = result.halving.trials[k];
+      auto it = std::find(ts.begin(), ts.end(), t);
+      if (it == ts.end() && t == space.trials()) {
+        // The base trial skips the rungs before the last: null there.
+        scores.push_back(nullptr);
+        per_seed.push_back(Json::array());
+        continue;
+      }
+      if (it == ts.end()) break;
+      last = k;
+      scores.push_back(NumJson(result.halving.scores[k][it - ts.begin()]));
+      Json sv = Json::array();
+      for (double x : seed_values[t][k]) sv.push_back(NumJson(x));
+      per_seed.push_back(sv);
+    }
+    trials.push_back({{"id", space.TrialName(t)}, {"index", t}, {"values", values},
+                      {"last_rung", last}, {"scores", scores}, {"seed_values", per_seed}});
+  }
+  return trials;
+}
+
+// The text of tune.json (format kFormat).
+std::string TuneJson(const TuneSpace& space, const TuneResult& result,
+                     const SeedValues& seed_values) {
+  const std::vector<Rung>& rungs = space.rungs();
+  Json j;
+  j["format"] = kFormat;
+  j["name"] = space.name();
+  j["space"] = space.file().string();
+  j["base"] = space.base_as_written();
+  j["seed"] = space.seed();
+  j["eta"] = space.eta();
+  j["budget_key"] = space.budget_key();
+  Json jr = Json::array();
+  for (size_t k = 0; k < rungs.size(); ++k) {
+    jr.push_back({{"rung", k}, {"trials", result.halving.trials[k].size()},
+                  {"budget", rungs[k].budget},
+                  {"study", "rung-" + std::to_string(k)}});
+  }
+  j["rungs"] = jr;
+  j["tuning_seeds"] = space.tuning_seeds();
+  if (!space.last_rung_seeds().empty()) j["last_rung_seeds"] = space.last_rung_seeds();
+  j["heldout_seeds"] = space.heldout_seeds();
+  j["objective"] = {{"metric", space.metric()},
+                    {"direction", space.maximize() ? "maximize" : "minimize"},
+                    {"aggregate", space.aggregate()}};
+  j["keys"] = KeysJson(space);
+  const Json trials = TrialsJson(space, result, seed_values);
+  j["trials"] = trials;
+  const size_t best = result.halving.best;
+  j["best"] = {{"id", result.best_id},
+               {"index", best},
+               {"values", trials[best]["values"]},
+               {"base_won", result.base_won}};
+  if (space.heldout_seeds().empty()) {
+    j["heldout"] = nullptr;
+  } else {
+    j["heldout"] = {{"study", "heldout"},
+                    {"seeds", space.heldout_seeds()},
+                    {"best", HeldoutJson(result.best)},
+                    {"base", HeldoutJson(result.base)}};
+    if (!result.warning.empty()) j["heldout"]["warning"] = result.warning;
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
+  const fs::path& dir = opt.out_dir;
+  PrepareTuneDirectory(space, dir);
+  Progress clock(false);
+  TuneResult result;
+  SeedValues seed_values(space.candidates(),
+                         std::vector<std::vector<double>>(space.rungs().size()));
+  bool stopped = false;
+  result.halving = HalveTrials(space, opt, result, seed_values, stopped);
+  if (stopped) {
+    result.stopped = true;
+    return result;
+  }
+  result.best_id = space.TrialName(result.halving.best);
+  result.base_won = space.base_trial() && result.halving.best == space.trials();
+  if (!space.heldout_seeds().empty() && !RunHeldout(space, opt, result)) {
+    result.stopped = true;
+    return result;
+  }
+  WriteFileAtomic(dir / "tune.json", TuneJson(space, result, seed_values));
+  WriteFileAtomic(dir / "best.toml", BestToml(space, result));
+  result.wall_seconds = clock.ElapsedSeconds();
+  std::sort(result.failed.begin(), result.failed.end());
+  return result;
+}
+
+}  // namespace qpole
