@@ -2,8 +2,8 @@
 
 #include <cstdio>
 
-#include "jobs/decide.h"
-#include "report/judge_values.h"
+#include "verdicts/decide_plan.h"
+#include "jobs/judge_job.h"
 
 namespace qpole {
 
@@ -48,8 +48,8 @@ int JudgeCommands::Judge() {
   request.decide = decide_;
   if (seeds_ > 0) request.seeds = static_cast<size_t>(seeds_);
   if (max_seeds_ > 0) request.max_seeds = static_cast<size_t>(max_seeds_);
-  const JudgeOutcome o = JudgeValues(request);
-  if (!out_.empty()) WriteJudgeReport(o, out_);
+  request.out = out_;
+  const JudgeOutcome o = qpole::Judge(request);
   if (json_) {
     std::printf("%s\n", JudgeFindingsJson(o).dump(2).c_str());
     return 0;

@@ -12,6 +12,7 @@
 #include "studies/study.h"
 #include "studies/sweep.h"
 #include "jobs/job.h"
+#include "jobs/judge_job.h"
 #include "jobs/policy_job.h"
 #include "jobs/reproduce_job.h"
 #include "jobs/sweep_job.h"
@@ -170,6 +171,30 @@ TEST_F(JobsTest, PolicyJobsUseTheRunsEvalSettingsUnlessTold) {
   EXPECT_EQ(ErrorOf([&] { RunPolicy(dir_ / "run", PolicyChoice::kKept); }),
             (dir_ / "run" / "checkpoint.bin").string() +
                 " does not exist (sweeps delete checkpoints unless the study keeps them)");
+}
+
+TEST_F(JobsTest, JudgeWritesItsPagesOnlyWhenAskedAndAfterItsChecks) {
+  std::ofstream values(dir_ / "runs.csv");
+  values << "point,seed,final_return\n";
+  for (int seed = 0; seed < 10; ++seed) {
+    values << "a," << seed << "," << 400 + seed << "\n" << "b," << seed << "," << 100 + seed << "\n";
+  }
+  values.close();
+  std::ofstream(dir_ / "claims.toml") << "[[claim]]\nid = \"a_best\"\ntext = \"a is best\"\n"
+                                         "metric = \"final_return\"\nkind = \"best\"\n"
+                                         "point = { variant = \"a\" }\n";
+  JudgeRequest r;
+  r.values = dir_ / "runs.csv";
+  r.claims = dir_ / "claims.toml";
+  EXPECT_EQ(Judge(r).findings.size(), 1u);
+  r.out = dir_ / "judged";
+  r.seeds = 5;  // without decide: refused before anything is written
+  EXPECT_NE(ErrorOf([&] { Judge(r); }), "");
+  EXPECT_FALSE(fs::exists(r.out));
+  r.seeds.reset();
+  Judge(r);
+  EXPECT_TRUE(fs::exists(r.out / "findings.json"));
+  EXPECT_TRUE(fs::exists(r.out / "report.html"));
 }
 
 TEST_F(JobsTest, ReproduceRefusesMaxSeedsWithoutDecideBeforeWriting) {

@@ -67,7 +67,8 @@ namespace qpole {
 StudyData StudyDataFromValues(std::string_view text, const std::string& what,
                               const std::string& name);
 
-// What `qpole judge` is asked (the CLI fills it; Python could too).
+// What `qpole judge` is asked (the CLI fills it; Python could too); the
+// judge job (jobs/judge_job.h) runs it.
 struct JudgeRequest {
   std::filesystem::path values;  // VALUES.csv
   std::filesystem::path claims;  // CLAIMS.toml (claims.toml's format; `study` optional)
@@ -77,6 +78,8 @@ struct JudgeRequest {
   bool decide = false;
   std::optional<size_t> seeds;      // --decide's first look; default 10
   std::optional<size_t> max_seeds;  // --decide's cap; default kDefaultMaxSeeds
+  // Where the judge job writes findings.json and report.html; empty: nowhere.
+  std::filesystem::path out;
 };
 
 // The judged claims.
