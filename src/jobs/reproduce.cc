@@ -83,16 +83,12 @@ ReproduceOptions DefaultReproduceOptions(const std::string& out, const std::stri
   return o;
 }
 
-ReproduceResult RunReproduction(const ReproduceOptions& options) {
-  QPOLE_CHECK(!options.studies_dir.empty());
-  QPOLE_CHECK(!options.out_dir.empty());
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<fs::path> files = ListStudyFiles(options.studies_dir);
+namespace {
 
-  // Every study is loaded and validated before anything runs.
-  StudyOptions so;
-  so.quick = options.quick;
-  so.seeds = options.seeds;
+// Every study file of the directory, loaded and validated (names unique,
+// `only` known), less the on-request studies unless `only` names them.
+std::vector<Study> LoadStudies(const ReproduceOptions& options, const StudyOptions& so) {
+  const std::vector<fs::path> files = ListStudyFiles(options.studies_dir);
   std::vector<Study> studies;
   std::set<std::string> names;
   for (const fs::path& f : files) {
@@ -119,14 +115,11 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
     std::erase_if(studies, [](const Study& s) { return s.on_request(); });
   }
 
-  if (options.check_studies) options.check_studies(studies);
-  CheckOutDirectory(options.out_dir);
-  // Refuse a directory of another study before any run starts (a tuned
-  // study's once its points are tuned, below).
-  for (const Study& s : studies) {
-    if (s.tune_space().empty()) PrepareStudyDirectory(s, options.out_dir / s.name());
-  }
+  return studies;
+}
 
+// reproduce.json: what this reproduction runs.
+void WriteReproduceJson(const ReproduceOptions& options, const std::vector<Study>& studies) {
   Json record;
   record["format"] = kFormat;
   record["quick"] = options.quick;
@@ -145,6 +138,52 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
   record["studies"] = list;
   EnsureWritableDirectory(options.out_dir);
   WriteFileAtomic(options.out_dir / kReproduceJson, record.dump(2) + "\n");
+
+}
+
+// Sweeps one study into OUT/<name>/: at fixed seeds, or look by look.
+StudyOutcome SweepStudy(const Study& s, const ReproduceOptions& options, const StudyOptions& so) {
+  SweepOptions sw;
+  sw.out_dir = options.out_dir / s.name();
+  static_cast<Execution&>(sw) = options;
+  StudyOutcome outcome;
+  outcome.name = s.name();
+  outcome.file = s.file();
+  outcome.dir = sw.out_dir;
+  outcome.points = s.points().size();
+  outcome.seeds = s.seeds();
+  if (options.looks.empty() || !s.tune_space().empty()) {
+    // A tuned study keeps its seeds (study.sequential = false is required).
+    outcome.sweep = RunSweep(s, sw);
+  } else {
+    QPOLE_CHECK(options.undecided != nullptr);
+    const LooksResult looks = RunSweepLooks(s.file(), so, sw, options.looks, options.undecided);
+    outcome.sweep = looks.sweep;
+    outcome.seeds = looks.seeds;
+  }
+  return outcome;
+}
+
+}  // namespace
+
+ReproduceResult RunReproduction(const ReproduceOptions& options) {
+  QPOLE_CHECK(!options.studies_dir.empty());
+  QPOLE_CHECK(!options.out_dir.empty());
+  const auto start = std::chrono::steady_clock::now();
+
+  // Every study is loaded and validated before anything runs.
+  StudyOptions so;
+  so.quick = options.quick;
+  so.seeds = options.seeds;
+  std::vector<Study> studies = LoadStudies(options, so);
+  if (options.check_studies) options.check_studies(studies);
+  CheckOutDirectory(options.out_dir);
+  // Refuse a directory of another study before any run starts (a tuned
+  // study's once its points are tuned, below).
+  for (const Study& s : studies) {
+    if (s.tune_space().empty()) PrepareStudyDirectory(s, options.out_dir / s.name());
+  }
+  WriteReproduceJson(options, studies);
 
   ReproduceResult result;
   // Tuned studies (study.tune, jobs/tune_study.h): every point is
@@ -173,24 +212,7 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
       std::fprintf(stderr, "[%zu/%zu] %s: %zu point(s) x %zu seed(s)\n", i + 1, studies.size(),
                    s.name().c_str(), s.points().size(), s.seeds());
     }
-    SweepOptions sw;
-    sw.out_dir = options.out_dir / s.name();
-    static_cast<Execution&>(sw) = options;
-    StudyOutcome outcome;
-    outcome.name = s.name();
-    outcome.file = s.file();
-    outcome.dir = sw.out_dir;
-    outcome.points = s.points().size();
-    outcome.seeds = s.seeds();
-    if (options.looks.empty() || !s.tune_space().empty()) {
-      // A tuned study keeps its seeds (study.sequential = false is required).
-      outcome.sweep = RunSweep(s, sw);
-    } else {
-      QPOLE_CHECK(options.undecided != nullptr);
-      const LooksResult looks = RunSweepLooks(s.file(), so, sw, options.looks, options.undecided);
-      outcome.sweep = looks.sweep;
-      outcome.seeds = looks.seeds;
-    }
+    StudyOutcome outcome = SweepStudy(s, options, so);
     for (const std::string& f : outcome.sweep.failed) result.failed.push_back(s.name() + "/" + f);
     timing_studies.push_back({{"name", s.name()},
                               {"wall_seconds", outcome.sweep.wall_seconds},

@@ -512,21 +512,13 @@ ReportOptions ProjectReportOptions(const std::string& report_config, const std::
   return o;
 }
 
-ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
-  QPOLE_CHECK(!options.report_config.empty());
-  QPOLE_CHECK(!options.claims.empty());
-  const ReportConfig config = LoadReportConfig(options.report_config);
-  std::vector<Claim> claims = LoadClaims(options.claims);
-  std::vector<std::string> order;
-  for (const StudySpec& s : config.studies) order.push_back(s.name);
-  const std::vector<fs::path> dirs = FindStudyDirectories(dir, order);
+namespace {
 
-  // Studies: aggregate and load every one, check the claims against them,
-  // then draw.
+// Loads every study directory (aggregated first where its summary is
+// stale) and checks the claims against each, before anything is drawn.
+std::vector<StudySection> LoadSections(const std::vector<fs::path>& dirs,
+                                       const std::vector<Claim>& claims) {
   std::vector<StudySection> sections;
-  std::vector<StudySpec> defaults;
-  defaults.reserve(dirs.size());
-  ReportResult result;
   for (const fs::path& d : dirs) {
     if (SummaryIsStale(d)) AggregateStudy(d);
     StudySection s;
@@ -534,45 +526,51 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
     CheckClaimsFitStudy(claims, s.data);
     sections.push_back(std::move(s));
   }
-  for (StudySection& s : sections) {
-    const fs::path& d = s.data.dir;
-    if (options.progress) std::fprintf(stderr, "report: %s\n", d.string().c_str());
-    s.spec = config.Find(s.data.name);
-    if (!s.spec) {
-      defaults.push_back(DefaultStudySpec(s.data.name));
-      s.spec = &defaults.back();
-    }
-    s.labels = PointLabels(*s.spec, s.data);
-    // figures/ is the report's own: redrawn from scratch so that no figure of
-    // an older report.toml lingers.
-    std::error_code ec;
-    fs::remove_all(d / "figures", ec);
-    s.figures = DrawStudyFigures(s.data, *s.spec, s.labels, d / "figures", options.figure);
-    for (const DrawnFigure& f : s.figures) result.figures += f.drawn ? 1 : 0;
-    s.timing = ReadJsonIfExists(d / "timing.json");
-    if (std::optional<LookPlan> plan = ReadDecidePlan(d)) {
-      s.plan = *plan;
-      s.decided_by_data = true;
-    } else {
-      s.plan = FixedSeedPlan(StudySeeds(s.data));
-    }
-    for (const PointData& p : s.data.points) {
-      for (const std::string& run : p.run_ids) {
-        if (auto t = ReadJsonIfExists(d / "runs" / run / "timing.json")) {
-          s.run_seconds += t->value("wall_seconds", 0.0);
-        }
+  return sections;
+}
+
+// A section's spec (`defaults` holds the made-up ones: REQUIRES: reserved
+// for every section, so that the pointers stay), labels, figures (figures/
+// redrawn from scratch), timings and plan of looks.
+void PrepareSection(StudySection& s, const ReportConfig& config, std::vector<StudySpec>& defaults,
+                    const ReportOptions& options, ReportResult& result) {
+  const fs::path& d = s.data.dir;
+  if (options.progress) std::fprintf(stderr, "report: %s\n", d.string().c_str());
+  s.spec = config.Find(s.data.name);
+  if (!s.spec) {
+    defaults.push_back(DefaultStudySpec(s.data.name));
+    s.spec = &defaults.back();
+  }
+  s.labels = PointLabels(*s.spec, s.data);
+  // figures/ is the report's own: redrawn from scratch so that no figure of
+  // an older report.toml lingers.
+  std::error_code ec;
+  fs::remove_all(d / "figures", ec);
+  s.figures = DrawStudyFigures(s.data, *s.spec, s.labels, d / "figures", options.figure);
+  for (const DrawnFigure& f : s.figures) result.figures += f.drawn ? 1 : 0;
+  s.timing = ReadJsonIfExists(d / "timing.json");
+  if (std::optional<LookPlan> plan = ReadDecidePlan(d)) {
+    s.plan = *plan;
+    s.decided_by_data = true;
+  } else {
+    s.plan = FixedSeedPlan(StudySeeds(s.data));
+  }
+  for (const PointData& p : s.data.points) {
+    for (const std::string& run : p.run_ids) {
+      if (auto t = ReadJsonIfExists(d / "runs" / run / "timing.json")) {
+        s.run_seconds += t->value("wall_seconds", 0.0);
       }
     }
   }
-  result.studies = sections.size();
-  // The report of one study directory judges only that study's claims.
-  if (IsStudyDirectory(dir)) {
-    std::erase_if(claims, [&](const Claim& c) { return c.study != sections[0].data.name; });
-  }
+}
 
-  // Findings.
+// Every claim judged on its study's section (not measured without one);
+// their findings.json entries go to `findings_json`, their verdicts to
+// `result`.
+std::vector<Finding> JudgeSections(const std::vector<Claim>& claims,
+                                   const std::vector<StudySection>& sections, Json& findings_json,
+                                   ReportResult& result) {
   std::vector<Finding> findings;
-  Json findings_json = Json::array();
   for (size_t i = 0; i < claims.size(); ++i) {
     const Claim& c = claims[i];
     const StudySection* s = nullptr;
@@ -586,6 +584,13 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
         {c.id, c.text, f.verdict, f.verdict == Verdict::kNotMeasured ? size_t{0} : f.seeds});
     findings.push_back(std::move(f));
   }
+  return findings;
+}
+
+// findings.json: the error control, the bootstrap, each study's looks and
+// every claim's finding.
+Json FindingsFile(const std::vector<Claim>& claims, const std::vector<StudySection>& sections,
+                  Json findings_json) {
   Json fj;
   fj["format"] = "qpole-findings/1";
   // The seed and resamples of every interval computed here (comparisons,
@@ -612,19 +617,15 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
                      {"levels", sec.plan.levels}});
   }
   fj["seeds"] = rules;
-  fj["claims"] = findings_json;
-  result.findings = dir / "findings.json";
-  WriteFileAtomic(result.findings, fj.dump(2) + "\n");
+  fj["claims"] = std::move(findings_json);
+  return fj;
+}
 
-  // Run-level facts shown at the top.
-  const std::optional<Json> reproduce = ReadJsonIfExists(dir / "reproduce.json");
-  // A reproduction's own timing.json (a study directory's is its sweep's).
-  const std::optional<Json> reproduce_timing =
-      reproduce ? ReadJsonIfExists(dir / "timing.json") : std::nullopt;
-  const bool seed = IsSeedReproduction(reproduce);
-  std::string h = PageTop(sections, result.figures, seed, reproduce, reproduce_timing);
-
-  // Findings table.
+// The findings table, its counts and how the verdicts are decided.
+std::string FindingsHtml(const std::vector<Claim>& claims, const std::vector<Finding>& findings,
+                         const std::vector<StudySection>& sections, bool seed,
+                         const ReportOptions& options) {
+  std::string h;
   h += "<h2 id=\"findings\">Findings</h2>\n";
   bool any_decided_by_data = false;
   for (const StudySection& sec : sections) any_decided_by_data |= sec.decided_by_data;
@@ -667,68 +668,69 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   h += "</ul>\n<p class=\"small\">The same verdicts, with every interval, are in "
        "<code>findings.json</code>.</p>\n";
 
-  // Contents.
-  h += "<h2>Studies</h2>\n<ul>\n";
-  for (const StudySection& s : sections) {
-    h += "<li><a href=\"#" + Esc(Anchor(s.data.name)) + "\">" +
-         Esc(s.spec->title.empty() ? s.data.name : s.spec->title) + "</a> <span class=\"small\">(" +
-         Esc(s.data.name) + ")</span></li>\n";
-  }
-  h += "</ul>\n";
+  return h;
+}
 
-  // A section per study.
-  size_t figure_number = 0;
-  for (const StudySection& s : sections) {
-    const StudyData& d = s.data;
-    h += "<h2 id=\"" + Esc(Anchor(d.name)) + "\">" +
-         Esc(s.spec->title.empty() ? d.name : s.spec->title) + "</h2>\n";
-    h += "<p>" + Esc(d.description) + "</p>\n";
-    if (!s.spec->note.empty()) h += "<p class=\"note\">" + Esc(s.spec->note) + "</p>\n";
-    h += "<p class=\"small\">Study <code>" + Esc(d.name) +
-         "</code>: " + std::to_string(d.points.size()) + " point(s), " +
-         std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
-         " runs finished. Curves: the rolling 100-episode average return, mean over seeds, "
-         "with a pointwise 95% Student-t band; error bars: 95% stratified bootstrap interval "
-         "of the mean over seeds.</p>\n";
-    if (d.runs_finished < d.runs_planned) {
-      h += "<p class=\"note\">Only " + std::to_string(d.runs_finished) + " of " +
-           std::to_string(d.runs_planned) + " runs have finished; the numbers below cover "
-           "those.</p>\n";
-    }
-    bool in_panels = false;
-    for (const DrawnFigure& f : s.figures) {
-      if (f.panel && !in_panels) {
-        h += "<div class=\"panels\">\n";
-        in_panels = true;
-      } else if (!f.panel && in_panels) {
-        h += "</div>\n";
-        in_panels = false;
-      }
-      h += FigureHtml(f, ++figure_number, dir, d.dir);
-    }
-    if (in_panels) h += "</div>\n";
-    h += BestRunAnimationHtml(d, "animation-" + d.name);
-    h += "<h3>Summary over seeds</h3>\n" + SummaryTable(s);
-    h += "<h3>How it was produced</h3>\n<pre>" + Esc(SweepCommand(d)) + "</pre>\n";
-    const std::string file = d.study.value("file", "");
-    if (auto text = ReadTextIfExists(file)) {
-      h += "<details><summary>study file <code>" + Esc(file) + "</code></summary><pre>" +
-           Esc(*text) + "</pre></details>\n";
-    }
-    const std::string base = d.study.value("base", "");
-    if (auto text = ReadTextIfExists(base)) {
-      h += "<details><summary>base config <code>" + Esc(base) + "</code></summary><pre>" +
-           Esc(*text) + "</pre></details>\n";
-    }
-    const Json& points = d.study.at("points");
-    for (size_t p = 0; p < points.size(); ++p) {
-      h += "<details><summary>resolved config of " + Esc(s.labels[p]) + " (" +
-           Esc(points[p].at("id").get<std::string>()) + "; run.seed differs per run)</summary><pre>" +
-           Esc(points[p].at("config").get<std::string>()) + "</pre></details>\n";
-    }
+// One study's section: description, figures (numbered on from
+// `figure_number`), the best run's animation, the summary, and how it was
+// produced.
+std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t& figure_number) {
+  std::string h;
+  const StudyData& d = s.data;
+  h += "<h2 id=\"" + Esc(Anchor(d.name)) + "\">" +
+       Esc(s.spec->title.empty() ? d.name : s.spec->title) + "</h2>\n";
+  h += "<p>" + Esc(d.description) + "</p>\n";
+  if (!s.spec->note.empty()) h += "<p class=\"note\">" + Esc(s.spec->note) + "</p>\n";
+  h += "<p class=\"small\">Study <code>" + Esc(d.name) +
+       "</code>: " + std::to_string(d.points.size()) + " point(s), " +
+       std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
+       " runs finished. Curves: the rolling 100-episode average return, mean over seeds, "
+       "with a pointwise 95% Student-t band; error bars: 95% stratified bootstrap interval "
+       "of the mean over seeds.</p>\n";
+  if (d.runs_finished < d.runs_planned) {
+    h += "<p class=\"note\">Only " + std::to_string(d.runs_finished) + " of " +
+         std::to_string(d.runs_planned) + " runs have finished; the numbers below cover "
+         "those.</p>\n";
   }
+  bool in_panels = false;
+  for (const DrawnFigure& f : s.figures) {
+    if (f.panel && !in_panels) {
+      h += "<div class=\"panels\">\n";
+      in_panels = true;
+    } else if (!f.panel && in_panels) {
+      h += "</div>\n";
+      in_panels = false;
+    }
+    h += FigureHtml(f, ++figure_number, dir, d.dir);
+  }
+  if (in_panels) h += "</div>\n";
+  h += BestRunAnimationHtml(d, "animation-" + d.name);
+  h += "<h3>Summary over seeds</h3>\n" + SummaryTable(s);
+  h += "<h3>How it was produced</h3>\n<pre>" + Esc(SweepCommand(d)) + "</pre>\n";
+  const std::string file = d.study.value("file", "");
+  if (auto text = ReadTextIfExists(file)) {
+    h += "<details><summary>study file <code>" + Esc(file) + "</code></summary><pre>" +
+         Esc(*text) + "</pre></details>\n";
+  }
+  const std::string base = d.study.value("base", "");
+  if (auto text = ReadTextIfExists(base)) {
+    h += "<details><summary>base config <code>" + Esc(base) + "</code></summary><pre>" +
+         Esc(*text) + "</pre></details>\n";
+  }
+  const Json& points = d.study.at("points");
+  for (size_t p = 0; p < points.size(); ++p) {
+    h += "<details><summary>resolved config of " + Esc(s.labels[p]) + " (" +
+         Esc(points[p].at("id").get<std::string>()) + "; run.seed differs per run)</summary><pre>" +
+         Esc(points[p].at("config").get<std::string>()) + "</pre></details>\n";
+  }
+  return h;
+}
 
-  // The machine, version and timings.
+// The machine, the version and the timings (the only part that differs
+// between runs).
+std::string ThisRunHtml(const std::vector<StudySection>& sections,
+                        const std::optional<Json>& reproduce_timing) {
+  std::string h;
   const Machine m = DescribeMachine();
   h += "<h2 id=\"run\">This run</h2>\n<table>\n";
   h += "<tr><th>qpole</th><td>" + Esc(QpoleVersion()) + "</td></tr>\n";
@@ -753,6 +755,57 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   }
   h += "</table>\n<p class=\"small\">Wall times make this page differ between runs; "
        "summary.json, summary.csv, findings.json and the figures' CSV files do not.</p>\n";
+  return h;
+}
+
+}  // namespace
+
+ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
+  QPOLE_CHECK(!options.report_config.empty());
+  QPOLE_CHECK(!options.claims.empty());
+  const ReportConfig config = LoadReportConfig(options.report_config);
+  std::vector<Claim> claims = LoadClaims(options.claims);
+  std::vector<std::string> order;
+  for (const StudySpec& s : config.studies) order.push_back(s.name);
+  const std::vector<fs::path> dirs = FindStudyDirectories(dir, order);
+
+  // 1. Load every study and check the claims against it, then draw.
+  std::vector<StudySection> sections = LoadSections(dirs, claims);
+  std::vector<StudySpec> defaults;
+  defaults.reserve(sections.size());
+  ReportResult result;
+  for (StudySection& s : sections) PrepareSection(s, config, defaults, options, result);
+  result.studies = sections.size();
+  // The report of one study directory judges only that study's claims.
+  if (IsStudyDirectory(dir)) {
+    std::erase_if(claims, [&](const Claim& c) { return c.study != sections[0].data.name; });
+  }
+
+  // 2. Judge the claims: findings.json.
+  Json findings_json = Json::array();
+  const std::vector<Finding> findings = JudgeSections(claims, sections, findings_json, result);
+  result.findings = dir / "findings.json";
+  WriteFileAtomic(result.findings,
+                  FindingsFile(claims, sections, std::move(findings_json)).dump(2) + "\n");
+
+  // 3. The page: its top, the findings, the studies, this run.
+  const std::optional<Json> reproduce = ReadJsonIfExists(dir / "reproduce.json");
+  // A reproduction's own timing.json (a study directory's is its sweep's).
+  const std::optional<Json> reproduce_timing =
+      reproduce ? ReadJsonIfExists(dir / "timing.json") : std::nullopt;
+  const bool seed = IsSeedReproduction(reproduce);
+  std::string h = PageTop(sections, result.figures, seed, reproduce, reproduce_timing);
+  h += FindingsHtml(claims, findings, sections, seed, options);
+  h += "<h2>Studies</h2>\n<ul>\n";
+  for (const StudySection& s : sections) {
+    h += "<li><a href=\"#" + Esc(Anchor(s.data.name)) + "\">" +
+         Esc(s.spec->title.empty() ? s.data.name : s.spec->title) + "</a> <span class=\"small\">(" +
+         Esc(s.data.name) + ")</span></li>\n";
+  }
+  h += "</ul>\n";
+  size_t figure_number = 0;
+  for (const StudySection& s : sections) h += StudySectionHtml(s, dir, figure_number);
+  h += ThisRunHtml(sections, reproduce_timing);
   h += "</body>\n</html>\n";
 
   result.html = dir / "report.html";

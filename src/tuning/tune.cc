@@ -145,19 +145,19 @@ void ExtendTuning(const TuneSpace& space, const fs::path& dir) {
 // Runs the study in `study_file` (written first when its contents changed)
 // into `dir`; returns, per point, the metric's value for each seed (NaN for a
 // failed run). `stopped` is set when keep_going stopped it.
-struct StudyOutcome {
+struct GeneratedStudyResult {
   std::vector<std::vector<double>> values;  // points x seeds
   bool stopped = false;
 };
 
-StudyOutcome RunGeneratedStudy(const TuneSpace& space, const std::string& text,
+GeneratedStudyResult RunGeneratedStudy(const TuneSpace& space, const std::string& text,
                                const fs::path& study_file, const fs::path& dir,
                                const TuneOptions& opt, TuneResult& result) {
   if (!fs::exists(study_file) || ReadFile(study_file) != text) {
     WriteFileAtomic(study_file, text);
   }
   const Study study = Study::Load(study_file);
-  StudyOutcome out;
+  GeneratedStudyResult out;
   if (opt.list) {
     std::error_code ec;
     for (const StudyRun& r : study.runs()) {
@@ -394,7 +394,7 @@ HalvingResult HalveTrials(const TuneSpace& space, const TuneOptions& opt, TuneRe
       std::fprintf(stderr, "%s (%zu seeds, %zu runs)\n", RungDescription(space, k, trials.size()).c_str(),
                    seeds.size(), trials.size() * seeds.size());
     }
-    StudyOutcome o = RunGeneratedStudy(space, RungStudyText(space, k, trials),
+    GeneratedStudyResult o = RunGeneratedStudy(space, RungStudyText(space, k, trials),
                                        dir / "studies" / (rung + ".toml"), dir / rung, opt, result);
     if (o.stopped) {
       stopped = true;
@@ -429,7 +429,7 @@ bool RunHeldout(const TuneSpace& space, const TuneOptions& opt, TuneResult& resu
   }
   std::vector<std::pair<std::string, std::string>> variants = {{"base", ""}};
   if (!result.base_won) variants.insert(variants.begin(), {"best", space.TrialInlineTable(best)});
-  StudyOutcome held = RunGeneratedStudy(
+  GeneratedStudyResult held = RunGeneratedStudy(
       space,
       StudyFileText(space, space.name() + ".heldout",
                     "qpole tune " + space.name() +
