@@ -15,6 +15,7 @@
 #include "studies/aggregate.h"
 #include "studies/study.h"
 #include "verdicts/decide_plan.h"
+#include "report/findings_html.h"
 #include "report/study_report.h"
 #include "stats/stats.h"
 

@@ -19,6 +19,7 @@
 #include "studies/study_data.h"
 #include "studies/sweep.h"
 #include "report/animation.h"
+#include "report/findings_html.h"
 #include "verdicts/decide_plan.h"
 #include "report/study_figures.h"
 
@@ -137,18 +138,6 @@ window.addEventListener('load', function () {
 });
 )js";
 
-std::string VerdictClass(Verdict v) {
-  switch (v) {
-    case Verdict::kHolds: return "holds";
-    case Verdict::kDoesNotHold: return "does-not-hold";
-    case Verdict::kNoDifference: return "no-difference";
-    case Verdict::kInconclusive: return "inconclusive";
-    case Verdict::kNotMeasured: return "not-measured";
-  }
-  return "";
-}
-
-std::string Anchor(const std::string& study) { return "study-" + study; }
 
 // "12.3 [10.1, 14.5]" from a summary.json metric entry, or "—".
 std::string MeanCell(const Json& metrics, const std::string& metric, const char* stat,
@@ -353,97 +342,7 @@ std::string PageTop(const std::vector<StudySection>& sections, size_t figures, b
 
 }  // namespace
 
-Json FindingJson(const Claim& c, const Finding& f) {
-  Json j;
-  j["id"] = c.id;
-  j["text"] = c.text;
-  j["figure"] = c.figure;
-  j["study"] = c.study;
-  j["metric"] = c.metric;
-  j["kind"] = ClaimKindName(c.kind);
-  j["verdict"] = VerdictName(f.verdict);
-  j["reason"] = f.reason;
-  j["alpha"] = f.alpha;
-  j["margin"] = f.margin;
-  j["seeds"] = f.seeds;
-  if (f.looks > 0) {
-    j["look"] = f.look;
-    j["looks"] = f.looks;
-  }
-  if (f.seeds_needed) j["seeds_needed_estimate"] = *f.seeds_needed;
-  j["measured"] = f.measured;
-  Json comps = Json::array();
-  for (const Comparison& cmp : f.comparisons) {
-    comps.push_back({{"label", cmp.label},
-                     {"probability_of_improvement", cmp.probability.point},
-                     {"ci", Json::array({cmp.probability.lower, cmp.probability.upper})},
-                     {"confidence", cmp.confidence},
-                     {"p_value", cmp.p_value},
-                     {"equivalence_ci",
-                      Json::array({cmp.equivalence.lower, cmp.equivalence.upper})},
-                     {"equivalence_confidence", cmp.equivalence_confidence},
-                     {"equivalence_p_value", cmp.equivalence_p_value},
-                     {"equivalent", cmp.equivalent}});
-  }
-  j["comparisons"] = comps;
-  if (c.kind == ClaimKind::kRatio && f.verdict != Verdict::kNotMeasured) {
-    j["ratio"] = {{"point", f.ratio.point},
-                  {"ci", Json::array({f.ratio.lower, f.ratio.upper})},
-                  {"claimed", Json::array({c.ratio_low, c.ratio_high})}};
-  }
-  return j;
-}
-
-std::string FindingsTableRowsHtml(const std::vector<Claim>& claims,
-                                  const std::vector<Finding>& findings,
-                                  const std::string& no_figure) {
-  QPOLE_CHECK_EQ(claims.size(), findings.size());
-  std::string h;
-  for (size_t i = 0; i < claims.size(); ++i) {
-    const Claim& c = claims[i];
-    const Finding& f = findings[i];
-    h += "<tr><td>" + std::to_string(i + 1) + "</td><td>" + Esc(c.text);
-    if (!c.note.empty()) h += "<br><span class=\"small\">" + Esc(c.note) + "</span>";
-    h += "<br><span class=\"small\">study <a href=\"#" + Esc(Anchor(c.study)) + "\">" +
-         Esc(c.study) + "</a>, metric <code>" + Esc(c.metric) + "</code>, kind " +
-         Esc(ClaimKindName(c.kind)) +
-         "</span></td><td>" + (c.figure.empty() ? no_figure : "Fig. " + Esc(c.figure)) +
-         "</td><td><ul class=\"measured\">";
-    for (const std::string& m : f.measured) h += "<li>" + Esc(m) + "</li>";
-    h += "</ul>";
-    if (!f.comparison_lines.empty()) {
-      h += std::string("<details><summary class=\"small\">") +
-           (c.kind == ClaimKind::kAbove ? "means against the threshold ("
-                                        : "probabilities of improvement (") +
-           std::to_string(f.comparison_lines.size()) + ")</summary><ul class=\"measured\">";
-      for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
-      h += "</ul></details>";
-    }
-    std::string seeds_line;
-    if (f.verdict != Verdict::kNotMeasured) {
-      seeds_line = std::to_string(f.seeds) + " seeds per point";
-      if (f.looks > 0) {
-        seeds_line += ", look " + std::to_string(f.look) + " of " + std::to_string(f.looks);
-      }
-      seeds_line += "; level " + FormatShort(f.alpha) + "; margin " + f.margin;
-      if (f.seeds_needed) {
-        seeds_line += "; a decision would need about " + FormatShort(*f.seeds_needed) +
-                      " seeds per point (an estimate at the observed effect and spread)";
-      }
-    }
-    h += "</td><td><span class=\"verdict " + VerdictClass(f.verdict) + "\">" +
-         Esc(VerdictName(f.verdict)) + "</span><br><span class=\"small\">" + Esc(f.reason) +
-         "</span>" +
-         (seeds_line.empty() ? std::string()
-                             : "<br><span class=\"small\">" + Esc(seeds_line) + "</span>") +
-         "</td></tr>\n";
-  }
-  return h;
-}
-
 std::string_view ReportCss() { return kCss; }
-
-std::string StudyAnchor(const std::string& study) { return Anchor(study); }
 
 std::string QpoleVersion() {
   return std::string(QPOLE_VERSION) + " (git " + QPOLE_GIT_COMMIT + ")";
@@ -677,7 +576,7 @@ std::string FindingsHtml(const std::vector<Claim>& claims, const std::vector<Fin
 std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t& figure_number) {
   std::string h;
   const StudyData& d = s.data;
-  h += "<h2 id=\"" + Esc(Anchor(d.name)) + "\">" +
+  h += "<h2 id=\"" + Esc(StudyAnchor(d.name)) + "\">" +
        Esc(s.spec->title.empty() ? d.name : s.spec->title) + "</h2>\n";
   h += "<p>" + Esc(d.description) + "</p>\n";
   if (!s.spec->note.empty()) h += "<p class=\"note\">" + Esc(s.spec->note) + "</p>\n";
@@ -798,7 +697,7 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
   h += FindingsHtml(claims, findings, sections, seed, options);
   h += "<h2>Studies</h2>\n<ul>\n";
   for (const StudySection& s : sections) {
-    h += "<li><a href=\"#" + Esc(Anchor(s.data.name)) + "\">" +
+    h += "<li><a href=\"#" + Esc(StudyAnchor(s.data.name)) + "\">" +
          Esc(s.spec->title.empty() ? s.data.name : s.spec->title) + "</a> <span class=\"small\">(" +
          Esc(s.data.name) + ")</span></li>\n";
   }

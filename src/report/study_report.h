@@ -23,7 +23,8 @@
 //                      table, the command and configs that produced it), and
 //                      the machine, qpole version (git commit) and wall
 //                      times. Not deterministic (it shows timings).
-// Both are written atomically. report.html loads nothing from outside
+// Both are written atomically (findings.json's entries and the table's rows:
+// report/findings_html.h). report.html loads nothing from outside
 // itself: no network, no other file.
 #ifndef QPOLE_REPORT_STUDY_REPORT_H_
 #define QPOLE_REPORT_STUDY_REPORT_H_
@@ -91,20 +92,8 @@ std::string QpoleVersion();
 // Standard base64 (RFC 4648, with padding).
 std::string Base64(std::string_view data);
 
-// The pieces of report.html that other pages reuse (`qpole judge`,
-// report/judge_values.h), so that a verdict reads the same everywhere:
-// findings.json's entry for one claim (the fields in the file comment);
-nlohmann::ordered_json FindingJson(const Claim& claim, const Finding& finding);
-// the findings table's rows (<tr> elements of five cells: number, claim,
-// figure, what was measured, verdict), one per claim (claims[i] judged as
-// findings[i]), each linking its study to the anchor StudyAnchor(c.study),
-// `no_figure` (HTML) in the figure cell of a claim without one;
-// REQUIRES: claims.size() == findings.size();
-std::string FindingsTableRowsHtml(const std::vector<Claim>& claims,
-                                  const std::vector<Finding>& findings,
-                                  const std::string& no_figure = "beyond the report");
-std::string StudyAnchor(const std::string& study);
-// and the page's style sheet (the contents of its <style> element).
+// The page's style sheet (the contents of its <style> element), which
+// `qpole judge`'s page reuses (report/judge_values.h).
 std::string_view ReportCss();
 
 }  // namespace qpole
