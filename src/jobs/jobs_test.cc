@@ -14,6 +14,7 @@
 #include "jobs/job.h"
 #include "jobs/judge_job.h"
 #include "jobs/policy_job.h"
+#include "jobs/report_job.h"
 #include "jobs/reproduce_job.h"
 #include "jobs/sweep_job.h"
 #include "jobs/train_job.h"
@@ -110,6 +111,22 @@ TEST_F(JobsTest, SweepWritesWhatRunSweepWrites) {
   list.list = true;
   EXPECT_EQ(Sweep(list, FrontEnd::kCli).listed.size(), 4u);
   EXPECT_FALSE(fs::exists(dir_ / "listed"));
+}
+
+// The report job aggregates a study whose summary is stale (here missing)
+// before the report, to the same bytes the sweep wrote.
+TEST_F(JobsTest, ReportAggregatesAStaleStudyFirst) {
+  Sweep(TinySweep("study"), FrontEnd::kCli);
+  const fs::path study = dir_ / "study";
+  const std::string summary = ReadFile(study / "summary.json");
+  fs::remove(study / "summary.json");
+  ReportRequest r;
+  r.dir = study;
+  r.progress = false;
+  const ReportResult report = Report(r);
+  EXPECT_EQ(ReadFile(study / "summary.json"), summary);
+  EXPECT_EQ(report.studies, 1u);
+  EXPECT_TRUE(fs::exists(study / "report.html"));
 }
 
 TEST_F(JobsTest, TrainChecksItsRequestFirst) {

@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "jobs/decide.h"
+#include "jobs/report_job.h"
 
 namespace qpole {
 
@@ -27,7 +28,7 @@ ReproduceOutcome Reproduce(const ReproduceRequest& r, FrontEnd front_end) {
   outcome.run = RunReproduction(o);
   if (!outcome.run.stopped && r.report) {
     ro.progress = r.progress;
-    outcome.report = WriteReport(o.out_dir, ro);
+    outcome.report = AggregateAndReport(o.out_dir, ro);
   }
   return outcome;
 }

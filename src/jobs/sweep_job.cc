@@ -3,6 +3,7 @@
 #include "core/error.h"
 #include "studies/study.h"
 #include "jobs/decide.h"
+#include "jobs/report_job.h"
 #include "verdicts/decide_plan.h"
 
 namespace qpole {
@@ -38,7 +39,7 @@ void DecideAndReport(const Study& study, const SweepRequest& r, const SweepOptio
   outcome.looks_run = looks.looks_run;
   if (looks.sweep.stopped) return;
   ro.progress = r.progress;
-  outcome.report = WriteReport(opt.out_dir, ro);
+  outcome.report = AggregateAndReport(opt.out_dir, ro);
 }
 
 }  // namespace

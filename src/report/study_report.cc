@@ -169,26 +169,6 @@ std::string MedianCell(const Json& metrics, const std::string& metric) {
   return FormatShort(m.at("median").get<double>());
 }
 
-// Whether `dir`'s summary.json is missing or covers other runs than those
-// finished now (so AggregateStudy must run before the report reads it).
-bool SummaryIsStale(const fs::path& dir) {
-  const std::optional<Json> summary = ReadJsonIfExists(dir / "summary.json");
-  const std::optional<Json> study = ReadJsonIfExists(dir / "study.json");
-  if (!summary || !study || !study->contains("runs") || !summary->contains("points")) return true;
-  std::set<std::string> finished, summarised;
-  std::error_code ec;
-  for (const Json& r : study->at("runs")) {
-    const std::string id = r.value("id", "");
-    if (fs::exists(dir / "runs" / id / "summary.json", ec)) finished.insert(id);
-  }
-  for (const Json& p : summary->at("points")) {
-    if (!p.contains("runs")) return true;
-    for (const Json& id : p.at("runs")) summarised.insert(id.get<std::string>());
-  }
-  return finished != summarised ||
-         summary->value("runs_planned", size_t{0}) != study->at("runs").size();
-}
-
 struct StudySection {
   StudyData data;
   const StudySpec* spec = nullptr;
@@ -377,32 +357,6 @@ std::string Base64(std::string_view data) {
   return out;
 }
 
-std::vector<fs::path> FindStudyDirectories(const fs::path& dir,
-                                           const std::vector<std::string>& order) {
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw Error("'" + dir.string() + "' is not a directory");
-  if (IsStudyDirectory(dir)) return {dir};
-  std::vector<fs::path> found;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    if (e.is_directory() && IsStudyDirectory(e.path())) found.push_back(e.path());
-  }
-  if (found.empty()) {
-    throw Error("'" + dir.string() + "' is neither a study directory nor holds any (no "
-                "study.json in it or its subdirectories); run 'qpole sweep' or 'qpole "
-                "reproduce' first");
-  }
-  auto rank = [&](const fs::path& p) {
-    auto it = std::find(order.begin(), order.end(), p.filename().string());
-    return static_cast<size_t>(it - order.begin());
-  };
-  std::sort(found.begin(), found.end(), [&](const fs::path& a, const fs::path& b) {
-    const size_t ra = rank(a), rb = rank(b);
-    if (ra != rb) return ra < rb;
-    return a.filename() < b.filename();
-  });
-  return found;
-}
-
 ReportOptions ProjectReportOptions(const std::string& report_config, const std::string& claims) {
   ReportOptions o;
   o.report_config = report_config.empty() ? ResolveProjectPath("configs/report.toml")
@@ -413,13 +367,17 @@ ReportOptions ProjectReportOptions(const std::string& report_config, const std::
 
 namespace {
 
-// Loads every study directory (aggregated first where its summary is
-// stale) and checks the claims against each, before anything is drawn.
+// Loads every study directory and checks the claims against each, before
+// anything is drawn.
 std::vector<StudySection> LoadSections(const std::vector<fs::path>& dirs,
                                        const std::vector<Claim>& claims) {
   std::vector<StudySection> sections;
   for (const fs::path& d : dirs) {
-    if (SummaryIsStale(d)) AggregateStudy(d);
+    if (SummaryIsStale(d)) {
+      throw Error("'" + (d / "summary.json").string() +
+                  "' is missing or does not cover the runs finished now: aggregate the "
+                  "study before its report ('qpole report' does)");
+    }
     StudySection s;
     s.data = LoadStudyData(d);
     CheckClaimsFitStudy(claims, s.data);

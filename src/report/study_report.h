@@ -2,9 +2,9 @@
 // (jobs/reproduce.h): one self-contained HTML file.
 //
 // `dir` is either a study directory (holds study.json) or a directory whose
-// immediate subdirectories are study directories. For each study the report
-//   * aggregates it (studies/aggregate.h) when its summary.json is missing
-//     or covers other runs than those finished now,
+// immediate subdirectories are study directories, each with a current
+// summary.json (studies/aggregate.h: the jobs aggregate first, through
+// jobs/report_job.h's AggregateAndReport). For each study the report
 //   * draws its figures (configs/report.toml; report/study_figures.h) into
 //     <study dir>/figures/ (emptied first: the directory is the report's),
 // then judges every claim (configs/claims.toml; verdicts/findings.h; for a
@@ -72,17 +72,14 @@ struct ReportResult {
   std::vector<Verdict> verdicts;   // in claims file order
 };
 
-// The study directories of `dir`: `dir` itself when it is one, else its
-// immediate subdirectories that are, ordered as `order` lists their study
-// names and the rest by name. Throws Error when there is none.
-std::vector<std::filesystem::path> FindStudyDirectories(
-    const std::filesystem::path& dir, const std::vector<std::string>& order = {});
-
 // Writes the report of `dir` (see the file comment). Throws Error for a
 // directory without studies, an unreadable or malformed file (study,
 // summary, report config, claims), a claim that does not fit its study
 // (CheckClaimsFitStudy; before any figure is drawn or file written), a
 // gnuplot failure, or a write error.
+// Throws Error, before anything is written, for a study whose summary.json
+// is missing or stale (SummaryIsStale), a claim that does not fit its study,
+// and bad report or claims files.
 ReportResult WriteReport(const std::filesystem::path& dir, const ReportOptions& options);
 
 // The qpole version shown in reports: "0.1.0 (git abc1234)", the commit

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/error_testing.h"
 #include "core/io.h"
+#include "studies/aggregate.h"
 #include "studies/study.h"
 #include "studies/sweep.h"
 #include "report/study_figures.h"
@@ -334,11 +335,19 @@ TEST_F(StudyReportTest, DeterministicOutputsDoNotChange) {
 
 TEST_F(StudyReportTest, ReportOfOneStudyDirectory) {
   const fs::path one = *dir_ / "out" / "tiny_tab";
-  // A missing summary is made first.
+  // The report renders; it does not aggregate: a missing summary is refused
+  // by name, before anything is written (the report job aggregates first).
   const std::string summary = ReadFile(one / "summary.json");
   fs::remove(one / "summary.json");
-  ReportResult r = WriteReport(one, Options());
+  fs::remove(one / "report.html");
+  const std::string msg = ErrorOf([&] { WriteReport(one, Options()); });
+  EXPECT_NE(msg.find("tiny_tab/summary.json' is missing or does not cover the runs finished now"),
+            std::string::npos)
+      << msg;
+  EXPECT_FALSE(fs::exists(one / "report.html"));
+  AggregateStudy(one);
   EXPECT_EQ(ReadFile(one / "summary.json"), summary);
+  ReportResult r = WriteReport(one, Options());
   EXPECT_EQ(r.studies, 1u);
   EXPECT_EQ(r.html, one / "report.html");
   const std::string html = ReadFile(r.html);

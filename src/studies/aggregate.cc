@@ -5,6 +5,8 @@
 #include <charconv>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "core/csv.h"
@@ -506,6 +508,39 @@ Json ReadRunSummary(const fs::path& run_dir) {
     if (std::isfinite(auc)) j["eval_auc"] = auc;
   }
   return j;
+}
+
+namespace {
+
+// The JSON in `file`, or nullopt when it is missing or not JSON.
+std::optional<nlohmann::ordered_json> ReadJsonFileIfExists(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  try {
+    return nlohmann::ordered_json::parse(ReadFile(file));
+  } catch (const nlohmann::ordered_json::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+bool SummaryIsStale(const fs::path& dir) {
+  const std::optional<nlohmann::ordered_json> summary = ReadJsonFileIfExists(dir / "summary.json");
+  const std::optional<nlohmann::ordered_json> study = ReadJsonFileIfExists(dir / "study.json");
+  if (!summary || !study || !study->contains("runs") || !summary->contains("points")) return true;
+  std::set<std::string> finished, summarised;
+  std::error_code ec;
+  for (const nlohmann::ordered_json& r : study->at("runs")) {
+    const std::string id = r.value("id", "");
+    if (fs::exists(dir / "runs" / id / "summary.json", ec)) finished.insert(id);
+  }
+  for (const nlohmann::ordered_json& p : summary->at("points")) {
+    if (!p.contains("runs")) return true;
+    for (const nlohmann::ordered_json& id : p.at("runs")) summarised.insert(id.get<std::string>());
+  }
+  return finished != summarised ||
+         summary->value("runs_planned", size_t{0}) != study->at("runs").size();
 }
 
 }  // namespace qpole

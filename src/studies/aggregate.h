@@ -111,6 +111,11 @@ struct AggregateResult {
 AggregateResult AggregateStudy(const std::filesystem::path& dir,
                                const AggregateOptions& options = {});
 
+// Whether `dir`'s summary.json is missing or covers other runs than those
+// finished now (or another number planned), so that AggregateStudy must run
+// before anything reads the summary.
+bool SummaryIsStale(const std::filesystem::path& dir);
+
 // ---------------------------------------------------------------------------
 // Learning curves from periodic greedy evaluations (dqn.eval_every).
 

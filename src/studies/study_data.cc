@@ -1,5 +1,6 @@
 #include "studies/study_data.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -149,6 +150,32 @@ std::optional<size_t> StudyData::FindPoint(const SettingValues& selector) const 
 bool IsStudyDirectory(const fs::path& dir) {
   std::error_code ec;
   return fs::is_regular_file(dir / "study.json", ec);
+}
+
+std::vector<fs::path> FindStudyDirectories(const fs::path& dir,
+                                           const std::vector<std::string>& order) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw Error("'" + dir.string() + "' is not a directory");
+  if (IsStudyDirectory(dir)) return {dir};
+  std::vector<fs::path> found;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    if (e.is_directory() && IsStudyDirectory(e.path())) found.push_back(e.path());
+  }
+  if (found.empty()) {
+    throw Error("'" + dir.string() + "' is neither a study directory nor holds any (no "
+                "study.json in it or its subdirectories); run 'qpole sweep' or 'qpole "
+                "reproduce' first");
+  }
+  auto rank = [&](const fs::path& p) {
+    auto it = std::find(order.begin(), order.end(), p.filename().string());
+    return static_cast<size_t>(it - order.begin());
+  };
+  std::sort(found.begin(), found.end(), [&](const fs::path& a, const fs::path& b) {
+    const size_t ra = rank(a), rb = rank(b);
+    if (ra != rb) return ra < rb;
+    return a.filename() < b.filename();
+  });
+  return found;
 }
 
 namespace {

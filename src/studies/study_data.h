@@ -87,6 +87,12 @@ StudyData PlannedStudyData(const Study& study);
 // Whether `dir` is a study directory (holds study.json).
 bool IsStudyDirectory(const std::filesystem::path& dir);
 
+// The study directories of `dir`: `dir` itself when it is one, else its
+// immediate subdirectories that are, ordered as `order` lists their study
+// names and the rest by name. Throws Error when there is none.
+std::vector<std::filesystem::path> FindStudyDirectories(
+    const std::filesystem::path& dir, const std::vector<std::string>& order = {});
+
 // Reads a study directory. Its summary.json must exist and cover the runs
 // finished (run AggregateStudy first). Throws Error naming the file for a
 // missing or malformed study.json, summary.json or run summary.
