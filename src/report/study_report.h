@@ -76,10 +76,8 @@ struct ReportResult {
 // directory without studies, an unreadable or malformed file (study,
 // summary, report config, claims), a claim that does not fit its study
 // (CheckClaimsFitStudy; before any figure is drawn or file written), a
-// gnuplot failure, or a write error.
-// Throws Error, before anything is written, for a study whose summary.json
-// is missing or stale (SummaryIsStale), a claim that does not fit its study,
-// and bad report or claims files.
+// study whose summary.json is missing or stale (SummaryIsStale; also
+// before anything is written), a gnuplot failure, or a write error.
 ReportResult WriteReport(const std::filesystem::path& dir, const ReportOptions& options);
 
 // The qpole version shown in reports: "0.1.0 (git abc1234)", the commit
