@@ -24,9 +24,8 @@ std::function<bool(const fs::path&)> UndecidedCheck(std::vector<Claim> claims, L
   };
 }
 
-LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
-                        const SweepOptions& options, size_t first, size_t max_seeds,
-                        const fs::path& claims_file) {
+LooksResult DecideSweep(const Study& study, const SweepOptions& options, size_t first,
+                        size_t max_seeds, const fs::path& claims_file) {
   const LookPlan plan = DecidePlan(first, max_seeds);
   std::vector<Claim> claims = LoadClaims(claims_file);
   std::erase_if(claims, [&](const Claim& c) { return c.study != study.name(); });
@@ -36,8 +35,7 @@ LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
   }
   CheckClaimsFitStudy(claims, PlannedStudyData(study));
   CheckDecidePlan(options.out_dir, plan);
-  return RunSweepLooks(study.file(), study_options, options, plan.seeds,
-                       UndecidedCheck(std::move(claims), plan));
+  return RunSweepLooks(study, options, plan.seeds, UndecidedCheck(std::move(claims), plan));
 }
 
 void SetDecideLooks(ReproduceOptions& options, int64_t seeds, int64_t max_seeds,

@@ -31,15 +31,13 @@ std::function<bool(const std::filesystem::path&)> UndecidedCheck(std::vector<Cla
                                                                  LookPlan plan);
 
 // `qpole sweep --decide` (and Python's qpole.sweep(decide=True)): runs
-// `study` look by look (RunSweepLooks with `study_options`, which must match
-// the ones it was loaded with) under DecidePlan(first, max_seeds), adding
+// `study` look by look (RunSweepLooks) under DecidePlan(first, max_seeds), adding
 // seeds while one of the claims of `claims_file` about it is undecided.
 // Throws Error as DecidePlan, CheckDecidePlan, LoadClaims and
 // CheckClaimsFitStudy do, and naming the file and the study when no claim
 // there is about it (nothing to decide), all before anything runs.
-LooksResult DecideSweep(const Study& study, const StudyOptions& study_options,
-                        const SweepOptions& options, size_t first, size_t max_seeds,
-                        const std::filesystem::path& claims_file);
+LooksResult DecideSweep(const Study& study, const SweepOptions& options, size_t first,
+                        size_t max_seeds, const std::filesystem::path& claims_file);
 
 // `qpole reproduce --decide` (and Python's qpole.reproduce(decide=True)):
 // sets options.looks and options.undecided so that every study starts at

@@ -142,7 +142,7 @@ void WriteReproduceJson(const ReproduceOptions& options, const std::vector<Study
 }
 
 // Sweeps one study into OUT/<name>/: at fixed seeds, or look by look.
-StudyOutcome SweepStudy(const Study& s, const ReproduceOptions& options, const StudyOptions& so) {
+StudyOutcome SweepStudy(const Study& s, const ReproduceOptions& options) {
   SweepOptions sw;
   sw.out_dir = options.out_dir / s.name();
   static_cast<Execution&>(sw) = options;
@@ -157,7 +157,7 @@ StudyOutcome SweepStudy(const Study& s, const ReproduceOptions& options, const S
     outcome.sweep = RunSweep(s, sw);
   } else {
     QPOLE_CHECK(options.undecided != nullptr);
-    const LooksResult looks = RunSweepLooks(s.file(), so, sw, options.looks, options.undecided);
+    const LooksResult looks = RunSweepLooks(s, sw, options.looks, options.undecided);
     outcome.sweep = looks.sweep;
     outcome.seeds = looks.seeds;
   }
@@ -212,7 +212,7 @@ ReproduceResult RunReproduction(const ReproduceOptions& options) {
       std::fprintf(stderr, "[%zu/%zu] %s: %zu point(s) x %zu seed(s)\n", i + 1, studies.size(),
                    s.name().c_str(), s.points().size(), s.seeds());
     }
-    StudyOutcome outcome = SweepStudy(s, options, so);
+    StudyOutcome outcome = SweepStudy(s, options);
     for (const std::string& f : outcome.sweep.failed) result.failed.push_back(s.name() + "/" + f);
     timing_studies.push_back({{"name", s.name()},
                               {"wall_seconds", outcome.sweep.wall_seconds},

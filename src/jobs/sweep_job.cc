@@ -29,10 +29,8 @@ void CheckSweepRequest(const SweepRequest& r, FrontEnd front_end) {
 void DecideAndReport(const Study& study, const SweepRequest& r, const SweepOptions& opt,
                      SweepOutcome& outcome) {
   ReportOptions ro = ProjectReportOptions("", r.claims.string());
-  StudyOptions look_options;
-  look_options.quick = r.quick;
   const LooksResult looks =
-      DecideSweep(study, look_options, opt, r.seeds > 0 ? r.seeds : kDefaultFirstSeeds,
+      DecideSweep(study, opt, r.seeds > 0 ? r.seeds : kDefaultFirstSeeds,
                   r.max_seeds > 0 ? r.max_seeds : kDefaultMaxSeeds, ro.claims);
   outcome.sweep = looks.sweep;
   outcome.seeds = looks.seeds;

@@ -262,6 +262,15 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   return s;
 }
 
+Study Study::WithSeeds(size_t seeds) const {
+  QPOLE_CHECK(seeds >= 1);
+  QPOLE_CHECK(!uses_seed_list());
+  Study s = *this;
+  s.seeds_ = seeds;
+  s.runs_ = SeedMajorRuns(s.points_, s.seeds_, s.seed_list_, s.seed_);
+  return s;
+}
+
 void Study::ReadStudy(const TomlTable& study) {
   study.AllowKeys({"name", "description", "base", "seed", "seeds", "seed_list", "quick_seeds",
                    "metrics", "keep_checkpoints", "sequential", "tune", "on_request"});

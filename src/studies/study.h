@@ -148,6 +148,11 @@ class Study {
   static Study Load(const std::filesystem::path& file,
                     const StudyOptions& options = {});
 
+  // This study with `seeds` seeds per point instead (its runs renumbered
+  // seed-major, so the first seeds keep their runs and ids): one look of
+  // seeds chosen by the data. REQUIRES: seeds >= 1, !uses_seed_list().
+  Study WithSeeds(size_t seeds) const;
+
   const std::filesystem::path& file() const { return file_; }
   const std::string& name() const { return name_; }
   const std::string& description() const { return description_; }

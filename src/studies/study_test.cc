@@ -199,6 +199,26 @@ TEST_F(StudyTest, SeedCountDoesNotChangeExistingRuns) {
   }
 }
 
+// A look of --decide: the loaded study with more seeds is the study loaded
+// with them, run for run, without reading the file again.
+TEST_F(StudyTest, WithSeedsIsTheStudyLoadedWithThatManySeeds) {
+  StudyOptions five;
+  five.seeds = 5;
+  const fs::path file = Write("s.toml", Header() + "[axes]\ntabular.alpha = [0.1, 0.5]\n");
+  const Study a = Study::Load(file);
+  const Study b = Study::Load(file, five);
+  fs::remove(file);
+  const Study c = a.WithSeeds(5);
+  EXPECT_EQ(c.seeds(), 5u);
+  ASSERT_EQ(c.runs().size(), b.runs().size());
+  for (size_t i = 0; i < b.runs().size(); ++i) {
+    EXPECT_EQ(c.runs()[i].id, b.runs()[i].id);
+    EXPECT_EQ(c.runs()[i].seed, b.runs()[i].seed);
+    EXPECT_EQ(c.runs()[i].point, b.runs()[i].point);
+  }
+  EXPECT_EQ(a.WithSeeds(a.seeds()).runs().size(), a.runs().size());
+}
+
 TEST_F(StudyTest, SeedListIsUsedVerbatimAtEveryPoint) {
   Study s = Study::Load(Write("s.toml", Header("seed_list = [0, 42, 7]\n") +
                                             "[axes]\ntabular.alpha = [0.1, 0.5]\n"));

@@ -401,22 +401,20 @@ SweepResult RunSweep(const Study& study, const SweepOptions& opt) {
   return result;
 }
 
-LooksResult RunSweepLooks(const fs::path& study_file, const StudyOptions& study,
-                          const SweepOptions& options, const std::vector<size_t>& looks,
+LooksResult RunSweepLooks(const Study& study, const SweepOptions& options,
+                          const std::vector<size_t>& looks,
                           const std::function<bool(const fs::path&)>& undecided) {
   QPOLE_CHECK(!looks.empty());
   QPOLE_CHECK(!options.index.has_value());
+  if (study.uses_seed_list()) {
+    throw Error("study '" + study.name() + "' (" + study.file().string() +
+                ") takes its seeds from 'study.seed_list', so seeds cannot be chosen by the "
+                "data; give 'study.seeds' instead, or run it without --decide");
+  }
   LooksResult result;
   for (size_t k = 0; k < looks.size(); ++k) {
     QPOLE_CHECK(k == 0 || looks[k] > looks[k - 1]);
-    StudyOptions so = study;
-    so.seeds = static_cast<int64_t>(looks[k]);
-    const Study s = Study::Load(study_file, so);
-    if (s.uses_seed_list()) {
-      throw Error("study '" + s.name() + "' (" + study_file.string() +
-                  ") takes its seeds from 'study.seed_list', so seeds cannot be chosen by the "
-                  "data; give 'study.seeds' instead, or run it without --decide");
-    }
+    const Study s = study.WithSeeds(looks[k]);
     const SweepResult r = RunSweep(s, options);
     result.sweep.selected = r.selected;
     // Finished before this call: what this look skipped, less what earlier

@@ -94,7 +94,7 @@ std::vector<std::string> ListRuns(const Study& study,
 // of a run (after the other threads have stopped).
 SweepResult RunSweep(const Study& study, const SweepOptions& options);
 
-// Seeds chosen by the data (--decide): sweeps the study file at looks[0]
+// Seeds chosen by the data (--decide): sweeps `study` at looks[0]
 // seeds per point, then, while `undecided(options.out_dir)` returns true,
 // at each next look's seeds. A study with `sequential = false` stops at the
 // first look without calling `undecided`. Runs are numbered seed-major, so seeds 0..n-1
@@ -107,11 +107,12 @@ struct LooksResult {
   size_t seeds = 0;      // seeds per point of the last look run
   size_t looks_run = 0;  // looks swept (from 1)
 };
-// Throws Error as Study::Load and RunSweep do, and for a study whose seeds
-// come from seed_list (its seeds are fixed). REQUIRES: looks non-empty and
+// Look k sweeps study.WithSeeds(looks[k]): the study is read once, by the
+// caller. Throws Error as RunSweep does, and for a study whose seeds come
+// from seed_list (its seeds are fixed). REQUIRES: looks non-empty and
 // increasing, options.index unset.
-LooksResult RunSweepLooks(const std::filesystem::path& study_file, const StudyOptions& study,
-                          const SweepOptions& options, const std::vector<size_t>& looks,
+LooksResult RunSweepLooks(const Study& study, const SweepOptions& options,
+                          const std::vector<size_t>& looks,
                           const std::function<bool(const std::filesystem::path&)>& undecided);
 
 // The JSON form of a config value that Study (and TuneSpace) keep as TOML
