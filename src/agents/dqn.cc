@@ -1,10 +1,10 @@
 #include "agents/dqn.h"
 
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io.h"
 
 namespace qpole {
@@ -15,12 +15,6 @@ constexpr char kMagic[] = "QPOLEDQN";
 // and the noise streams. Version 2 added per-transition discounts (n-step
 // returns) and prioritised replay.
 constexpr uint32_t kVersion = 3;
-
-std::string Num(double v) {
-  char buf[64];
-  auto [end, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, end);
-}
 
 std::unique_ptr<ReplayBuffer> MakeReplay(const DqnConfig& c, int obs_dim) {
   const size_t capacity = static_cast<size_t>(c.buffer_size);
@@ -170,7 +164,7 @@ int DqnTrainer::Act(const Observation& obs, double* max_q) {
     if (!std::isfinite(act_q_[static_cast<size_t>(a)])) {
       throw NumericalError("env step " + std::to_string(total_steps_ + 1) +
                            ": a Q-value of the online network is " +
-                           Num(act_q_[static_cast<size_t>(a)]) + " (action " +
+                           FormatNumber(act_q_[static_cast<size_t>(a)]) + " (action " +
                            std::to_string(a) + ")");
     }
   }
@@ -267,7 +261,7 @@ void DqnTrainer::Update() {
       targets_finite = targets_finite && std::isfinite(scratch_.y(i));
     }
     throw NumericalError("env step " + std::to_string(total_steps_) + ", update " +
-                         std::to_string(updates_ + 1) + ": the loss is " + Num(loss) +
+                         std::to_string(updates_ + 1) + ": the loss is " + FormatNumber(loss) +
                          (targets_finite ? "" : " (the TD targets are not finite)"));
   }
   if (c.log_targets) {
@@ -277,7 +271,7 @@ void DqnTrainer::Update() {
     sum_dqn_target_ += dqn_mean;
     sum_double_target_ += ddqn_mean;
     targets_csv_ += std::to_string(updates_ + 1) + "," + std::to_string(total_steps_) +
-                    "," + Num(dqn_mean) + "," + Num(ddqn_mean) + "\n";
+                    "," + FormatNumber(dqn_mean) + "," + FormatNumber(ddqn_mean) + "\n";
   }
   // 5. New priorities (a no-op for uniform replay), then the step.
   const size_t b = static_cast<size_t>(c.batch_size);
@@ -421,7 +415,7 @@ std::vector<std::pair<std::string, std::string>> DqnTrainer::LogFiles() const {
     std::string csv = "env_steps,episodes,eval_mean,eval_std\n";
     for (const EvalPoint& e : evals_) {
       csv += std::to_string(e.env_steps) + "," + std::to_string(e.episodes) + "," +
-             Num(e.mean) + "," + Num(e.std) + "\n";
+             FormatNumber(e.mean) + "," + FormatNumber(e.std) + "\n";
     }
     files.emplace_back("eval.csv", csv);
   }

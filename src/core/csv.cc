@@ -2,11 +2,16 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <limits>
 
 #include "core/error.h"
+#include "core/format.h"
 
 namespace qpole {
+
+std::string CsvNumber(double value) { return std::isnan(value) ? "" : FormatNumber(value); }
+
 namespace {
 
 std::vector<std::string_view> SplitCells(std::string_view line) {

@@ -12,6 +12,10 @@
 
 namespace qpole {
 
+// A number as a CSV cell qpole writes: FormatNumber (core/format.h), and an
+// empty cell for NaN (which ReadCsvColumns reads back as NaN).
+std::string CsvNumber(double value);
+
 // How a cell that is not a number is read.
 enum class CsvCells {
   kNanIfMissing,  // an empty, non-numeric or missing cell reads as NaN

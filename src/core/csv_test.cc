@@ -3,12 +3,26 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "core/error.h"
 #include "core/error_testing.h"
 
 namespace qpole {
 namespace {
+
+// What aggregate writes, ReadCsvColumns reads back: exact numbers, and NaN
+// as an empty cell.
+TEST(CsvTest, CsvNumberReadsBackExactlyAndNanAsEmpty) {
+  EXPECT_EQ(CsvNumber(std::nan("")), "");
+  EXPECT_EQ(CsvNumber(0.1), "0.1");
+  EXPECT_EQ(CsvNumber(std::numeric_limits<double>::infinity()), "inf");
+  const double third = 1.0 / 3.0;
+  const auto c = ReadCsvColumns("a,b\n" + CsvNumber(third) + "," + CsvNumber(std::nan("")) + "\n",
+                                {"a", "b"}, "t.csv");
+  EXPECT_EQ(c[0][0], third);
+  EXPECT_TRUE(std::isnan(c[1][0]));
+}
 
 TEST(CsvTest, ReadsNamedColumnsInTheOrderAsked) {
   const auto c = ReadCsvColumns("a,b,c\n1,2,3\n\n4,5.5,6\n", {"c", "a"}, "t.csv");

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "nn/flush_denormals.h"
 #include "nn/kernel.h"
 
@@ -14,21 +15,14 @@ namespace {
 
 constexpr uint32_t kFormatVersion = 1;
 
-std::string Num(double v) {
-  std::ostringstream out;
-  out.precision(17);
-  out << v;
-  return out.str();
-}
-
 void RequireRange(const char* key, double value, double lo, bool lo_open,
                   double hi, bool hi_open) {
   const bool ok = (lo_open ? value > lo : value >= lo) &&
                   (hi_open ? value < hi : value <= hi);
   if (!ok || std::isnan(value)) {
-    throw Error(std::string(key) + " = " + Num(value) + ": must be in " +
-                (lo_open ? "(" : "[") + Num(lo) + ", " +
-                (std::isinf(hi) ? std::string("inf") : Num(hi)) +
+    throw Error(std::string(key) + " = " + FormatNumber(value) + ": must be in " +
+                (lo_open ? "(" : "[") + FormatNumber(lo) + ", " +
+                (std::isinf(hi) ? std::string("inf") : FormatNumber(hi)) +
                 (hi_open ? ")" : "]"));
   }
 }
@@ -77,8 +71,8 @@ void RequireSame(const std::string& what, const char* key, double saved,
                  double current) {
   // Bitwise comparison: a resumed run must use the very same value.
   if (std::memcmp(&saved, &current, sizeof(double)) != 0) {
-    throw Error(what + ": checkpoint has " + key + " = " + Num(saved) +
-                " but the configuration says " + Num(current));
+    throw Error(what + ": checkpoint has " + key + " = " + FormatNumber(saved) +
+                " but the configuration says " + FormatNumber(current));
   }
 }
 

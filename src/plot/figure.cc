@@ -15,6 +15,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io.h"
 
 namespace qpole {
@@ -195,16 +196,6 @@ class TempFiles {
 };
 
 }  // namespace
-
-std::string FormatNumber(double value) {
-  if (std::isnan(value)) return "nan";
-  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
-  std::array<char, 32> buffer;
-  const auto result =
-      std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  QPOLE_CHECK(result.ec == std::errc());
-  return std::string(buffer.data(), result.ptr);
-}
 
 void ValidateFigure(const Figure& figure) {
   const std::string name = FigureName(figure);

@@ -14,6 +14,8 @@
 #include <utility>
 #include <vector>
 
+#include "core/format.h"  // FormatNumber, the form of every number in a figure's CSV
+
 namespace qpole {
 
 // How a series' (x, y) points are drawn.
@@ -117,10 +119,6 @@ std::string FigureScript(const Figure& figure, const std::string& basename,
 void WriteFigure(const Figure& figure, const std::filesystem::path& dir,
                  const std::string& basename,
                  const FigureOptions& options = {});
-
-// Shortest round-trip decimal form of `value` (std::to_chars); "nan", "inf"
-// and "-inf" for non-finite values.
-std::string FormatNumber(double value);
 
 }  // namespace qpole
 

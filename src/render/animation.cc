@@ -16,9 +16,9 @@ namespace qpole {
 namespace fs = std::filesystem;
 namespace {
 
-// Shortest round-trip-free text for a coordinate: 6 decimals are far below a
-// pixel.
-std::string Num(double v) {
+// A coordinate of the page's drawing, kept short: six significant digits
+// are far below a pixel (not data to read back: no round trip needed).
+std::string Compact(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
@@ -29,17 +29,17 @@ std::string EpisodesJson(const std::vector<RecordedEpisode>& episodes,
                          const CartPoleConfig& env) {
   const CartPoleGeometry g = GeometryOf(env);
   std::ostringstream o;
-  o << "{\"scale\":" << Num(g.scale) << ",\"pole\":" << Num(g.pole_len) << ",\"eps\":[";
+  o << "{\"scale\":" << Compact(g.scale) << ",\"pole\":" << Compact(g.pole_len) << ",\"eps\":[";
   for (size_t e = 0; e < episodes.size(); ++e) {
     const RecordedEpisode& ep = episodes[e];
     o << (e ? "," : "") << "{\"x\":[";
-    for (size_t t = 0; t < ep.states.size(); ++t) o << (t ? "," : "") << Num(ep.states[t][0]);
+    for (size_t t = 0; t < ep.states.size(); ++t) o << (t ? "," : "") << Compact(ep.states[t][0]);
     o << "],\"th\":[";
-    for (size_t t = 0; t < ep.states.size(); ++t) o << (t ? "," : "") << Num(ep.states[t][2]);
+    for (size_t t = 0; t < ep.states.size(); ++t) o << (t ? "," : "") << Compact(ep.states[t][2]);
     o << "],\"a\":[";
     for (size_t t = 0; t < ep.actions.size(); ++t) o << (t ? "," : "") << ep.actions[t];
     o << "],\"r\":[";
-    for (size_t t = 0; t < ep.returns.size(); ++t) o << (t ? "," : "") << Num(ep.returns[t]);
+    for (size_t t = 0; t < ep.returns.size(); ++t) o << (t ? "," : "") << Compact(ep.returns[t]);
     o << "]}";
   }
   o << "]}";
@@ -177,11 +177,11 @@ std::string SvgAnimation(const std::vector<RecordedEpisode>& episodes, const Car
   std::string cart, pole;
   for (size_t i = 0; i < frames.size(); ++i) {
     const State& s = episodes[frames[i].episode].states[frames[i].step];
-    cart += (i ? ";" : "") + Num(s[0] * g.scale) + " 0";
-    pole += (i ? ";" : "") + Num(s[2] * 180.0 / 3.141592653589793);
+    cart += (i ? ";" : "") + Compact(s[0] * g.scale) + " 0";
+    pole += (i ? ";" : "") + Compact(s[2] * 180.0 / 3.141592653589793);
   }
   std::ostringstream o;
-  const std::string anim = "dur=\"" + Num(dur) + "s\" repeatCount=\"indefinite\" calcMode=\"discrete\"";
+  const std::string anim = "dur=\"" + Compact(dur) + "s\" repeatCount=\"indefinite\" calcMode=\"discrete\"";
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"600\" height=\"400\" viewBox=\"0 0 600 400\">\n"
     << "<rect width=\"600\" height=\"400\" fill=\"#fff\"/>\n"
     << "<rect x=\"0\" y=\"299.5\" width=\"600\" height=\"1\" fill=\"#000\"/>\n"
@@ -190,15 +190,15 @@ std::string SvgAnimation(const std::vector<RecordedEpisode>& episodes, const Car
     << "<rect x=\"275\" y=\"285\" width=\"50\" height=\"30\" fill=\"#000\"/>\n"
     << "<g transform=\"translate(300 292.5)\"><g>\n<animateTransform attributeName=\"transform\" "
        "type=\"rotate\" " << anim << " values=\"" << pole << "\"/>\n"
-    << "<rect x=\"-5\" y=\"" << Num(-(g.pole_len - 5)) << "\" width=\"10\" height=\""
-    << Num(g.pole_len) << "\" fill=\"rgb(202,152,101)\"/></g>\n"
+    << "<rect x=\"-5\" y=\"" << Compact(-(g.pole_len - 5)) << "\" width=\"10\" height=\""
+    << Compact(g.pole_len) << "\" fill=\"rgb(202,152,101)\"/></g>\n"
     << "<circle r=\"5\" fill=\"rgb(129,132,203)\"/></g>\n</g>\n";
   // One label per frame, visible during its own frame only.
   const double n = static_cast<double>(frames.size());
   for (size_t i = 0; i < frames.size(); ++i) {
     const RecordedEpisode& ep = episodes[frames[i].episode];
     const std::string label = LabelOf(ep, frames[i].episode, frames[i].step);
-    const std::string k0 = Num(i / n), k1 = Num((i + 1) / n);
+    const std::string k0 = Compact(i / n), k1 = Compact((i + 1) / n);
     std::string values = "hidden;visible;hidden", times = "0;" + k0 + ";" + k1;
     if (i == 0) {
       values = "visible;hidden";

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io.h"
 #include "run/progress.h"
 #include "nn/kernel.h"

@@ -11,6 +11,7 @@
 
 #include "core/csv.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io.h"
 #include "core/random.h"
 #include "studies/study.h"
@@ -25,14 +26,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr uint64_t kBootstrapPath = 9;  // Stream::kBootstrap
 
 // Shortest round-trip decimal; "" for NaN, "inf"/"-inf" for infinities.
-std::string Num(double v) {
-  if (std::isnan(v)) return "";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[64];
-  auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 // A JSON number, or null when undefined.
 Json JNum(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
 
@@ -235,15 +228,15 @@ Json MeanCurve(const PointRuns& runs, const std::string& pid, double confidence,
     double steps = 0;
     for (const Curve& c : curves) steps += c.total_steps[i];
     steps /= static_cast<double>(curves.size());
-    ccsv += std::to_string(i + 1) + "," + Num(band.mean[i]) + "," + Num(band.lower[i]) +
-            "," + Num(band.upper[i]) + "," + Num(steps) + "," +
+    ccsv += std::to_string(i + 1) + "," + CsvNumber(band.mean[i]) + "," + CsvNumber(band.lower[i]) +
+            "," + CsvNumber(band.upper[i]) + "," + CsvNumber(steps) + "," +
             std::to_string(curves.size()) + "\n";
   }
   curve_files.emplace_back(dir / "curves" / (pid + ".csv"), std::move(ccsv));
   return {{"file", "curves/" + pid + ".csv"},
           {"episodes", length},
           {"window", runs.window},
-          {"band", "Student-t " + Num(confidence * 100) + "% interval of the mean across runs"}};
+          {"band", "Student-t " + CsvNumber(confidence * 100) + "% interval of the mean across runs"}};
 }
 
 // One metric of one point: its summary.json entry and its summary.csv row.
@@ -278,7 +271,7 @@ PointMetric SummarizePointMetric(const Json& point, const std::vector<std::strin
   }
   row.push_back(name);
   row.push_back(std::to_string(s.n));
-  auto num = [&](double v) { return any ? Num(v) : std::string(); };
+  auto num = [&](double v) { return any ? CsvNumber(v) : std::string(); };
   if (censored) {
     e["reached"] = s.reached;
     e["fraction_reached"] = any ? Json(s.fraction_reached) : Json(nullptr);

@@ -10,6 +10,7 @@
 #include "config/toml_doc.h"
 
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io.h"
 #include "studies/aggregate.h"
 #include "studies/study.h"
