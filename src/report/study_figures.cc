@@ -120,12 +120,33 @@ void AddThresholds(const FigureSpec& spec, double y_max, Figure& fig) {
 
 struct CurveData {
   std::vector<double> episode, mean, lower, upper, env_steps;
+  ValueRange range;    // the band is clamped to it
+  bool clamped = false;  // some end of the band was outside it
 };
 
+// "[0, 500]", "[-1, 0]", "[0, inf)".
+std::string RangeText(const ValueRange& r) {
+  return "[" + FormatNumber(r.lo) + ", " + FormatNumber(r.hi) + (std::isinf(r.hi) ? ")" : "]");
+}
+
+// A point's mean curve (curves/<point>.csv) with its Student-t band clamped
+// to the returns an episode can have (EpisodeReturnRange): with 2-10 seeds
+// the t band of a curve near 0 or near the cap reaches past what any mean of
+// returns can be (Fig. 2's band went to -60, Fig. 8's to -200). Clamping to
+// the possible range, not to the seeds' observed range, keeps the band a 95%
+// band: the true mean always lies in the possible range, so intersecting the
+// interval with it can only raise its coverage, while the observed range of a
+// few seeds can miss the true mean. curves/<point>.csv itself keeps the
+// unclamped band (studies/aggregate.h).
 CurveData ReadCurve(const StudyData& study, const PointData& p) {
   auto cols = ReadCsvColumns(study.dir / p.curve_file,
                              {"episode", "mean", "lower", "upper", "env_steps_mean"});
-  return {cols[0], cols[1], cols[2], cols[3], cols[4]};
+  CurveData c{cols[0], cols[1], cols[2], cols[3], cols[4], EpisodeReturnRange(p.config)};
+  CurveBand band = ClampBand({c.mean, c.lower, c.upper}, c.range.lo, c.range.hi);
+  c.clamped = band.lower != c.lower || band.upper != c.upper;
+  c.lower = std::move(band.lower);
+  c.upper = std::move(band.upper);
+  return c;
 }
 
 // Mean over the point's runs of the rolling max and min of the return (the
@@ -232,8 +253,9 @@ class Drawer {
         Figure fig = Base(spec);
         fig.title = spec.title + ": " + labels_[p];
         fig.series.push_back(CurveSeries(
-            "mean over " + std::to_string(study_.points[p].run_ids.size()) +
-                " seeds (95% band)", c, steps));
+            "mean over " + std::to_string(study_.points[p].run_ids.size()) + " seeds (95% band" +
+                (c.clamped ? " clamped to " + RangeText(c.range) : "") + ")",
+            c, steps));
         fig.y_range = AxisRange{y_min, y_max * 1.05};
         AddThresholds(spec, y_max, fig);
         Emit(spec, fig, base + "-" + study_.points[p].id, true);
@@ -243,7 +265,12 @@ class Drawer {
     Figure fig = Base(spec);
     for (const auto& [p, c] : curves) {
       std::string name = labels_[p];
-      if (spec.minmax) name = "average over 100 episodes (mean over seeds, 95% band)";
+      if (spec.minmax) {
+        name = "average over 100 episodes (mean over seeds, 95% band" +
+               (c.clamped ? " clamped to " + RangeText(c.range) : "") + ")";
+      } else if (c.clamped) {
+        name += " (band clamped to " + RangeText(c.range) + ")";
+      }
       fig.series.push_back(CurveSeries(name, c, steps));
       if (spec.minmax) {
         const PointData& pd = study_.points[p];
@@ -552,6 +579,20 @@ class Drawer {
 };
 
 }  // namespace
+
+ValueRange EpisodeReturnRange(const SettingValues& config) {
+  auto it = config.find("env.sutton_barto_reward");
+  if (it != config.end() && it->second.kind == SettingValue::Kind::kBool && it->second.boolean) {
+    return {-1.0, 0.0};
+  }
+  ValueRange r{0.0, std::numeric_limits<double>::infinity()};
+  it = config.find("env.max_episode_steps");
+  if (it != config.end() && it->second.kind == SettingValue::Kind::kNumber &&
+      it->second.number > 0) {
+    r.hi = it->second.number;
+  }
+  return r;
+}
 
 const StudySpec* ReportConfig::Find(const std::string& name) const {
   for (const StudySpec& s : studies) {

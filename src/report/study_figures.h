@@ -15,7 +15,8 @@
 namespace qpole {
 
 enum class FigureKind {
-  kCurves,     // mean rolling return per episode with its 95% band
+  kCurves,     // mean rolling return per episode with its 95% band, clamped
+               // to the possible returns (EpisodeReturnRange)
   kMetric,     // a metric's mean per point with 95% bootstrap error bars
   kTargets,    // DQN target vs Double DQN target per update (targets.csv)
   kQVsReturn,  // greedy Q estimate vs true discounted return per point
@@ -95,6 +96,21 @@ std::vector<DrawnFigure> DrawStudyFigures(const StudyData& study, const StudySpe
                                           const std::vector<std::string>& labels,
                                           const std::filesystem::path& dir,
                                           const FigureOptions& options = {});
+
+// A closed range of values; either end may be infinite.
+struct ValueRange {
+  double lo = 0;
+  double hi = 0;
+};
+
+// The range an episode's return can take under a point's resolved config,
+// so also the range of any mean of returns: with Gymnasium's reward (+1 per
+// step) [0, env.max_episode_steps], [0, inf) without a time limit
+// (max_episode_steps = 0 or absent); with env.sutton_barto_reward (0 per
+// step, -1 at termination) [-1, 0]. This is episodes.csv's return, the one
+// every curve shows: the tabular penalty (-300 for an early failure) changes
+// only the reward the agent learns from (its shaped_return column).
+ValueRange EpisodeReturnRange(const SettingValues& config);
 
 // The seed of the bootstrap intervals that figures compute themselves (for
 // metrics that summary.json does not summarise).

@@ -9,8 +9,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/error_testing.h"
@@ -125,8 +130,7 @@ title = "overlaid"
 [[study.figure]]
 kind = "curves"
 per_point = true
-title = "panel"
-)";
+title = "panel")";
     config_ = new ReportConfig(LoadReportConfig(*dir_ / "report.toml"));
   }
   static void TearDownTestSuite() {
@@ -192,8 +196,14 @@ TEST_F(StudyFiguresTest, OverlaidCurvesBesidePerPointPanels) {
   ASSERT_EQ(figs.size(), 4u);  // the overlay, then three panels
   const fs::path dir = *dir_ / "figures" / "tab";
   EXPECT_FALSE(figs[0].panel);
-  EXPECT_EQ(SeriesOf(dir / "01-curves.csv"),
-            (std::vector<std::string>{"α = 0.1", "α = 0.5", "α = 1"}));
+  // Each name is the point's label, and says where its band was clamped.
+  const std::vector<std::string> names = SeriesOf(dir / "01-curves.csv");
+  ASSERT_EQ(names.size(), 3u);
+  const std::vector<std::string> labels = {"α = 0.1", "α = 0.5", "α = 1"};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(names[i] == labels[i] || names[i] == labels[i] + " (band clamped to [0, 10000])")
+        << names[i];
+  }
   // Every overlaid series has its band (lo and hi on every row).
   const std::string csv = ReadFile(dir / "01-curves.csv");
   EXPECT_EQ(csv.find(",,"), std::string::npos);
@@ -258,6 +268,94 @@ TEST_F(StudyFiguresTest, ADamagedCurveFileNamesTheFileAndColumn) {
   EXPECT_FALSE(msg.empty()) << "a curve file without env_steps_mean was drawn";
   EXPECT_NE(msg.find("'" + curve.string() + "': no 'env_steps_mean' column"), std::string::npos)
       << msg;
+}
+
+// The rows of one series of a figure's CSV as numbers (x, y, lo, hi).
+std::vector<std::array<double, 4>> Rows(const fs::path& csv, const std::string& series) {
+  std::vector<std::array<double, 4>> out;
+  const std::string text = ReadFile(csv);
+  const std::string start = "\"" + series + "\",";
+  const std::string plain = series + ",";
+  size_t pos = text.find('\n') + 1;
+  while (pos < text.size()) {
+    const size_t end = text.find('\n', pos);
+    const std::string row = text.substr(pos, end - pos);
+    pos = end + 1;
+    std::string rest;
+    if (row.rfind(start, 0) == 0) {
+      rest = row.substr(start.size());
+    } else if (row.rfind(plain, 0) == 0) {
+      rest = row.substr(plain.size());
+    } else {
+      continue;
+    }
+    std::array<double, 4> v{};
+    std::istringstream in(rest);
+    std::string cell;
+    for (double& x : v) {
+      std::getline(in, cell, ',');
+      x = std::stod(cell);
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+TEST(EpisodeReturnRangeTest, FollowsTheRewardAndTheTimeLimit) {
+  const ValueRange v1 = EpisodeReturnRange(ParseConfigValues("env.max_episode_steps = 500\n"));
+  EXPECT_EQ(v1.lo, 0.0);
+  EXPECT_EQ(v1.hi, 500.0);
+  // The tabular preset: a cap of 10,000 steps. Its -300 penalty is in the
+  // shaped reward, not the return.
+  const ValueRange tab = EpisodeReturnRange(
+      ParseConfigValues(ReadFile(kRoot / "configs/seed/tabular.toml")));
+  EXPECT_EQ(tab.lo, 0.0);
+  EXPECT_EQ(tab.hi, 10000.0);
+  EXPECT_TRUE(std::isinf(EpisodeReturnRange(ParseConfigValues("env.max_episode_steps = 0\n")).hi));
+  const ValueRange sb = EpisodeReturnRange(
+      ParseConfigValues("env.max_episode_steps = 500\nenv.sutton_barto_reward = true\n"));
+  EXPECT_EQ(sb.lo, -1.0);
+  EXPECT_EQ(sb.hi, 0.0);
+}
+
+// With 2 seeds the Student-t band of curves/<point>.csv reaches below 0
+// (t = 12.7); the figures' bands stay within the returns an episode can
+// have, [0, 10000] for the tabular preset, overlaid and in the panels.
+TEST_F(StudyFiguresTest, CurveBandsStayWithinThePossibleReturns) {
+  StudyData d;
+  const std::vector<DrawnFigure> figs = Draw("tab", &d);
+  double raw_lowest = 0;
+  for (const PointData& p : d.points) {
+    const std::string text = ReadFile(d.dir / p.curve_file);
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      std::string cell;
+      for (int c = 0; c < 3; ++c) std::getline(row, cell, ',');
+      raw_lowest = std::min(raw_lowest, std::stod(cell));
+    }
+  }
+  ASSERT_LT(raw_lowest, 0.0) << "the aggregate's band no longer goes below 0: test data too easy";
+  const fs::path dir = *dir_ / "figures" / "tab";
+  size_t checked = 0, said = 0;
+  for (const DrawnFigure& f : figs) {
+    const fs::path csv = dir / (f.basename + ".csv");
+    for (const std::string& series : SeriesOf(csv)) {
+      // A clamped band says so in its legend entry.
+      if (series.find("clamped to [0, 10000]") != std::string::npos) ++said;
+      for (const auto& r : Rows(csv, series)) {
+        EXPECT_GE(r[2], 0.0) << f.basename << " " << series << " x = " << r[0];
+        EXPECT_LE(r[3], 10000.0) << f.basename << " " << series << " x = " << r[0];
+        EXPECT_LE(r[2], r[1]);
+        EXPECT_GE(r[3], r[1]);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100u);
+  EXPECT_GT(said, 0u);
 }
 
 }  // namespace

@@ -685,8 +685,8 @@ std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t&
        "</code>: " + std::to_string(d.points.size()) + " point(s), " +
        std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
        " runs finished. Curves: the rolling 100-episode average return, mean over seeds, "
-       "with a pointwise 95% Student-t band; error bars: 95% stratified bootstrap interval "
-       "of the mean over seeds.</p>\n";
+       "with a pointwise 95% Student-t band clamped to the returns an episode can have; "
+       "error bars: 95% stratified bootstrap interval of the mean over seeds.</p>\n";
   if (d.runs_finished < d.runs_planned) {
     h += "<p class=\"note\">Only " + std::to_string(d.runs_finished) + " of " +
          std::to_string(d.runs_planned) + " runs have finished; the numbers below cover "

@@ -556,6 +556,13 @@ CurveBand MeanBand(std::span<const std::vector<double>> curves,
   return band;
 }
 
+CurveBand ClampBand(CurveBand band, double lo, double hi) {
+  QPOLE_CHECK(lo <= hi);
+  for (double& v : band.lower) v = std::clamp(v, lo, hi);
+  for (double& v : band.upper) v = std::clamp(v, lo, hi);
+  return band;
+}
+
 double StudentTQuantile(double p, double dof) {
   QPOLE_CHECK(p > 0.0 && p < 1.0);
   QPOLE_CHECK(dof > 0.0);

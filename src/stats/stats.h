@@ -246,6 +246,13 @@ struct CurveBand {
 CurveBand MeanBand(std::span<const std::vector<double>> curves,
                    double confidence = 0.95);
 
+// `band` with lower and upper clamped to [lo, hi], the range the estimated
+// quantity is known to lie in (e.g. a mean of returns that are never
+// negative). Intersecting a confidence interval with the parameter's range
+// never lowers its coverage: the true value is always inside that range. The
+// mean is left as it is. REQUIRES: lo <= hi (either may be infinite).
+CurveBand ClampBand(CurveBand band, double lo, double hi);
+
 // Quantile p of the standard normal distribution: Acklam's rational
 // approximation (relative error below 1.2e-9), from + - * /, sqrt and qpole's
 // Log, so the same bits on every CPU. For estimates (seeds a decision would

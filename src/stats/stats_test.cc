@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/random.h"
@@ -265,6 +266,27 @@ TEST(StatsTest, MeanBandByHand) {
   const CurveBand single = MeanBand(one);
   EXPECT_EQ(single.lower, single.mean);
   EXPECT_EQ(single.upper, single.mean);
+}
+
+// Returns near 0 with two seeds: the t band reaches below 0 (and above
+// the cap), which no mean of returns in [0, 500] can; clamped, it does not.
+TEST(StatsTest, ClampBandKeepsTheBandInTheRange) {
+  const std::vector<std::vector<double>> curves = {{0, 10, 499}, {9, 30, 500}};
+  const CurveBand raw = MeanBand(curves);
+  ASSERT_LT(raw.lower[0], 0.0);  // the case this is for
+  ASSERT_GT(raw.upper[2], 500.0);
+  const CurveBand band = ClampBand(raw, 0.0, 500.0);
+  EXPECT_EQ(band.mean, raw.mean);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_GE(band.lower[i], 0.0) << i;
+    EXPECT_LE(band.upper[i], 500.0) << i;
+    EXPECT_LE(band.lower[i], band.mean[i]) << i;
+    EXPECT_GE(band.upper[i], band.mean[i]) << i;
+  }
+  // Inside the range nothing moves; an infinite end clamps nothing.
+  EXPECT_EQ(band.upper[0], raw.upper[0]);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(ClampBand(raw, -inf, inf).lower, raw.lower);
 }
 
 TEST(StatsTest, MeanBandCoversTrueMeanPointwise) {
