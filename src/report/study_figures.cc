@@ -25,7 +25,7 @@ namespace {
 // episode, the last one always kept): a rolling-100 mean is smooth, and
 // 10,000-point series would make the SVGs needlessly large.
 constexpr size_t kMaxCurvePoints = 1000;
-// Targets are averaged into at most this many bins of consecutive updates.
+// Targets are averaged into at most this many bins of each run's updates.
 constexpr size_t kMaxTargetBins = 400;
 
 // Columns `names` of a CSV file with a header row, as numbers ("" or a
@@ -451,6 +451,17 @@ class Drawer {
     Emit(spec, fig, base);
   }
 
+  // Per update, the DQN target (eq. 2) and the Double DQN target (eq. 3) on
+  // the same batch, or their gap, against the fraction of training: each
+  // run's updates are cut into `bins` equal shares of its own training (bin
+  // k holds updates [k n / bins, (k + 1) n / bins) of a run of n updates), so
+  // that runs of different lengths meet on one x axis. A study with a fixed
+  // episode count gives an agent whose episodes last longer more updates
+  // (the overestimation study's DQN agent about 650 in quick mode, its
+  // Double DQN agent 3,200): on an update axis their lines would end far
+  // apart and compare early training with late. `bins` is the same for every
+  // point (at most kMaxTargetBins, at most the fewest updates of any run), so
+  // all series share their x values.
   void Targets(const FigureSpec& spec, const std::string& base) {
     Figure all = Base(spec);
     all.legend = LegendPosition::kBottomRight;
@@ -458,42 +469,63 @@ class Drawer {
       all.reference_lines.push_back({0.0, "equal targets"});
       all.legend = LegendPosition::kTopRight;
     }
-    std::vector<std::pair<size_t, Figure>> panels;
+    struct PointTargets {
+      size_t point = 0;
+      std::vector<std::vector<double>> dqn, ddqn;  // per run, per update
+    };
+    std::vector<PointTargets> points;
+    size_t fewest = std::numeric_limits<size_t>::max();
     for (const PointData& p : study_.points) {
-      std::vector<std::vector<double>> dqn, ddqn;
-      size_t length = std::numeric_limits<size_t>::max();
+      PointTargets t;
+      t.point = p.index;
       for (const std::string& run : p.run_ids) {
         const fs::path file = study_.dir / "runs" / run / "targets.csv";
         std::error_code ec;
         if (!fs::exists(file, ec)) continue;
         auto cols = ReadCsvColumns(file, {"dqn_target", "double_dqn_target"});
-        length = std::min(length, cols[0].size());
-        dqn.push_back(std::move(cols[0]));
-        ddqn.push_back(std::move(cols[1]));
+        if (cols[0].empty()) continue;
+        fewest = std::min(fewest, cols[0].size());
+        t.dqn.push_back(std::move(cols[0]));
+        t.ddqn.push_back(std::move(cols[1]));
       }
-      if (dqn.empty() || length == 0) continue;
-      // Per run, means over bins of `bin` consecutive updates (the first
-      // `length` updates, the shortest run's count).
-      const size_t bin = (length + kMaxTargetBins - 1) / kMaxTargetBins;
+      if (!t.dqn.empty()) points.push_back(std::move(t));
+    }
+    if (points.empty()) {
+      return Skip(spec, base, "no run has targets.csv (set dqn.log_targets = true)");
+    }
+    const size_t bins = std::min(kMaxTargetBins, fewest);
+    std::vector<double> x;
+    for (size_t k = 0; k < bins; ++k) {
+      x.push_back((static_cast<double>(k) + 0.5) / static_cast<double>(bins));
+    }
+    std::vector<std::pair<size_t, Figure>> panels;
+    for (const PointTargets& t : points) {
+      // Per run, the mean of each bin, in update order; with `gap`, of
+      // DQN target - Double DQN target.
       auto binned = [&](const std::vector<std::vector<double>>& runs, bool gap) {
         std::vector<std::vector<double>> out;
         for (size_t r = 0; r < runs.size(); ++r) {
+          const size_t n = runs[r].size();
           std::vector<double> b;
-          for (size_t s = 0; s < length; s += bin) {
-            const size_t e = std::min(length, s + bin);
+          for (size_t k = 0; k < bins; ++k) {
+            const size_t s = k * n / bins, e = (k + 1) * n / bins;
             double sum = 0;
-            for (size_t i = s; i < e; ++i) sum += gap ? runs[r][i] - ddqn[r][i] : runs[r][i];
+            for (size_t i = s; i < e; ++i) sum += gap ? runs[r][i] - t.ddqn[r][i] : runs[r][i];
             b.push_back(sum / static_cast<double>(e - s));
           }
           out.push_back(std::move(b));
         }
         return out;
       };
-      std::vector<double> x;
-      for (size_t s = 0; s < length; s += bin) {
-        x.push_back(static_cast<double>(s) + static_cast<double>(std::min(bin, length - s)) / 2.0);
+      size_t lo = std::numeric_limits<size_t>::max(), hi = 0;
+      for (const auto& run : t.dqn) {
+        lo = std::min(lo, run.size());
+        hi = std::max(hi, run.size());
       }
-      const std::string n = std::to_string(dqn.size());
+      const std::string runs = std::to_string(t.dqn.size()) + " seeds, " +
+                               (lo == hi ? std::to_string(lo)
+                                         : std::to_string(lo) + "-" + std::to_string(hi)) +
+                               " updates";
       auto series = [&](const std::string& name, const CurveBand& band) {
         Series s;
         s.name = name;
@@ -503,35 +535,44 @@ class Drawer {
         s.upper = band.upper;
         return s;
       };
+      const std::string& label = labels_[t.point];
       if (spec.gap) {
-        all.series.push_back(series(labels_[p.index] + ": DQN target - Double DQN target (" +
-                                        n + " seeds, 95% band)",
-                                    MeanBand(binned(dqn, true))));
+        // On one batch the DQN target is never below the Double DQN target:
+        // both evaluate with the same network, and a max over actions is at
+        // least the value of any one action (so is each logged batch mean,
+        // rounding being monotone). The band is clamped at 0 for that reason.
+        const CurveBand band = MeanBand(binned(t.dqn, true));
+        const CurveBand clamped =
+            ClampBand(band, 0.0, std::numeric_limits<double>::infinity());
+        all.series.push_back(series(label + " (" + runs + "; 95% band" +
+                                        (clamped.lower != band.lower ? " clamped at 0" : "") + ")",
+                                    clamped));
         continue;
       }
-      const std::string who = spec.per_point ? std::string() : labels_[p.index] + ": ";
-      Series sa = series(who + "DQN target, eq. 2 (mean of " + n + " seeds, 95% band)",
-                         MeanBand(binned(dqn, false)));
-      Series sb = series(who + "Double DQN target, eq. 3 (mean of " + n + " seeds, 95% band)",
-                         MeanBand(binned(ddqn, false)));
+      const std::string who = spec.per_point ? std::string() : label + ": ";
+      Series sa = series(who + "DQN target, eq. 2 (mean of " + runs + ", 95% band)",
+                         MeanBand(binned(t.dqn, false)));
+      Series sb = series(who + "Double DQN target, eq. 3 (mean of " + runs + ", 95% band)",
+                         MeanBand(binned(t.ddqn, false)));
       if (spec.per_point) {
         Figure fig = Base(spec);
-        fig.title = spec.title + ": " + labels_[p.index];
+        fig.title = spec.title + ": " + label;
         fig.legend = LegendPosition::kBottomRight;
         fig.series = {std::move(sa), std::move(sb)};
-        panels.emplace_back(p.index, std::move(fig));
+        panels.emplace_back(t.point, std::move(fig));
       } else {
         all.series.push_back(std::move(sa));
         all.series.push_back(std::move(sb));
       }
     }
-    if (all.series.empty() && panels.empty()) {
-      return Skip(spec, base, "no run has targets.csv (set dqn.log_targets = true)");
-    }
     if (!panels.empty()) {
-      for (auto& [p, fig] : panels) Emit(spec, std::move(fig), base + "-" + study_.points[p].id, true);
+      for (auto& [p, fig] : panels) {
+        fig.x_range = AxisRange{0, 1};
+        Emit(spec, std::move(fig), base + "-" + study_.points[p].id, true);
+      }
       return;
     }
+    all.x_range = AxisRange{0, 1};
     Emit(spec, all, base);
   }
 
@@ -644,8 +685,8 @@ ReportConfig LoadReportConfig(const fs::path& file) {
       }
       f.number = ft.GetString("number").value_or("");
       f.title = ft.GetString("title").value_or(s.name);
-      f.x_label =
-          ft.GetString("x_label").value_or(f.kind == FigureKind::kTargets ? "update" : "episode");
+      f.x_label = ft.GetString("x_label").value_or(
+          f.kind == FigureKind::kTargets ? std::string(kTargetsXLabel) : "episode");
       f.y_label = ft.GetString("y_label").value_or("return (steps)");
       f.metric = ft.GetString("metric").value_or(f.metric);
       if (f.kind == FigureKind::kMetric && IsCensoredMetric(f.metric)) {

@@ -18,7 +18,8 @@ enum class FigureKind {
   kCurves,     // mean rolling return per episode with its 95% band, clamped
                // to the possible returns (EpisodeReturnRange)
   kMetric,     // a metric's mean per point with 95% bootstrap error bars
-  kTargets,    // DQN target vs Double DQN target per update (targets.csv)
+  kTargets,    // DQN target vs Double DQN target (targets.csv) against the
+               // fraction of each run's training (its updates in equal bins)
   kQVsReturn,  // greedy Q estimate vs true discounted return per point
   kEvalCurves, // periodic greedy evaluations (eval.csv) against env steps:
                // IQM over seeds with a 95% stratified bootstrap band
@@ -96,6 +97,10 @@ std::vector<DrawnFigure> DrawStudyFigures(const StudyData& study, const StudySpe
                                           const std::vector<std::string>& labels,
                                           const std::filesystem::path& dir,
                                           const FigureOptions& options = {});
+
+// The x label of a targets figure that report.toml gives none.
+inline constexpr const char* kTargetsXLabel =
+    "fraction of training (update / the run's number of updates)";
 
 // A closed range of values; either end may be infinite.
 struct ValueRange {

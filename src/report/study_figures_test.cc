@@ -88,7 +88,18 @@ class StudyFiguresTest : public ::testing::Test {
         << "\"\nseeds = 2\nkeep_checkpoints = false\n"
            "[set]\n\"tabular.episodes\" = 120\n\"eval.episodes\" = 2\n"
            "[axes]\n\"tabular.alpha\" = [0.1, 0.5, 1.0]\n";
-    for (const char* name : {"abl", "tab"}) {
+    // Two target-network agents with both targets logged; the second trains
+    // twice the episodes, so its runs make more updates (as the
+    // overestimation study's Double DQN agent does, at a fixed episode count).
+    std::ofstream(*dir_ / "tgt.toml")
+        << "[study]\nname = \"tgt\"\nbase = \"" << (kRoot / "configs/seed/dqn.toml").string()
+        << "\"\nseeds = 2\nkeep_checkpoints = false\n"
+           "[set]\n\"eval.episodes\" = 2\n\"dqn.target\" = \"hard\"\n"
+           "\"dqn.target_update_interval\" = 50\n\"dqn.log_targets\" = true\n"
+           "[variants]\n"
+           "dqn = { \"dqn.double_q\" = \"none\", \"dqn.episodes\" = 6 }\n"
+           "ddqn = { \"dqn.double_q\" = \"target\", \"dqn.episodes\" = 12 }\n";
+    for (const char* name : {"abl", "tab", "tgt"}) {
       Study s = Study::Load(*dir_ / (std::string(name) + ".toml"));
       SweepOptions o;
       o.out_dir = *dir_ / "out" / name;
@@ -130,7 +141,20 @@ title = "overlaid"
 [[study.figure]]
 kind = "curves"
 per_point = true
-title = "panel")";
+title = "panel"
+
+[[study]]
+name = "tgt"
+label = "{variant}"
+[[study.figure]]
+kind = "targets"
+per_point = true
+title = "targets"
+[[study.figure]]
+kind = "targets"
+gap = true
+title = "gap"
+)";
     config_ = new ReportConfig(LoadReportConfig(*dir_ / "report.toml"));
   }
   static void TearDownTestSuite() {
@@ -356,6 +380,60 @@ TEST_F(StudyFiguresTest, CurveBandsStayWithinThePossibleReturns) {
   }
   EXPECT_GT(checked, 100u);
   EXPECT_GT(said, 0u);
+}
+
+// The second agent makes more updates than the first; on the fraction of
+// training both series of the gap, and both panels, span the same x values,
+// and the gap's band is never below 0 (a DQN target is never below the
+// Double DQN target on the same batch).
+TEST_F(StudyFiguresTest, TargetSeriesShareTheFractionOfTrainingAxis) {
+  StudyData d;
+  const std::vector<DrawnFigure> figs = Draw("tgt", &d);
+  ASSERT_EQ(d.points.size(), 2u);
+  size_t most_of_first = 0, fewest_of_second = std::numeric_limits<size_t>::max();
+  for (size_t p = 0; p < 2; ++p) {
+    for (const std::string& run : d.points[p].run_ids) {
+      const std::string t = ReadFile(d.dir / "runs" / run / "targets.csv");
+      const size_t updates = static_cast<size_t>(std::count(t.begin(), t.end(), '\n')) - 1;
+      if (p == 0) most_of_first = std::max(most_of_first, updates);
+      if (p == 1) fewest_of_second = std::min(fewest_of_second, updates);
+    }
+  }
+  ASSERT_GT(most_of_first, 0u);
+  ASSERT_LT(most_of_first, fewest_of_second) << "the two agents' runs must differ in updates";
+  ASSERT_EQ(figs.size(), 3u);  // two panels, the gap
+  for (const DrawnFigure& f : figs) EXPECT_TRUE(f.drawn) << f.basename << ": " << f.note;
+  const fs::path dir = *dir_ / "figures" / "tgt";
+  const fs::path gap = dir / (figs[2].basename + ".csv");
+  const std::vector<std::string> names = SeriesOf(gap);
+  ASSERT_EQ(names.size(), 2u);
+  std::vector<std::vector<double>> xs;
+  for (const std::string& n : names) {
+    std::vector<double> x;
+    for (const auto& r : Rows(gap, n)) {
+      x.push_back(r[0]);
+      EXPECT_GE(r[2], 0.0) << n << " x = " << r[0];
+    }
+    xs.push_back(std::move(x));
+  }
+  ASSERT_FALSE(xs[0].empty());
+  EXPECT_EQ(xs[0], xs[1]);
+  EXPECT_GT(xs[0].front(), 0.0);
+  EXPECT_LT(xs[0].back(), 1.0);
+  EXPECT_GT(xs[0].back(), 0.9);
+  // Each legend says how many updates the runs made.
+  EXPECT_NE(names[0].find(" updates"), std::string::npos) << names[0];
+  // The panels: the same grid.
+  for (size_t i = 0; i < 2; ++i) {
+    const fs::path csv = dir / (figs[i].basename + ".csv");
+    for (const std::string& n : SeriesOf(csv)) {
+      std::vector<double> x;
+      for (const auto& r : Rows(csv, n)) x.push_back(r[0]);
+      EXPECT_EQ(x, xs[0]) << figs[i].basename << " " << n;
+    }
+  }
+  EXPECT_NE(ReadFile(gap.parent_path() / (figs[2].basename + ".gp")).find("fraction of training"),
+            std::string::npos);
 }
 
 }  // namespace
