@@ -635,6 +635,50 @@ ValueRange EpisodeReturnRange(const SettingValues& config) {
   return r;
 }
 
+std::vector<std::string> StatisticCaveats(const StudyData& study) {
+  std::vector<std::string> out;
+  size_t runs = 0, short_runs = 0;
+  int64_t fewest = std::numeric_limits<int64_t>::max(), most = 0, window = 0;
+  size_t fewest_seeds = std::numeric_limits<size_t>::max();
+  for (const PointData& p : study.points) {
+    if (!p.run_ids.empty()) fewest_seeds = std::min(fewest_seeds, p.run_ids.size());
+    for (const Json& r : p.run_summaries) {
+      if (!r.is_object() || !r.contains("episodes") || !r.contains("window")) continue;
+      ++runs;
+      const int64_t episodes = r.at("episodes").get<int64_t>();
+      const int64_t w = r.at("window").get<int64_t>();
+      if (episodes >= w) continue;
+      ++short_runs;
+      fewest = std::min(fewest, episodes);
+      most = std::max(most, episodes);
+      window = std::max(window, w);
+    }
+  }
+  if (short_runs > 0) {
+    const std::string w = std::to_string(window);
+    const std::string episodes =
+        fewest == most ? std::to_string(fewest) : std::to_string(fewest) + "-" + std::to_string(most);
+    out.push_back(
+        (short_runs == runs ? std::string("Every run") : std::to_string(short_runs) + " of " +
+                                                             std::to_string(runs) + " runs") +
+        " of this study " + (short_runs == runs ? "has" : "have") + " fewer episodes (" +
+        episodes + ") than the " + w +
+        "-episode window (output.window), so for them some statistics mean nothing: the final " +
+        w + "-episode average return (final_avg_return, and best_avg_return) is the mean over "
+        "all of a run's episodes, the same number as its AUC (claims on final_avg_return and on "
+        "auc judge the same values); each point of the learning curves is the mean of the episodes so far; and no "
+        "such run can reach 195 or 475 (episodes_to_195, episodes_to_475), since only full " +
+        w + "-episode windows count." +
+        (study.study.value("quick", false) ? " Quick mode shortened the runs." : ""));
+  }
+  if (fewest_seeds < 4) {
+    out.push_back("With " + std::to_string(fewest_seeds) + " seed(s) at a point, its IQM trims "
+                  "nothing (a quarter of fewer than 4 runs rounds down to none): it is the "
+                  "mean, and the IQM column repeats the mean column.");
+  }
+  return out;
+}
+
 const StudySpec* ReportConfig::Find(const std::string& name) const {
   for (const StudySpec& s : studies) {
     if (s.name == name) return &s;

@@ -117,6 +117,16 @@ struct ValueRange {
 // only the reward the agent learns from (its shaped_return column).
 ValueRange EpisodeReturnRange(const SettingValues& config);
 
+// Sentences for a study's section on the statistics its runs leave without
+// meaning, as quick mode's do (`qpole reproduce --quick`: 60-episode DQN
+// runs, 2 seeds): runs with fewer episodes than their summary window
+// (summary.json's "window", output.window) make the final window average
+// the mean of all their episodes, the AUC's number, and the thresholds
+// unreachable (only full windows count, stats.h FirstCrossing); fewer than 4
+// seeds at a point make the IQM the mean (it trims floor(n / 4) from each
+// end). Empty when neither applies.
+std::vector<std::string> StatisticCaveats(const StudyData& study);
+
 // The seed of the bootstrap intervals that figures compute themselves (for
 // metrics that summary.json does not summarise).
 inline constexpr uint64_t kFigureBootstrapSeed = 20231216;

@@ -436,5 +436,26 @@ TEST_F(StudyFiguresTest, TargetSeriesShareTheFractionOfTrainingAxis) {
             std::string::npos);
 }
 
+// Runs shorter than the 100-episode window (6 and 12 episodes) and 2 seeds:
+// both caveats; the tabular runs (120 episodes) only the IQM's.
+TEST_F(StudyFiguresTest, StatisticCaveatsNameWhatShortRunsMakeMeaningless) {
+  StudyData tgt, tab;
+  Draw("tgt", &tgt);
+  Draw("tab", &tab);
+  const std::vector<std::string> c = StatisticCaveats(tgt);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_NE(c[0].find("Every run of this study has fewer episodes (6-12) than the 100-episode "
+                      "window"),
+            std::string::npos)
+      << c[0];
+  EXPECT_NE(c[0].find("the same number as its AUC"), std::string::npos) << c[0];
+  EXPECT_NE(c[0].find("no such run can reach 195 or 475"), std::string::npos) << c[0];
+  EXPECT_NE(c[1].find("With 2 seed(s) at a point, its IQM trims nothing"), std::string::npos)
+      << c[1];
+  const std::vector<std::string> t = StatisticCaveats(tab);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NE(t[0].find("IQM"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace qpole

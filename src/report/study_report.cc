@@ -681,6 +681,7 @@ std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t&
        Esc(s.spec->title.empty() ? d.name : s.spec->title) + "</h2>\n";
   h += "<p>" + Esc(d.description) + "</p>\n";
   if (!s.spec->note.empty()) h += "<p class=\"note\">" + Esc(s.spec->note) + "</p>\n";
+  for (const std::string& c : StatisticCaveats(d)) h += "<p class=\"note\">" + Esc(c) + "</p>\n";
   h += "<p class=\"small\">Study <code>" + Esc(d.name) +
        "</code>: " + std::to_string(d.points.size()) + " point(s), " +
        std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
