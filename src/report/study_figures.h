@@ -15,9 +15,11 @@
 namespace qpole {
 
 enum class FigureKind {
-  kCurves,     // mean rolling return per episode with its 95% band
+  kCurves,     // mean rolling return per episode with its 95% band, clamped
+               // to the possible returns (EpisodeReturnRange)
   kMetric,     // a metric's mean per point with 95% bootstrap error bars
-  kTargets,    // DQN target vs Double DQN target per update (targets.csv)
+  kTargets,    // DQN target vs Double DQN target (targets.csv) against the
+               // fraction of each run's training (its updates in equal bins)
   kQVsReturn,  // greedy Q estimate vs true discounted return per point
   kEvalCurves, // periodic greedy evaluations (eval.csv) against env steps:
                // IQM over seeds with a 95% stratified bootstrap band
@@ -95,6 +97,35 @@ std::vector<DrawnFigure> DrawStudyFigures(const StudyData& study, const StudySpe
                                           const std::vector<std::string>& labels,
                                           const std::filesystem::path& dir,
                                           const FigureOptions& options = {});
+
+// The x label of a targets figure that report.toml gives none.
+inline constexpr const char* kTargetsXLabel =
+    "fraction of training (update / the run's number of updates)";
+
+// A closed range of values; either end may be infinite.
+struct ValueRange {
+  double lo = 0;
+  double hi = 0;
+};
+
+// The range an episode's return can take under a point's resolved config,
+// so also the range of any mean of returns: with Gymnasium's reward (+1 per
+// step) [0, env.max_episode_steps], [0, inf) without a time limit
+// (max_episode_steps = 0 or absent); with env.sutton_barto_reward (0 per
+// step, -1 at termination) [-1, 0]. This is episodes.csv's return, the one
+// every curve shows: the tabular penalty (-300 for an early failure) changes
+// only the reward the agent learns from (its shaped_return column).
+ValueRange EpisodeReturnRange(const SettingValues& config);
+
+// Sentences for a study's section on the statistics its runs leave without
+// meaning, as quick mode's do (`qpole reproduce --quick`: 60-episode DQN
+// runs, 2 seeds): runs with fewer episodes than their summary window
+// (summary.json's "window", output.window) make the final window average
+// the mean of all their episodes, the AUC's number, and the thresholds
+// unreachable (only full windows count, stats.h FirstCrossing); fewer than 4
+// seeds at a point make the IQM the mean (it trims floor(n / 4) from each
+// end). Empty when neither applies.
+std::vector<std::string> StatisticCaveats(const StudyData& study);
 
 // The seed of the bootstrap intervals that figures compute themselves (for
 // metrics that summary.json does not summarise).

@@ -9,8 +9,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <set>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/error_testing.h"
@@ -83,7 +88,18 @@ class StudyFiguresTest : public ::testing::Test {
         << "\"\nseeds = 2\nkeep_checkpoints = false\n"
            "[set]\n\"tabular.episodes\" = 120\n\"eval.episodes\" = 2\n"
            "[axes]\n\"tabular.alpha\" = [0.1, 0.5, 1.0]\n";
-    for (const char* name : {"abl", "tab"}) {
+    // Two target-network agents with both targets logged; the second trains
+    // twice the episodes, so its runs make more updates (as the
+    // overestimation study's Double DQN agent does, at a fixed episode count).
+    std::ofstream(*dir_ / "tgt.toml")
+        << "[study]\nname = \"tgt\"\nbase = \"" << (kRoot / "configs/seed/dqn.toml").string()
+        << "\"\nseeds = 2\nkeep_checkpoints = false\n"
+           "[set]\n\"eval.episodes\" = 2\n\"dqn.target\" = \"hard\"\n"
+           "\"dqn.target_update_interval\" = 50\n\"dqn.log_targets\" = true\n"
+           "[variants]\n"
+           "dqn = { \"dqn.double_q\" = \"none\", \"dqn.episodes\" = 6 }\n"
+           "ddqn = { \"dqn.double_q\" = \"target\", \"dqn.episodes\" = 12 }\n";
+    for (const char* name : {"abl", "tab", "tgt"}) {
       Study s = Study::Load(*dir_ / (std::string(name) + ".toml"));
       SweepOptions o;
       o.out_dir = *dir_ / "out" / name;
@@ -126,6 +142,18 @@ title = "overlaid"
 kind = "curves"
 per_point = true
 title = "panel"
+
+[[study]]
+name = "tgt"
+label = "{variant}"
+[[study.figure]]
+kind = "targets"
+per_point = true
+title = "targets"
+[[study.figure]]
+kind = "targets"
+gap = true
+title = "gap"
 )";
     config_ = new ReportConfig(LoadReportConfig(*dir_ / "report.toml"));
   }
@@ -192,8 +220,14 @@ TEST_F(StudyFiguresTest, OverlaidCurvesBesidePerPointPanels) {
   ASSERT_EQ(figs.size(), 4u);  // the overlay, then three panels
   const fs::path dir = *dir_ / "figures" / "tab";
   EXPECT_FALSE(figs[0].panel);
-  EXPECT_EQ(SeriesOf(dir / "01-curves.csv"),
-            (std::vector<std::string>{"α = 0.1", "α = 0.5", "α = 1"}));
+  // Each name is the point's label, and says where its band was clamped.
+  const std::vector<std::string> names = SeriesOf(dir / "01-curves.csv");
+  ASSERT_EQ(names.size(), 3u);
+  const std::vector<std::string> labels = {"α = 0.1", "α = 0.5", "α = 1"};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_TRUE(names[i] == labels[i] || names[i] == labels[i] + " (band clamped to [0, 10000])")
+        << names[i];
+  }
   // Every overlaid series has its band (lo and hi on every row).
   const std::string csv = ReadFile(dir / "01-curves.csv");
   EXPECT_EQ(csv.find(",,"), std::string::npos);
@@ -258,6 +292,169 @@ TEST_F(StudyFiguresTest, ADamagedCurveFileNamesTheFileAndColumn) {
   EXPECT_FALSE(msg.empty()) << "a curve file without env_steps_mean was drawn";
   EXPECT_NE(msg.find("'" + curve.string() + "': no 'env_steps_mean' column"), std::string::npos)
       << msg;
+}
+
+// The rows of one series of a figure's CSV as numbers (x, y, lo, hi).
+std::vector<std::array<double, 4>> Rows(const fs::path& csv, const std::string& series) {
+  std::vector<std::array<double, 4>> out;
+  const std::string text = ReadFile(csv);
+  const std::string start = "\"" + series + "\",";
+  const std::string plain = series + ",";
+  size_t pos = text.find('\n') + 1;
+  while (pos < text.size()) {
+    const size_t end = text.find('\n', pos);
+    const std::string row = text.substr(pos, end - pos);
+    pos = end + 1;
+    std::string rest;
+    if (row.rfind(start, 0) == 0) {
+      rest = row.substr(start.size());
+    } else if (row.rfind(plain, 0) == 0) {
+      rest = row.substr(plain.size());
+    } else {
+      continue;
+    }
+    std::array<double, 4> v{};
+    std::istringstream in(rest);
+    std::string cell;
+    for (double& x : v) {
+      std::getline(in, cell, ',');
+      x = std::stod(cell);
+    }
+    out.push_back(v);
+  }
+  return out;
+}
+
+TEST(EpisodeReturnRangeTest, FollowsTheRewardAndTheTimeLimit) {
+  const ValueRange v1 = EpisodeReturnRange(ParseConfigValues("env.max_episode_steps = 500\n"));
+  EXPECT_EQ(v1.lo, 0.0);
+  EXPECT_EQ(v1.hi, 500.0);
+  // The tabular preset: a cap of 10,000 steps. Its -300 penalty is in the
+  // shaped reward, not the return.
+  const ValueRange tab = EpisodeReturnRange(
+      ParseConfigValues(ReadFile(kRoot / "configs/seed/tabular.toml")));
+  EXPECT_EQ(tab.lo, 0.0);
+  EXPECT_EQ(tab.hi, 10000.0);
+  EXPECT_TRUE(std::isinf(EpisodeReturnRange(ParseConfigValues("env.max_episode_steps = 0\n")).hi));
+  const ValueRange sb = EpisodeReturnRange(
+      ParseConfigValues("env.max_episode_steps = 500\nenv.sutton_barto_reward = true\n"));
+  EXPECT_EQ(sb.lo, -1.0);
+  EXPECT_EQ(sb.hi, 0.0);
+}
+
+// With 2 seeds the Student-t band of curves/<point>.csv reaches below 0
+// (t = 12.7); the figures' bands stay within the returns an episode can
+// have, [0, 10000] for the tabular preset, overlaid and in the panels.
+TEST_F(StudyFiguresTest, CurveBandsStayWithinThePossibleReturns) {
+  StudyData d;
+  const std::vector<DrawnFigure> figs = Draw("tab", &d);
+  double raw_lowest = 0;
+  for (const PointData& p : d.points) {
+    const std::string text = ReadFile(d.dir / p.curve_file);
+    std::istringstream in(text);
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      std::istringstream row(line);
+      std::string cell;
+      for (int c = 0; c < 3; ++c) std::getline(row, cell, ',');
+      raw_lowest = std::min(raw_lowest, std::stod(cell));
+    }
+  }
+  ASSERT_LT(raw_lowest, 0.0) << "the aggregate's band no longer goes below 0: test data too easy";
+  const fs::path dir = *dir_ / "figures" / "tab";
+  size_t checked = 0, said = 0;
+  for (const DrawnFigure& f : figs) {
+    const fs::path csv = dir / (f.basename + ".csv");
+    for (const std::string& series : SeriesOf(csv)) {
+      // A clamped band says so in its legend entry.
+      if (series.find("clamped to [0, 10000]") != std::string::npos) ++said;
+      for (const auto& r : Rows(csv, series)) {
+        EXPECT_GE(r[2], 0.0) << f.basename << " " << series << " x = " << r[0];
+        EXPECT_LE(r[3], 10000.0) << f.basename << " " << series << " x = " << r[0];
+        EXPECT_LE(r[2], r[1]);
+        EXPECT_GE(r[3], r[1]);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100u);
+  EXPECT_GT(said, 0u);
+}
+
+// The second agent makes more updates than the first; on the fraction of
+// training both series of the gap, and both panels, span the same x values,
+// and the gap's band is never below 0 (a DQN target is never below the
+// Double DQN target on the same batch).
+TEST_F(StudyFiguresTest, TargetSeriesShareTheFractionOfTrainingAxis) {
+  StudyData d;
+  const std::vector<DrawnFigure> figs = Draw("tgt", &d);
+  ASSERT_EQ(d.points.size(), 2u);
+  size_t most_of_first = 0, fewest_of_second = std::numeric_limits<size_t>::max();
+  for (size_t p = 0; p < 2; ++p) {
+    for (const std::string& run : d.points[p].run_ids) {
+      const std::string t = ReadFile(d.dir / "runs" / run / "targets.csv");
+      const size_t updates = static_cast<size_t>(std::count(t.begin(), t.end(), '\n')) - 1;
+      if (p == 0) most_of_first = std::max(most_of_first, updates);
+      if (p == 1) fewest_of_second = std::min(fewest_of_second, updates);
+    }
+  }
+  ASSERT_GT(most_of_first, 0u);
+  ASSERT_LT(most_of_first, fewest_of_second) << "the two agents' runs must differ in updates";
+  ASSERT_EQ(figs.size(), 3u);  // two panels, the gap
+  for (const DrawnFigure& f : figs) EXPECT_TRUE(f.drawn) << f.basename << ": " << f.note;
+  const fs::path dir = *dir_ / "figures" / "tgt";
+  const fs::path gap = dir / (figs[2].basename + ".csv");
+  const std::vector<std::string> names = SeriesOf(gap);
+  ASSERT_EQ(names.size(), 2u);
+  std::vector<std::vector<double>> xs;
+  for (const std::string& n : names) {
+    std::vector<double> x;
+    for (const auto& r : Rows(gap, n)) {
+      x.push_back(r[0]);
+      EXPECT_GE(r[2], 0.0) << n << " x = " << r[0];
+    }
+    xs.push_back(std::move(x));
+  }
+  ASSERT_FALSE(xs[0].empty());
+  EXPECT_EQ(xs[0], xs[1]);
+  EXPECT_GT(xs[0].front(), 0.0);
+  EXPECT_LT(xs[0].back(), 1.0);
+  EXPECT_GT(xs[0].back(), 0.9);
+  // Each legend says how many updates the runs made.
+  EXPECT_NE(names[0].find(" updates"), std::string::npos) << names[0];
+  // The panels: the same grid.
+  for (size_t i = 0; i < 2; ++i) {
+    const fs::path csv = dir / (figs[i].basename + ".csv");
+    for (const std::string& n : SeriesOf(csv)) {
+      std::vector<double> x;
+      for (const auto& r : Rows(csv, n)) x.push_back(r[0]);
+      EXPECT_EQ(x, xs[0]) << figs[i].basename << " " << n;
+    }
+  }
+  EXPECT_NE(ReadFile(gap.parent_path() / (figs[2].basename + ".gp")).find("fraction of training"),
+            std::string::npos);
+}
+
+// Runs shorter than the 100-episode window (6 and 12 episodes) and 2 seeds:
+// both caveats; the tabular runs (120 episodes) only the IQM's.
+TEST_F(StudyFiguresTest, StatisticCaveatsNameWhatShortRunsMakeMeaningless) {
+  StudyData tgt, tab;
+  Draw("tgt", &tgt);
+  Draw("tab", &tab);
+  const std::vector<std::string> c = StatisticCaveats(tgt);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_NE(c[0].find("Every run of this study has fewer episodes (6-12) than the 100-episode "
+                      "window"),
+            std::string::npos)
+      << c[0];
+  EXPECT_NE(c[0].find("the same number as its AUC"), std::string::npos) << c[0];
+  EXPECT_NE(c[0].find("no such run can reach 195 or 475"), std::string::npos) << c[0];
+  EXPECT_NE(c[1].find("With 2 seed(s) at a point, its IQM trims nothing"), std::string::npos)
+      << c[1];
+  const std::vector<std::string> t = StatisticCaveats(tab);
+  ASSERT_EQ(t.size(), 1u);
+  EXPECT_NE(t[0].find("IQM"), std::string::npos);
 }
 
 }  // namespace
