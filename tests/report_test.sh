@@ -105,7 +105,10 @@ nverdicts=$(grep -o '<span class="verdict ' "$html" | wc -l)
 [[ $nverdicts -eq $nclaims ]] || bad "findings table has $nverdicts verdicts, configs/claims.toml $nclaims claims"
 # The seed report's reproduction, and only it, is titled as its recheck.
 grep -q "<h1>Cart-Pole control using Q-learning: the findings, rechecked with many seeds</h1>" "$html" || bad "report.html lacks the seed report's title"
-grep -q "<th style=\"width:28%\">the report's claim</th><th>report's figure</th>" "$html" || bad "report.html's claim column is not the report's claim"
+# Each claim's row names who makes it: the seed report or Hessel et al.
+grep -q "<th style=\"width:28%\">claim</th><th>source</th>" "$html" || bad "report.html's findings table has no source column"
+grep -q "</td><td>the seed report, Fig. 3" "$html" || bad "report.html's rows do not name the seed report as a claim's source"
+grep -q "</td><td>Hessel et al. 2018 (Rainbow), Fig. 1</td>" "$html" || bad "report.html's rows do not name Hessel et al. as a claim's source"
 for n in 2 3 4 6 7 8 9; do
   grep -q "the seed report's Fig. $n)" "$html" || bad "the seed report's Figure $n is missing"
 done

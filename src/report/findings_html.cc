@@ -22,6 +22,14 @@ std::string VerdictClass(Verdict v) {
   return "";
 }
 
+// Where the claim comes from: "the seed report, Fig. 3", "Hessel et al.
+// 2018", or without a source its figure ("Fig. 3") or `no_figure`.
+std::string SourceCell(const Claim& c, const std::string& no_figure) {
+  const std::string figure = c.figure.empty() ? "" : "Fig. " + Esc(c.figure);
+  if (c.source.empty()) return figure.empty() ? no_figure : figure;
+  return Esc(c.source) + (figure.empty() ? "" : ", " + figure);
+}
+
 }  // namespace
 
 std::string StudyAnchor(const std::string& study) { return "study-" + study; }
@@ -31,6 +39,7 @@ Json FindingJson(const Claim& c, const Finding& f) {
   j["id"] = c.id;
   j["text"] = c.text;
   j["figure"] = c.figure;
+  if (!c.source.empty()) j["source"] = c.source;
   j["study"] = c.study;
   j["metric"] = c.metric;
   j["kind"] = ClaimKindName(c.kind);
@@ -80,7 +89,7 @@ std::string FindingsTableRowsHtml(const std::vector<Claim>& claims,
     h += "<br><span class=\"small\">study <a href=\"#" + Esc(StudyAnchor(c.study)) + "\">" +
          Esc(c.study) + "</a>, metric <code>" + Esc(c.metric) + "</code>, kind " +
          Esc(ClaimKindName(c.kind)) +
-         "</span></td><td>" + (c.figure.empty() ? no_figure : "Fig. " + Esc(c.figure)) +
+         "</span></td><td>" + SourceCell(c, no_figure) +
          "</td><td><ul class=\"measured\">";
     for (const std::string& m : f.measured) h += "<li>" + Esc(m) + "</li>";
     h += "</ul>";

@@ -14,15 +14,17 @@
 
 namespace qpole {
 
-// findings.json's entry for one claim: id, text, figure, study, metric,
+// findings.json's entry for one claim: id, text, figure, source (when
+// given), study, metric,
 // kind, verdict, reason, level, margin, seeds (and the look), the measured
 // lines, each comparison with its intervals, and a ratio claim's interval.
 nlohmann::ordered_json FindingJson(const Claim& claim, const Finding& finding);
 
 // The findings table's rows (<tr> elements of five cells: number, claim,
-// figure, what was measured, verdict), one per claim (claims[i] judged as
-// findings[i]), each linking its study to the anchor StudyAnchor(c.study),
-// `no_figure` (HTML) in the figure cell of a claim without one.
+// source, what was measured, verdict), one per claim (claims[i] judged as
+// findings[i]), each linking its study to the anchor StudyAnchor(c.study).
+// The source cell is the claim's source and figure ("the seed report, Fig.
+// 3"), or `no_figure` (HTML) for a claim with neither.
 // REQUIRES: claims.size() == findings.size().
 std::string FindingsTableRowsHtml(const std::vector<Claim>& claims,
                                   const std::vector<Finding>& findings,

@@ -508,9 +508,8 @@ std::string FindingsHtml(const std::vector<Claim>& claims, const std::vector<Fin
                                    "--decide to let the data choose them).") +
          "</p>\n";
     h += "<p class=\"small\">" + Esc(ReportErrorStatement(claims.size())) + "</p>\n";
-    h += std::string("<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">") +
-         (seed ? "the report's claim</th><th>report's figure" : "claim</th><th>figure") +
-         "</th><th style=\"width:38%\">what qpole measured (95% intervals unless stated)"
+    h += "<table class=\"findings\"><tr><th>#</th><th style=\"width:28%\">claim</th>"
+         "<th>source</th><th style=\"width:38%\">what qpole measured (95% intervals unless stated)"
          "</th><th style=\"width:24%\">verdict</th></tr>\n";
     h += FindingsTableRowsHtml(claims, findings, seed ? "beyond the report" : "&mdash;");
     h += "</table>\n";

@@ -13,12 +13,11 @@
 //                      verdict, reason, measured lines, comparisons (the
 //                      probability of improvement with its interval) and the
 //                      ratio interval; deterministic
-//   dir/report.html    the title: the seed report's recheck, with its
-//                      claims as "the report's claim", only when `dir` is a
-//                      reproduction of the project's configs/studies (qpole
-//                      reproduce); else its studies' names ("tabular_alpha:
-//                      findings") and the column "claim". Then the findings
-//                      table, the verdict rules, a section per study
+//   dir/report.html    the title: the seed report's recheck only when `dir`
+//                      is a reproduction of the project's configs/studies
+//                      (qpole reproduce); else its studies' names
+//                      ("tabular_alpha: findings"). Then the findings table
+//                      (each claim with its source), the verdict rules, a section per study
 //                      (description, figures inline as base64 PNG, summary
 //                      table, the command and configs that produced it), and
 //                      the machine, qpole version (git commit) and wall

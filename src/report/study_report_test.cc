@@ -209,6 +209,7 @@ title = "auc by agent"
 id = "alpha"
 text = "alpha 0.5 is best"
 figure = "3"
+source = "the seed report"
 study = "tiny_tab"
 metric = "final_avg_return"
 kind = "best"
@@ -360,26 +361,27 @@ TEST_F(StudyReportTest, ReportOfOneStudyDirectory) {
 }
 
 // Only the seed report's reproduction (a reproduction directory of the
-// project's configs/studies) is titled as its recheck and calls its claims
-// "the report's claim"; a user's study is titled by its name.
+// project's configs/studies) is titled as its recheck; a user's study is
+// titled by its name. On both, each claim's row names where it comes from.
 TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
   const fs::path out = *dir_ / "out";
   const std::string seed_title =
       "<h1>Cart-Pole control using Q-learning: the findings, rechecked with many seeds</h1>";
-  const std::string seed_column = "<th style=\"width:28%\">the report's claim</th>";
+  const std::string seed_column = "<th style=\"width:28%\">claim</th><th>source</th>";
   std::string html = ReadFile(WriteReport(out / "tiny_tab", Options()).html);
   EXPECT_NE(html.find("<title>qpole: tiny_tab: findings</title>"), std::string::npos);
   EXPECT_NE(html.find("<h1>tiny_tab: findings</h1>"), std::string::npos);
-  EXPECT_NE(html.find("<th style=\"width:28%\">claim</th><th>figure</th>"), std::string::npos);
+  EXPECT_NE(html.find(seed_column), std::string::npos);
+  EXPECT_NE(html.find("</td><td>the seed report, Fig. 3</td>"), std::string::npos);
   EXPECT_EQ(html.find(seed_title), std::string::npos);
-  EXPECT_EQ(html.find(seed_column), std::string::npos);
   EXPECT_EQ(html.find("Each experiment of the seed report"), std::string::npos);
   EXPECT_EQ(html.find("Where qpole departs from the report"), std::string::npos);
   // A study's note from report.toml stands under its description, escaped.
   EXPECT_NE(html.find("<p class=\"note\">A note on &lt;departures&gt;.</p>"), std::string::npos);
   html = ReadFile(WriteReport(out, Options()).html);
   EXPECT_NE(html.find("<h1>tiny_tab, tiny_dqn: findings</h1>"), std::string::npos);
-  EXPECT_EQ(html.find(seed_column), std::string::npos);
+  // A claim without a source is its figure's, or nobody's.
+  EXPECT_NE(html.find("</td><td>Fig. 9</td>"), std::string::npos);
   // A reproduction of other study files is the user's too.
   auto write_reproduce = [&](const std::string& studies_dir) {
     nlohmann::ordered_json j = {{"format", "qpole-reproduce/1"}, {"studies_dir", studies_dir}};
@@ -388,14 +390,14 @@ TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
   write_reproduce((*dir_ / "studies").string());
   html = ReadFile(WriteReport(out, Options()).html);
   EXPECT_EQ(html.find(seed_title), std::string::npos);
-  EXPECT_EQ(html.find(seed_column), std::string::npos);
   // The project's own studies: the seed report's title, label and wording.
   for (const std::string& studies : {std::string("configs/studies"),
                                      (kRoot / "configs/studies").string()}) {
     write_reproduce(studies);
     html = ReadFile(WriteReport(out, Options()).html);
     EXPECT_NE(html.find(seed_title), std::string::npos) << studies;
-    EXPECT_NE(html.find(seed_column + "<th>report's figure</th>"), std::string::npos) << studies;
+    EXPECT_NE(html.find(seed_column), std::string::npos) << studies;
+    EXPECT_NE(html.find("</td><td>the seed report, Fig. 3</td>"), std::string::npos) << studies;
     EXPECT_NE(html.find("<title>qpole: reproduction of the CartPole Q-learning report</title>"),
               std::string::npos);
     EXPECT_NE(html.find("<p>Each experiment of the seed report (<i>AMS 691.04"),

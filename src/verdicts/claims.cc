@@ -70,7 +70,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
   static const std::vector<std::string> kKeys = {
       "id",    "text",  "figure", "study",     "metric",    "better",     "kind",
       "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note", "among",
-      "margin"};
+      "margin", "source"};
   std::vector<Claim> claims;
   std::set<std::string> ids;
   for (const TomlTable& t : root.GetTableArray("claim", 1)) {
@@ -87,6 +87,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     }
     c.text = t.RequireString("text");
     c.figure = t.GetString("figure").value_or("");
+    c.source = t.GetString("source").value_or("");
     c.study = options.require_study ? t.RequireString("study")
                                     : t.GetString("study").value_or("");
     c.metric = t.RequireString("metric");

@@ -24,7 +24,10 @@ std::string ClaimKindName(ClaimKind kind);
 struct Claim {
   std::string id;
   std::string text;
-  std::string figure;  // the seed report's figure number; "" beyond it
+  std::string figure;  // the figure of `source` it comes from; "" none
+  // Who makes the claim, as a reader would look it up ("the seed report",
+  // "Hessel et al. 2018"); "" not said.
+  std::string source;
   std::string study;
   std::string metric;
   bool higher_is_better = true;

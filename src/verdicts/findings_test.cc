@@ -416,6 +416,7 @@ TEST(LoadClaimsTest, ParsesEveryField) {
 id = "x"
 text = "3 layers double 2"
 figure = "7"
+source = "the seed report"
 study = "s"
 metric = "final_avg_return"
 kind = "ratio"
@@ -443,6 +444,8 @@ point = { "tabular.alpha" = 0.5 }
   EXPECT_TRUE(c[0].higher_is_better);
   EXPECT_FALSE(c[1].higher_is_better);  // censored default
   EXPECT_EQ(c[1].figure, "");
+  EXPECT_EQ(c[0].source, "the seed report");
+  EXPECT_EQ(c[1].source, "");
 }
 
 // A point's config (study.json) is read by the same TOML reader: flattened
