@@ -38,6 +38,14 @@ std::string CsvField(const std::string& s) {
 
 RunMetric ReadMetricFrom(const Json& j, const std::string& metric) {
   RunMetric m;
+  if (const DerivedMetric* d = FindDerivedMetric(metric)) {
+    const RunMetric a = ReadMetricFrom(j, d->minuend);
+    const RunMetric b = ReadMetricFrom(j, d->subtrahend);
+    m.diverged = a.diverged || b.diverged;
+    m.present = a.present && b.present && !m.diverged;
+    if (m.present) m.value = a.value - b.value;
+    return m;
+  }
   for (int t : {195, 475}) {
     const std::string ts = std::to_string(t);
     const bool episodes = metric == "episodes_to_" + ts;
@@ -98,6 +106,20 @@ Curve ReadEpisodes(const fs::path& file) {
 Json Interval(const Estimate& e) { return Json::array({JNum(e.lower), JNum(e.upper)}); }
 
 }  // namespace
+
+const std::vector<DerivedMetric>& DerivedMetrics() {
+  static const std::vector<DerivedMetric> metrics = {
+      {"peak_drop", "best_avg_return", "final_avg_return"},
+      {"rise", "final_avg_return", "auc"}};
+  return metrics;
+}
+
+const DerivedMetric* FindDerivedMetric(const std::string& metric) {
+  for (const DerivedMetric& d : DerivedMetrics()) {
+    if (metric == d.name) return &d;
+  }
+  return nullptr;
+}
 
 bool IsCensoredMetric(const std::string& metric) {
   return metric == "episodes_to_195" || metric == "episodes_to_475" ||

@@ -56,6 +56,23 @@ namespace qpole {
 // Whether `metric` is a time to reach a threshold, censored when never reached.
 bool IsCensoredMetric(const std::string& metric);
 
+// A metric no summary stores, read from a run's summary as the difference
+// of two of its fields, so that a claim or a study's metrics can name it:
+//   peak_drop = best_avg_return - final_avg_return: how far a run fell from
+//               its best 100-episode average by the end (0: it ended at its
+//               best); a measure of stability
+//   rise      = final_avg_return - auc: how far its last average stands above
+//               the mean of its learning curve (> 0: rewards rose over
+//               training)
+struct DerivedMetric {
+  const char* name;
+  const char* minuend;
+  const char* subtrahend;
+};
+const std::vector<DerivedMetric>& DerivedMetrics();
+// The derived metric named `metric`, or nullptr.
+const DerivedMetric* FindDerivedMetric(const std::string& metric);
+
 // One run's value of a metric.
 struct RunMetric {
   bool present = false;  // false: the run's summary has no such field

@@ -46,6 +46,26 @@ TEST(ReadMetricTest, StandardAndCensoredAndNestedFields) {
   EXPECT_FALSE(IsCensoredMetric("auc"));
 }
 
+// peak_drop and rise are differences of two fields of the same summary;
+// a missing or diverged input leaves them unmeasured.
+TEST(ReadMetricTest, DerivedMetricsAreDifferencesOfTwoFields) {
+  const std::string summary =
+      R"({"final_avg_return": 150.5, "best_avg_return": 200.0, "auc": 90.25})";
+  RunMetric drop = ReadMetric(summary, "peak_drop");
+  ASSERT_TRUE(drop.present);
+  EXPECT_EQ(drop.value, 200.0 - 150.5);
+  RunMetric rise = ReadMetric(summary, "rise");
+  ASSERT_TRUE(rise.present);
+  EXPECT_EQ(rise.value, 150.5 - 90.25);
+  EXPECT_FALSE(ReadMetric(R"({"final_avg_return": 1.0})", "peak_drop").present);
+  const RunMetric diverged =
+      ReadMetric(R"({"final_avg_return": null, "best_avg_return": 2.0})", "peak_drop");
+  EXPECT_FALSE(diverged.present);
+  EXPECT_TRUE(diverged.diverged);
+  EXPECT_NE(FindDerivedMetric("rise"), nullptr);
+  EXPECT_EQ(FindDerivedMetric("auc"), nullptr);
+}
+
 TEST(SummarizeMetricTest, PlainMetricAgainstHandComputedValues) {
   std::vector<RunMetric> v;
   for (double x : {4.0, 1.0, 3.0, 2.0, 100.0}) v.push_back({true, true, x});

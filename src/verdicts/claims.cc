@@ -288,6 +288,9 @@ bool Records(const PointData& p, const std::vector<std::string>& listed,
     const std::optional<SettingValue> v = PointValue(p, key);
     return v && v->kind == SettingValue::Kind::kNumber && v->number > 0;
   };
+  if (const DerivedMetric* d = FindDerivedMetric(metric)) {
+    return Records(p, listed, d->minuend) && Records(p, listed, d->subtrahend);
+  }
   if (metric == "eval_auc") return positive("dqn.eval_every");
   if (metric == "eval_mean") return positive("eval.episodes");
   const std::vector<std::string>& standard = StandardMetrics();
@@ -338,6 +341,7 @@ void CheckClaimsFitStudy(const std::vector<Claim>& claims, const StudyData& stud
       if (Records(study.points[p], listed, c.metric)) continue;
       std::vector<std::string> known = StandardMetrics();
       known.push_back("eval_auc");
+      for (const DerivedMetric& d : DerivedMetrics()) known.push_back(d.name);
       for (const std::string& m : listed) {
         if (std::find(known.begin(), known.end(), m) == known.end()) known.push_back(m);
       }
