@@ -265,20 +265,33 @@ Finding JudgeWorst(const std::vector<PointSample>& samples, size_t index,
   return JudgeExtreme(samples, index, higher_is_better, options, false);
 }
 
-Finding JudgeBetter(const PointSample& point, const PointSample& other, bool higher_is_better,
-                    const JudgeOptions& options) {
-  QPOLE_CHECK(!point.values.empty() && !other.values.empty());
-  QPOLE_CHECK(options.alpha > 0 && options.alpha < 0.5);
+namespace {
+
+// The start of a two-point finding (better, ratio): its level, margin and
+// seeds, and both points described, each on the next stream of `b` (left
+// at the stream after them).
+Finding StartPairFinding(ClaimKind kind, const PointSample& point, const PointSample& other,
+                         const JudgeOptions& options, BootstrapOptions& b) {
   Finding f;
   f.alpha = options.alpha;
-  const double margin = MarginFor(ClaimKind::kBetter, options.margin);
-  f.margin = DescribeMargin(ClaimKind::kBetter, options.margin);
+  f.margin = DescribeMargin(kind, options.margin);
   f.seeds = std::min(point.values.size(), other.values.size());
-  BootstrapOptions b = options.bootstrap;
   f.measured.push_back(Describe(point, b));
   ++b.stream_index;
   f.measured.push_back(Describe(other, b));
   ++b.stream_index;
+  return f;
+}
+
+}  // namespace
+
+Finding JudgeBetter(const PointSample& point, const PointSample& other, bool higher_is_better,
+                    const JudgeOptions& options) {
+  QPOLE_CHECK(!point.values.empty() && !other.values.empty());
+  QPOLE_CHECK(options.alpha > 0 && options.alpha < 0.5);
+  BootstrapOptions b = options.bootstrap;
+  Finding f = StartPairFinding(ClaimKind::kBetter, point, other, options, b);
+  const double margin = MarginFor(ClaimKind::kBetter, options.margin);
   const StudentizedStatistic test = BrunnerMunzel(Oriented(point.values, higher_is_better),
                                                   Oriented(other.values, higher_is_better));
   const double p = test.point;
@@ -329,16 +342,9 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
   QPOLE_CHECK(AllFinite(point.values) && AllFinite(other.values));
   QPOLE_CHECK_LE(ratio_low, ratio_high);
   QPOLE_CHECK(options.alpha > 0 && options.alpha < 0.5);
-  Finding f;
-  f.alpha = options.alpha;
-  const double margin = MarginFor(ClaimKind::kRatio, options.margin);
-  f.margin = DescribeMargin(ClaimKind::kRatio, options.margin);
-  f.seeds = std::min(point.values.size(), other.values.size());
   BootstrapOptions b = options.bootstrap;
-  f.measured.push_back(Describe(point, b));
-  ++b.stream_index;
-  f.measured.push_back(Describe(other, b));
-  ++b.stream_index;
+  Finding f = StartPairFinding(ClaimKind::kRatio, point, other, options, b);
+  const double margin = MarginFor(ClaimKind::kRatio, options.margin);
   const double point_ratio = Mean(point.values) / Mean(other.values);
   // The bootstrap-t law of log(ratio), its interval mapped back by exp.
   const std::optional<StudentizedStatistic> log_ratio =
