@@ -172,9 +172,8 @@ py::dict SweepResultDict(const SweepResult& r) {
   return d;
 }
 
-}  // namespace
-
-void BindRuns(py::module_& m) {
+// qpole.train, the config helpers and trained policies.
+void BindTrain(py::module_& m) {
   py::class_<TrainRequest>(m, "TrainRequest")
       .def(py::init<>())
       .def_readwrite("config", &TrainRequest::config)
@@ -203,6 +202,10 @@ void BindRuns(py::module_& m) {
            py::arg("fps"))
       .def_property_readonly("num_actions", [](const PyPolicy& p) { return p.policy_->num_actions(); })
       .def_property_readonly("which", [](const PyPolicy& p) { return p.policy_->which(); });
+}
+
+// qpole.sweep, qpole.tune and qpole.aggregate.
+void BindStudies(py::module_& m) {
   py::class_<SweepRequest>(m, "SweepRequest")
       .def(py::init<>())
       .def_readwrite("study", &SweepRequest::study)
@@ -268,6 +271,10 @@ void BindRuns(py::module_& m) {
     d["runs_finished"] = r.runs_finished;
     return d;
   });
+}
+
+// qpole.reproduce.
+void BindReproduce(py::module_& m) {
   py::class_<ReproduceRequest>(m, "ReproduceRequest")
       .def(py::init<>())
       .def_readwrite("out", &ReproduceRequest::out)
@@ -305,6 +312,14 @@ void BindRuns(py::module_& m) {
         return d;
       },
       py::arg("request"), py::arg("forward_stderr"));
+}
+
+}  // namespace
+
+void BindRuns(py::module_& m) {
+  BindTrain(m);
+  BindStudies(m);
+  BindReproduce(m);
 }
 
 }  // namespace qpole::python
