@@ -46,6 +46,15 @@ std::unique_ptr<Optimizer<float>> MakeOptimizer(const DqnConfig& c, size_t n) {
   return std::make_unique<Sgd<float>>(n, sc);
 }
 
+LrSchedule MakeLrSchedule(const DqnConfig& c) {
+  LrSchedule s;
+  s.kind = ParseLrSchedule(c.lr_schedule);
+  s.start = c.learning_rate;
+  s.end = c.learning_rate_final;
+  s.span = c.total_steps;
+  return s;
+}
+
 Exploration MakeExploration(const DqnConfig& c) {
   if (c.noisy) return Exploration::Noisy();
   return Exploration::EpsilonGreedy(
@@ -115,7 +124,8 @@ DqnTrainer::DqnTrainer(const DqnConfig& config, const CartPoleConfig& env_config
                                   static_cast<int>(config.batch_size),
                                   CartPoleSpec().num_actions)
                             : static_cast<double>(config.batch_size)),
-      exploration_(MakeExploration(config)) {
+      exploration_(MakeExploration(config)),
+      lr_schedule_(MakeLrSchedule(config)) {
   const InitScheme init = ParseInitScheme(config.init);
   Pcg64 init0 = MakeStream(seed, Stream::kNetworkInit, 0);
   nets_.emplace_back(spec_, init, init0);
@@ -285,6 +295,9 @@ void DqnTrainer::Update() {
                             std::span<const float>(scratch_.priority.data(), b));
   nets_[x].Backward(scratch_.grad_out);
   if (c.max_grad_norm > 0) ClipGradientNorm<float>(nets_[x].gradients(), c.max_grad_norm);
+  if (lr_schedule_.kind != LrScheduleKind::kConstant) {
+    optimizers_[x]->set_learning_rate(lr_schedule_.At(total_steps_));
+  }
   optimizers_[x]->Step(nets_[x].parameters(), nets_[x].gradients());
   if (rule_.target == TargetKind::kSoft) {
     nets_[1].SoftUpdateFrom(nets_[0], static_cast<float>(c.tau));

@@ -23,6 +23,10 @@
 // over total_steps when that budget is set (beta = 1 at the last step), else
 // over episodes (constant within an episode; 1 in the last episode).
 //
+// The learning rate follows lr_schedule (agents/lr_schedule.h): before each
+// update the optimiser's rate is set from the env steps so far (constant:
+// never set, the optimiser keeps learning_rate).
+//
 // Noisy networks: fresh noise before every acting step (the acting networks)
 // and every update (the learner and, independently, the evaluator), each
 // network k from Stream::kNoise index k; greedy actions (evaluation, eval,
@@ -40,6 +44,7 @@
 #include "agents/dqn_config.h"
 #include "agents/exploration.h"
 #include "agents/learner.h"
+#include "agents/lr_schedule.h"
 #include "agents/q_network.h"
 #include "agents/target_rule.h"
 #include "agents/td_target.h"
@@ -123,6 +128,8 @@ class DqnTrainer : public Trainer {
   const std::vector<EvalPoint>& evaluations() const { return evals_; }
   // Importance-sampling exponent of the next update (prioritised replay).
   double PerBeta() const;
+  // Learning rate of the next update (lr_schedule at the env steps so far).
+  double LearningRate() const { return lr_schedule_.At(total_steps_); }
 
  private:
   void Update();
@@ -155,6 +162,7 @@ class DqnTrainer : public Trainer {
   LossKind loss_kind_;
   double loss_denominator_;
   Exploration exploration_;
+  LrSchedule lr_schedule_;
 
   int64_t episodes_done_ = 0, total_steps_ = 0, updates_ = 0;
   bool stop_ = false;

@@ -16,7 +16,15 @@ void Describe(DqnConfig& c, Schema& s) {
               "weight initialisation (Keras' default: glorot_uniform, zero biases)");
   s.AddDouble("dqn.gamma", &c.gamma, Range::Closed(0, 1), "discount factor");
   s.AddDouble("dqn.learning_rate", &c.learning_rate, Range::Above(0),
-              "optimiser learning rate");
+              "optimiser learning rate (the start of lr_schedule)");
+  s.AddString("dqn.lr_schedule", &c.lr_schedule, {"constant", "linear", "cosine"},
+              "learning-rate schedule over total_steps env steps: constant; "
+              "linear from learning_rate to learning_rate_final; cosine "
+              "annealing between them (Loshchilov & Hutter 2017), "
+              "learning_rate_final from total_steps on");
+  s.AddDouble("dqn.learning_rate_final", &c.learning_rate_final, Range::AtLeast(0),
+              "the rate lr_schedule reaches at total_steps (linear, cosine; "
+              "at most learning_rate)");
   s.AddString("dqn.optimizer", &c.optimizer, {"adam", "sgd"}, "optimiser");
   s.AddDouble("dqn.adam_epsilon", &c.adam_epsilon, Range::Above(0),
               "Adam's epsilon (Keras 1e-7, PyTorch 1e-8)");
@@ -139,6 +147,18 @@ void Describe(DqnConfig& c, Schema& s) {
     if (c.distributional && c.log_targets) {
       throw Error("config key 'dqn.log_targets' = true is for expected-value "
                   "targets; it cannot be combined with 'dqn.distributional' = true");
+    }
+    if (c.lr_schedule != "constant" && c.total_steps == 0) {
+      throw Error("config key 'dqn.lr_schedule' = \"" + c.lr_schedule +
+                  "\" needs 'dqn.total_steps' > 0 (the rate decays over the step "
+                  "budget); with only an episode budget the allowed value is "
+                  "\"constant\"");
+    }
+    if (c.lr_schedule != "constant" && c.learning_rate_final > c.learning_rate) {
+      throw Error("config key 'dqn.learning_rate_final' = " +
+                  FormatDouble(c.learning_rate_final) + " must not exceed "
+                  "'dqn.learning_rate' = " + FormatDouble(c.learning_rate) +
+                  " (lr_schedule \"" + c.lr_schedule + "\" decays to it)");
     }
     if (c.epsilon_schedule == "linear" && c.total_steps == 0) {
       throw Error("config key 'dqn.epsilon_schedule' = \"linear\" needs "

@@ -24,6 +24,12 @@ struct DqnConfig {
   std::string init = "glorot_uniform";     // glorot_uniform | he_uniform | torch_default
   double gamma = 0.95;
   double learning_rate = 0.001;
+  // Learning-rate schedule over total_steps env steps (agents/lr_schedule.h):
+  // constant | linear | cosine (Loshchilov & Hutter 2017), from
+  // learning_rate down to learning_rate_final (the non-constant ones need
+  // total_steps).
+  std::string lr_schedule = "constant";
+  double learning_rate_final = 0.0;
   std::string optimizer = "adam";          // adam | sgd
   double adam_epsilon = 1e-7;              // Keras' default
   std::string adam_mode = "keras";         // keras | pytorch (where epsilon goes)

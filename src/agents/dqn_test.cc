@@ -355,6 +355,63 @@ TEST(DqnConfig, ValidationNamesKeys) {
   EXPECT_EQ(message(""), "");
 }
 
+TEST(DqnConfig, LearningRateScheduleNeedsAStepBudget) {
+  auto message = [](std::vector<std::string> sets) {
+    DqnConfig d;
+    Schema t;
+    Describe(d, t);
+    return ErrorOf([&] {
+      for (const std::string& set : sets) t.SetAssignment(set);
+      t.Validate();
+    });
+  };
+  // The default budget is in episodes: a decay over total_steps has no end.
+  EXPECT_NE(message({"dqn.lr_schedule=cosine", "dqn.episodes=25"})
+                .find("config key 'dqn.lr_schedule' = \"cosine\" needs 'dqn.total_steps' > 0 "
+                      "(the rate decays over the step budget); with only an episode budget "
+                      "the allowed value is \"constant\""),
+            std::string::npos);
+  EXPECT_NE(message({"dqn.lr_schedule=linear"}).find("'dqn.lr_schedule' = \"linear\" needs"),
+            std::string::npos);
+  EXPECT_NE(message({"dqn.lr_schedule=step"}).find("'dqn.lr_schedule'"), std::string::npos);
+  EXPECT_NE(message({"dqn.lr_schedule=linear", "dqn.total_steps=1000",
+                     "dqn.learning_rate_final=0.01"})
+                .find("'dqn.learning_rate_final' = 0.01 must not exceed 'dqn.learning_rate'"),
+            std::string::npos);
+  EXPECT_NE(message({"dqn.learning_rate_final=-1"}).find("'dqn.learning_rate_final'"),
+            std::string::npos);
+  EXPECT_EQ(message({"dqn.lr_schedule=cosine", "dqn.total_steps=1000",
+                     "dqn.learning_rate_final=0.0001"}),
+            "");
+  // A constant rate ignores the floor, as before the schedule existed.
+  EXPECT_EQ(message({"dqn.learning_rate_final=0.01"}), "");
+}
+
+TEST(DqnTrainer, LearningRateScheduleSteersTheOptimiser) {
+  DqnConfig c = Small();
+  c.episodes = 0;
+  c.total_steps = 600;
+  DqnTrainer constant(c, {}, 3);
+  c.lr_schedule = "linear";
+  c.learning_rate_final = c.learning_rate;  // a "schedule" that stays put
+  DqnTrainer flat(c, {}, 3);
+  c.learning_rate_final = 1e-5;
+  DqnTrainer linear(c, {}, 3);
+  EXPECT_EQ(linear.LearningRate(), c.learning_rate);
+  while (!constant.Finished()) {
+    constant.RunEpisode();
+    flat.RunEpisode();
+  }
+  while (!linear.Finished()) linear.RunEpisode();
+  // A linear decay to the same rate is the constant run, bit for bit.
+  EXPECT_EQ(Params(flat), Params(constant));
+  EXPECT_NE(Params(linear), Params(constant));
+  EXPECT_DOUBLE_EQ(linear.LearningRate(), 1e-5);
+  c.lr_schedule = "cosine";
+  ExpectResumeExact(c);
+  ExpectSameRun(c);
+}
+
 }  // namespace
 }  // namespace qpole
 

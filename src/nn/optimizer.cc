@@ -208,7 +208,7 @@ void SgdConfig::Validate() const {
 
 template <typename Scalar>
 Adam<Scalar>::Adam(size_t num_parameters, const AdamConfig& config)
-    : config_(config), m_(num_parameters, Scalar(0)),
+    : config_(config), learning_rate_(config.learning_rate), m_(num_parameters, Scalar(0)),
       v_(num_parameters, Scalar(0)) {
   config_.Validate();
 }
@@ -227,18 +227,24 @@ void Adam<Scalar>::Step(std::span<Scalar> params,
   const Scalar eps = static_cast<Scalar>(config_.epsilon);
   const bool keras = config_.epsilon_mode == AdamEpsilonMode::kKeras;
   if (keras) {
-    const Scalar lr_t = static_cast<Scalar>(config_.learning_rate *
+    const Scalar lr_t = static_cast<Scalar>(learning_rate_ *
                                             std::sqrt(bc2) / bc1);
     AdamDispatch<Scalar, false>(params.data(), grads.data(), m_.data(),
                               v_.data(), m_.size(), one_minus_b1, one_minus_b2,
                               lr_t, Scalar(1), eps);
   } else {
-    const Scalar step_size = static_cast<Scalar>(config_.learning_rate / bc1);
+    const Scalar step_size = static_cast<Scalar>(learning_rate_ / bc1);
     const Scalar bc2_sqrt = static_cast<Scalar>(std::sqrt(bc2));
     AdamDispatch<Scalar, true>(params.data(), grads.data(), m_.data(), v_.data(),
                              m_.size(), one_minus_b1, one_minus_b2, step_size,
                              bc2_sqrt, eps);
   }
+}
+
+template <typename Scalar>
+void Adam<Scalar>::set_learning_rate(double rate) {
+  QPOLE_CHECK(rate >= 0.0);
+  learning_rate_ = rate;
 }
 
 template <typename Scalar>
@@ -278,7 +284,7 @@ void Adam<Scalar>::Load(BinaryReader& in) {
 
 template <typename Scalar>
 Sgd<Scalar>::Sgd(size_t num_parameters, const SgdConfig& config)
-    : config_(config), n_(num_parameters) {
+    : config_(config), learning_rate_(config.learning_rate), n_(num_parameters) {
   config_.Validate();
   if (config_.momentum != 0.0) buf_.assign(n_, Scalar(0));
 }
@@ -289,7 +295,7 @@ void Sgd<Scalar>::Step(std::span<Scalar> params,
   QPOLE_CHECK_EQ(params.size(), n_);
   QPOLE_CHECK_EQ(grads.size(), n_);
   internal::ScopedFlushDenormals flush;
-  const Scalar lr = static_cast<Scalar>(config_.learning_rate);
+  const Scalar lr = static_cast<Scalar>(learning_rate_);
   if (buf_.empty()) {
     for (size_t i = 0; i < n_; ++i) params[i] -= lr * grads[i];
   } else {
@@ -302,6 +308,12 @@ void Sgd<Scalar>::Step(std::span<Scalar> params,
     for (size_t i = 0; i < n_; ++i) params[i] -= lr * buf_[i];
   }
   ++t_;
+}
+
+template <typename Scalar>
+void Sgd<Scalar>::set_learning_rate(double rate) {
+  QPOLE_CHECK(rate >= 0.0);
+  learning_rate_ = rate;
 }
 
 template <typename Scalar>

@@ -40,6 +40,13 @@ class Optimizer {
   // "adam" or "sgd".
   virtual std::string_view name() const = 0;
 
+  // The learning rate the next Step uses: the config's until changed (a
+  // learning-rate schedule sets it before each Step). Neither Save nor Load
+  // touches it: Save stores the config's rate, and a resumed caller sets the
+  // rate again from its own restored state. REQUIRES: rate >= 0.
+  virtual void set_learning_rate(double rate) = 0;
+  virtual double learning_rate() const = 0;
+
   // Writes the complete state (kind, hyperparameters, step count, moment
   // buffers) so that Load + Step reproduces an uninterrupted run bit for bit.
   virtual void Save(BinaryWriter& out) const = 0;
@@ -93,6 +100,8 @@ class Adam final : public Optimizer<Scalar> {
   size_t num_parameters() const override { return m_.size(); }
   int64_t step_count() const override { return t_; }
   std::string_view name() const override { return "adam"; }
+  void set_learning_rate(double rate) override;
+  double learning_rate() const override { return learning_rate_; }
   void Save(BinaryWriter& out) const override;
   void Load(BinaryReader& in) override;
 
@@ -103,6 +112,7 @@ class Adam final : public Optimizer<Scalar> {
 
  private:
   AdamConfig config_;
+  double learning_rate_;  // starts as config_.learning_rate
   int64_t t_ = 0;
   std::vector<Scalar> m_;
   std::vector<Scalar> v_;
@@ -130,6 +140,8 @@ class Sgd final : public Optimizer<Scalar> {
   size_t num_parameters() const override { return n_; }
   int64_t step_count() const override { return t_; }
   std::string_view name() const override { return "sgd"; }
+  void set_learning_rate(double rate) override;
+  double learning_rate() const override { return learning_rate_; }
   void Save(BinaryWriter& out) const override;
   void Load(BinaryReader& in) override;
 
@@ -137,6 +149,7 @@ class Sgd final : public Optimizer<Scalar> {
 
  private:
   SgdConfig config_;
+  double learning_rate_;  // starts as config_.learning_rate
   size_t n_;
   int64_t t_ = 0;
   std::vector<Scalar> buf_;  // momentum buffer (empty when momentum == 0)

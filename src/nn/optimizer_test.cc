@@ -221,5 +221,46 @@ TEST(OptimizerTest, RuntimeInterface) {
   }
 }
 
+// A rate set before a step is the rate of an optimiser built with it (the
+// same bits), and Save/Load keep the configured rate: a checkpoint of a
+// scheduled run resumes into an optimiser of the same config.
+TEST(OptimizerTest, SetLearningRateActsLikeTheConfiguredRate) {
+  const std::vector<float> g = {0.5f, -2.0f, 1e-3f};
+  AdamConfig a;
+  a.epsilon_mode = AdamEpsilonMode::kPyTorch;
+  AdamConfig a_small = a;
+  a_small.learning_rate = 2.5e-4;
+  SgdConfig s;
+  SgdConfig s_small = s;
+  s_small.learning_rate = 2.5e-4;
+  std::vector<std::unique_ptr<Optimizer<float>>> set, built;
+  set.push_back(std::make_unique<Adam<float>>(3, a));
+  built.push_back(std::make_unique<Adam<float>>(3, a_small));
+  set.push_back(std::make_unique<Sgd<float>>(3, s));
+  built.push_back(std::make_unique<Sgd<float>>(3, s_small));
+  for (size_t k = 0; k < set.size(); ++k) {
+    std::vector<float> x = {1.0f, 2.0f, 3.0f}, y = x;
+    EXPECT_EQ(set[k]->learning_rate(), k == 0 ? a.learning_rate : s.learning_rate);
+    set[k]->set_learning_rate(2.5e-4);
+    EXPECT_EQ(set[k]->learning_rate(), 2.5e-4);
+    for (int i = 0; i < 3; ++i) {
+      set[k]->Step(x, g);
+      built[k]->Step(y, g);
+    }
+    EXPECT_EQ(x, y) << set[k]->name();
+    BinaryWriter w;
+    set[k]->Save(w);
+    // Loads into an optimiser of the configured rate, not of the set one.
+    std::unique_ptr<Optimizer<float>> fresh;
+    if (k == 0) {
+      fresh = std::make_unique<Adam<float>>(3, a);
+    } else {
+      fresh = std::make_unique<Sgd<float>>(3, s);
+    }
+    BinaryReader r(w.buffer(), "test");
+    EXPECT_NO_THROW(fresh->Load(r)) << set[k]->name();
+  }
+}
+
 }  // namespace
 }  // namespace qpole
