@@ -15,7 +15,7 @@ const fs::path kConfigs = fs::path(QPOLE_SOURCE_DIR) / "configs";
 
 TEST(Presets, EveryConfigLoads) {
   int n = 0;
-  for (const char* dir : {"seed", "base", "tuned"}) {
+  for (const char* dir : {"seed", "base", "tuned", "peers"}) {
     for (const auto& entry : fs::directory_iterator(kConfigs / dir)) {
       BoundRunConfig bound;
       EXPECT_NO_THROW(bound.Load(entry.path(), {})) << entry.path();
@@ -43,6 +43,51 @@ TEST(Presets, SeedPresetsHoldTheReportsValues) {
   tab.Load(kConfigs / "seed" / "tabular.toml", {});
   EXPECT_EQ(tab.config().tabular.bins, (std::vector<int64_t>{20, 50, 20, 50}));
   EXPECT_EQ(tab.config().tabular.epsilon_decay, 0.0002);
+}
+
+// configs/peers/rlzoo_dqn.toml: rl-baselines3-zoo's hyperparams/dqn.yml,
+// CartPole-v1, with SB3 DQN's defaults (the file's header cites them).
+TEST(Presets, RlZooPeerHoldsRlZoosValues) {
+  BoundRunConfig bound;
+  bound.Load(kConfigs / "peers" / "rlzoo_dqn.toml", {});
+  const DqnConfig& c = bound.config().dqn;
+  EXPECT_EQ(c.total_steps, 50000);
+  EXPECT_EQ(c.learning_rate, 2.3e-3);
+  EXPECT_EQ(c.lr_schedule, "constant");
+  EXPECT_EQ(c.batch_size, 64);
+  EXPECT_EQ(c.buffer_size, 100000);
+  EXPECT_EQ(c.learning_starts, 1000);
+  EXPECT_EQ(c.gamma, 0.99);
+  EXPECT_EQ(c.target, "hard");
+  EXPECT_EQ(c.target_update_interval, 10);
+  EXPECT_EQ(c.train_freq, 256);
+  EXPECT_EQ(c.gradient_steps, 128);
+  EXPECT_EQ(c.epsilon_schedule, "linear");
+  EXPECT_EQ(c.epsilon_start, 1.0);
+  EXPECT_EQ(c.exploration_fraction, 0.16);
+  EXPECT_EQ(c.epsilon_min, 0.04);
+  EXPECT_EQ(c.hidden, (std::vector<int64_t>{256, 256}));
+  // SB3's defaults.
+  EXPECT_EQ(c.loss, "huber");
+  EXPECT_EQ(c.loss_normalization, "mean");
+  EXPECT_EQ(c.optimizer, "adam");
+  EXPECT_EQ(c.adam_mode, "pytorch");
+  EXPECT_EQ(c.adam_epsilon, 1e-8);
+  EXPECT_EQ(c.max_grad_norm, 10.0);
+  EXPECT_EQ(c.init, "torch_default");
+  EXPECT_EQ(c.double_q, "none");
+  EXPECT_FALSE(c.truncation_as_terminal);
+  // The evaluation of configs/tuned/dqn.toml, so that the results compare.
+  BoundRunConfig tuned;
+  tuned.Load(kConfigs / "tuned" / "dqn.toml", {});
+  const RunConfig& t = tuned.config();
+  EXPECT_EQ(c.eval_every, t.dqn.eval_every);
+  EXPECT_EQ(c.eval_episodes, t.dqn.eval_episodes);
+  EXPECT_EQ(c.eval_seed, t.dqn.eval_seed);
+  EXPECT_EQ(c.stop_at_eval_return, t.dqn.stop_at_eval_return);
+  EXPECT_EQ(bound.config().eval.episodes, t.eval.episodes);
+  EXPECT_EQ(bound.config().eval.seed, t.eval.seed);
+  EXPECT_EQ(bound.config().eval.max_episode_steps, t.eval.max_episode_steps);
 }
 
 // How many of the fixed seeds 0-4 a tuned preset solves: greedy mean >= 475
