@@ -46,13 +46,22 @@ std::vector<Rung> HalvingRungs(size_t trials, int64_t budget, size_t rungs, int6
   return out;
 }
 
-std::vector<size_t> Promote(const std::vector<double>& scores, size_t keep, bool maximize) {
+std::vector<size_t> Promote(const std::vector<double>& scores, size_t keep, bool maximize,
+                            const std::vector<double>& tie_breaks) {
+  QPOLE_CHECK(tie_breaks.empty() || tie_breaks.size() == scores.size());
   std::vector<size_t> order(scores.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
-    const double x = scores[a], y = scores[b];
+  // Whether x ranks before y on one key: better, or a number before NaN.
+  // false both ways means a tie on that key.
+  auto before = [maximize](double x, double y) {
     if (std::isnan(x) || std::isnan(y)) return !std::isnan(x) && std::isnan(y);
     return maximize ? x > y : x < y;
+  };
+  // stable_sort keeps ties on both keys in index order.
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    if (before(scores[a], scores[b])) return true;
+    if (before(scores[b], scores[a]) || tie_breaks.empty()) return false;
+    return before(tie_breaks[a], tie_breaks[b]);
   });
   order.resize(std::min(keep, order.size()));
   return order;
@@ -67,13 +76,17 @@ HalvingResult SuccessiveHalving(const std::vector<Rung>& rungs, bool maximize,
   for (size_t i = 0; i < current.size(); ++i) current[i] = i;
   for (size_t k = 0; k < rungs.size(); ++k) {
     if (finalist && k + 1 == rungs.size()) current.push_back(*finalist);
-    std::vector<double> scores = evaluate(k, current);
-    QPOLE_CHECK_EQ(scores.size(), current.size());
+    RungScores scores = evaluate(k, current);
+    QPOLE_CHECK_EQ(scores.scores.size(), current.size());
+    QPOLE_CHECK(scores.tie_breaks.empty() || scores.tie_breaks.size() == current.size());
     r.trials.push_back(current);
-    r.scores.push_back(scores);
+    r.scores.push_back(scores.scores);
+    r.tie_breaks.push_back(scores.tie_breaks);
     const size_t keep = k + 1 < rungs.size() ? rungs[k + 1].trials : 1;
     std::vector<size_t> promoted;
-    for (size_t i : Promote(scores, keep, maximize)) promoted.push_back(current[i]);
+    for (size_t i : Promote(scores.scores, keep, maximize, scores.tie_breaks)) {
+      promoted.push_back(current[i]);
+    }
     if (k + 1 == rungs.size()) {
       r.best = promoted.front();
       break;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace qpole {
@@ -30,19 +31,33 @@ struct Rung {
 // or trials < 1.
 std::vector<Rung> HalvingRungs(size_t trials, int64_t budget, size_t rungs, int64_t eta);
 
-// Ranks `scores` best first (descending when `maximize`), NaN last, ties by
-// index, and returns the first `keep` indices (all when keep >= size).
-std::vector<size_t> Promote(const std::vector<double>& scores, size_t keep, bool maximize);
+// Ranks `scores` best first (descending when `maximize`), NaN last; equal
+// scores by `tie_breaks` when it is given (one per score, the same
+// direction, NaN last), then by index. Returns the first `keep` indices
+// (all when keep >= size). REQUIRES: tie_breaks empty or of scores' size.
+std::vector<size_t> Promote(const std::vector<double>& scores, size_t keep, bool maximize,
+                            const std::vector<double>& tie_breaks = {});
 
-// The scores of `trials` (trial indices) at `rung`, in the same order; NaN
-// for a trial that failed.
+// A rung's scores of its trials, in the order asked; NaN for a trial that
+// failed. `tie_breaks` is empty, or one per score: the second key of the
+// ranking (a solve rate's mean, tune_space.h).
+struct RungScores {
+  RungScores(std::vector<double> s = {}, std::vector<double> t = {})  // NOLINT: implicit
+      : scores(std::move(s)), tie_breaks(std::move(t)) {}
+  std::vector<double> scores;
+  std::vector<double> tie_breaks;
+};
+
+// The scores of `trials` (trial indices) at `rung`, in the same order.
 using RungEvaluator =
-    std::function<std::vector<double>(size_t rung, const std::vector<size_t>& trials)>;
+    std::function<RungScores(size_t rung, const std::vector<size_t>& trials)>;
 
 struct HalvingResult {
-  // Per rung, the trial indices trained there (ascending) and their scores.
+  // Per rung, the trial indices trained there (ascending), their scores and
+  // their tie-breaks (empty where the evaluator gave none).
   std::vector<std::vector<size_t>> trials;
   std::vector<std::vector<double>> scores;
+  std::vector<std::vector<double>> tie_breaks;
   size_t best = 0;  // the trial ranked first in the last rung
 };
 

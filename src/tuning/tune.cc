@@ -47,16 +47,6 @@ std::string JoinInts(const std::vector<int64_t>& v) {
 }
 
 
-double AggregateValues(const std::string& aggregate, const std::vector<double>& values) {
-  for (double v : values) {
-    if (std::isnan(v)) return kNaN;
-  }
-  if (values.empty()) return kNaN;
-  if (aggregate == "median") return Median(values);
-  if (aggregate == "iqm") return InterquartileMean(values);
-  return Mean(values);
-}
-
 // The text of a generated study file.
 std::string StudyFileText(const TuneSpace& space, const std::string& name,
                           const std::string& description, const std::vector<int64_t>& seeds,
@@ -268,12 +258,13 @@ std::string HeldoutWarning(const TuneSpace& space, const TuneResult& r) {
          " (95% bootstrap intervals); the base may be the better preset.";
 }
 
-HeldoutResult ReadHeldout(const Json& summary, size_t point, const std::string& metric,
-                          const std::string& aggregate, const std::vector<double>& values) {
+HeldoutResult ReadHeldout(const Json& summary, size_t point, const TuneSpace& space,
+                          const std::vector<double>& values) {
   HeldoutResult h;
   h.values = values;
-  h.score = AggregateValues(aggregate, values);
-  const Json& m = summary.at("points").at(point).at("metrics").at(TuneStudyMetric(metric));
+  h.score = space.Score(values);
+  const Json& m =
+      summary.at("points").at(point).at("metrics").at(TuneStudyMetric(space.metric()));
   auto num = [](const Json& j) { return j.is_number() ? j.get<double>() : kNaN; };
   h.mean = num(m.at("mean"));
   if (m.at("mean_ci").is_array()) {
@@ -321,6 +312,12 @@ std::string FormatScore(double v) {
 std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h) {
   std::string s =
       space.aggregate() == "mean" ? "" : space.aggregate() + " " + FormatScore(h.score) + ", ";
+  if (space.aggregate() == "solve_rate") {
+    size_t solved = 0;
+    for (double v : h.values) solved += v >= space.solve_threshold() ? 1 : 0;
+    s += std::to_string(solved) + " of " + std::to_string(h.values.size()) + " seeds with " +
+         space.metric() + " >= " + FormatScore(space.solve_threshold()) + ", ";
+  }
   return s + "mean " + FormatScore(h.mean) + ", 95% bootstrap interval [" +
          FormatScore(h.ci_low) + ", " + FormatScore(h.ci_high) + "] over " +
          std::to_string(h.values.size()) + " seeds";
@@ -348,9 +345,17 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   if (!space.last_rung_seeds().empty()) {
     h += "# Last rung's seeds: " + JoinInts(space.last_rung_seeds()) + "\n";
   }
-  h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
-       space.aggregate() + (space.last_rung_seeds().empty() ? " over the tuning" : " over each rung's") +
-       " seeds of " + space.metric() + "\n";
+  const std::string rung_seeds =
+      space.last_rung_seeds().empty() ? "the tuning seeds" : "each rung's seeds";
+  if (space.aggregate() == "solve_rate") {
+    h += "# Objective: maximize the solve rate, the fraction of " + rung_seeds + " whose " +
+         space.metric() + " >= " + FormatScore(space.solve_threshold()) +
+         " (ties: the higher mean)\n";
+  } else {
+    h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
+         space.aggregate() + (space.last_rung_seeds().empty() ? " over the tuning" : " over each rung's") +
+         " seeds of " + space.metric() + "\n";
+  }
   const auto& last_trials = r.halving.trials.back();
   const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
   h += "# Best: trial " + r.best_id + ", objective " +
@@ -385,9 +390,10 @@ using SeedValues = std::vector<std::vector<std::vector<double>>>;
 HalvingResult HalveTrials(const TuneSpace& space, const TuneOptions& opt, TuneResult& result,
                           SeedValues& seed_values, bool& stopped) {
   const fs::path& dir = opt.out_dir;
-  RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) {
+  RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) -> RungScores {
     std::vector<double> scores(trials.size(), kNaN);
-    if (stopped) return scores;
+    std::vector<double> tie_breaks(space.has_tie_break() ? trials.size() : 0, kNaN);
+    if (stopped) return {scores, tie_breaks};
     const std::string rung = "rung-" + std::to_string(k);
     const std::vector<int64_t>& seeds = space.RungSeeds(k);
     if (opt.progress) {
@@ -398,13 +404,14 @@ HalvingResult HalveTrials(const TuneSpace& space, const TuneOptions& opt, TuneRe
                                        dir / "studies" / (rung + ".toml"), dir / rung, opt, result);
     if (o.stopped) {
       stopped = true;
-      return scores;
+      return {scores, tie_breaks};
     }
     for (size_t i = 0; i < trials.size(); ++i) {
       seed_values[trials[i]][k] = o.values[i];
-      scores[i] = AggregateValues(space.aggregate(), o.values[i]);
+      scores[i] = space.Score(o.values[i]);
+      if (space.has_tie_break()) tie_breaks[i] = space.TieBreak(o.values[i]);
     }
-    return scores;
+    return {scores, tie_breaks};
   };
   std::optional<size_t> finalist;
   if (space.base_trial()) finalist = space.trials();
@@ -440,10 +447,8 @@ bool RunHeldout(const TuneSpace& space, const TuneOptions& opt, TuneResult& resu
       dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
   if (held.stopped) return false;
   const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
-  result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
-  result.base = result.base_won ? result.best
-                                : ReadHeldout(summary, 1, space.metric(), space.aggregate(),
-                                              held.values[1]);
+  result.best = ReadHeldout(summary, 0, space, held.values[0]);
+  result.base = result.base_won ? result.best : ReadHeldout(summary, 1, space, held.values[1]);
   result.warning = HeldoutWarning(space, result);
   return true;
 }
@@ -526,6 +531,9 @@ std::string TuneJson(const TuneSpace& space, const TuneResult& result,
   j["objective"] = {{"metric", space.metric()},
                     {"direction", space.maximize() ? "maximize" : "minimize"},
                     {"aggregate", space.aggregate()}};
+  if (space.aggregate() == "solve_rate") {
+    j["objective"]["solve_threshold"] = space.solve_threshold();
+  }
   j["keys"] = KeysJson(space);
   const Json trials = TrialsJson(space, result, seed_values);
   j["trials"] = trials;

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <toml++/toml.h>
 
 #include "config/schema.h"
@@ -15,6 +17,7 @@
 #include "studies/loader_checks.h"
 #include "run/run_config.h"
 #include "studies/study.h"
+#include "stats/stats.h"
 
 // Space files of qpole tune (tune_space.h): reading and checking one, and drawing
 // its trials. The tuning itself is in tune.cc.
@@ -380,11 +383,13 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   s.ReadSeeds(tune);
 
   // [objective]
-  objective.AllowKeys({"metric", "direction", "aggregate"});
+  objective.AllowKeys({"metric", "direction", "aggregate", "solve_threshold"});
   s.metric_ = objective.RequireString("metric");
   const SummaryField& objective_field = ObjectiveField(objective, s.metric_);
   s.maximize_ = objective.RequireString("direction", {"maximize", "minimize"}) == "maximize";
-  s.aggregate_ = objective.GetString("aggregate", {"mean", "median", "iqm"}).value_or("mean");
+  s.aggregate_ = objective.GetString("aggregate", {"mean", "median", "iqm", "solve_rate"})
+                     .value_or("mean");
+  s.ReadSolveThreshold(objective);
 
   BoundRunConfig probe;
   s.ReadSettings(set_table, extra, probe.schema());
@@ -401,6 +406,50 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   }
   s.CheckTrialConfigs(objective, objective_field);
   return s;
+}
+
+void TuneSpace::ReadSolveThreshold(const TomlTable& objective) {
+  const std::optional<double> threshold = objective.GetDouble("solve_threshold");
+  if (aggregate_ != "solve_rate") {
+    if (threshold) {
+      objective.Fail("solve_threshold",
+                     "is only read with aggregate = \"solve_rate\"; this objective's "
+                     "aggregate is \"" + aggregate_ + "\"",
+                     "remove it, or set aggregate = \"solve_rate\"");
+    }
+    return;
+  }
+  if (!maximize_) {
+    objective.Fail("direction",
+                   "\"minimize\" with aggregate = \"solve_rate\": a solve rate counts "
+                   "the seeds whose " + metric_ + " reaches solve_threshold, the higher the "
+                   "better",
+                   "\"maximize\"");
+  }
+  if (threshold) solve_threshold_ = *threshold;
+}
+
+double TuneSpace::Score(const std::vector<double>& values) const {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  for (double v : values) {
+    if (std::isnan(v)) return std::numeric_limits<double>::quiet_NaN();
+  }
+  if (aggregate_ == "median") return Median(values);
+  if (aggregate_ == "iqm") return InterquartileMean(values);
+  if (aggregate_ == "solve_rate") {
+    size_t solved = 0;
+    for (double v : values) solved += v >= solve_threshold_ ? 1 : 0;
+    return static_cast<double>(solved) / static_cast<double>(values.size());
+  }
+  return Mean(values);
+}
+
+double TuneSpace::TieBreak(const std::vector<double>& values) const {
+  if (values.empty()) return std::numeric_limits<double>::quiet_NaN();
+  for (double v : values) {
+    if (std::isnan(v)) return std::numeric_limits<double>::quiet_NaN();
+  }
+  return Mean(values);
 }
 
 void TuneSpace::ReadTune(const TomlTable& tune, std::optional<size_t> trials) {

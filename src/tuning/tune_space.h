@@ -82,7 +82,9 @@ class TuneSpace {
   // (with the nearest name), censored (a time to a threshold), not a number
   // (a table such as "eval") or not written by some trial's runs (RunSummaryFields:
   // eval_final.mean of a tabular run), a schedule that leaves a rung empty
-  // (HalvingRungs), more trials than the space has distinct configs when
+  // (HalvingRungs), objective.solve_threshold without aggregate
+  // "solve_rate", "solve_rate" with direction "minimize", more trials than
+  // the space has distinct configs when
   // no key is continuous, or a value some trial's config does not accept.
   // `extra` is added to [set] and
   // checked the same way (a searched, budget or run.seed key is refused); it
@@ -125,7 +127,20 @@ class TuneSpace {
   const std::vector<int64_t>& heldout_seeds() const { return heldout_seeds_; }
   const std::string& metric() const { return metric_; }
   bool maximize() const { return maximize_; }
+  // "mean", "median", "iqm" or "solve_rate" (objective.aggregate).
   const std::string& aggregate() const { return aggregate_; }
+  // objective.solve_threshold: the metric a seed must reach to count as
+  // solved under aggregate "solve_rate" (default 475, CartPole-v1's reward
+  // threshold); unused by the other aggregates.
+  double solve_threshold() const { return solve_threshold_; }
+  // The objective of one trial from its metric on each seed: the aggregate
+  // of `values` (solve_rate: the fraction of them >= solve_threshold); NaN
+  // when `values` is empty or holds a NaN (a failed run).
+  double Score(const std::vector<double>& values) const;
+  // Whether trials with equal Score are ranked by TieBreak (solve_rate:
+  // by the mean), and that second key: the mean of `values`, NaN as Score.
+  bool has_tie_break() const { return aggregate_ == "solve_rate"; }
+  double TieBreak(const std::vector<double>& values) const;
   // [set] as (key, TOML text), in file order.
   const std::vector<std::pair<std::string, std::string>>& settings() const {
     return settings_;
@@ -153,6 +168,7 @@ class TuneSpace {
   // this space and throws Load's errors for that part.
   void ReadTune(const TomlTable& tune, std::optional<size_t> trials);
   void ReadSeeds(const TomlTable& tune);
+  void ReadSolveThreshold(const TomlTable& objective);
   void ReadSettings(const std::optional<TomlTable>& set_table,
                     const std::vector<SpaceSetting>& extra, const Schema& schema);
   void ReadSpace(const TomlTable& space, const Schema& schema);
@@ -173,6 +189,7 @@ class TuneSpace {
   std::vector<Rung> rungs_;
   std::vector<int64_t> tuning_seeds_, last_rung_seeds_, heldout_seeds_;
   bool maximize_ = true;
+  double solve_threshold_ = 475.0;
   std::vector<std::pair<std::string, std::string>> settings_;
   std::vector<std::string> setting_where_;
   std::vector<SearchKey> keys_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,7 @@
 #include "core/error_testing.h"
 #include "core/io.h"
 #include "studies/aggregate.h"
+#include "stats/stats.h"
 #include "run/run.h"
 #include "run/run_config.h"
 #include "tuning/successive_halving.h"
@@ -94,6 +96,42 @@ TEST(PromoteTest, RanksBestFirstTiesByIndexNanLast) {
   EXPECT_EQ(Promote(s, 6, false), (std::vector<size_t>{4, 0, 2, 3, 5, 1}));
   EXPECT_EQ(Promote(s, 99, true).size(), 6u);
   EXPECT_TRUE(Promote({}, 2, true).empty());
+}
+
+// A solve rate ties often (0, 1/3, 2/3, 1 of three seeds): equal scores are
+// ranked by the tie-break (the mean), NaN last, and equal on both keys by
+// index.
+TEST(PromoteTest, TieBreaksRankEqualScores) {
+  const std::vector<double> s = {0.5, 1, 1, kNaN, 1, 0.5};
+  const std::vector<double> t = {400, 300, 480, 500, 480, 450};
+  EXPECT_EQ(Promote(s, 6, true, t), (std::vector<size_t>{2, 4, 1, 5, 0, 3}));
+  EXPECT_EQ(Promote(s, 2, true, t), (std::vector<size_t>{2, 4}));
+  // Without tie-breaks, the index alone.
+  EXPECT_EQ(Promote(s, 6, true), (std::vector<size_t>{1, 2, 4, 0, 5, 3}));
+  // Minimizing turns both keys around.
+  EXPECT_EQ(Promote(s, 6, false, t), (std::vector<size_t>{0, 5, 1, 2, 4, 3}));
+  // A NaN tie-break ranks after a number.
+  EXPECT_EQ(Promote({1, 1, 1}, 3, true, {kNaN, 10, kNaN}), (std::vector<size_t>{1, 0, 2}));
+}
+
+TEST(SuccessiveHalvingTest, PromotesByTheTieBreakWhereScoresTie) {
+  const std::vector<Rung> rungs = HalvingRungs(4, 400, 2, 2);  // 4x200, 2x400
+  auto evaluate = [&](size_t k, const std::vector<size_t>& trials) {
+    RungScores out;
+    for (size_t t : trials) {
+      out.scores.push_back(k == 0 ? (t == 0 ? 0.0 : 1.0) : 0.5);
+      out.tie_breaks.push_back(k == 0 ? 100.0 * static_cast<double>(4 - t)
+                                      : static_cast<double>(t));
+    }
+    return out;
+  };
+  const HalvingResult r = SuccessiveHalving(rungs, true, evaluate);
+  // Rung 0: trials 1-3 tie at 1; their means 300, 200, 100 promote 1 and 2.
+  EXPECT_EQ(r.trials[1], (std::vector<size_t>{1, 2}));
+  // Rung 1: both 0.5; trial 2's tie-break (2) beats trial 1's (1).
+  EXPECT_EQ(r.best, 2u);
+  EXPECT_EQ(r.tie_breaks[1], (std::vector<double>{1, 2}));
+  EXPECT_EQ(r.scores[0], (std::vector<double>{0, 1, 1, 1}));
 }
 
 // A synthetic objective whose ranking changes between rungs: SH must promote
@@ -443,6 +481,108 @@ TEST_F(TuneSpaceTest, WarnsWhenTheWinnerLosesToTheBaseOnHeldOutSeeds) {
   for (const char* tick : {"'1e-06' 1e-06", "'2e-06' 2e-06", "'5e-06' 5e-06", "'1e-05' 1e-05"}) {
     EXPECT_NE(gp.find(tick), std::string::npos) << tick << "\n" << gp;
   }
+}
+
+// objective.aggregate = "solve_rate": the fraction of seeds whose metric
+// reaches objective.solve_threshold (475 unless given), the mean breaking
+// ties; the threshold is refused with another aggregate, and the rate with
+// "minimize", before anything runs.
+TEST_F(TuneSpaceTest, SolveRateCountsSeedsAtTheThreshold) {
+  auto with_objective = [&](const std::string& lines) {
+    std::string text = ReadFile(Write());
+    const std::string from = "direction = \"maximize\"\n";
+    text.replace(text.find(from), from.size(), lines);
+    std::ofstream(dir_ / "space.toml") << text;
+    return dir_ / "space.toml";
+  };
+  const TuneSpace s =
+      TuneSpace::Load(with_objective("direction = \"maximize\"\naggregate = \"solve_rate\"\n"));
+  EXPECT_EQ(s.aggregate(), "solve_rate");
+  EXPECT_EQ(s.solve_threshold(), 475.0);
+  EXPECT_TRUE(s.has_tie_break());
+  EXPECT_EQ(s.Score({500, 474.9, 475, 100}), 0.5);
+  EXPECT_EQ(s.TieBreak({500, 474.9, 475, 100}), Mean(std::vector<double>{500, 474.9, 475, 100}));
+  EXPECT_EQ(s.Score({500, 500, 500}), 1.0);
+  EXPECT_TRUE(std::isnan(s.Score({500, kNaN})));
+  EXPECT_TRUE(std::isnan(s.TieBreak({500, kNaN})));
+  EXPECT_TRUE(std::isnan(s.Score({})));
+  const TuneSpace at195 = TuneSpace::Load(with_objective(
+      "direction = \"maximize\"\naggregate = \"solve_rate\"\nsolve_threshold = 195\n"));
+  EXPECT_EQ(at195.solve_threshold(), 195.0);
+  EXPECT_EQ(at195.Score({200, 100, 195}), 2.0 / 3.0);
+  // The other aggregates have no tie-break and ignore no threshold.
+  const TuneSpace mean = TuneSpace::Load(with_objective("direction = \"maximize\"\n"));
+  EXPECT_FALSE(mean.has_tie_break());
+  EXPECT_EQ(mean.Score({500, 100}), 300.0);
+
+  std::string e = ErrorOf([&] {
+    TuneSpace::Load(with_objective("direction = \"maximize\"\nsolve_threshold = 475\n"));
+  });
+  EXPECT_NE(e.find("key 'objective.solve_threshold': is only read with aggregate = "
+                   "\"solve_rate\"; this objective's aggregate is \"mean\""),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("space.toml:"), std::string::npos) << e;
+  e = ErrorOf([&] {
+    TuneSpace::Load(with_objective(
+        "direction = \"maximize\"\naggregate = \"iqm\"\nsolve_threshold = 475\n"));
+  });
+  EXPECT_NE(e.find("this objective's aggregate is \"iqm\""), std::string::npos) << e;
+  e = ErrorOf([&] {
+    TuneSpace::Load(with_objective("direction = \"minimize\"\naggregate = \"solve_rate\"\n"));
+  });
+  EXPECT_NE(e.find("key 'objective.direction': \"minimize\" with aggregate = \"solve_rate\""),
+            std::string::npos) << e;
+  e = ErrorOf([&] {
+    TuneSpace::Load(with_objective(
+        "direction = \"maximize\"\naggregate = \"solve_rate\"\nsolve_threshold = \"high\"\n"));
+  });
+  EXPECT_NE(e.find("objective.solve_threshold"), std::string::npos) << e;
+  e = ErrorOf([&] {
+    TuneSpace::Load(with_objective("direction = \"maximize\"\naggregate = \"solved\"\n"));
+  });
+  EXPECT_NE(e.find("solve_rate"), std::string::npos) << e;
+}
+
+// A whole tuning ranked by solve rate: each score is the fraction of the
+// rung's seeds at the threshold, the promotions follow (score, mean), and
+// best.toml's header and tune.json say what was maximised.
+TEST_F(TuneSpaceTest, RunTuneRanksBySolveRateThenMean) {
+  std::string text = ReadFile(Write());
+  const std::string from = "direction = \"maximize\"\n";
+  text.replace(text.find(from), from.size(),
+               "direction = \"maximize\"\naggregate = \"solve_rate\"\nsolve_threshold = 20\n");
+  std::ofstream(dir_ / "space.toml") << text;
+  const TuneSpace space = TuneSpace::Load(dir_ / "space.toml");
+  const TuneOptions o = Quiet(dir_ / "out", 2);
+  const TuneResult r = RunTune(space, o);
+  ASSERT_FALSE(r.stopped);
+  const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
+  EXPECT_EQ(j["objective"]["aggregate"], "solve_rate");
+  EXPECT_EQ(j["objective"]["solve_threshold"], 20.0);
+  for (size_t k = 0; k < r.halving.trials.size(); ++k) {
+    ASSERT_EQ(r.halving.tie_breaks[k].size(), r.halving.trials[k].size());
+    for (size_t i = 0; i < r.halving.trials[k].size(); ++i) {
+      const size_t t = r.halving.trials[k][i];
+      std::vector<double> values;
+      for (const auto& v : j["trials"][t]["seed_values"][k]) values.push_back(v.get<double>());
+      size_t solved = 0;
+      for (double v : values) solved += v >= 20 ? 1 : 0;
+      EXPECT_EQ(r.halving.scores[k][i], static_cast<double>(solved) / values.size());
+      EXPECT_EQ(r.halving.tie_breaks[k][i], Mean(values));
+    }
+  }
+  std::vector<size_t> promoted;
+  for (size_t i : Promote(r.halving.scores[0], 2, true, r.halving.tie_breaks[0])) {
+    promoted.push_back(r.halving.trials[0][i]);
+  }
+  std::sort(promoted.begin(), promoted.end());
+  EXPECT_EQ(r.halving.trials[1], promoted);
+  const std::string best = ReadFile(o.out_dir / "best.toml");
+  EXPECT_NE(best.find("# Objective: maximize the solve rate, the fraction of the tuning seeds "
+                      "whose final_avg_return >= 20 (ties: the higher mean)\n"),
+            std::string::npos) << best;
+  EXPECT_NE(best.find("#   this config: solve_rate "), std::string::npos) << best;
+  EXPECT_NE(best.find(" of 2 seeds with final_avg_return >= 20, mean "), std::string::npos) << best;
 }
 
 TEST_F(TuneSpaceTest, RefusesBadSpacesNamingTheKey) {
