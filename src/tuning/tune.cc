@@ -137,6 +137,9 @@ void ExtendTuning(const TuneSpace& space, const fs::path& dir) {
 // failed run). `stopped` is set when keep_going stopped it.
 struct GeneratedStudyResult {
   std::vector<std::vector<double>> values;  // points x seeds
+  // The same for the final network's and the kept network's mean return
+  // (eval_final.mean, eval.mean), NaN where a run writes none.
+  std::vector<std::vector<double>> final_values, kept_values;
   bool stopped = false;
 };
 
@@ -171,12 +174,17 @@ GeneratedStudyResult RunGeneratedStudy(const TuneSpace& space, const std::string
   }
   const size_t points = study.points().size();
   out.values.assign(points, std::vector<double>(study.seeds(), kNaN));
+  out.final_values = out.kept_values = out.values;
   for (const StudyRun& r : study.runs()) {
     const fs::path summary = dir / "runs" / r.id / "summary.json";
     std::error_code ec;
     if (!fs::exists(summary, ec)) continue;  // a failed run
-    RunMetric m =
-        ReadSummaryMetric(ReadRunSummary(dir / "runs" / r.id), TuneStudyMetric(space.metric()));
+    const auto run_summary = ReadRunSummary(dir / "runs" / r.id);
+    const RunMetric final_mean = ReadSummaryMetric(run_summary, "eval_final.mean");
+    const RunMetric kept_mean = ReadSummaryMetric(run_summary, TuneStudyMetric("eval.mean"));
+    if (final_mean.present) out.final_values[r.point][r.seed_index] = final_mean.value;
+    if (kept_mean.present) out.kept_values[r.point][r.seed_index] = kept_mean.value;
+    RunMetric m = ReadSummaryMetric(run_summary, TuneStudyMetric(space.metric()));
     if (!m.present) {
       throw Error("objective metric '" + space.metric() + "' (" + space.file().string() +
                   ", objective.metric) is not in " + summary.string());
@@ -258,11 +266,24 @@ std::string HeldoutWarning(const TuneSpace& space, const TuneResult& r) {
          " (95% bootstrap intervals); the base may be the better preset.";
 }
 
+// How many of `values` reach `threshold`; -1 when one is NaN (a run that
+// failed or does not write the metric).
+int64_t CountSolved(const std::vector<double>& values, double threshold) {
+  int64_t solved = 0;
+  for (double v : values) {
+    if (std::isnan(v)) return -1;
+    solved += v >= threshold ? 1 : 0;
+  }
+  return solved;
+}
+
 HeldoutResult ReadHeldout(const Json& summary, size_t point, const TuneSpace& space,
-                          const std::vector<double>& values) {
+                          const GeneratedStudyResult& held) {
   HeldoutResult h;
-  h.values = values;
-  h.score = space.Score(values);
+  h.values = held.values[point];
+  h.score = space.Score(h.values);
+  h.solved_final = CountSolved(held.final_values[point], space.solve_threshold());
+  h.solved_kept = CountSolved(held.kept_values[point], space.solve_threshold());
   const Json& m =
       summary.at("points").at(point).at("metrics").at(TuneStudyMetric(space.metric()));
   auto num = [](const Json& j) { return j.is_number() ? j.get<double>() : kNaN; };
@@ -278,13 +299,19 @@ HeldoutResult ReadHeldout(const Json& summary, size_t point, const TuneSpace& sp
 
 Json NumJson(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
 
-Json HeldoutJson(const HeldoutResult& h) {
+Json HeldoutJson(const TuneSpace& space, const HeldoutResult& h) {
   Json values = Json::array();
   for (double v : h.values) values.push_back(NumJson(v));
-  return {{"score", NumJson(h.score)},
-          {"mean", NumJson(h.mean)},
-          {"mean_ci", Json::array({NumJson(h.ci_low), NumJson(h.ci_high)})},
-          {"values", values}};
+  Json j = {{"score", NumJson(h.score)},
+            {"mean", NumJson(h.mean)},
+            {"mean_ci", Json::array({NumJson(h.ci_low), NumJson(h.ci_high)})},
+            {"values", values}};
+  if (space.aggregate() == "solve_rate") {
+    auto count = [](int64_t n) { return n < 0 ? Json(nullptr) : Json(n); };
+    j["solved_final"] = count(h.solved_final);
+    j["solved_kept"] = count(h.solved_kept);
+  }
+  return j;
 }
 
 std::string Describe(const SearchKey& k) {
@@ -324,6 +351,21 @@ std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h) {
 }
 
 namespace {
+
+// "  solved on the held-out seeds (>= 475), final / kept network: this config
+// 17 / 20 of 20, base config 12 / 19 of 20": the final network is
+// eval_final.mean's, the kept one eval.mean's (the best-evaluated network,
+// or the final one where a run keeps none).
+std::string HeldoutSolvedLine(const TuneSpace& space, const TuneResult& r) {
+  auto count = [](int64_t n) { return n < 0 ? std::string("n/a") : std::to_string(n); };
+  auto both = [&](const HeldoutResult& h) {
+    return count(h.solved_final) + " / " + count(h.solved_kept) + " of " +
+           std::to_string(h.values.size());
+  };
+  return "  solved on the held-out seeds (>= " + FormatScore(space.solve_threshold()) +
+         "), final / kept network: this config " + both(r.best) +
+         (r.base_won ? std::string(" (the base trial won)") : ", base config " + both(r.base));
+}
 
 std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   const std::vector<Rung>& rungs = space.rungs();
@@ -372,6 +414,7 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
          (r.base_won ? std::string("this config (the base trial won)")
                      : DescribeHeldout(space, r.base)) +
          "\n";
+    if (space.aggregate() == "solve_rate") h += "# " + HeldoutSolvedLine(space, r) + "\n";
     if (!r.warning.empty()) h += "# " + r.warning + "\n";
   }
   return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
@@ -447,8 +490,8 @@ bool RunHeldout(const TuneSpace& space, const TuneOptions& opt, TuneResult& resu
       dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
   if (held.stopped) return false;
   const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
-  result.best = ReadHeldout(summary, 0, space, held.values[0]);
-  result.base = result.base_won ? result.best : ReadHeldout(summary, 1, space, held.values[1]);
+  result.best = ReadHeldout(summary, 0, space, held);
+  result.base = result.base_won ? result.best : ReadHeldout(summary, 1, space, held);
   result.warning = HeldoutWarning(space, result);
   return true;
 }
@@ -547,8 +590,8 @@ std::string TuneJson(const TuneSpace& space, const TuneResult& result,
   } else {
     j["heldout"] = {{"study", "heldout"},
                     {"seeds", space.heldout_seeds()},
-                    {"best", HeldoutJson(result.best)},
-                    {"base", HeldoutJson(result.base)}};
+                    {"best", HeldoutJson(space, result.best)},
+                    {"base", HeldoutJson(space, result.base)}};
     if (!result.warning.empty()) j["heldout"]["warning"] = result.warning;
   }
   return j.dump(2) + "\n";

@@ -14,7 +14,9 @@
 //   heldout/                or the base alone when it won) and its directory
 //   tune.json               the trial table (format "qpole-tune/1")
 //   best.toml               the best config as a preset, with a comment
-//                           header that records how it was tuned
+//                           header that records how it was tuned (under
+//                           aggregate "solve_rate", with the held-out
+//                           seeds solved by the final and kept networks)
 //   report.html, figures/   the trial table and the objective against each
 //                           key, written by the tune job after RunTune
 //                           (report/tune_report.h)
@@ -28,6 +30,7 @@
 #define QPOLE_TUNING_TUNE_H_
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -53,6 +56,12 @@ struct HeldoutResult {
   std::vector<double> values;  // per held-out seed (NaN: failed)
   double score = 0;            // aggregate (mean / median / iqm) of values
   double mean = 0, ci_low = 0, ci_high = 0;  // mean and its 95% bootstrap interval
+  // Held-out seeds whose final network (eval_final.mean) and whose kept
+  // network (eval.mean: the best-evaluated network, or the final one where a
+  // run keeps none) reach the space's solve_threshold; -1 where a run failed
+  // or does not write the metric. best.toml's header and tune.json give
+  // them under aggregate "solve_rate".
+  int64_t solved_final = -1, solved_kept = -1;
 };
 
 struct TuneResult {

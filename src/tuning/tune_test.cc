@@ -583,6 +583,27 @@ TEST_F(TuneSpaceTest, RunTuneRanksBySolveRateThenMean) {
             std::string::npos) << best;
   EXPECT_NE(best.find("#   this config: solve_rate "), std::string::npos) << best;
   EXPECT_NE(best.find(" of 2 seeds with final_avg_return >= 20, mean "), std::string::npos) << best;
+  // The held-out seeds solved by the final and the kept network: a tabular
+  // run writes no eval_final (n/a), and its eval.mean is its one network's.
+  ASSERT_FALSE(r.base_won);
+  auto kept_solved = [&](const std::string& point) {
+    int64_t n = 0;
+    for (const char* seed : {"s000", "s001"}) {
+      const auto run = nlohmann::json::parse(
+          ReadFile(o.out_dir / "heldout" / "runs" / (point + "-" + seed) / "summary.json"));
+      n += run["eval"]["mean"].get<double>() >= 20 ? 1 : 0;
+    }
+    return n;
+  };
+  EXPECT_EQ(r.best.solved_final, -1);
+  EXPECT_EQ(r.best.solved_kept, kept_solved("p00"));
+  EXPECT_EQ(r.base.solved_kept, kept_solved("p01"));
+  EXPECT_NE(best.find("\n#   solved on the held-out seeds (>= 20), final / kept network: this "
+                      "config n/a / " + std::to_string(r.best.solved_kept) + " of 2, base config "
+                      "n/a / " + std::to_string(r.base.solved_kept) + " of 2\n"),
+            std::string::npos) << best;
+  EXPECT_EQ(j["heldout"]["best"]["solved_kept"], r.best.solved_kept);
+  EXPECT_TRUE(j["heldout"]["best"]["solved_final"].is_null());
 }
 
 TEST_F(TuneSpaceTest, RefusesBadSpacesNamingTheKey) {
