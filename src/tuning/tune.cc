@@ -47,16 +47,6 @@ std::string JoinInts(const std::vector<int64_t>& v) {
 }
 
 
-double AggregateValues(const std::string& aggregate, const std::vector<double>& values) {
-  for (double v : values) {
-    if (std::isnan(v)) return kNaN;
-  }
-  if (values.empty()) return kNaN;
-  if (aggregate == "median") return Median(values);
-  if (aggregate == "iqm") return InterquartileMean(values);
-  return Mean(values);
-}
-
 // The text of a generated study file.
 std::string StudyFileText(const TuneSpace& space, const std::string& name,
                           const std::string& description, const std::vector<int64_t>& seeds,
@@ -147,6 +137,9 @@ void ExtendTuning(const TuneSpace& space, const fs::path& dir) {
 // failed run). `stopped` is set when keep_going stopped it.
 struct GeneratedStudyResult {
   std::vector<std::vector<double>> values;  // points x seeds
+  // The same for the final network's and the kept network's mean return
+  // (eval_final.mean, eval.mean), NaN where a run writes none.
+  std::vector<std::vector<double>> final_values, kept_values;
   bool stopped = false;
 };
 
@@ -181,12 +174,17 @@ GeneratedStudyResult RunGeneratedStudy(const TuneSpace& space, const std::string
   }
   const size_t points = study.points().size();
   out.values.assign(points, std::vector<double>(study.seeds(), kNaN));
+  out.final_values = out.kept_values = out.values;
   for (const StudyRun& r : study.runs()) {
     const fs::path summary = dir / "runs" / r.id / "summary.json";
     std::error_code ec;
     if (!fs::exists(summary, ec)) continue;  // a failed run
-    RunMetric m =
-        ReadSummaryMetric(ReadRunSummary(dir / "runs" / r.id), TuneStudyMetric(space.metric()));
+    const auto run_summary = ReadRunSummary(dir / "runs" / r.id);
+    const RunMetric final_mean = ReadSummaryMetric(run_summary, "eval_final.mean");
+    const RunMetric kept_mean = ReadSummaryMetric(run_summary, TuneStudyMetric("eval.mean"));
+    if (final_mean.present) out.final_values[r.point][r.seed_index] = final_mean.value;
+    if (kept_mean.present) out.kept_values[r.point][r.seed_index] = kept_mean.value;
+    RunMetric m = ReadSummaryMetric(run_summary, TuneStudyMetric(space.metric()));
     if (!m.present) {
       throw Error("objective metric '" + space.metric() + "' (" + space.file().string() +
                   ", objective.metric) is not in " + summary.string());
@@ -268,12 +266,26 @@ std::string HeldoutWarning(const TuneSpace& space, const TuneResult& r) {
          " (95% bootstrap intervals); the base may be the better preset.";
 }
 
-HeldoutResult ReadHeldout(const Json& summary, size_t point, const std::string& metric,
-                          const std::string& aggregate, const std::vector<double>& values) {
+// How many of `values` reach `threshold`; -1 when one is NaN (a run that
+// failed or does not write the metric).
+int64_t CountSolved(const std::vector<double>& values, double threshold) {
+  int64_t solved = 0;
+  for (double v : values) {
+    if (std::isnan(v)) return -1;
+    solved += v >= threshold ? 1 : 0;
+  }
+  return solved;
+}
+
+HeldoutResult ReadHeldout(const Json& summary, size_t point, const TuneSpace& space,
+                          const GeneratedStudyResult& held) {
   HeldoutResult h;
-  h.values = values;
-  h.score = AggregateValues(aggregate, values);
-  const Json& m = summary.at("points").at(point).at("metrics").at(TuneStudyMetric(metric));
+  h.values = held.values[point];
+  h.score = space.Score(h.values);
+  h.solved_final = CountSolved(held.final_values[point], space.solve_threshold());
+  h.solved_kept = CountSolved(held.kept_values[point], space.solve_threshold());
+  const Json& m =
+      summary.at("points").at(point).at("metrics").at(TuneStudyMetric(space.metric()));
   auto num = [](const Json& j) { return j.is_number() ? j.get<double>() : kNaN; };
   h.mean = num(m.at("mean"));
   if (m.at("mean_ci").is_array()) {
@@ -287,13 +299,19 @@ HeldoutResult ReadHeldout(const Json& summary, size_t point, const std::string& 
 
 Json NumJson(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
 
-Json HeldoutJson(const HeldoutResult& h) {
+Json HeldoutJson(const TuneSpace& space, const HeldoutResult& h) {
   Json values = Json::array();
   for (double v : h.values) values.push_back(NumJson(v));
-  return {{"score", NumJson(h.score)},
-          {"mean", NumJson(h.mean)},
-          {"mean_ci", Json::array({NumJson(h.ci_low), NumJson(h.ci_high)})},
-          {"values", values}};
+  Json j = {{"score", NumJson(h.score)},
+            {"mean", NumJson(h.mean)},
+            {"mean_ci", Json::array({NumJson(h.ci_low), NumJson(h.ci_high)})},
+            {"values", values}};
+  if (space.aggregate() == "solve_rate") {
+    auto count = [](int64_t n) { return n < 0 ? Json(nullptr) : Json(n); };
+    j["solved_final"] = count(h.solved_final);
+    j["solved_kept"] = count(h.solved_kept);
+  }
+  return j;
 }
 
 std::string Describe(const SearchKey& k) {
@@ -321,12 +339,33 @@ std::string FormatScore(double v) {
 std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h) {
   std::string s =
       space.aggregate() == "mean" ? "" : space.aggregate() + " " + FormatScore(h.score) + ", ";
+  if (space.aggregate() == "solve_rate") {
+    size_t solved = 0;
+    for (double v : h.values) solved += v >= space.solve_threshold() ? 1 : 0;
+    s += std::to_string(solved) + " of " + std::to_string(h.values.size()) + " seeds with " +
+         space.metric() + " >= " + FormatScore(space.solve_threshold()) + ", ";
+  }
   return s + "mean " + FormatScore(h.mean) + ", 95% bootstrap interval [" +
          FormatScore(h.ci_low) + ", " + FormatScore(h.ci_high) + "] over " +
          std::to_string(h.values.size()) + " seeds";
 }
 
 namespace {
+
+// "  solved on the held-out seeds (>= 475), final / kept network: this config
+// 17 / 20 of 20, base config 12 / 19 of 20": the final network is
+// eval_final.mean's, the kept one eval.mean's (the best-evaluated network,
+// or the final one where a run keeps none).
+std::string HeldoutSolvedLine(const TuneSpace& space, const TuneResult& r) {
+  auto count = [](int64_t n) { return n < 0 ? std::string("n/a") : std::to_string(n); };
+  auto both = [&](const HeldoutResult& h) {
+    return count(h.solved_final) + " / " + count(h.solved_kept) + " of " +
+           std::to_string(h.values.size());
+  };
+  return "  solved on the held-out seeds (>= " + FormatScore(space.solve_threshold()) +
+         "), final / kept network: this config " + both(r.best) +
+         (r.base_won ? std::string(" (the base trial won)") : ", base config " + both(r.base));
+}
 
 std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   const std::vector<Rung>& rungs = space.rungs();
@@ -348,9 +387,17 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   if (!space.last_rung_seeds().empty()) {
     h += "# Last rung's seeds: " + JoinInts(space.last_rung_seeds()) + "\n";
   }
-  h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
-       space.aggregate() + (space.last_rung_seeds().empty() ? " over the tuning" : " over each rung's") +
-       " seeds of " + space.metric() + "\n";
+  const std::string rung_seeds =
+      space.last_rung_seeds().empty() ? "the tuning seeds" : "each rung's seeds";
+  if (space.aggregate() == "solve_rate") {
+    h += "# Objective: maximize the solve rate, the fraction of " + rung_seeds + " whose " +
+         space.metric() + " >= " + FormatScore(space.solve_threshold()) +
+         " (ties: the higher mean)\n";
+  } else {
+    h += "# Objective: " + std::string(space.maximize() ? "maximize" : "minimize") + " the " +
+         space.aggregate() + (space.last_rung_seeds().empty() ? " over the tuning" : " over each rung's") +
+         " seeds of " + space.metric() + "\n";
+  }
   const auto& last_trials = r.halving.trials.back();
   const size_t at = std::find(last_trials.begin(), last_trials.end(), best) - last_trials.begin();
   h += "# Best: trial " + r.best_id + ", objective " +
@@ -367,6 +414,7 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
          (r.base_won ? std::string("this config (the base trial won)")
                      : DescribeHeldout(space, r.base)) +
          "\n";
+    if (space.aggregate() == "solve_rate") h += "# " + HeldoutSolvedLine(space, r) + "\n";
     if (!r.warning.empty()) h += "# " + r.warning + "\n";
   }
   return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
@@ -385,9 +433,10 @@ using SeedValues = std::vector<std::vector<std::vector<double>>>;
 HalvingResult HalveTrials(const TuneSpace& space, const TuneOptions& opt, TuneResult& result,
                           SeedValues& seed_values, bool& stopped) {
   const fs::path& dir = opt.out_dir;
-  RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) {
+  RungEvaluator evaluate = [&](size_t k, const std::vector<size_t>& trials) -> RungScores {
     std::vector<double> scores(trials.size(), kNaN);
-    if (stopped) return scores;
+    std::vector<double> tie_breaks(space.has_tie_break() ? trials.size() : 0, kNaN);
+    if (stopped) return {scores, tie_breaks};
     const std::string rung = "rung-" + std::to_string(k);
     const std::vector<int64_t>& seeds = space.RungSeeds(k);
     if (opt.progress) {
@@ -398,13 +447,14 @@ HalvingResult HalveTrials(const TuneSpace& space, const TuneOptions& opt, TuneRe
                                        dir / "studies" / (rung + ".toml"), dir / rung, opt, result);
     if (o.stopped) {
       stopped = true;
-      return scores;
+      return {scores, tie_breaks};
     }
     for (size_t i = 0; i < trials.size(); ++i) {
       seed_values[trials[i]][k] = o.values[i];
-      scores[i] = AggregateValues(space.aggregate(), o.values[i]);
+      scores[i] = space.Score(o.values[i]);
+      if (space.has_tie_break()) tie_breaks[i] = space.TieBreak(o.values[i]);
     }
-    return scores;
+    return {scores, tie_breaks};
   };
   std::optional<size_t> finalist;
   if (space.base_trial()) finalist = space.trials();
@@ -440,10 +490,8 @@ bool RunHeldout(const TuneSpace& space, const TuneOptions& opt, TuneResult& resu
       dir / "studies" / "heldout.toml", dir / "heldout", opt, result);
   if (held.stopped) return false;
   const Json summary = Json::parse(ReadFile(dir / "heldout" / "summary.json"));
-  result.best = ReadHeldout(summary, 0, space.metric(), space.aggregate(), held.values[0]);
-  result.base = result.base_won ? result.best
-                                : ReadHeldout(summary, 1, space.metric(), space.aggregate(),
-                                              held.values[1]);
+  result.best = ReadHeldout(summary, 0, space, held);
+  result.base = result.base_won ? result.best : ReadHeldout(summary, 1, space, held);
   result.warning = HeldoutWarning(space, result);
   return true;
 }
@@ -526,6 +574,9 @@ std::string TuneJson(const TuneSpace& space, const TuneResult& result,
   j["objective"] = {{"metric", space.metric()},
                     {"direction", space.maximize() ? "maximize" : "minimize"},
                     {"aggregate", space.aggregate()}};
+  if (space.aggregate() == "solve_rate") {
+    j["objective"]["solve_threshold"] = space.solve_threshold();
+  }
   j["keys"] = KeysJson(space);
   const Json trials = TrialsJson(space, result, seed_values);
   j["trials"] = trials;
@@ -539,8 +590,8 @@ std::string TuneJson(const TuneSpace& space, const TuneResult& result,
   } else {
     j["heldout"] = {{"study", "heldout"},
                     {"seeds", space.heldout_seeds()},
-                    {"best", HeldoutJson(result.best)},
-                    {"base", HeldoutJson(result.base)}};
+                    {"best", HeldoutJson(space, result.best)},
+                    {"base", HeldoutJson(space, result.base)}};
     if (!result.warning.empty()) j["heldout"]["warning"] = result.warning;
   }
   return j.dump(2) + "\n";
