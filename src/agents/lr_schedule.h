@@ -8,10 +8,9 @@
 //              "SGDR", Eq. 5 with a single cycle of T env steps).
 //
 // t is the env steps so far and T is dqn.total_steps; from T on the rate is
-// lr_final exactly (for cosine, 1 + cos(pi) is 0). The arithmetic is
-// binary64 in the order written above, and the cosine is qpole's own
-// (CosPiUnit: + - * / only), not std::cos, which glibc picks by CPU: the
-// same bits on every machine.
+// lr_final exactly. The arithmetic is binary64 in the order written above;
+// the cosine is the C library's std::cos, as the environment's is (the same
+// bits on every x86-64-v3 CPU and aarch64 with the same glibc).
 #ifndef QPOLE_AGENTS_LR_SCHEDULE_H_
 #define QPOLE_AGENTS_LR_SCHEDULE_H_
 
@@ -36,11 +35,6 @@ struct LrSchedule {
   // REQUIRES: env_steps >= 0.
   double At(int64_t env_steps) const;
 };
-
-// cos(pi * x) for x in [0, 1], to within a few ulp, with + - * / only in a
-// fixed order (a Taylor series in Horner form on [0, pi/2], reflected for
-// x > 1/2). Exposed for its test. REQUIRES: 0 <= x <= 1.
-double CosPiUnit(double x);
 
 }  // namespace qpole
 

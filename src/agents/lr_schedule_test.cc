@@ -40,24 +40,11 @@ TEST(LrSchedule, CosineAtStartMiddleEndAndBeyond) {
   // At a quarter: lrf + (lr0 - lrf) * (1 + cos(pi/4)) / 2, above the linear one.
   EXPECT_DOUBLE_EQ(s.At(250), 1e-4 + 9e-4 * 0.5 * (1 + std::sqrt(0.5)));
   EXPECT_GT(s.At(250), Of(LrScheduleKind::kLinear).At(250));
-  EXPECT_EQ(s.At(1000), 1e-4);  // 1 + cos(pi) = 0 exactly: the floor itself
+  EXPECT_EQ(s.At(1000), 1e-4);  // the floor itself
   EXPECT_EQ(s.At(1001), 1e-4);
   EXPECT_EQ(s.At(50000), 1e-4);
   // Decreasing throughout.
   for (int64_t t = 1; t <= 1000; ++t) EXPECT_LE(s.At(t), s.At(t - 1)) << t;
-}
-
-TEST(CosPiUnit, WithinTwoUlpOfTheLibraryOnAGrid) {
-  EXPECT_EQ(CosPiUnit(0.0), 1.0);
-  EXPECT_EQ(CosPiUnit(1.0), -1.0);
-  EXPECT_NEAR(CosPiUnit(0.5), 0.0, 1e-16);
-  for (int i = 0; i <= 10000; ++i) {
-    const double x = i / 10000.0;
-    const double want = std::cos(3.141592653589793 * x);
-    // Both are near a rounding of pi*x's cosine; compare within 2 ulp of 1
-    // (the cosine's largest magnitude), as the argument pi*x is rounded too.
-    EXPECT_NEAR(CosPiUnit(x), want, 4.5e-16) << x;
-  }
 }
 
 }  // namespace
