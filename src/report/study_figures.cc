@@ -686,6 +686,18 @@ const StudySpec* ReportConfig::Find(const std::string& name) const {
   return nullptr;
 }
 
+namespace {
+
+// "a", "b", ..., "z", "aa", "ab", ...: the letters of the n-th figure (from
+// 0) that shares a number, as spreadsheet columns are named.
+std::string FigureLetters(size_t n) {
+  std::string s;
+  for (++n; n > 0; n = (n - 1) / 26) s.insert(s.begin(), static_cast<char>('a' + (n - 1) % 26));
+  return s;
+}
+
+}  // namespace
+
 ReportConfig LoadReportConfig(const fs::path& file) {
   const TomlDoc doc = TomlDoc::Load(file, "report config");
   const TomlTable root = doc.Root();
@@ -748,6 +760,19 @@ ReportConfig LoadReportConfig(const fs::path& file) {
       s.figures.push_back(std::move(f));
     }
     config.studies.push_back(std::move(s));
+  }
+  // Letters for the figures that share one of the report's numbers.
+  std::map<std::string, size_t> count;
+  for (const StudySpec& s : config.studies) {
+    for (const FigureSpec& f : s.figures) ++count[f.number];
+  }
+  std::map<std::string, size_t> seen;
+  for (StudySpec& s : config.studies) {
+    for (FigureSpec& f : s.figures) {
+      if (f.number.empty()) continue;
+      f.report_label = f.number;
+      if (count[f.number] > 1) f.report_label += FigureLetters(seen[f.number]++);
+    }
   }
   return config;
 }

@@ -29,6 +29,11 @@ enum class FigureKind {
 struct FigureSpec {
   FigureKind kind = FigureKind::kCurves;
   std::string number;  // the seed report's figure number; "" beyond it
+  // The page's name for it (LoadReportConfig): `number` alone when it is the
+  // only figure of the config with that number, else `number` and a letter
+  // in config order ("3a", "3b", ...); "" when `number` is. A per_point
+  // figure's panels add ".1", ".2", ... on the page.
+  std::string report_label;
   std::string title;
   std::string x_label;
   std::string y_label;
@@ -68,7 +73,7 @@ struct ReportConfig {
 // Reads configs/report.toml. Throws Error naming the file, the study and the
 // key for invalid TOML, unknown keys, a missing name, a duplicate study, an
 // unknown figure kind or x, a censored metric in a metric figure, or `only`
-// that is not a list of strings.
+// that is not a list of strings. Sets each figure's report_label.
 ReportConfig LoadReportConfig(const std::filesystem::path& file);
 
 // The spec of a study report.toml does not list: its learning curves.

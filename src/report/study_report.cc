@@ -189,11 +189,48 @@ std::string SweepCommand(const StudyData& d) {
   return cmd;
 }
 
-std::string FigureHtml(const DrawnFigure& f, size_t number, const fs::path& report_dir,
+// Whether some figure of the page is one of the seed report's.
+bool HasReportFigure(const std::vector<StudySection>& sections) {
+  for (const StudySection& s : sections) {
+    for (const DrawnFigure& f : s.figures) {
+      if (!f.spec->report_label.empty()) return true;
+    }
+  }
+  return false;
+}
+
+// The page's name of each drawn figure, per section: "Fig. 3a" from its
+// spec's report_label, a per_point figure's panels "Fig. 3c.1", "Fig. 3c.2",
+// ...; a figure beyond the report "Fig. Q1", "Fig. Q2", ... in page order,
+// or "Fig. 1", "Fig. 2", ... on a page that has none of the report's.
+std::vector<std::vector<std::string>> PageFigureLabels(const std::vector<StudySection>& sections) {
+  const bool any_report = HasReportFigure(sections);
+  size_t own = 0;
+  std::vector<std::vector<std::string>> labels;
+  for (const StudySection& s : sections) {
+    std::vector<std::string>& l = labels.emplace_back();
+    const FigureSpec* spec = nullptr;
+    std::string base;
+    size_t panel = 0;
+    for (const DrawnFigure& f : s.figures) {
+      if (f.spec != spec) {
+        spec = f.spec;
+        base = !spec->report_label.empty() ? spec->report_label
+                                           : (any_report ? "Q" : "") + std::to_string(++own);
+        panel = 0;
+      }
+      l.push_back("Fig. " + base + (f.panel ? "." + std::to_string(++panel) : ""));
+    }
+  }
+  return labels;
+}
+
+// "fig-3c.1" for "Fig. 3c.1": the figure's id on the page.
+std::string FigureId(const std::string& label) { return "fig-" + label.substr(label.find(' ') + 1); }
+
+std::string FigureHtml(const DrawnFigure& f, const std::string& label, const fs::path& report_dir,
                        const fs::path& study_dir) {
-  std::string caption = "Figure " + std::to_string(number);
-  if (!f.spec->number.empty()) caption += " (the seed report's Fig. " + f.spec->number + ")";
-  caption += ". " + Esc(f.title);
+  const std::string caption = Esc(label) + ". " + Esc(f.title);
   if (!f.drawn) {
     return "<p class=\"note\">" + caption + ": not drawn: " + Esc(f.note) + "</p>\n";
   }
@@ -202,7 +239,7 @@ std::string FigureHtml(const DrawnFigure& f, size_t number, const fs::path& repo
   fs::path rel = fs::relative(study_dir / "figures", report_dir, ec);
   if (ec) rel = study_dir / "figures";
   const std::string base = (rel / f.basename).generic_string();
-  return "<figure><img class=\"figure\" width=\"900\" height=\"560\" alt=\"" + Esc(f.title) +
+  return "<figure id=\"" + Esc(FigureId(label)) + "\"><img class=\"figure\" width=\"900\" height=\"560\" alt=\"" + Esc(f.title) +
          "\" src=\"data:image/png;base64," + Base64(png) + "\"><figcaption>" + caption +
          " <span class=\"small\">Data: <code>" + Esc(base) + ".csv</code>; also " +
          "<code>" + Esc(base) + ".svg</code>, redrawn by <code>" + Esc(base) +
@@ -528,10 +565,11 @@ std::string FindingsHtml(const std::vector<Claim>& claims, const std::vector<Fin
   return h;
 }
 
-// One study's section: description, figures (numbered on from
-// `figure_number`), the best run's animation, the summary, and how it was
+// One study's section: description, figures (named `labels`,
+// PageFigureLabels), the best run's animation, the summary, and how it was
 // produced.
-std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t& figure_number) {
+std::string StudySectionHtml(const StudySection& s, const std::vector<std::string>& labels,
+                             const fs::path& dir) {
   std::string h;
   const StudyData& d = s.data;
   h += "<h2 id=\"" + Esc(StudyAnchor(d.name)) + "\">" +
@@ -551,7 +589,8 @@ std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t&
          "those.</p>\n";
   }
   bool in_panels = false;
-  for (const DrawnFigure& f : s.figures) {
+  for (size_t i = 0; i < s.figures.size(); ++i) {
+    const DrawnFigure& f = s.figures[i];
     if (f.panel && !in_panels) {
       h += "<div class=\"panels\">\n";
       in_panels = true;
@@ -559,7 +598,7 @@ std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t&
       h += "</div>\n";
       in_panels = false;
     }
-    h += FigureHtml(f, ++figure_number, dir, d.dir);
+    h += FigureHtml(f, labels[i], dir, d.dir);
   }
   if (in_panels) h += "</div>\n";
   h += BestRunAnimationHtml(d, "animation-" + d.name);
@@ -661,8 +700,14 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
          Esc(s.data.name) + ")</span></li>\n";
   }
   h += "</ul>\n";
-  size_t figure_number = 0;
-  for (const StudySection& s : sections) h += StudySectionHtml(s, dir, figure_number);
+  const std::vector<std::vector<std::string>> labels = PageFigureLabels(sections);
+  if (HasReportFigure(sections)) {
+    h += "<p>Figures are numbered as the seed report's: where several of qpole's figures show "
+         "one of the report's, letters tell them apart (Fig. 3a, 3b, ...; the panels of one "
+         "figure 3c.1, 3c.2, ...), and qpole's figures beyond the report are Fig. Q1, Q2, "
+         "....</p>\n";
+  }
+  for (size_t i = 0; i < sections.size(); ++i) h += StudySectionHtml(sections[i], labels[i], dir);
   h += ThisRunHtml(sections, reproduce_timing);
   h += "</body>\n</html>\n";
 

@@ -19,6 +19,7 @@
 #include "studies/study.h"
 #include "studies/sweep.h"
 #include "report/study_figures.h"
+#include "verdicts/claims.h"
 
 namespace qpole {
 namespace {
@@ -70,6 +71,49 @@ TEST(ShippedReportConfigTest, LoadsAndNamesShippedStudies) {
   for (const char* n : {"2", "3", "4", "6", "7", "8", "9"}) {
     EXPECT_TRUE(numbers.count(n)) << "Fig. " << n;
   }
+}
+
+// Each claim's figure is one the page names, in the claim's study.
+TEST(ShippedReportConfigTest, ClaimsNameFiguresOfTheirStudy) {
+  const ReportConfig config = LoadReportConfig(kRoot / "configs/report.toml");
+  size_t named = 0;
+  for (const Claim& c : LoadClaims(kRoot / "configs/claims.toml")) {
+    if (c.figure.empty()) continue;
+    SCOPED_TRACE(c.id);
+    ++named;
+    const StudySpec* s = config.Find(c.study);
+    ASSERT_NE(s, nullptr);
+    bool found = false;
+    for (const FigureSpec& f : s->figures) found = found || f.report_label == c.figure;
+    EXPECT_TRUE(found) << "Fig. " << c.figure;
+  }
+  EXPECT_GE(named, 10u);
+  // The report's Fig. 8 is shown by six figures of two studies.
+  const StudySpec* target = config.Find("dqn_vs_ddqn_target");
+  ASSERT_NE(target, nullptr);
+  EXPECT_EQ(target->figures.back().report_label, "8f");
+}
+
+TEST(LoadReportConfigTest, FiguresSharingANumberGetLettersInFileOrder) {
+  const fs::path file = fs::path(::testing::TempDir()) / "letters_report.toml";
+  std::string toml = "[[study]]\nname = \"a\"\n"
+                     "[[study.figure]]\nkind = \"curves\"\nnumber = \"3\"\n"
+                     "[[study.figure]]\nkind = \"curves\"\nnumber = \"2\"\n"
+                     "[[study.figure]]\nkind = \"curves\"\n"
+                     "[[study]]\nname = \"b\"\n";
+  for (int i = 0; i < 26; ++i) toml += "[[study.figure]]\nkind = \"curves\"\nnumber = \"3\"\n";
+  std::ofstream(file) << toml;
+  const ReportConfig config = LoadReportConfig(file);
+  ASSERT_EQ(config.studies.size(), 2u);
+  const std::vector<FigureSpec>& a = config.studies[0].figures;
+  EXPECT_EQ(a[0].report_label, "3a");
+  EXPECT_EQ(a[1].report_label, "2");  // alone with its number: no letter
+  EXPECT_EQ(a[2].report_label, "");   // beyond the report
+  const std::vector<FigureSpec>& b = config.studies[1].figures;
+  EXPECT_EQ(b[0].report_label, "3b");
+  EXPECT_EQ(b[24].report_label, "3z");
+  EXPECT_EQ(b[25].report_label, "3aa");
+  fs::remove(file);
 }
 
 TEST(LoadReportConfigTest, BadInputIsAnErrorNamingFileLineAndKey) {
@@ -208,7 +252,7 @@ title = "auc by agent"
 [[claim]]
 id = "alpha"
 text = "alpha 0.5 is best"
-figure = "3"
+figure = "3a"
 study = "tiny_tab"
 metric = "final_avg_return"
 kind = "best"
@@ -291,7 +335,20 @@ TEST_F(StudyReportTest, WritesASelfContainedReportWithEveryFigure) {
   EXPECT_NE(html.find("qpole sweep"), std::string::npos);
   EXPECT_NE(html.find("resolved config of α = 0.5"), std::string::npos);
   EXPECT_NE(html.find("Double DQN"), std::string::npos);  // names from report.toml
-  EXPECT_NE(html.find("(the seed report's Fig. 9)"), std::string::npos);
+  // Figures are named as the seed report's, with letters where several
+  // share one of its numbers and the panels of one figure numbered; the
+  // others are qpole's Q1, Q2, ...
+  EXPECT_EQ(html.find("the seed report's Fig."), std::string::npos);
+  EXPECT_EQ(html.find("<figcaption>Figure"), std::string::npos);
+  for (const char* c : {"<figcaption>Fig. 3a. final vs alpha", "<figcaption>Fig. 3b.1. curve",
+                        "<figcaption>Fig. 3b.2. curve", "<figcaption>Fig. 2. avg max min",
+                        "<figcaption>Fig. 9.1. targets", "<figcaption>Fig. 9.2. targets",
+                        "<figcaption>Fig. Q1. gap", "<figcaption>Fig. Q2. q vs return",
+                        "<figcaption>Fig. Q4. auc by agent", "<figure id=\"fig-3b.2\">"}) {
+    EXPECT_EQ(Count(html, c), 1u) << c;
+  }
+  EXPECT_EQ(html.find("Fig. Q5"), std::string::npos);
+  EXPECT_NE(html.find("qpole's figures beyond the report are Fig. Q1, Q2"), std::string::npos);
   EXPECT_NE(html.find(QpoleVersion()), std::string::npos);
   EXPECT_NE(html.find("hardware threads"), std::string::npos);
   EXPECT_NE(html.find("id=\"render-check\""), std::string::npos);
