@@ -106,12 +106,14 @@ nverdicts=$(grep -o '<span class="verdict ' "$html" | wc -l)
 # The seed report's reproduction, and only it, is titled as its recheck.
 grep -q "<h1>Cart-Pole control using Q-learning: the findings, rechecked with many seeds</h1>" "$html" || bad "report.html lacks the seed report's title"
 grep -q "<th style=\"width:28%\">the report's claim</th><th>report's figure</th>" "$html" || bad "report.html's claim column is not the report's claim"
-# Its figures carry the report's numbers (Fig. 2, Fig. 3a, Fig. 3c.1, ...);
-# none says "Figure N (the seed report's Fig. M)" any more.
-for n in 2 3 4 6 7 8 9; do
+# Its figures carry the report's numbers (Fig. 2, Fig. 3a, Fig. 3c.1, ...),
+# its tables Fig. 1 and Fig. 5 included; none says "Figure N (the seed
+# report's Fig. M)" any more.
+for n in 1 2 3 4 5 6 7 8 9; do
   grep -qE "<figcaption>Fig\. ${n}([a-z]+)?(\.[0-9]+)?\. " "$html" || bad "the seed report's Fig. $n is missing"
 done
 grep -q "the seed report's Fig\." "$html" && bad "a caption still says \"(the seed report's Fig. N)\""
+grep -q '<td class="num">600</td>' "$html" || bad "Fig. 5 lacks the second layer's 600 parameters"
 
 # 4. Resumable: the same command again trains nothing.
 "$qpole" reproduce --quick --out "$work/r" --jobs 2 -q >again.out 2>&1 || bad "second reproduce failed"

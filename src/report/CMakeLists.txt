@@ -2,6 +2,7 @@
 add_library(qpole_study_report study_figures.cc study_report.cc findings_html.cc tune_report.cc animation.cc html.cc
             judge_values.cc)
 target_link_libraries(qpole_study_report PUBLIC qpole_verdicts qpole_study_data qpole_tune qpole_sweep
+                      qpole_agents qpole_nn qpole_env
                       qpole_render qpole_stats qpole_figure qpole_core
                       PkgConfig::TOMLPP nlohmann_json::nlohmann_json)
 # The version shown in reports: the git commit at configure time.

@@ -349,6 +349,9 @@ TEST_F(StudyReportTest, WritesASelfContainedReportWithEveryFigure) {
   }
   EXPECT_EQ(html.find("Fig. Q5"), std::string::npos);
   EXPECT_NE(html.find("qpole's figures beyond the report are Fig. Q1, Q2"), std::string::npos);
+  // The report's Fig. 1 and Fig. 5 are on its reproduction's page only.
+  EXPECT_EQ(html.find("id=\"setup\""), std::string::npos);
+  EXPECT_EQ(html.find("Fig. 5."), std::string::npos);
   EXPECT_NE(html.find(QpoleVersion()), std::string::npos);
   EXPECT_NE(html.find("hardware threads"), std::string::npos);
   EXPECT_NE(html.find("id=\"render-check\""), std::string::npos);
@@ -460,6 +463,29 @@ TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
     EXPECT_NE(html.find("<i>Where qpole departs from the report</i> in qpole's "
                         "docs/reproduction.md"),
               std::string::npos);
+    // The report's Fig. 1 and Fig. 5 from the code's values, before the
+    // studies.
+    const size_t setup = html.find("<h2 id=\"setup\">");
+    ASSERT_NE(setup, std::string::npos);
+    EXPECT_LT(setup, html.find("id=\"study-tiny_tab\""));
+    for (const char* c :
+         {"<figure id=\"fig-1\">", "<tr><th>Action Space</th><td>Discrete(2)",
+          "<tr><th>Observation Shape</th><td>(4,)",
+          "<tr><th>Observation High</th><td>[4.8 inf 0.41887902047863906 inf]</td>",
+          "<tr><th>Observation Low</th><td>[-4.8 -inf -0.41887902047863906 -inf]</td>",
+          "truncated after 500 steps", "<figcaption>Fig. 1. The CartPole environment",
+          "<figure id=\"fig-5\">",
+          "<tr><th>Layer (type)</th><th>Output Shape</th><th>Param #</th></tr>",
+          "<tr><td><code>dense (Dense)</code></td><td><code>(None, 24)</code></td>"
+          "<td class=\"num\">120</td></tr>",
+          "<tr><td><code>dense_1 (Dense)</code></td><td><code>(None, 24)</code></td>"
+          "<td class=\"num\">600</td></tr>",
+          "<tr><td><code>dense_2 (Dense)</code></td><td><code>(None, 2)</code></td>"
+          "<td class=\"num\">50</td></tr>",
+          "<tr><td colspan=\"3\">Total params: 770</td></tr>",
+          "<figcaption>Fig. 5. The learning network"}) {
+      EXPECT_EQ(Count(html, c), 1u) << c;
+    }
   }
   fs::remove(out / "reproduce.json");
 }
