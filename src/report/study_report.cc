@@ -326,10 +326,34 @@ std::string FigureHtml(const DrawnFigure& f, const std::string& label, const fs:
          ".gp</code>.</span></figcaption></figure>\n";
 }
 
+// The study's window (output.window) as its runs' summaries record it:
+// "100"; "50 or 100" when runs differ; "" when none says.
+std::string StudyWindow(const StudyData& d) {
+  std::set<int64_t> windows;
+  for (const PointData& p : d.points) {
+    for (const Json& r : p.run_summaries) {
+      if (r.is_object() && r.contains("window") && r.at("window").is_number_integer()) {
+        windows.insert(r.at("window").get<int64_t>());
+      }
+    }
+  }
+  std::string out;
+  for (int64_t w : windows) out += (out.empty() ? "" : " or ") + std::to_string(w);
+  return out;
+}
+
+// "100-episode " (to go before "average return"), or "" when no run
+// records its window.
+std::string WindowWords(const StudyData& d) {
+  const std::string w = StudyWindow(d);
+  return w.empty() ? "" : w + "-episode ";
+}
+
 std::string SummaryTable(const StudySection& s) {
   std::string h =
-      "<table><tr><th>point</th><th>seeds</th><th>final 100-episode average return: mean "
-      "[95% CI]</th><th>IQM [95% CI]</th><th>AUC (mean return over training) [95% CI]</th>"
+      "<table><tr><th>point</th><th>seeds</th><th>final " + WindowWords(s.data) +
+      "average return: mean [95% CI]</th><th>IQM [95% CI]</th>"
+      "<th>AUC (mean return over training) [95% CI]</th>"
       "<th>greedy evaluation return [95% CI]</th><th>reached 195</th><th>median episodes to "
       "195</th><th>reached 475</th></tr>\n";
   for (size_t p = 0; p < s.data.points.size(); ++p) {
@@ -660,7 +684,8 @@ std::string StudySectionHtml(const StudySection& s, const std::vector<std::strin
   h += "<p class=\"small\">Study <code>" + Esc(d.name) +
        "</code>: " + std::to_string(d.points.size()) + " point(s), " +
        std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
-       " runs finished. Curves: the rolling 100-episode average return, mean over seeds, "
+       " runs finished. Curves: the rolling " + WindowWords(d) +
+       "average return, mean over seeds, "
        "with a pointwise 95% Student-t band clamped to the returns an episode can have; "
        "error bars: 95% stratified bootstrap interval of the mean over seeds.</p>\n";
   if (d.runs_finished < d.runs_planned) {

@@ -180,6 +180,7 @@ class StudyReportTest : public testing::Test {
                           "base = \"" << (kRoot / "configs/seed/tabular.toml").string()
                        << "\"\nseeds = 3\nkeep_checkpoints = false\n"
                           "[set]\n\"tabular.episodes\" = 150\n\"eval.episodes\" = 3\n"
+                          "\"output.window\" = 50\n"
                           "[axes]\n\"tabular.alpha\" = [0.1, 0.5]\n";
     const fs::path dqn = *dir_ / "studies" / "tiny_dqn.toml";
     std::ofstream(dqn) << "[study]\nname = \"tiny_dqn\"\ndescription = \"tiny DQN\"\n"
@@ -348,6 +349,14 @@ TEST_F(StudyReportTest, WritesASelfContainedReportWithEveryFigure) {
     EXPECT_EQ(Count(html, c), 1u) << c;
   }
   EXPECT_EQ(html.find("Fig. Q5"), std::string::npos);
+  // The summary table and the section's note name each study's window
+  // (output.window), not always 100.
+  const size_t dqn_section = html.find("id=\"study-tiny_dqn\"");
+  const size_t tab_window = html.find("<th>final 50-episode average return: mean [95% CI]</th>");
+  EXPECT_LT(tab_window, dqn_section);
+  EXPECT_LT(html.find("Curves: the rolling 50-episode average return"), dqn_section);
+  EXPECT_NE(html.find("<th>final 100-episode average return: mean [95% CI]</th>", dqn_section),
+            std::string::npos);
   EXPECT_NE(html.find("qpole's figures beyond the report are Fig. Q1, Q2"), std::string::npos);
   // The report's Fig. 1 and Fig. 5 are on its reproduction's page only.
   EXPECT_EQ(html.find("id=\"setup\""), std::string::npos);
