@@ -70,7 +70,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
   static const std::vector<std::string> kKeys = {
       "id",    "text",  "figure", "study",     "metric",    "better",     "kind",
       "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note", "among",
-      "margin"};
+      "margin", "source"};
   std::vector<Claim> claims;
   std::set<std::string> ids;
   for (const TomlTable& t : root.GetTableArray("claim", 1)) {
@@ -87,6 +87,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     }
     c.text = t.RequireString("text");
     c.figure = t.GetString("figure").value_or("");
+    c.source = t.GetString("source").value_or("");
     c.study = options.require_study ? t.RequireString("study")
                                     : t.GetString("study").value_or("");
     c.metric = t.RequireString("metric");
@@ -287,6 +288,9 @@ bool Records(const PointData& p, const std::vector<std::string>& listed,
     const std::optional<SettingValue> v = PointValue(p, key);
     return v && v->kind == SettingValue::Kind::kNumber && v->number > 0;
   };
+  if (const DerivedMetric* d = FindDerivedMetric(metric)) {
+    return Records(p, listed, d->minuend) && Records(p, listed, d->subtrahend);
+  }
   if (metric == "eval_auc") return positive("dqn.eval_every");
   if (metric == "eval_mean") return positive("eval.episodes");
   const std::vector<std::string>& standard = StandardMetrics();
@@ -337,6 +341,7 @@ void CheckClaimsFitStudy(const std::vector<Claim>& claims, const StudyData& stud
       if (Records(study.points[p], listed, c.metric)) continue;
       std::vector<std::string> known = StandardMetrics();
       known.push_back("eval_auc");
+      for (const DerivedMetric& d : DerivedMetrics()) known.push_back(d.name);
       for (const std::string& m : listed) {
         if (std::find(known.begin(), known.end(), m) == known.end()) known.push_back(m);
       }
