@@ -107,11 +107,16 @@ nverdicts=$(grep -o '<span class="verdict ' "$html" | wc -l)
 grep -q "<h1>Cart-Pole control using Q-learning: the findings, rechecked with many seeds</h1>" "$html" || bad "report.html lacks the seed report's title"
 # Each claim's row names who makes it: the seed report or Hessel et al.
 grep -q "<th style=\"width:28%\">claim</th><th>source</th>" "$html" || bad "report.html's findings table has no source column"
-grep -q "</td><td>the seed report, Fig. 3" "$html" || bad "report.html's rows do not name the seed report as a claim's source"
+grep -q "</td><td>the seed report, Fig. 3a" "$html" || bad "report.html's rows do not name the seed report as a claim's source"
 grep -q "</td><td>Hessel et al. 2018 (Rainbow), Fig. 1</td>" "$html" || bad "report.html's rows do not name Hessel et al. as a claim's source"
-for n in 2 3 4 6 7 8 9; do
-  grep -q "the seed report's Fig. $n)" "$html" || bad "the seed report's Figure $n is missing"
+# Its figures carry the report's numbers (Fig. 2, Fig. 3a, Fig. 3c.1, ...),
+# its tables Fig. 1 and Fig. 5 included; none says "Figure N (the seed
+# report's Fig. M)" any more.
+for n in 1 2 3 4 5 6 7 8 9; do
+  grep -qE "<figcaption>Fig\. ${n}([a-z]+)?(\.[0-9]+)?\. " "$html" || bad "the seed report's Fig. $n is missing"
 done
+grep -q "the seed report's Fig\." "$html" && bad "a caption still says \"(the seed report's Fig. N)\""
+grep -q '<td class="num">600</td>' "$html" || bad "Fig. 5 lacks the second layer's 600 parameters"
 
 # 4. Resumable: the same command again trains nothing.
 "$qpole" reproduce --quick --out "$work/r" --jobs 2 -q >again.out 2>&1 || bad "second reproduce failed"

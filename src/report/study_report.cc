@@ -7,12 +7,19 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "agents/dqn_config.h"
 #include "core/error.h"
+#include "core/format.h"
 #include "core/io.h"
+#include "core/random.h"
+#include "env/cartpole.h"
+#include "nn/mlp.h"
 #include "studies/aggregate.h"
 #include "run/progress.h"
 #include "studies/project_paths.h"
@@ -189,11 +196,121 @@ std::string SweepCommand(const StudyData& d) {
   return cmd;
 }
 
-std::string FigureHtml(const DrawnFigure& f, size_t number, const fs::path& report_dir,
+// Whether some figure of the page is one of the seed report's.
+bool HasReportFigure(const std::vector<StudySection>& sections) {
+  for (const StudySection& s : sections) {
+    for (const DrawnFigure& f : s.figures) {
+      if (!f.spec->report_label.empty()) return true;
+    }
+  }
+  return false;
+}
+
+// The seed report's Fig. 1 (the environment) and Fig. 5 (the network) as
+// qpole has them: CartPole-v1's spaces, reward and episode end from
+// env/cartpole.h's defaults, and the Keras summary (nn/mlp.h) of the network
+// that DqnConfig's defaults (the report's) build.
+std::string SeedSetupHtml() {
+  const CartPoleConfig env;
+  const EnvSpec spec = CartPoleSpec();
+  const std::string high = "[" + FormatNumber(2 * env.x_threshold) + " inf " +
+                           FormatNumber(2 * env.theta_threshold_radians) + " inf]";
+  const std::string low = "[" + FormatNumber(-2 * env.x_threshold) + " -inf " +
+                          FormatNumber(-2 * env.theta_threshold_radians) + " -inf]";
+  std::string h = "<h2 id=\"setup\">The environment and the network</h2>\n";
+  h += "<p>The report's Fig. 1 and Fig. 5, from the values qpole runs with.</p>\n";
+  h += "<figure id=\"fig-1\"><table>\n";
+  auto row = [&](const std::string& name, const std::string& value) {
+    h += "<tr><th>" + name + "</th><td>" + value + "</td></tr>\n";
+  };
+  row("Action Space", "Discrete(" + std::to_string(spec.num_actions) +
+                          "): 0 pushes the cart left, 1 right, with " +
+                          FormatNumber(env.force_mag) + " N");
+  row("Observation Shape", "(" + std::to_string(spec.obs_dim) +
+                               ",): cart position, cart velocity, pole angle, pole angular "
+                               "velocity");
+  row("Observation High", Esc(high));
+  row("Observation Low", Esc(low));
+  row("Reward", env.sutton_barto_reward ? "0 per step, -1 on termination"
+                                        : "+1 per step, the terminating step included");
+  row("Episode End", "terminated when |pole angle| &gt; " +
+                         FormatNumber(env.theta_threshold_radians) + " rad (12&deg;) or |cart "
+                         "position| &gt; " + FormatNumber(env.x_threshold) +
+                         "; truncated after " + std::to_string(env.max_episode_steps) + " steps");
+  row("Import", "<code>gym.make(\"CartPole-v1\")</code>; in qpole <code>env/cartpole.h</code>, "
+                "Gymnasium 1.4.0's CartPole-v1 bit for bit");
+  h += "</table><figcaption>Fig. 1. The CartPole environment (observation bounds as Gymnasium's "
+       "float32 box holds them, here in double; the report prints 0.42 for the angle's).</figcaption></figure>\n";
+
+  std::vector<int> sizes = {spec.obs_dim};
+  for (int64_t n : DqnConfig().hidden) sizes.push_back(static_cast<int>(n));
+  sizes.push_back(spec.num_actions);
+  Pcg64 rng(0);  // the summary shows no parameter value
+  const Mlp<float> net(sizes, InitScheme::kGlorotUniform, rng);
+  h += "<figure id=\"fig-5\"><table>\n";
+  // The summary's parts: 0 its heading, 1 the layers (between the two rules
+  // of '='), 2 the totals. Its columns are separated by 2 or more spaces.
+  int part = 0;
+  static const std::regex kCell(R"(\S+(?: \S+)*)");
+  std::istringstream summary(net.KerasSummary());
+  for (std::string line; std::getline(summary, line);) {
+    if (line.rfind("==", 0) == 0) {
+      ++part;
+      continue;
+    }
+    std::vector<std::string> cells;
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), kCell);
+         it != std::sregex_iterator(); ++it) {
+      cells.push_back(Esc(it->str()));
+    }
+    if (part == 0 && cells.size() == 3) {
+      h += "<tr><th>" + cells[0] + "</th><th>" + cells[1] + "</th><th>" + cells[2] + "</th></tr>\n";
+    } else if (part == 1 && cells.size() == 3) {
+      h += "<tr><td><code>" + cells[0] + "</code></td><td><code>" + cells[1] +
+           "</code></td><td class=\"num\">" + cells[2] + "</td></tr>\n";
+    } else if (part == 2 && line.find(':') != std::string::npos) {
+      h += "<tr><td colspan=\"3\">" + Esc(line) + "</td></tr>\n";
+    }
+  }
+  h += "</table><figcaption>Fig. 5. The learning network: Keras' <code>model.summary()</code> of "
+       "the DQN's network with DqnConfig's defaults (the report's: two hidden layers of 24, "
+       "ReLU, Adam, learning rate " + FormatNumber(DqnConfig().learning_rate) +
+       ").</figcaption></figure>\n";
+  return h;
+}
+
+// The page's name of each drawn figure, per section: "Fig. 3a" from its
+// spec's report_label, a per_point figure's panels "Fig. 3c.1", "Fig. 3c.2",
+// ...; a figure beyond the report "Fig. Q1", "Fig. Q2", ... in page order,
+// or "Fig. 1", "Fig. 2", ... on a page that has none of the report's.
+std::vector<std::vector<std::string>> PageFigureLabels(const std::vector<StudySection>& sections) {
+  const bool any_report = HasReportFigure(sections);
+  size_t own = 0;
+  std::vector<std::vector<std::string>> labels;
+  for (const StudySection& s : sections) {
+    std::vector<std::string>& l = labels.emplace_back();
+    const FigureSpec* spec = nullptr;
+    std::string base;
+    size_t panel = 0;
+    for (const DrawnFigure& f : s.figures) {
+      if (f.spec != spec) {
+        spec = f.spec;
+        base = !spec->report_label.empty() ? spec->report_label
+                                           : (any_report ? "Q" : "") + std::to_string(++own);
+        panel = 0;
+      }
+      l.push_back("Fig. " + base + (f.panel ? "." + std::to_string(++panel) : ""));
+    }
+  }
+  return labels;
+}
+
+// "fig-3c.1" for "Fig. 3c.1": the figure's id on the page.
+std::string FigureId(const std::string& label) { return "fig-" + label.substr(label.find(' ') + 1); }
+
+std::string FigureHtml(const DrawnFigure& f, const std::string& label, const fs::path& report_dir,
                        const fs::path& study_dir) {
-  std::string caption = "Figure " + std::to_string(number);
-  if (!f.spec->number.empty()) caption += " (the seed report's Fig. " + f.spec->number + ")";
-  caption += ". " + Esc(f.title);
+  const std::string caption = Esc(label) + ". " + Esc(f.title);
   if (!f.drawn) {
     return "<p class=\"note\">" + caption + ": not drawn: " + Esc(f.note) + "</p>\n";
   }
@@ -202,17 +319,41 @@ std::string FigureHtml(const DrawnFigure& f, size_t number, const fs::path& repo
   fs::path rel = fs::relative(study_dir / "figures", report_dir, ec);
   if (ec) rel = study_dir / "figures";
   const std::string base = (rel / f.basename).generic_string();
-  return "<figure><img class=\"figure\" width=\"900\" height=\"560\" alt=\"" + Esc(f.title) +
+  return "<figure id=\"" + Esc(FigureId(label)) + "\"><img class=\"figure\" width=\"900\" height=\"560\" alt=\"" + Esc(f.title) +
          "\" src=\"data:image/png;base64," + Base64(png) + "\"><figcaption>" + caption +
          " <span class=\"small\">Data: <code>" + Esc(base) + ".csv</code>; also " +
          "<code>" + Esc(base) + ".svg</code>, redrawn by <code>" + Esc(base) +
          ".gp</code>.</span></figcaption></figure>\n";
 }
 
+// The study's window (output.window) as its runs' summaries record it:
+// "100"; "50 or 100" when runs differ; "" when none says.
+std::string StudyWindow(const StudyData& d) {
+  std::set<int64_t> windows;
+  for (const PointData& p : d.points) {
+    for (const Json& r : p.run_summaries) {
+      if (r.is_object() && r.contains("window") && r.at("window").is_number_integer()) {
+        windows.insert(r.at("window").get<int64_t>());
+      }
+    }
+  }
+  std::string out;
+  for (int64_t w : windows) out += (out.empty() ? "" : " or ") + std::to_string(w);
+  return out;
+}
+
+// "100-episode " (to go before "average return"), or "" when no run
+// records its window.
+std::string WindowWords(const StudyData& d) {
+  const std::string w = StudyWindow(d);
+  return w.empty() ? "" : w + "-episode ";
+}
+
 std::string SummaryTable(const StudySection& s) {
   std::string h =
-      "<table><tr><th>point</th><th>seeds</th><th>final 100-episode average return: mean "
-      "[95% CI]</th><th>IQM [95% CI]</th><th>AUC (mean return over training) [95% CI]</th>"
+      "<table><tr><th>point</th><th>seeds</th><th>final " + WindowWords(s.data) +
+      "average return: mean [95% CI]</th><th>IQM [95% CI]</th>"
+      "<th>AUC (mean return over training) [95% CI]</th>"
       "<th>greedy evaluation return [95% CI]</th><th>reached 195</th><th>median episodes to "
       "195</th><th>reached 475</th></tr>\n";
   for (size_t p = 0; p < s.data.points.size(); ++p) {
@@ -527,10 +668,11 @@ std::string FindingsHtml(const std::vector<Claim>& claims, const std::vector<Fin
   return h;
 }
 
-// One study's section: description, figures (numbered on from
-// `figure_number`), the best run's animation, the summary, and how it was
+// One study's section: description, figures (named `labels`,
+// PageFigureLabels), the best run's animation, the summary, and how it was
 // produced.
-std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t& figure_number) {
+std::string StudySectionHtml(const StudySection& s, const std::vector<std::string>& labels,
+                             const fs::path& dir) {
   std::string h;
   const StudyData& d = s.data;
   h += "<h2 id=\"" + Esc(StudyAnchor(d.name)) + "\">" +
@@ -541,7 +683,8 @@ std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t&
   h += "<p class=\"small\">Study <code>" + Esc(d.name) +
        "</code>: " + std::to_string(d.points.size()) + " point(s), " +
        std::to_string(d.runs_finished) + " of " + std::to_string(d.runs_planned) +
-       " runs finished. Curves: the rolling 100-episode average return, mean over seeds, "
+       " runs finished. Curves: the rolling " + WindowWords(d) +
+       "average return, mean over seeds, "
        "with a pointwise 95% Student-t band clamped to the returns an episode can have; "
        "error bars: 95% stratified bootstrap interval of the mean over seeds.</p>\n";
   if (d.runs_finished < d.runs_planned) {
@@ -550,7 +693,8 @@ std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t&
          "those.</p>\n";
   }
   bool in_panels = false;
-  for (const DrawnFigure& f : s.figures) {
+  for (size_t i = 0; i < s.figures.size(); ++i) {
+    const DrawnFigure& f = s.figures[i];
     if (f.panel && !in_panels) {
       h += "<div class=\"panels\">\n";
       in_panels = true;
@@ -558,7 +702,7 @@ std::string StudySectionHtml(const StudySection& s, const fs::path& dir, size_t&
       h += "</div>\n";
       in_panels = false;
     }
-    h += FigureHtml(f, ++figure_number, dir, d.dir);
+    h += FigureHtml(f, labels[i], dir, d.dir);
   }
   if (in_panels) h += "</div>\n";
   h += BestRunAnimationHtml(d, "animation-" + d.name);
@@ -660,8 +804,15 @@ ReportResult WriteReport(const fs::path& dir, const ReportOptions& options) {
          Esc(s.data.name) + ")</span></li>\n";
   }
   h += "</ul>\n";
-  size_t figure_number = 0;
-  for (const StudySection& s : sections) h += StudySectionHtml(s, dir, figure_number);
+  const std::vector<std::vector<std::string>> labels = PageFigureLabels(sections);
+  if (HasReportFigure(sections)) {
+    h += "<p>Figures are numbered as the seed report's: where several of qpole's figures show "
+         "one of the report's, letters tell them apart (Fig. 3a, 3b, ...; the panels of one "
+         "figure 3c.1, 3c.2, ...), and qpole's figures beyond the report are Fig. Q1, Q2, "
+         "Q3 and so on.</p>\n";
+  }
+  if (seed) h += SeedSetupHtml();
+  for (size_t i = 0; i < sections.size(); ++i) h += StudySectionHtml(sections[i], labels[i], dir);
   h += ThisRunHtml(sections, reproduce_timing);
   h += "</body>\n</html>\n";
 

@@ -19,6 +19,7 @@
 #include "studies/study.h"
 #include "studies/sweep.h"
 #include "report/study_figures.h"
+#include "verdicts/claims.h"
 
 namespace qpole {
 namespace {
@@ -70,6 +71,49 @@ TEST(ShippedReportConfigTest, LoadsAndNamesShippedStudies) {
   for (const char* n : {"2", "3", "4", "6", "7", "8", "9"}) {
     EXPECT_TRUE(numbers.count(n)) << "Fig. " << n;
   }
+}
+
+// Each claim's figure is one the page names, in the claim's study.
+TEST(ShippedReportConfigTest, ClaimsNameFiguresOfTheirStudy) {
+  const ReportConfig config = LoadReportConfig(kRoot / "configs/report.toml");
+  size_t named = 0;
+  for (const Claim& c : LoadClaims(kRoot / "configs/claims.toml")) {
+    if (c.figure.empty()) continue;
+    SCOPED_TRACE(c.id);
+    ++named;
+    const StudySpec* s = config.Find(c.study);
+    ASSERT_NE(s, nullptr);
+    bool found = false;
+    for (const FigureSpec& f : s->figures) found = found || f.report_label == c.figure;
+    EXPECT_TRUE(found) << "Fig. " << c.figure;
+  }
+  EXPECT_GE(named, 10u);
+  // The report's Fig. 8 is shown by six figures of two studies.
+  const StudySpec* target = config.Find("dqn_vs_ddqn_target");
+  ASSERT_NE(target, nullptr);
+  EXPECT_EQ(target->figures.back().report_label, "8f");
+}
+
+TEST(LoadReportConfigTest, FiguresSharingANumberGetLettersInFileOrder) {
+  const fs::path file = fs::path(::testing::TempDir()) / "letters_report.toml";
+  std::string toml = "[[study]]\nname = \"a\"\n"
+                     "[[study.figure]]\nkind = \"curves\"\nnumber = \"3\"\n"
+                     "[[study.figure]]\nkind = \"curves\"\nnumber = \"2\"\n"
+                     "[[study.figure]]\nkind = \"curves\"\n"
+                     "[[study]]\nname = \"b\"\n";
+  for (int i = 0; i < 26; ++i) toml += "[[study.figure]]\nkind = \"curves\"\nnumber = \"3\"\n";
+  std::ofstream(file) << toml;
+  const ReportConfig config = LoadReportConfig(file);
+  ASSERT_EQ(config.studies.size(), 2u);
+  const std::vector<FigureSpec>& a = config.studies[0].figures;
+  EXPECT_EQ(a[0].report_label, "3a");
+  EXPECT_EQ(a[1].report_label, "2");  // alone with its number: no letter
+  EXPECT_EQ(a[2].report_label, "");   // beyond the report
+  const std::vector<FigureSpec>& b = config.studies[1].figures;
+  EXPECT_EQ(b[0].report_label, "3b");
+  EXPECT_EQ(b[24].report_label, "3z");
+  EXPECT_EQ(b[25].report_label, "3aa");
+  fs::remove(file);
 }
 
 TEST(LoadReportConfigTest, BadInputIsAnErrorNamingFileLineAndKey) {
@@ -136,6 +180,7 @@ class StudyReportTest : public testing::Test {
                           "base = \"" << (kRoot / "configs/seed/tabular.toml").string()
                        << "\"\nseeds = 3\nkeep_checkpoints = false\n"
                           "[set]\n\"tabular.episodes\" = 150\n\"eval.episodes\" = 3\n"
+                          "\"output.window\" = 50\n"
                           "[axes]\n\"tabular.alpha\" = [0.1, 0.5]\n";
     const fs::path dqn = *dir_ / "studies" / "tiny_dqn.toml";
     std::ofstream(dqn) << "[study]\nname = \"tiny_dqn\"\ndescription = \"tiny DQN\"\n"
@@ -208,7 +253,7 @@ title = "auc by agent"
 [[claim]]
 id = "alpha"
 text = "alpha 0.5 is best"
-figure = "3"
+figure = "3a"
 source = "the seed report"
 study = "tiny_tab"
 metric = "final_avg_return"
@@ -292,7 +337,31 @@ TEST_F(StudyReportTest, WritesASelfContainedReportWithEveryFigure) {
   EXPECT_NE(html.find("qpole sweep"), std::string::npos);
   EXPECT_NE(html.find("resolved config of α = 0.5"), std::string::npos);
   EXPECT_NE(html.find("Double DQN"), std::string::npos);  // names from report.toml
-  EXPECT_NE(html.find("(the seed report's Fig. 9)"), std::string::npos);
+  // Figures are named as the seed report's, with letters where several
+  // share one of its numbers and the panels of one figure numbered; the
+  // others are qpole's Q1, Q2, ...
+  EXPECT_EQ(html.find("the seed report's Fig."), std::string::npos);
+  EXPECT_EQ(html.find("<figcaption>Figure"), std::string::npos);
+  for (const char* c : {"<figcaption>Fig. 3a. final vs alpha", "<figcaption>Fig. 3b.1. curve",
+                        "<figcaption>Fig. 3b.2. curve", "<figcaption>Fig. 2. avg max min",
+                        "<figcaption>Fig. 9.1. targets", "<figcaption>Fig. 9.2. targets",
+                        "<figcaption>Fig. Q1. gap", "<figcaption>Fig. Q2. q vs return",
+                        "<figcaption>Fig. Q4. auc by agent", "<figure id=\"fig-3b.2\">"}) {
+    EXPECT_EQ(Count(html, c), 1u) << c;
+  }
+  EXPECT_EQ(html.find("Fig. Q5"), std::string::npos);
+  // The summary table and the section's note name each study's window
+  // (output.window), not always 100.
+  const size_t dqn_section = html.find("id=\"study-tiny_dqn\"");
+  const size_t tab_window = html.find("<th>final 50-episode average return: mean [95% CI]</th>");
+  EXPECT_LT(tab_window, dqn_section);
+  EXPECT_LT(html.find("Curves: the rolling 50-episode average return"), dqn_section);
+  EXPECT_NE(html.find("<th>final 100-episode average return: mean [95% CI]</th>", dqn_section),
+            std::string::npos);
+  EXPECT_NE(html.find("qpole's figures beyond the report are Fig. Q1, Q2"), std::string::npos);
+  // The report's Fig. 1 and Fig. 5 are on its reproduction's page only.
+  EXPECT_EQ(html.find("id=\"setup\""), std::string::npos);
+  EXPECT_EQ(html.find("Fig. 5."), std::string::npos);
   EXPECT_NE(html.find(QpoleVersion()), std::string::npos);
   EXPECT_NE(html.find("hardware threads"), std::string::npos);
   EXPECT_NE(html.find("id=\"render-check\""), std::string::npos);
@@ -372,7 +441,7 @@ TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
   EXPECT_NE(html.find("<title>qpole: tiny_tab: findings</title>"), std::string::npos);
   EXPECT_NE(html.find("<h1>tiny_tab: findings</h1>"), std::string::npos);
   EXPECT_NE(html.find(seed_column), std::string::npos);
-  EXPECT_NE(html.find("</td><td>the seed report, Fig. 3</td>"), std::string::npos);
+  EXPECT_NE(html.find("</td><td>the seed report, Fig. 3a</td>"), std::string::npos);
   EXPECT_EQ(html.find(seed_title), std::string::npos);
   EXPECT_EQ(html.find("Each experiment of the seed report"), std::string::npos);
   EXPECT_EQ(html.find("Where qpole departs from the report"), std::string::npos);
@@ -397,7 +466,7 @@ TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
     html = ReadFile(WriteReport(out, Options()).html);
     EXPECT_NE(html.find(seed_title), std::string::npos) << studies;
     EXPECT_NE(html.find(seed_column), std::string::npos) << studies;
-    EXPECT_NE(html.find("</td><td>the seed report, Fig. 3</td>"), std::string::npos) << studies;
+    EXPECT_NE(html.find("</td><td>the seed report, Fig. 3a</td>"), std::string::npos) << studies;
     EXPECT_NE(html.find("<title>qpole: reproduction of the CartPole Q-learning report</title>"),
               std::string::npos);
     EXPECT_NE(html.find("<p>Each experiment of the seed report (<i>AMS 691.04"),
@@ -405,6 +474,29 @@ TEST_F(StudyReportTest, OnlyTheSeedReproductionIsTitledAsTheSeedReport) {
     EXPECT_NE(html.find("<i>Where qpole departs from the report</i> in qpole's "
                         "docs/reproduction.md"),
               std::string::npos);
+    // The report's Fig. 1 and Fig. 5 from the code's values, before the
+    // studies.
+    const size_t setup = html.find("<h2 id=\"setup\">");
+    ASSERT_NE(setup, std::string::npos);
+    EXPECT_LT(setup, html.find("id=\"study-tiny_tab\""));
+    for (const char* c :
+         {"<figure id=\"fig-1\">", "<tr><th>Action Space</th><td>Discrete(2)",
+          "<tr><th>Observation Shape</th><td>(4,)",
+          "<tr><th>Observation High</th><td>[4.8 inf 0.41887902047863906 inf]</td>",
+          "<tr><th>Observation Low</th><td>[-4.8 -inf -0.41887902047863906 -inf]</td>",
+          "truncated after 500 steps", "<figcaption>Fig. 1. The CartPole environment",
+          "<figure id=\"fig-5\">",
+          "<tr><th>Layer (type)</th><th>Output Shape</th><th>Param #</th></tr>",
+          "<tr><td><code>dense (Dense)</code></td><td><code>(None, 24)</code></td>"
+          "<td class=\"num\">120</td></tr>",
+          "<tr><td><code>dense_1 (Dense)</code></td><td><code>(None, 24)</code></td>"
+          "<td class=\"num\">600</td></tr>",
+          "<tr><td><code>dense_2 (Dense)</code></td><td><code>(None, 2)</code></td>"
+          "<td class=\"num\">50</td></tr>",
+          "<tr><td colspan=\"3\">Total params: 770</td></tr>",
+          "<figcaption>Fig. 5. The learning network"}) {
+      EXPECT_EQ(Count(html, c), 1u) << c;
+    }
   }
   fs::remove(out / "reproduce.json");
 }
