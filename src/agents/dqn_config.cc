@@ -4,12 +4,19 @@
 
 namespace qpole {
 
-void Describe(DqnConfig& c, Schema& s) {
+namespace {
+
+// The keys of the training budget.
+void DescribeBudget(DqnConfig& c, Schema& s) {
   s.AddInt("dqn.episodes", &c.episodes, Range::AtLeast(0),
            "training episodes (0: no episode budget)");
   s.AddInt("dqn.total_steps", &c.total_steps, Range::AtLeast(0),
            "training env steps (0: no step budget); training ends at the first "
            "episode boundary past either budget");
+}
+
+// The keys of the network, its optimiser and its loss.
+void DescribeNetworkAndOptimiser(DqnConfig& c, Schema& s) {
   s.AddIntList("dqn.hidden", &c.hidden, Range::Closed(1, 4096), 1, 8,
                "hidden layer widths (ReLU), e.g. [24, 24]");
   s.AddString("dqn.init", &c.init, {"glorot_uniform", "he_uniform", "torch_default"},
@@ -38,6 +45,10 @@ void Describe(DqnConfig& c, Schema& s) {
               "mean: mean over chosen actions (SB3, CleanRL)");
   s.AddDouble("dqn.max_grad_norm", &c.max_grad_norm, Range::AtLeast(0),
               "clip the global gradient norm to this (0: no clipping)");
+}
+
+// The keys of the replay buffer and the update schedule.
+void DescribeReplay(DqnConfig& c, Schema& s) {
   s.AddInt("dqn.buffer_size", &c.buffer_size, Range::Closed(1, 1 << 30),
            "replay capacity (transitions)");
   s.AddString("dqn.replay", &c.replay, {"uniform", "prioritized"},
@@ -63,6 +74,10 @@ void Describe(DqnConfig& c, Schema& s) {
            "env steps between update rounds");
   s.AddInt("dqn.gradient_steps", &c.gradient_steps, Range::AtLeast(1),
            "updates per round");
+}
+
+// The keys of the bootstrap target.
+void DescribeTargets(DqnConfig& c, Schema& s) {
   s.AddString("dqn.target", &c.target, {"online", "hard", "soft"},
               "bootstrap network: the online network itself (the report's DQN, "
               "one set of weights), a target network copied every target_update_interval "
@@ -75,6 +90,10 @@ void Describe(DqnConfig& c, Schema& s) {
               "et al. 2016); symmetric: two networks switching roles (the report)");
   s.AddBool("dqn.truncation_as_terminal", &c.truncation_as_terminal,
             "treat time-limit truncation as termination (not bootstrapped)");
+}
+
+// The keys of epsilon-greedy exploration.
+void DescribeExploration(DqnConfig& c, Schema& s) {
   s.AddString("dqn.epsilon_schedule", &c.epsilon_schedule, {"step", "episode", "linear"},
               "step/episode: multiply by epsilon_decay after each update round / "
               "episode; linear: over exploration_fraction of total_steps");
@@ -86,6 +105,10 @@ void Describe(DqnConfig& c, Schema& s) {
               "multiplicative decay factor (step and episode schedules)");
   s.AddDouble("dqn.exploration_fraction", &c.exploration_fraction,
               Range::LeftOpen(0, 1), "fraction of total_steps for the linear schedule");
+}
+
+// The keys of greedy evaluations during training.
+void DescribeEvaluation(DqnConfig& c, Schema& s) {
   s.AddInt("dqn.eval_every", &c.eval_every, Range::AtLeast(0),
            "env steps between greedy evaluations during training (0: none)");
   s.AddInt("dqn.eval_episodes", &c.eval_episodes, Range::AtLeast(1),
@@ -94,6 +117,10 @@ void Describe(DqnConfig& c, Schema& s) {
            "seed of each evaluation's first reset");
   s.AddDouble("dqn.stop_at_eval_return", &c.stop_at_eval_return, Range::AtLeast(0),
               "stop training at the evaluation that reaches this mean return (0: never)");
+}
+
+// The keys of Rainbow's network components and the targets log.
+void DescribeRainbowParts(DqnConfig& c, Schema& s) {
   s.AddBool("dqn.dueling", &c.dueling,
             "dueling head: Q = V + A - mean over actions of A (Wang et al. 2016), "
             "per atom with distributional");
@@ -116,6 +143,10 @@ void Describe(DqnConfig& c, Schema& s) {
   s.AddBool("dqn.log_targets", &c.log_targets,
             "write targets.csv: per update, the batch mean of the DQN and the "
             "Double DQN target on the same batch");
+}
+
+// The checks across fields, run once every key is read.
+void AddCrossFieldChecks(DqnConfig& c, Schema& s) {
   s.AddCheck([&c] {
     if (c.episodes == 0 && c.total_steps == 0) {
       throw Error("config keys 'dqn.episodes' and 'dqn.total_steps' are both 0: "
@@ -165,6 +196,19 @@ void Describe(DqnConfig& c, Schema& s) {
                   "'dqn.total_steps' > 0");
     }
   });
+}
+
+}  // namespace
+
+void Describe(DqnConfig& c, Schema& s) {
+  DescribeBudget(c, s);
+  DescribeNetworkAndOptimiser(c, s);
+  DescribeReplay(c, s);
+  DescribeTargets(c, s);
+  DescribeExploration(c, s);
+  DescribeEvaluation(c, s);
+  DescribeRainbowParts(c, s);
+  AddCrossFieldChecks(c, s);
 }
 
 }  // namespace qpole
