@@ -33,13 +33,6 @@ namespace {
 constexpr char kFormat[] = "qpole-tune/1";
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The number a value's TOML text holds (0 where it holds none).
-double ParseNumber(const std::string& text) {
-  double v = 0;
-  std::from_chars(text.data(), text.data() + text.size(), v);
-  return v;
-}
-
 std::string JoinInts(const std::vector<int64_t>& v) {
   std::string s = "[";
   for (size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + std::to_string(v[i]);
