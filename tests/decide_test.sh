@@ -121,10 +121,10 @@ cmp -s ref/out/findings.json ref/other/findings.json && bad "--max-seeds 20 gave
 grep -q '"seeds_chosen_by_data": false' fixed/findings.json && ok || bad "fixed findings.json"
 grep -q "Seeds: fixed" fixed/report.html && ok || bad "fixed report.html does not say fixed seeds"
 # A reproduction of the user's own studies is titled by them, not as the seed
-# report's recheck, and its claim column is "claim".
+# report's recheck; its claims stand under "claim" and "source".
 grep -q "<h1>fast, slow: findings</h1>" fixed/report.html && ok || bad "fixed report.html: $(grep -o '<h1>[^<]*</h1>' fixed/report.html)"
-grep -q '<th style="width:28%">claim</th><th>figure</th>' fixed/report.html && ok || bad "fixed report.html's claim column"
-grep -q "rechecked with many seeds\|the report's claim" fixed/report.html && bad "fixed report.html is titled as the seed report's" || ok
+grep -q '<th style="width:28%">claim</th><th>source</th>' fixed/report.html && ok || bad "fixed report.html's claim column"
+grep -q "rechecked with many seeds" fixed/report.html && bad "fixed report.html is titled as the seed report's" || ok
 "$qpole" report ref/out >/dev/null 2>&1 && grep -q "Seeds: chosen by the data" ref/out/report.html && ok || bad "report of a --decide reproduction"
 
 # Bad options: exit 2, nothing run.

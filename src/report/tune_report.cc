@@ -98,6 +98,7 @@ void WriteTuneReport(const TuneSpace& space, const TuneResult& r, const fs::path
             (r.base_won ? std::string("the same (the base trial won)")
                         : HtmlEscape(DescribeHeldout(space, r.base))) +
             ".</p>\n";
+    html += "<p>" + HtmlEscape(DescribeHeldoutSolved(space, r)) + ".</p>\n";
     if (!r.warning.empty()) {
       html += "<p class=\"warning\"><b>" + HtmlEscape(r.warning) + "</b></p>\n";
     }

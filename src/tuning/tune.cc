@@ -329,6 +329,17 @@ std::string FormatScore(double v) {
   return buf;
 }
 
+std::string DescribeHeldoutSolved(const TuneSpace& space, const TuneResult& r) {
+  auto count = [](int64_t n) { return n < 0 ? std::string("n/a") : std::to_string(n); };
+  auto both = [&](const HeldoutResult& h) {
+    return count(h.solved_final) + " / " + count(h.solved_kept) + " of " +
+           std::to_string(h.values.size());
+  };
+  return "solved on the held-out seeds (>= " + FormatScore(space.solve_threshold()) +
+         "), final / kept network: this config " + both(r.best) +
+         (r.base_won ? std::string(" (the base trial won)") : ", base config " + both(r.base));
+}
+
 std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h) {
   std::string s =
       space.aggregate() == "mean" ? "" : space.aggregate() + " " + FormatScore(h.score) + ", ";
@@ -344,21 +355,6 @@ std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h) {
 }
 
 namespace {
-
-// "  solved on the held-out seeds (>= 475), final / kept network: this config
-// 17 / 20 of 20, base config 12 / 19 of 20": the final network is
-// eval_final.mean's, the kept one eval.mean's (the best-evaluated network,
-// or the final one where a run keeps none).
-std::string HeldoutSolvedLine(const TuneSpace& space, const TuneResult& r) {
-  auto count = [](int64_t n) { return n < 0 ? std::string("n/a") : std::to_string(n); };
-  auto both = [&](const HeldoutResult& h) {
-    return count(h.solved_final) + " / " + count(h.solved_kept) + " of " +
-           std::to_string(h.values.size());
-  };
-  return "  solved on the held-out seeds (>= " + FormatScore(space.solve_threshold()) +
-         "), final / kept network: this config " + both(r.best) +
-         (r.base_won ? std::string(" (the base trial won)") : ", base config " + both(r.base));
-}
 
 std::string BestToml(const TuneSpace& space, const TuneResult& r) {
   const std::vector<Rung>& rungs = space.rungs();
@@ -407,7 +403,7 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
          (r.base_won ? std::string("this config (the base trial won)")
                      : DescribeHeldout(space, r.base)) +
          "\n";
-    if (space.aggregate() == "solve_rate") h += "# " + HeldoutSolvedLine(space, r) + "\n";
+    if (space.aggregate() == "solve_rate") h += "#   " + DescribeHeldoutSolved(space, r) + "\n";
     if (!r.warning.empty()) h += "# " + r.warning + "\n";
   }
   return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);

@@ -93,6 +93,13 @@ std::string FormatScore(double v);
 // 194.1] over 20 seeds" (with the aggregate first when it is not the mean).
 std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h);
 
+// The held-out seeds each network solved, in words: "solved on the
+// held-out seeds (>= 475), final / kept network: this config 17 / 20 of 20,
+// base config 12 / 19 of 20" (the final network is eval_final.mean's, the
+// kept one eval.mean's; "n/a" where a run lacks the metric). best.toml's
+// header carries it under aggregate "solve_rate", the report page always.
+std::string DescribeHeldoutSolved(const TuneSpace& space, const TuneResult& r);
+
 // Runs the tuning of `space` into options.out_dir (the directory above).
 // Throws Error, before anything is written, when out_dir holds a different
 // tuning (another space, base or extras, or more trials) or something that

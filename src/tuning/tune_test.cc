@@ -475,6 +475,16 @@ TEST_F(TuneSpaceTest, WarnsWhenTheWinnerLosesToTheBaseOnHeldOutSeeds) {
   EXPECT_NE(best.find("\n# " + r.warning + "\n"), std::string::npos) << best;
   EXPECT_NE(best.find("# Base: base.toml (relative to the space file).\n"), std::string::npos);
   EXPECT_NE(ReadFile(o.out_dir / "report.html").find(HtmlEscape(r.warning)), std::string::npos);
+  // The page says how many held-out seeds each network solved, whatever the
+  // aggregate; best.toml only under "solve_rate", so a mean's stays as it was.
+  EXPECT_NE(ReadFile(o.out_dir / "report.html")
+                .find("<p>" + HtmlEscape(DescribeHeldoutSolved(space, r)) + ".</p>"),
+            std::string::npos);
+  EXPECT_EQ(DescribeHeldoutSolved(space, r).rfind("solved on the held-out seeds (>= 475), final / "
+                                                  "kept network: this config ", 0),
+            0u)
+      << DescribeHeldoutSolved(space, r);
+  EXPECT_EQ(best.find("solved on the held-out"), std::string::npos) << best;
   const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
   EXPECT_EQ(j["heldout"]["warning"], r.warning);
   const std::string gp = ReadFile(o.out_dir / "figures" / "tabular.epsilon_decay.gp");
