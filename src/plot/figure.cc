@@ -254,12 +254,11 @@ std::string FigureCsv(const Figure& figure) {
   return out;
 }
 
-std::string FigureScript(const Figure& figure, const std::string& basename,
-                         const FigureOptions& options) {
-  const std::string size =
-      std::to_string(options.width) + "," + std::to_string(options.height);
-  const std::string font =
-      "\"Sans," + std::to_string(options.font_size) + "\"";
+namespace {
+
+// The script's opening comment and its file variables (data, PNG and SVG
+// paths, each overridable from the command line).
+std::string ScriptHeader(const Figure& figure, const std::string& basename) {
   std::string s;
   s += "# " + FigureName(figure) + ", drawn by qpole.\n";
   s += "# Data: " + basename + ".csv (series,x,y,lo,hi). Re-run from this\n";
@@ -271,7 +270,12 @@ std::string FigureScript(const Figure& figure, const std::string& basename,
        GnuplotString(basename + ".png") + "\n";
   s += "svg_file = (exists(\"ARG3\") && ARG3 ne \"\") ? ARG3 : " +
        GnuplotString(basename + ".svg") + "\n\n";
+  return s;
+}
 
+// The title, labels, grid, legend, ranges, ticks and reference lines.
+std::string ScriptAxes(const Figure& figure, const FigureOptions& options) {
+  std::string s;
   s += "set encoding utf8\n";
   s += "set datafile separator comma\n";
   s += "set title " + GnuplotString(figure.title) + " font '," +
@@ -355,7 +359,12 @@ std::string FigureScript(const Figure& figure, const std::string& basename,
            " right offset 0,0.7 back tc rgb '#555555'\n";
     }
   }
+  return s;
+}
 
+// The plot command: bands first, then boxes, error bars and the lines and
+// points, each series reading its rows of the CSV.
+std::string ScriptPlot(const Figure& figure) {
   // Plot elements: all bands first so that no band covers another series'
   // line, then error bars, then the lines and points themselves. Series i is
   // rows [begin, end] of the CSV after its header.
@@ -423,7 +432,16 @@ std::string FigureScript(const Figure& figure, const std::string& basename,
     plot += elements[i];
   }
   plot += "\n";
+  return plot;
+}
 
+// Draws `plot` to the PNG (pngcairo where gnuplot has it) and the SVG.
+std::string ScriptTerminals(const FigureOptions& options, const std::string& plot) {
+  const std::string size =
+      std::to_string(options.width) + "," + std::to_string(options.height);
+  const std::string font =
+      "\"Sans," + std::to_string(options.font_size) + "\"";
+  std::string s;
   s += "\nif (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n";
   s += "  set terminal pngcairo size " + size + " font " + font +
        " noenhanced background rgb 'white'\n";
@@ -439,6 +457,14 @@ std::string FigureScript(const Figure& figure, const std::string& basename,
   s += "replot\n";
   s += "unset output\n";
   return s;
+}
+
+}  // namespace
+
+std::string FigureScript(const Figure& figure, const std::string& basename,
+                         const FigureOptions& options) {
+  return ScriptHeader(figure, basename) + ScriptAxes(figure, options) +
+         ScriptTerminals(options, ScriptPlot(figure));
 }
 
 void WriteFigure(const Figure& figure, const fs::path& dir,

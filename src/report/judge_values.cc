@@ -145,12 +145,16 @@ std::string DescribeSelector(const SettingValues& sel) {
   return "{ " + s + " }";
 }
 
-}  // namespace
+// A values file's columns: point, seed and the metrics, in header order.
+struct ValuesColumns {
+  size_t point = 0, seed = 0;
+  std::vector<size_t> metric_cols;
+  std::vector<std::string> metrics;
+};
 
-StudyData StudyDataFromValues(std::string_view text, const std::string& what,
-                              const std::string& name) {
-  const CsvTable table = ReadCsvTable(text, what);
-  const std::vector<std::string>& header = table.header;
+// Reads and checks the header (names unique and non-empty, point and seed
+// present, at least one metric).
+ValuesColumns ReadValuesHeader(const std::vector<std::string>& header, const std::string& what) {
   std::set<std::string> seen;
   for (const std::string& h : header) {
     if (h.empty()) {
@@ -170,46 +174,46 @@ StudyData StudyDataFromValues(std::string_view text, const std::string& what,
     }
     return static_cast<size_t>(it - header.begin());
   };
-  const size_t point_col = column("point"), seed_col = column("seed");
-  std::vector<size_t> metric_cols;
-  std::vector<std::string> metrics;
+  ValuesColumns c;
+  c.point = column("point");
+  c.seed = column("seed");
   for (size_t i = 0; i < header.size(); ++i) {
-    if (i == point_col || i == seed_col) continue;
-    metric_cols.push_back(i);
-    metrics.push_back(header[i]);
+    if (i == c.point || i == c.seed) continue;
+    c.metric_cols.push_back(i);
+    c.metrics.push_back(header[i]);
   }
-  if (metrics.empty()) {
+  if (c.metrics.empty()) {
     throw Error(what + ": no metric column (columns: " + JoinQuoted(header) +
                 "); the header must be point,seed,<metric>[,<metric>...]");
   }
+  return c;
+}
 
-  if (table.rows.empty()) {
-    throw Error(what + ": no run (no row after the header " + JoinQuoted(header) + ")");
-  }
-  // Rows per point, points in order of first appearance.
-  std::vector<std::string> names;
-  std::map<std::string, std::vector<Row>> rows;
+// Each row, checked, into `rows` by point (`names`: points in order of
+// first appearance); a point's seed given twice is an error.
+void ReadValuesRows(const CsvTable& table, const ValuesColumns& c, const std::string& what,
+                    std::vector<std::string>& names, std::map<std::string, std::vector<Row>>& rows) {
   for (size_t r = 0; r < table.rows.size(); ++r) {
     const CsvTable::Row& in = table.rows[r];
     const std::string where = what + ": " + RowName(r + 1, in.line);
-    if (in.cells.size() != header.size()) {
+    if (in.cells.size() != table.header.size()) {
       throw Error(where + " has " + std::to_string(in.cells.size()) + " cell(s); the header has " +
-                  std::to_string(header.size()) + " (" + JoinQuoted(header) + ")");
+                  std::to_string(table.header.size()) + " (" + JoinQuoted(table.header) + ")");
     }
-    const std::string& point = in.cells[point_col];
+    const std::string& point = in.cells[c.point];
     if (point.empty()) throw Error(where + ", column 'point': empty; allowed: a point's name");
     Row row;
     row.row = r + 1;
     row.line = in.line;
-    const std::string& seed = in.cells[seed_col];
+    const std::string& seed = in.cells[c.seed];
     const auto sr = std::from_chars(seed.data(), seed.data() + seed.size(), row.seed);
     if (seed.empty() || sr.ec != std::errc() || sr.ptr != seed.data() + seed.size()) {
       throw Error(where + ", column 'seed': '" + seed + "' is not an integer; allowed: the "
                   "run's seed, an integer");
     }
-    for (size_t m = 0; m < metrics.size(); ++m) {
-      row.cells.push_back(
-          ParseCell(in.cells[metric_cols[m]], metrics[m], IsCensoredMetric(metrics[m]), where));
+    for (size_t m = 0; m < c.metrics.size(); ++m) {
+      row.cells.push_back(ParseCell(in.cells[c.metric_cols[m]], c.metrics[m],
+                                    IsCensoredMetric(c.metrics[m]), where));
     }
     auto [it, added] = rows.try_emplace(point);
     if (added) names.push_back(point);
@@ -221,6 +225,23 @@ StudyData StudyDataFromValues(std::string_view text, const std::string& what,
     }
     it->second.push_back(std::move(row));
   }
+}
+
+}  // namespace
+
+StudyData StudyDataFromValues(std::string_view text, const std::string& what,
+                              const std::string& name) {
+  const CsvTable table = ReadCsvTable(text, what);
+  const std::vector<std::string>& header = table.header;
+  const ValuesColumns columns = ReadValuesHeader(header, what);
+  const std::vector<std::string>& metrics = columns.metrics;
+  if (table.rows.empty()) {
+    throw Error(what + ": no run (no row after the header " + JoinQuoted(header) + ")");
+  }
+  // Rows per point, points in order of first appearance.
+  std::vector<std::string> names;
+  std::map<std::string, std::vector<Row>> rows;
+  ReadValuesRows(table, columns, what, names, rows);
 
   StudyData d;
   d.name = name;
