@@ -1,5 +1,5 @@
 # The study report: figures per study, the seed report's findings, report.html.
-add_library(qpole_study_report study_figures.cc study_report.cc findings_html.cc tune_report.cc animation.cc html.cc
+add_library(qpole_study_report study_figures.cc report_config.cc study_report.cc seed_setup.cc findings_html.cc tune_report.cc animation.cc html.cc
             judge_values.cc)
 target_link_libraries(qpole_study_report PUBLIC qpole_verdicts qpole_study_data qpole_tune qpole_sweep
                       qpole_agents qpole_nn qpole_env
