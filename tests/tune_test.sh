@@ -145,6 +145,15 @@ EOF
 grep -qE "^  Warning: on the held-out seeds the winner t00[01] does worse than the base config: .* lies entirely below the base's" "$work/out" \
   && ok || bad "no warning in the summary: $(cat "$work/out")"
 grep -q "^# Warning: on the held-out seeds the winner" loses/best.toml && ok || bad "no warning in best.toml"
+# ... and best.toml keeps the base (issue 29): the winner solves no more
+# held-out seeds than the base and scores lower; the summary says so and
+# gives the seeds each network solved.
+grep -q "^  Preset: the base config, kept: the winner t00[01] does worse than the base" "$work/out" \
+  && ok || bad "no kept base in the summary: $(cat "$work/out")"
+grep -q "^  solved on the held-out seeds (>= 475), final / kept network: this config n/a / " "$work/out" \
+  && ok || bad "no solve counts in the summary"
+grep -q "^# Preset: the base config, kept: the winner" loses/best.toml && ok || bad "no kept base in best.toml"
+grep -q "^epsilon_decay = 0.01$" loses/best.toml && ok || bad "best.toml is not the base config"
 grep -q "^# Base: learns.toml (relative to the space file).$" loses/best.toml && ok || bad "best.toml's base line"
 grep -q "^# Base: /.*/configs/tuned/dqn.toml (an absolute path).$" j1/best.toml && ok || bad "j1's base line: $(grep '^# Base' j1/best.toml)"
 grep -q "Warning" j1/best.toml && bad "tiny.toml's winner warned about" || ok

@@ -87,8 +87,10 @@ int TuneCommands::Tune() {
     } else {
       std::printf("  held-out %s: base %s\n", space.metric().c_str(), Interval(r.base).c_str());
     }
+    std::printf("  %s\n", DescribeHeldoutSolved(space, r).c_str());
     if (!r.warning.empty()) std::printf("  %s\n", r.warning.c_str());
   }
+  std::printf("  %s\n", r.preset.c_str());
   std::printf("  preset: %s\n  trials: %s\n  report: %s\n", (out / "best.toml").c_str(),
               (out / "tune.json").c_str(), (out / "report.html").c_str());
   if (!r.failed.empty()) {

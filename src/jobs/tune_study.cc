@@ -104,8 +104,8 @@ TunedStudyResult TuneStudyPoints(Study& study, const fs::path& tune_dir,
       result.stopped = true;
       return result;
     }
-    result.best_ids.push_back(r.best_id);
-    const std::vector<std::string> best = space.Sample(r.halving.best);
+    result.best_ids.push_back(r.base_kept ? "base, kept over " + r.best_id : r.best_id);
+    const std::vector<std::string> best = PresetValues(space, r);
     for (size_t i = 0; i < space.keys().size(); ++i) {
       values[p].emplace_back(space.keys()[i].key, best[i]);
     }

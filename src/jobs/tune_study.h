@@ -31,7 +31,9 @@ namespace qpole {
 
 struct TunedStudyResult {
   bool stopped = false;               // keep_going stopped a tuning
-  std::vector<std::string> best_ids;  // per point, its best trial ("t007")
+  // per point, its preset: the best trial ("t007"), or "base, kept over t007"
+  // when the held-out seeds kept the base (TuneResult::base_kept)
+  std::vector<std::string> best_ids;
   size_t runs_trained = 0, runs_skipped = 0;
   std::vector<std::string> failed;    // "<point>/rung-1/p03-s001: <message>"
 };

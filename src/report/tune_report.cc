@@ -103,6 +103,7 @@ void WriteTuneReport(const TuneSpace& space, const TuneResult& r, const fs::path
       html += "<p class=\"warning\"><b>" + HtmlEscape(r.warning) + "</b></p>\n";
     }
   }
+  html += "<p>" + HtmlEscape(r.preset) + "</p>\n";
 
   // Figures: the objective against each key, one series per rung.
   const fs::path figures = dir / "figures";

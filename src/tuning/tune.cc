@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <utility>
+#include <vector>
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
@@ -292,19 +294,87 @@ HeldoutResult ReadHeldout(const Json& summary, size_t point, const TuneSpace& sp
 
 Json NumJson(double v) { return std::isnan(v) ? Json(nullptr) : Json(v); }
 
-Json HeldoutJson(const TuneSpace& space, const HeldoutResult& h) {
+Json HeldoutJson(const HeldoutResult& h) {
   Json values = Json::array();
   for (double v : h.values) values.push_back(NumJson(v));
   Json j = {{"score", NumJson(h.score)},
             {"mean", NumJson(h.mean)},
             {"mean_ci", Json::array({NumJson(h.ci_low), NumJson(h.ci_high)})},
             {"values", values}};
-  if (space.aggregate() == "solve_rate") {
-    auto count = [](int64_t n) { return n < 0 ? Json(nullptr) : Json(n); };
-    j["solved_final"] = count(h.solved_final);
-    j["solved_kept"] = count(h.solved_kept);
-  }
+  auto count = [](int64_t n) { return n < 0 ? Json(nullptr) : Json(n); };
+  j["solved_final"] = count(h.solved_final);
+  j["solved_kept"] = count(h.solved_kept);
   return j;
+}
+
+// The held-out solve counts (final network, kept network) that both the
+// winner and the base have: the ones the keep-base rule compares.
+std::vector<std::pair<int64_t, int64_t>> ComparedCounts(const TuneResult& r) {
+  std::vector<std::pair<int64_t, int64_t>> counts;
+  for (auto count : {&HeldoutResult::solved_final, &HeldoutResult::solved_kept}) {
+    if (r.best.*count >= 0 && r.base.*count >= 0) counts.emplace_back(r.best.*count, r.base.*count);
+  }
+  return counts;
+}
+
+// `text` as comment lines of at most 80 columns ("# " and words; a word
+// longer than a line gets its own).
+std::string CommentLines(const std::string& text) {
+  std::string out, line = "#";
+  size_t start = 0;
+  while (start < text.size()) {
+    size_t end = text.find(' ', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(start, end - start);
+    if (line.size() > 1 && line.size() + 1 + word.size() > 80) {
+      out += line + "\n";
+      line = "#";
+    }
+    line += " " + word;
+    start = end + 1;
+  }
+  return out + line + "\n";
+}
+
+// The sentence that says which config best.toml holds and why.
+std::string DescribePreset(const TuneSpace& space, const TuneResult& r) {
+  if (r.base_won) return "Preset: the base config (the base trial won the tuning).";
+  if (space.heldout_seeds().empty()) {
+    return "Preset: trial " + r.best_id + " (no held-out seeds to check it against the base).";
+  }
+  auto compare = [](int64_t best, int64_t base) {
+    if (best < 0 || base < 0) return std::string("n/a");
+    return std::to_string(best) + (best >= base ? " >= " : " < ") + std::to_string(base);
+  };
+  // The objective that breaks a tie of the counts: the score, or under
+  // solve_rate (whose score is a count's share) the mean.
+  const bool rate = space.aggregate() == "solve_rate";
+  const std::string objective =
+      "held-out " + std::string(rate ? "mean" : space.aggregate()) + " " +
+      FormatScore(rate ? r.best.mean : r.best.score) + " against the base's " +
+      FormatScore(rate ? r.base.mean : r.base.score);
+  const std::string measure =
+      ComparedCounts(r).empty()
+          ? objective
+          : "held-out seeds solved, the winner's against the base's: final network " +
+                compare(r.best.solved_final, r.base.solved_final) + ", kept network " +
+                compare(r.best.solved_kept, r.base.solved_kept) + "; " + objective;
+  if (r.base_kept) {
+    return "Preset: the base config, kept: the winner " + r.best_id +
+           " does worse than the base on the held-out seeds (" + measure +
+           "); a tuned config replaces its base only when it solves at least as many "
+           "held-out seeds with its final network and with its kept one, and on a tie "
+           "scores at least as well (docs/tuning.md).";
+  }
+  return "Preset: trial " + r.best_id + ", at least as good as the base on the held-out seeds (" +
+         measure + ").";
+}
+
+Json PresetJson(const TuneSpace& space, const TuneResult& r) {
+  const std::vector<std::string> v = PresetValues(space, r);
+  Json values = Json::object();
+  for (size_t i = 0; i < v.size(); ++i) values[space.keys()[i].key] = TomlTextToJson(v[i]);
+  return values;
 }
 
 std::string Describe(const SearchKey& k) {
@@ -327,6 +397,27 @@ std::string FormatScore(double v) {
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
+}
+
+std::vector<std::string> PresetValues(const TuneSpace& space, const TuneResult& r) {
+  if (r.base_kept) return space.base_values();
+  return space.Sample(r.halving.best);
+}
+
+bool WinnerHoldsUp(const TuneSpace& space, const TuneResult& r) {
+  bool tied = true;
+  for (const auto& [best, base] : ComparedCounts(r)) {
+    if (best < base) return false;
+    tied = tied && best == base;
+  }
+  if (!tied) return true;
+  auto at_least = [&](double best, double base) {
+    return space.maximize() ? best >= base : best <= base;
+  };
+  if (r.best.score != r.base.score || space.aggregate() != "solve_rate") {
+    return at_least(r.best.score, r.base.score);
+  }
+  return r.best.mean >= r.base.mean;
 }
 
 std::string DescribeHeldoutSolved(const TuneSpace& space, const TuneResult& r) {
@@ -403,10 +494,11 @@ std::string BestToml(const TuneSpace& space, const TuneResult& r) {
          (r.base_won ? std::string("this config (the base trial won)")
                      : DescribeHeldout(space, r.base)) +
          "\n";
-    if (space.aggregate() == "solve_rate") h += "#   " + DescribeHeldoutSolved(space, r) + "\n";
+    h += "#   " + DescribeHeldoutSolved(space, r) + "\n";
     if (!r.warning.empty()) h += "# " + r.warning + "\n";
   }
-  return h + space.ResolvedConfig(space.Sample(best), rungs.back().budget);
+  h += CommentLines(r.preset);
+  return h + space.ResolvedConfig(PresetValues(space, r), rungs.back().budget);
 }
 
 }  // namespace
@@ -482,6 +574,7 @@ bool RunHeldout(const TuneSpace& space, const TuneOptions& opt, TuneResult& resu
   result.best = ReadHeldout(summary, 0, space, held);
   result.base = result.base_won ? result.best : ReadHeldout(summary, 1, space, held);
   result.warning = HeldoutWarning(space, result);
+  result.base_kept = !result.base_won && !WinnerHoldsUp(space, result);
   return true;
 }
 
@@ -574,13 +667,17 @@ std::string TuneJson(const TuneSpace& space, const TuneResult& result,
                {"index", best},
                {"values", trials[best]["values"]},
                {"base_won", result.base_won}};
+  j["preset"] = {{"id", result.base_won || result.base_kept ? "base" : result.best_id},
+                 {"base_kept", result.base_kept},
+                 {"values", PresetJson(space, result)},
+                 {"why", result.preset}};
   if (space.heldout_seeds().empty()) {
     j["heldout"] = nullptr;
   } else {
     j["heldout"] = {{"study", "heldout"},
                     {"seeds", space.heldout_seeds()},
-                    {"best", HeldoutJson(space, result.best)},
-                    {"base", HeldoutJson(space, result.base)}};
+                    {"best", HeldoutJson(result.best)},
+                    {"base", HeldoutJson(result.base)}};
     if (!result.warning.empty()) j["heldout"]["warning"] = result.warning;
   }
   return j.dump(2) + "\n";
@@ -607,6 +704,7 @@ TuneResult RunTune(const TuneSpace& space, const TuneOptions& opt) {
     result.stopped = true;
     return result;
   }
+  result.preset = DescribePreset(space, result);
   WriteFileAtomic(dir / "tune.json", TuneJson(space, result, seed_values));
   WriteFileAtomic(dir / "best.toml", BestToml(space, result));
   result.wall_seconds = clock.ElapsedSeconds();

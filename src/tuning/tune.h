@@ -13,10 +13,12 @@
 //   studies/heldout.toml,   the held-out study (the best and the base config,
 //   heldout/                or the base alone when it won) and its directory
 //   tune.json               the trial table (format "qpole-tune/1")
-//   best.toml               the best config as a preset, with a comment
-//                           header that records how it was tuned (under
-//                           aggregate "solve_rate", with the held-out
-//                           seeds solved by the final and kept networks)
+//   best.toml               the preset: the best config, or the base when
+//                           the best solves fewer held-out seeds than it
+//                           (TuneResult::base_kept), with a comment header
+//                           that records how it was tuned, the held-out
+//                           seeds solved by each config's final and kept
+//                           networks, and which config it holds and why
 //   report.html, figures/   the trial table and the objective against each
 //                           key, written by the tune job after RunTune
 //                           (report/tune_report.h)
@@ -60,7 +62,7 @@ struct HeldoutResult {
   // network (eval.mean: the best-evaluated network, or the final one where a
   // run keeps none) reach the space's solve_threshold; -1 where a run failed
   // or does not write the metric. best.toml's header and tune.json give
-  // them under aggregate "solve_rate".
+  // them, and the keep-base rule (TuneResult::base_kept) compares them.
   int64_t solved_final = -1, solved_kept = -1;
 };
 
@@ -81,6 +83,16 @@ struct TuneResult {
   // base's (above, minimizing; see docs/tuning.md), else empty. best.toml's
   // header, report.html and tune.json's heldout.warning carry it too.
   std::string warning;
+  // A preset never gets worse than its base: when the winner is a drawn
+  // trial held out beside the base, it becomes the preset only if on the
+  // held-out seeds it solves at least as many as the base with its final
+  // network and with its kept one (solved_final, solved_kept; a count that
+  // either lacks is not compared, and with neither count the held-out score
+  // decides). Otherwise best.toml holds the base config and base_kept is
+  // set. `preset` says which, in one sentence, for best.toml's header, the
+  // report page, tune.json and the command's summary.
+  bool base_kept = false;
+  std::string preset;
   std::vector<std::string> failed;  // "rung-1/p03-s001: <message>"
   double wall_seconds = 0;
 };
@@ -97,8 +109,20 @@ std::string DescribeHeldout(const TuneSpace& space, const HeldoutResult& h);
 // held-out seeds (>= 475), final / kept network: this config 17 / 20 of 20,
 // base config 12 / 19 of 20" (the final network is eval_final.mean's, the
 // kept one eval.mean's; "n/a" where a run lacks the metric). best.toml's
-// header carries it under aggregate "solve_rate", the report page always.
+// header, the report page and the command's summary carry it.
 std::string DescribeHeldoutSolved(const TuneSpace& space, const TuneResult& r);
+
+// The keep-base rule (TuneResult::base_kept): whether r.best, held out
+// beside r.base, is at least as good on the held-out seeds: it solves at
+// least as many on each count both have (solved_final, solved_kept);
+// where it solves exactly as many on every one (or neither has a count),
+// the held-out objective decides as the rungs' ranking does: the score,
+// then under solve_rate the mean (a NaN loses).
+bool WinnerHoldsUp(const TuneSpace& space, const TuneResult& r);
+
+// The preset's value of each searched key (keys() order): the winner's, or
+// the base's where the base won or was kept.
+std::vector<std::string> PresetValues(const TuneSpace& space, const TuneResult& r);
 
 // Runs the tuning of `space` into options.out_dir (the directory above).
 // Throws Error, before anything is written, when out_dir holds a different

@@ -398,8 +398,9 @@ TuneSpace TuneSpace::Load(const fs::path& file, const std::vector<SpaceSetting>&
   s.ReadSpace(space, probe.schema());
   RefuseMoreTrialsThanConfigs(tune, s.trials_, s.keys_);
 
-  // The base's value of each searched key, for the base trial's row.
-  if (s.base_trial_) {
+  // The base's value of each searched key: the base trial's row, and the
+  // preset when the held-out seeds keep the base.
+  {
     BoundRunConfig bound;
     s.ApplyBaseAndSet(bound.schema());
     for (const SearchKey& k : s.keys_) s.base_values_.push_back(bound.schema().ValueText(k.key));

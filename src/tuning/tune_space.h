@@ -153,6 +153,10 @@ class TuneSpace {
   // rounded to 4 significant digits, kept inside [low, high]. The base
   // trial's are the base config's (after [set]).
   std::vector<std::string> Sample(size_t trial) const;
+  // The base config's value of each key (after [set]), with or without
+  // base_trial: the preset a tuning keeps when its winner falls short of the
+  // base on the held-out seeds (tuning/tune.h).
+  const std::vector<std::string>& base_values() const { return base_values_; }
   // Trial `trial`'s values as a TOML inline table's body:
   // "\"dqn.learning_rate\" = 0.001, ..."; empty for the base trial, which
   // runs the base config as it is.

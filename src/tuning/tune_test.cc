@@ -11,6 +11,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "core/error.h"
@@ -475,8 +476,8 @@ TEST_F(TuneSpaceTest, WarnsWhenTheWinnerLosesToTheBaseOnHeldOutSeeds) {
   EXPECT_NE(best.find("\n# " + r.warning + "\n"), std::string::npos) << best;
   EXPECT_NE(best.find("# Base: base.toml (relative to the space file).\n"), std::string::npos);
   EXPECT_NE(ReadFile(o.out_dir / "report.html").find(HtmlEscape(r.warning)), std::string::npos);
-  // The page says how many held-out seeds each network solved, whatever the
-  // aggregate; best.toml only under "solve_rate", so a mean's stays as it was.
+  // The page and best.toml say how many held-out seeds each network solved,
+  // whatever the aggregate.
   EXPECT_NE(ReadFile(o.out_dir / "report.html")
                 .find("<p>" + HtmlEscape(DescribeHeldoutSolved(space, r)) + ".</p>"),
             std::string::npos);
@@ -484,13 +485,77 @@ TEST_F(TuneSpaceTest, WarnsWhenTheWinnerLosesToTheBaseOnHeldOutSeeds) {
                                                   "kept network: this config ", 0),
             0u)
       << DescribeHeldoutSolved(space, r);
-  EXPECT_EQ(best.find("solved on the held-out"), std::string::npos) << best;
+  EXPECT_NE(best.find("\n#   " + DescribeHeldoutSolved(space, r) + "\n"), std::string::npos)
+      << best;
   const auto j = nlohmann::json::parse(ReadFile(o.out_dir / "tune.json"));
   EXPECT_EQ(j["heldout"]["warning"], r.warning);
+  // A preset never gets worse than its base: neither network solves a
+  // held-out seed in 200 episodes (a tie of the counts), and the winner's
+  // held-out mean is below the base's, so best.toml holds the base config,
+  // as the header, the page and tune.json say.
+  ASSERT_EQ(r.best.solved_kept, r.base.solved_kept);
+  EXPECT_TRUE(r.base_kept);
+  EXPECT_EQ(PresetValues(space, r), space.base_values());
+  EXPECT_NE(best.find("\nepsilon_decay = 0.01\n"), std::string::npos) << best;
+  EXPECT_EQ(r.preset.rfind("Preset: the base config, kept: the winner " + r.best_id +
+                               " does worse than the base on the held-out seeds (",
+                           0),
+            0u) << r.preset;
+  EXPECT_NE(best.find("# Preset: the base config, kept: the winner " + r.best_id), std::string::npos)
+      << best;
+  // The preset's sentence is wrapped at 80 columns, up to the config.
+  std::istringstream lines(best.substr(best.find("# Preset: "), best.find("\n[run]")));
+  for (std::string line; std::getline(lines, line) && line.rfind("[", 0) != 0;) {
+    EXPECT_EQ(line.rfind("# ", 0), 0u) << line;
+    EXPECT_LE(line.size(), 80u) << line;
+  }
+  EXPECT_NE(ReadFile(o.out_dir / "report.html").find(HtmlEscape(r.preset)), std::string::npos);
+  EXPECT_EQ(j["preset"]["id"], "base");
+  EXPECT_EQ(j["preset"]["base_kept"], true);
+  EXPECT_EQ(j["preset"]["values"]["tabular.epsilon_decay"], 0.01);
+  EXPECT_EQ(j["best"]["id"], r.best_id);  // the tuning's winner, still named
   const std::string gp = ReadFile(o.out_dir / "figures" / "tabular.epsilon_decay.gp");
   for (const char* tick : {"'1e-06' 1e-06", "'2e-06' 2e-06", "'5e-06' 5e-06", "'1e-05' 1e-05"}) {
     EXPECT_NE(gp.find(tick), std::string::npos) << tick << "\n" << gp;
   }
+}
+
+// The keep-base rule on its own: the winner must solve at least as many
+// held-out seeds as the base with each network that both have; a tie of
+// the counts goes to the held-out objective (the mean under solve_rate),
+// and with no count at all the objective alone decides.
+TEST_F(TuneSpaceTest, TheWinnerReplacesTheBaseOnlyWhenAtLeastAsGoodOnBothCounts) {
+  std::string text = ReadFile(Write());
+  const std::string from = "direction = \"maximize\"\n";
+  text.replace(text.find(from), from.size(), "direction = \"maximize\"\naggregate = \"solve_rate\"\n");
+  std::ofstream(dir_ / "rate.toml") << text;
+  const TuneSpace rate = TuneSpace::Load(dir_ / "rate.toml");
+  const TuneSpace mean = TuneSpace::Load(Write());
+  auto result = [](int64_t best_final, int64_t best_kept, double best_mean, int64_t base_final,
+                   int64_t base_kept, double base_mean) {
+    TuneResult r;
+    r.best.solved_final = best_final;
+    r.best.solved_kept = best_kept;
+    r.best.mean = r.best.score = best_mean;
+    r.base.solved_final = base_final;
+    r.base.solved_kept = base_kept;
+    r.base.mean = r.base.score = base_mean;
+    return r;
+  };
+  // More seeds with one network and as many with the other: whatever the means.
+  EXPECT_TRUE(WinnerHoldsUp(rate, result(17, 20, 300, 12, 20, 400)));
+  // Fewer with either network: the base stays, whatever the means.
+  EXPECT_FALSE(WinnerHoldsUp(rate, result(20, 18, 500, 12, 19, 300)));
+  EXPECT_FALSE(WinnerHoldsUp(rate, result(11, 20, 480, 12, 17, 300)));
+  // A tie of both counts: the mean decides, and a tie of it keeps the winner.
+  EXPECT_FALSE(WinnerHoldsUp(rate, result(19, 20, 480, 19, 20, 490)));
+  EXPECT_TRUE(WinnerHoldsUp(rate, result(19, 20, 490, 19, 20, 490)));
+  // A count one of them lacks (a tabular run has no final network) is not
+  // compared; with none, the objective decides, and a NaN loses.
+  EXPECT_TRUE(WinnerHoldsUp(rate, result(-1, 5, 100, 3, 4, 200)));
+  EXPECT_FALSE(WinnerHoldsUp(mean, result(-1, -1, 100, -1, -1, 200)));
+  EXPECT_TRUE(WinnerHoldsUp(mean, result(-1, -1, 200, -1, -1, 100)));
+  EXPECT_FALSE(WinnerHoldsUp(mean, result(-1, -1, std::nan(""), -1, -1, 100)));
 }
 
 // objective.aggregate = "solve_rate": the fraction of seeds whose metric
