@@ -110,11 +110,13 @@ std::vector<std::string> ReadMetrics(const TomlTable& study) {
 }
 
 // The variant axis of [variants]: each variant name = { keys }, in file
-// order; no values where the table is empty. Records where each key is
-// written in `where` (Study::where_).
-StudyAxis ReadVariants(const TomlTable& variants, const Schema& schema,
-                       std::map<std::string, std::string>& where) {
-  StudyAxis axis{kVariantAxis, {}, {}};
+// order; no values where the table is empty. A variant's `config` is the
+// run config it starts from (relative to `file`, the study file) instead of
+// the study's base (refused in a `tuned` study). Records where each key is written in `where`
+// (Study::where_).
+StudyAxis ReadVariants(const TomlTable& variants, const Schema& schema, const fs::path& file,
+                       bool tuned, std::map<std::string, std::string>& where) {
+  StudyAxis axis{kVariantAxis, {}, {}, {}, {}};
   for (const auto& [name, node] : variants.Entries()) {
     RequirePlainName(variants, name, name, "'" + name + "'");
     if (!node->is_table()) {
@@ -123,13 +125,27 @@ StudyAxis ReadVariants(const TomlTable& variants, const Schema& schema,
     }
     const TomlTable keys = *variants.GetTable(name);
     std::vector<std::pair<std::string, std::string>> settings;
+    fs::path config;
+    std::string config_text;
     for (const TomlTable::Leaf& leaf : keys.Leaves()) {
+      if (leaf.key == "config") {
+        if (tuned) {
+          keys.Fail("config", "a variant of a tuned study cannot start from its own config",
+                    "no 'config' with study.tune: the space tunes the study's base");
+        }
+        config = RequireFileBeside(keys, "config", keys.RequireString("config"), file,
+                                   "a run config file, relative to the study file");
+        config_text = ReadFile(config);
+        continue;
+      }
       CheckConfigKey(schema, leaf, keys.path());
       where["v" + name + "." + std::to_string(settings.size())] = leaf.where;
       settings.emplace_back(leaf.key, TomlValueText(*leaf.node, leaf.where, leaf.key));
     }
     axis.values.push_back(QuoteToml(name));
     axis.variant_settings.push_back(std::move(settings));
+    axis.variant_config.push_back(std::move(config));
+    axis.variant_config_text.push_back(std::move(config_text));
   }
   return axis;
 }
@@ -153,7 +169,7 @@ void ReadAxes(const TomlTable& axes_table, const Schema& schema, std::vector<Stu
                     list_allowed);
     }
     if (values->empty()) ThrowKeyError(leaf.where, shown, "the list is empty", list_allowed);
-    StudyAxis axis{leaf.key, {}, {}};
+    StudyAxis axis{leaf.key, {}, {}, {}, {}};
     for (size_t i = 0; i < values->size(); ++i) {
       axis.values.push_back(
           TomlValueText(*values->get(i), leaf.where, shown + "[" + std::to_string(i) + "]"));
@@ -247,7 +263,7 @@ Study Study::Load(const fs::path& file, const StudyOptions& options) {
   s.ReadSettings(set_table, schema);
   if (options.quick) s.ReadSettings(quick_table, schema);
   if (variants_table) {
-    StudyAxis axis = ReadVariants(*variants_table, schema, s.where_);
+    StudyAxis axis = ReadVariants(*variants_table, schema, s.file_, !s.tune_space_.empty(), s.where_);
     if (!axis.values.empty()) s.axes_.push_back(std::move(axis));
   }
   if (axes_table) ReadAxes(*axes_table, schema, s.axes_, s.where_);
@@ -366,7 +382,17 @@ std::string Study::ResolvePoint(size_t point, const std::string& context) const 
 
 void Study::ApplyPoint(size_t point, BoundRunConfig& bound) const {
   Schema& schema = bound.schema();
-  schema.ApplyToml(base_text_, base_.string());
+  // The point's variant's own config, or the study's base.
+  const fs::path* start = &base_;
+  const std::string* start_text = &base_text_;
+  for (size_t a = 0; a < axes_.size(); ++a) {
+    const size_t v = points_[point].value_index[a];
+    if (axes_[a].is_variant() && !axes_[a].variant_config[v].empty()) {
+      start = &axes_[a].variant_config[v];
+      start_text = &axes_[a].variant_config_text[v];
+    }
+  }
+  schema.ApplyToml(*start_text, start->string());
   schema.SetFromText("output.figures", "false", "a study's runs");
   for (size_t i = 0; i < settings_.size(); ++i) {
     schema.SetFromText(settings_[i].first, settings_[i].second, WhereOf("s" + std::to_string(i)));

@@ -35,6 +35,9 @@
 //   [variants]                        # named points that are no product of
 //   base = {}                         # axes (an ablation): name = { config
 //   double = { "dqn.double_q" = "target" }  # keys }, in file order
+//   peer = { config = "../peers/rlzoo_dqn.toml" }  # `config`: this variant
+//                                     # starts from another run config (a
+//                                     # peer's) in place of `base`
 //
 // Keys may be quoted ("tabular.alpha") or dotted (tabular.alpha); both name
 // the same config key. Axes are taken in the order they appear in the file
@@ -49,7 +52,8 @@
 // and a point of variant v applies v's keys where an axis would apply its
 // value. Its label part is the bare name ("rainbow", not variant="rainbow").
 //
-// The config of a run is built in this order: the base file, then
+// The config of a run is built in this order: the base file (or its
+// variant's `config`), then
 // output.figures = false (so sweeps draw no per-run figures unless [set] turns
 // them on), then [set], then [quick] (with --quick), then the point's variant
 // keys and axis values, then run.seed. run.seed may not appear in [set], [quick] or [axes].
@@ -87,6 +91,12 @@ struct StudyAxis {
   // The variant axis (key kVariantAxis, values the quoted names): per value,
   // the (config key, TOML text) pairs it applies. Empty for a grid axis.
   std::vector<std::vector<std::pair<std::string, std::string>>> variant_settings;
+  // The variant axis: per value, the run config it starts from in place of
+  // the study's base (its `config` key: a peer's or another preset's
+  // config, relative to the study file) and that file's text; empty paths
+  // where it gives none.
+  std::vector<std::filesystem::path> variant_config;
+  std::vector<std::string> variant_config_text;
   bool is_variant() const { return !variant_settings.empty(); }
 };
 

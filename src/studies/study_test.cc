@@ -153,6 +153,39 @@ TEST_F(StudyTest, VariantsAreNamedPointsInFileOrderBeforeTheAxes) {
             std::string::npos);
 }
 
+// A variant's `config` starts its points from another run config (a
+// peer's, another preset) in place of the study's base, relative to the
+// study file; [set] and the variant's keys still apply on top of it.
+TEST_F(StudyTest, AVariantMayStartFromItsOwnConfig) {
+  const std::string other =
+      ReadFile(base_).replace(ReadFile(base_).find("\nalpha = 0.1\n"), 13, "\nalpha = 0.7\n");
+  Write("other.toml", other);
+  Study s = Study::Load(Write("s.toml", Header() +
+                                            "[set]\ntabular.gamma = 0.9\n"
+                                            "[variants]\n"
+                                            "own = {}\n"
+                                            "peer = { config = \"other.toml\" }\n"
+                                            "peer_fast = { config = \"other.toml\", tabular.epsilon_min = 0.2 }\n"));
+  ASSERT_EQ(s.points().size(), 3u);
+  BoundRunConfig own, peer, fast;
+  s.BuildRunConfig(0, own);
+  s.BuildRunConfig(1, peer);
+  s.BuildRunConfig(2, fast);
+  EXPECT_DOUBLE_EQ(own.config().tabular.alpha, 0.1);
+  EXPECT_DOUBLE_EQ(peer.config().tabular.alpha, 0.7);
+  EXPECT_DOUBLE_EQ(peer.config().tabular.gamma, 0.9);  // [set] on top
+  EXPECT_DOUBLE_EQ(fast.config().tabular.alpha, 0.7);
+  EXPECT_DOUBLE_EQ(fast.config().tabular.epsilon_min, 0.2);
+  EXPECT_NE(s.PointConfig(1).find("alpha = 0.7\n"), std::string::npos);
+
+  const std::string missing = LoadError(Header() + "[variants]\nx = { config = \"none.toml\" }\n");
+  EXPECT_NE(missing.find(At(7) + ": key 'variants.x.config': \"none.toml\""), std::string::npos)
+      << missing;
+  EXPECT_NE(missing.find("does not exist"), std::string::npos) << missing;
+  EXPECT_NE(LoadError(Header() + "[variants]\nx = { config = 3 }\n").find("variants.x.config"),
+            std::string::npos);
+}
+
 TEST_F(StudyTest, SetQuickListValuesAndStrings) {
   const std::string text = Header("seeds = 4\nquick_seeds = 1\n") +
                            "[set]\n"
