@@ -296,6 +296,53 @@ std::vector<EquivalenceTest> HolmEquivalence(const std::vector<StudentizedStatis
   return tests;
 }
 
+Estimate ClopperPearsonInterval(size_t successes, size_t n, double confidence) {
+  QPOLE_CHECK_GE(n, size_t{1});
+  QPOLE_CHECK_LE(successes, n);
+  QPOLE_CHECK(confidence > 0 && confidence < 1);
+  const double x = static_cast<double>(successes), m = static_cast<double>(n);
+  const double tail = (1.0 - confidence) / 2.0;
+  Estimate e;
+  e.point = x / m;
+  e.lower = successes == 0 ? 0.0 : BetaQuantile(tail, x, m - x + 1.0);
+  e.upper = successes == n ? 1.0 : BetaQuantile(1.0 - tail, x + 1.0, m - x);
+  return e;
+}
+
+Estimate WilsonInterval(size_t successes, size_t n, double confidence) {
+  QPOLE_CHECK_GE(n, size_t{1});
+  QPOLE_CHECK_LE(successes, n);
+  QPOLE_CHECK(confidence > 0 && confidence < 1);
+  const double m = static_cast<double>(n);
+  const double p = static_cast<double>(successes) / m;
+  const double z = NormalQuantile((1.0 + confidence) / 2.0);
+  const double z2 = z * z;
+  const double centre = 2.0 * m * p + z2;
+  const double half = z * std::sqrt(z2 + 4.0 * m * p * (1.0 - p));
+  const double denominator = 2.0 * (m + z2);
+  Estimate e;
+  e.point = p;
+  e.lower = successes == 0 ? 0.0 : std::clamp((centre - half) / denominator, 0.0, p);
+  e.upper = successes == n ? 1.0 : std::clamp((centre + half) / denominator, p, 1.0);
+  return e;
+}
+
+Estimate NewcombeDifferenceInterval(size_t x1, size_t n1, size_t x2, size_t n2,
+                                    double confidence) {
+  const Estimate a = WilsonInterval(x1, n1, confidence);
+  const Estimate b = WilsonInterval(x2, n2, confidence);
+  const double d = a.point - b.point;
+  const double below = (a.point - a.lower) * (a.point - a.lower) +
+                       (b.upper - b.point) * (b.upper - b.point);
+  const double above = (a.upper - a.point) * (a.upper - a.point) +
+                       (b.point - b.lower) * (b.point - b.lower);
+  Estimate e;
+  e.point = d;
+  e.lower = std::max(-1.0, d - std::sqrt(below));
+  e.upper = std::min(1.0, d + std::sqrt(above));
+  return e;
+}
+
 double SeedsFor(size_t n, double se, double distance, double z) {
   if (!(distance > 0) || !(se >= 0)) return std::numeric_limits<double>::infinity();
   const double ratio = z * se / distance;

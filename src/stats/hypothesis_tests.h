@@ -148,6 +148,43 @@ std::vector<EquivalenceTest> HolmEquivalence(
     double low = -std::numeric_limits<double>::infinity(),
     double high = std::numeric_limits<double>::infinity());
 
+// Intervals for proportions: how often runs reach a threshold (the rate
+// claims of verdicts/findings.h). Each takes counts, so ties (every run at
+// 500) are no special case: 10 of 10 is a count like any other.
+
+// Clopper and Pearson (1934, "The use of confidence or fiducial limits
+// illustrated in the case of the binomial", Biometrika 26: 404-413)'s exact
+// interval for a binomial proportion from `successes` of `n` trials, two-
+// sided at `confidence`: lower = BetaQuantile((1 - c) / 2, x, n - x + 1) (0
+// when x = 0), upper = BetaQuantile((1 + c) / 2, x + 1, n - x) (1 when x =
+// n); point = x / n. Each end misses the true proportion with probability
+// at most (1 - c) / 2, whatever it is (conservative: the binomial's steps
+// make it less). REQUIRES: successes <= n, n >= 1, 0 < confidence < 1.
+Estimate ClopperPearsonInterval(size_t successes, size_t n, double confidence);
+
+// Wilson (1927, "Probable inference, the law of succession, and statistical
+// inference", JASA 22: 209-212)'s score interval for a binomial proportion:
+// the p with |x / n - p| <= z sqrt(p (1 - p) / n), z = NormalQuantile((1 +
+// c) / 2), in closed form (2 n p^ + z^2 -+ z sqrt(z^2 + 4 n p^ (1 - p^))) /
+// (2 (n + z^2)); exactly 0 below at x = 0 and 1 above at x = n.
+// REQUIRES: as for ClopperPearsonInterval.
+Estimate WilsonInterval(size_t successes, size_t n, double confidence);
+
+// Newcombe (1998, "Interval estimation for the difference between
+// independent proportions: comparison of eleven methods", Stat. Med. 17:
+// 873-890)'s hybrid score interval (his method 10) for p1 - p2 from x1 of n1
+// and x2 of n2 independent trials: with each proportion's Wilson interval
+// [l_i, u_i] at `confidence`, d = p1^ - p2^,
+//   lower = d - sqrt((p1^ - l1)^2 + (u2 - p2^)^2),
+//   upper = d + sqrt((u1 - p1^)^2 + (p2^ - l2)^2),
+// within [-1, 1]. Its coverage is close to nominal but not exact
+// (docs/statistics.md measures it where runs tie at 500). z comes from
+// NormalQuantile (Acklam's approximation, relative error below 1.2e-9:
+// interval ends move by less than 1e-9, far below what one run changes).
+// REQUIRES: x1 <= n1, x2 <= n2, n1, n2 >= 1, 0 < confidence < 1.
+Estimate NewcombeDifferenceInterval(size_t x1, size_t n1, size_t x2, size_t n2,
+                                    double confidence);
+
 // Seeds per point at which z * se (se scaling as 1 / sqrt(seeds)) shrinks to
 // `distance`: n (z se / distance)^2, at least n; +inf when distance <= 0.
 double SeedsFor(size_t n, double se, double distance, double z);

@@ -92,5 +92,76 @@ TEST(StudentizedLogRatioTest, RatioOfShiftedSamples) {
                    .has_value());
 }
 
+// Clopper and Pearson (1934)'s exact interval, against mpmath (betainc
+// inverted to 30 digits): 0 of 10, 10 of 10 (every run at 500) and 5 of 10
+// at 95 %, and 18 of 20.
+TEST(ClopperPearsonIntervalTest, MatchesReferenceValues) {
+  Estimate e = ClopperPearsonInterval(0, 10, 0.95);
+  EXPECT_EQ(e.point, 0.0);
+  EXPECT_EQ(e.lower, 0.0);
+  EXPECT_NEAR(e.upper, 0.308497107819, 1e-11);
+  e = ClopperPearsonInterval(10, 10, 0.95);
+  EXPECT_EQ(e.point, 1.0);
+  EXPECT_NEAR(e.lower, 0.691502892181, 1e-11);
+  EXPECT_EQ(e.upper, 1.0);
+  e = ClopperPearsonInterval(5, 10, 0.95);
+  EXPECT_NEAR(e.lower, 0.187086028447, 1e-11);
+  EXPECT_NEAR(e.upper, 0.812913971553, 1e-11);
+  e = ClopperPearsonInterval(18, 20, 0.95);
+  EXPECT_NEAR(e.lower, 0.683017285981, 1e-11);
+  EXPECT_NEAR(e.upper, 0.987651472830, 1e-11);
+  // n of n at level a: the lower end is (a / 2)^(1 / n) exactly.
+  e = ClopperPearsonInterval(320, 320, 0.95);
+  EXPECT_NEAR(e.lower, std::pow(0.025, 1.0 / 320.0), 1e-12);
+  // A wider interval at a higher confidence.
+  const Estimate wide = ClopperPearsonInterval(18, 20, 0.99);
+  EXPECT_LT(wide.lower, 0.683);
+  EXPECT_GT(wide.upper, 0.9877);
+}
+
+// Wilson (1927)'s score interval in closed form: 0 of 10 reaches 0.2775 at
+// 95 % (Newcombe 1998, Table I), 10 of 10 is its mirror image.
+TEST(WilsonIntervalTest, MatchesReferenceValues) {
+  Estimate e = WilsonInterval(0, 10, 0.95);
+  EXPECT_EQ(e.lower, 0.0);
+  EXPECT_NEAR(e.upper, 0.2775328, 1e-7);
+  e = WilsonInterval(10, 10, 0.95);
+  EXPECT_NEAR(e.lower, 0.7224672, 1e-7);
+  EXPECT_EQ(e.upper, 1.0);
+  e = WilsonInterval(5, 10, 0.95);
+  EXPECT_NEAR(e.lower, 0.2365931, 1e-7);
+  EXPECT_NEAR(e.upper, 0.7634069, 1e-7);
+}
+
+// Newcombe (1998)'s worked examples, Table II, method 10 (the hybrid score
+// interval), to the four decimals the paper prints.
+TEST(NewcombeDifferenceIntervalTest, MatchesThePapersExamples) {
+  struct Example {
+    size_t x1, n1, x2, n2;
+    double lower, upper;
+  };
+  const Example examples[] = {
+      {56, 70, 48, 80, 0.0524, 0.3339},  {9, 10, 3, 10, 0.1705, 0.8090},
+      {6, 7, 2, 7, 0.0582, 0.8062},      {5, 56, 0, 29, -0.0381, 0.1926},
+      {0, 10, 0, 20, -0.1611, 0.2775},   {0, 10, 0, 10, -0.2775, 0.2775},
+      {10, 10, 0, 20, 0.6791, 1.0000},   {10, 10, 0, 10, 0.6075, 1.0000},
+  };
+  for (const Example& x : examples) {
+    SCOPED_TRACE(std::to_string(x.x1) + "/" + std::to_string(x.n1) + " - " +
+                 std::to_string(x.x2) + "/" + std::to_string(x.n2));
+    const Estimate e = NewcombeDifferenceInterval(x.x1, x.n1, x.x2, x.n2, 0.95);
+    EXPECT_NEAR(e.point, static_cast<double>(x.x1) / x.n1 - static_cast<double>(x.x2) / x.n2,
+                1e-15);
+    EXPECT_NEAR(e.lower, x.lower, 5e-5);
+    EXPECT_NEAR(e.upper, x.upper, 5e-5);
+  }
+  // Every run of both points at 500: the interval still has width, so ten
+  // ties against ten ties never show a difference.
+  const Estimate ties = NewcombeDifferenceInterval(10, 10, 10, 10, 0.95);
+  EXPECT_EQ(ties.point, 0.0);
+  EXPECT_NEAR(ties.lower, -0.2775328, 1e-7);
+  EXPECT_NEAR(ties.upper, 0.2775328, 1e-7);
+}
+
 }  // namespace
 }  // namespace qpole

@@ -592,6 +592,33 @@ double StudentTCdf(double t, double dof) {
   return t >= 0 ? StudentTCdfNonNegative(t, dof) : 1.0 - StudentTCdfNonNegative(-t, dof);
 }
 
+double BetaCdf(double x, double a, double b) {
+  QPOLE_CHECK(a > 0.0 && b > 0.0 && !std::isnan(x));
+  return RegularizedIncompleteBeta(a, b, x);
+}
+
+double BetaQuantile(double p, double a, double b) {
+  QPOLE_CHECK(p >= 0.0 && p <= 1.0);
+  QPOLE_CHECK(a > 0.0 && b > 0.0);
+  if (p == 0.0) return 0.0;
+  if (p == 1.0) return 1.0;
+  // Bisection on [0, 1] until the bracket is one ulp wide (at most about
+  // 1,100 halvings, from the smallest subnormal up): fixed operations, so
+  // the same bits on every CPU.
+  double lo = 0.0;
+  double hi = 1.0;
+  for (int i = 0; i < 2000; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    if (RegularizedIncompleteBeta(a, b, mid) < p) {
+      lo = mid;
+    } else {
+      hi = mid;
+    }
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace qpole
 
 namespace qpole {

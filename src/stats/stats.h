@@ -274,6 +274,17 @@ double StudentTQuantile(double p, double dof);
 // same function StudentTQuantile inverts). REQUIRES: dof > 0, t not NaN.
 double StudentTCdf(double t, double dof);
 
+// The CDF of the Beta(a, b) distribution at x: the regularised incomplete
+// beta function I_x(a, b), by the continued fraction StudentTCdf uses (0
+// for x <= 0, 1 for x >= 1). REQUIRES: a > 0, b > 0, x not NaN.
+double BetaCdf(double x, double a, double b);
+
+// Quantile p of the Beta(a, b) distribution: the x in [0, 1] with
+// BetaCdf(x, a, b) = p, by bisection on BetaCdf down to one ulp (0 for p =
+// 0, 1 for p = 1). The Clopper-Pearson interval's ends
+// (stats/hypothesis_tests.h). REQUIRES: 0 <= p <= 1, a > 0, b > 0.
+double BetaQuantile(double p, double a, double b);
+
 }  // namespace qpole
 
 #endif  // QPOLE_STATS_STATS_H_

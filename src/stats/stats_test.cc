@@ -239,6 +239,21 @@ TEST(StatsTest, SummarizeCrossingsTreatsUnreachedAsInfinite) {
 
 // --- Bands --------------------------------------------------------------------
 
+// I_x(a, b) against mpmath's betainc (25 digits), and its quantile as its
+// inverse: Beta(1, 1) is uniform, and the 2.5 % point of Beta(5, 6) is the
+// Clopper-Pearson lower end of 5 of 10 at 95 %.
+TEST(StatsTest, BetaCdfAndQuantileMatchReferenceValues) {
+  EXPECT_NEAR(BetaCdf(0.3, 2, 3), 0.3483, 1e-13);
+  EXPECT_NEAR(BetaCdf(0.1, 0.5, 0.5), 0.2048327646991334575, 1e-13);
+  EXPECT_EQ(BetaCdf(0.0, 2, 3), 0.0);
+  EXPECT_EQ(BetaCdf(1.0, 2, 3), 1.0);
+  EXPECT_NEAR(BetaQuantile(0.37, 1, 1), 0.37, 1e-14);
+  EXPECT_NEAR(BetaQuantile(0.025, 5, 6), 0.187086028447, 1e-11);
+  EXPECT_NEAR(BetaCdf(BetaQuantile(0.9, 0.5, 3), 0.5, 3), 0.9, 1e-13);
+  EXPECT_EQ(BetaQuantile(0.0, 2, 3), 0.0);
+  EXPECT_EQ(BetaQuantile(1.0, 2, 3), 1.0);
+}
+
 TEST(StatsTest, StudentTQuantileMatchesTables) {
   EXPECT_NEAR(StudentTQuantile(0.975, 1), 12.706204736, 1e-8);
   EXPECT_NEAR(StudentTQuantile(0.975, 4), 2.776445105, 1e-8);
