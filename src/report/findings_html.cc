@@ -68,6 +68,14 @@ Json FindingJson(const Claim& c, const Finding& f) {
                      {"equivalent", cmp.equivalent}});
   }
   j["comparisons"] = comps;
+  if (c.kind == ClaimKind::kRate && f.verdict != Verdict::kNotMeasured) {
+    j["rate"] = {{"of", c.other.empty() ? "the rate" : "the difference of rates"},
+                 {"at", c.at},
+                 {"point", f.rate.point},
+                 {"ci", Json::array({f.rate.lower, f.rate.upper})},
+                 {"confidence", f.rate_confidence}};
+    if (c.other.empty()) j["rate"]["threshold"] = c.threshold;
+  }
   if (c.kind == ClaimKind::kRatio && f.verdict != Verdict::kNotMeasured) {
     j["ratio"] = {{"point", f.ratio.point},
                   {"ci", Json::array({f.ratio.lower, f.ratio.upper})},
@@ -95,8 +103,9 @@ std::string FindingsTableRowsHtml(const std::vector<Claim>& claims,
     h += "</ul>";
     if (!f.comparison_lines.empty()) {
       h += std::string("<details><summary class=\"small\">") +
-           (c.kind == ClaimKind::kAbove ? "means against the threshold ("
-                                        : "probabilities of improvement (") +
+           (c.kind == ClaimKind::kAbove  ? "means against the threshold ("
+            : c.kind == ClaimKind::kRate ? "rates and their equivalence test ("
+                                         : "probabilities of improvement (") +
            std::to_string(f.comparison_lines.size()) + ")</summary><ul class=\"measured\">";
       for (const std::string& m : f.comparison_lines) h += "<li>" + Esc(m) + "</li>";
       h += "</ul></details>";

@@ -23,6 +23,7 @@ std::string ClaimKindName(ClaimKind kind) {
     case ClaimKind::kBetter: return "better";
     case ClaimKind::kRatio: return "ratio";
     case ClaimKind::kAbove: return "above";
+    case ClaimKind::kRate: return "rate";
   }
   return "";
 }
@@ -31,7 +32,7 @@ namespace {
 
 ClaimKind ParseKind(const std::string& s) {
   for (ClaimKind k : {ClaimKind::kBest, ClaimKind::kWorst, ClaimKind::kBetter, ClaimKind::kRatio,
-                      ClaimKind::kAbove}) {
+                      ClaimKind::kAbove, ClaimKind::kRate}) {
     if (s == ClaimKindName(k)) return k;
   }
   QPOLE_CHECK(false);  // RequireString checked it is one of the names
@@ -70,7 +71,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
   static const std::vector<std::string> kKeys = {
       "id",    "text",  "figure", "study",     "metric",    "better",     "kind",
       "point", "other", "ratio",  "ratio_low", "ratio_high", "threshold", "note", "among",
-      "margin", "source"};
+      "margin", "source", "at"};
   std::vector<Claim> claims;
   std::set<std::string> ids;
   for (const TomlTable& t : root.GetTableArray("claim", 1)) {
@@ -78,7 +79,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     Claim c;
     c.table = t.path();
     c.where[""] = t.Where();
-    for (const char* key : {"point", "other", "among", "metric", "kind"}) {
+    for (const char* key : {"point", "other", "among", "metric", "kind", "threshold"}) {
       if (t.Has(key)) c.where[key] = t.Where(key);
     }
     c.id = t.RequireString("id");
@@ -91,7 +92,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     c.study = options.require_study ? t.RequireString("study")
                                     : t.GetString("study").value_or("");
     c.metric = t.RequireString("metric");
-    const std::string kind = t.RequireString("kind", {"best", "worst", "better", "ratio", "above"});
+    const std::string kind = t.RequireString("kind", {"best", "worst", "better", "ratio", "above", "rate"});
     c.kind = ParseKind(kind);
     const std::optional<std::string> better = t.GetString("better", {"higher", "lower"});
     c.higher_is_better = better ? *better == "higher" : !IsCensoredMetric(c.metric);
@@ -101,6 +102,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     c.ratio_low = t.GetDouble("ratio_low").value_or(c.ratio);
     c.ratio_high = t.GetDouble("ratio_high").value_or(c.ratio);
     c.threshold = t.GetDouble("threshold").value_or(0.0);
+    c.at = t.GetDouble("at").value_or(0.0);
     c.margin = t.GetDouble("margin");
     c.note = t.GetString("note").value_or("");
     if (t.Has("among")) {
@@ -111,14 +113,34 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     }
     const bool needs_point = c.kind != ClaimKind::kAbove;
     const bool needs_other = c.kind == ClaimKind::kBetter || c.kind == ClaimKind::kRatio;
+    const bool rate = c.kind == ClaimKind::kRate;
     if (needs_point && c.point.empty()) {
       t.Fail("point", "missing (kind \"" + kind + "\" needs it)", kSelectorAllowed);
     }
     if (needs_other && c.other.empty()) {
       t.Fail("other", "missing (kind \"" + kind + "\" needs it)", kSelectorAllowed);
     }
-    if (!needs_other && !c.other.empty()) {
-      t.Fail("other", "given for kind \"" + kind + "\"", "only with kind \"better\" or \"ratio\"");
+    if (!needs_other && !rate && !c.other.empty()) {
+      t.Fail("other", "given for kind \"" + kind + "\"",
+             "only with kind \"better\", \"ratio\" or \"rate\"");
+    }
+    if (rate && !t.Has("at")) {
+      t.Fail("kind", "a rate claim without 'at'",
+             "'at', the metric value that counts as reaching, e.g. at = 475 (a run reaches "
+             "when its metric is >= at, or <= at with better = \"lower\")");
+    }
+    if (!rate && t.Has("at")) {
+      t.Fail("at", "given for kind \"" + kind + "\"", "only with kind \"rate\"");
+    }
+    if (rate && t.Has("threshold") == !c.other.empty()) {
+      t.Fail(t.Has("threshold") ? "threshold" : "kind",
+             t.Has("threshold") ? "given with 'other'" : "a rate claim with neither 'threshold' nor 'other'",
+             "exactly one of 'threshold' (the fraction of runs that the rate at 'point' "
+             "exceeds, in (0, 1)) and 'other' (the point whose rate it exceeds)");
+    }
+    if (rate && t.Has("threshold") && !(c.threshold > 0 && c.threshold < 1)) {
+      t.Fail("threshold", FormatDouble(c.threshold) + " is out of range",
+             "a fraction of runs in (0, 1), e.g. 0.5");
     }
     if (c.kind == ClaimKind::kRatio &&
         !(c.ratio_low > 0 && c.ratio_low <= c.ratio && c.ratio <= c.ratio_high)) {
@@ -136,10 +158,12 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     if (c.margin) {
       const bool probability = c.kind == ClaimKind::kBest || c.kind == ClaimKind::kWorst ||
                                c.kind == ClaimKind::kBetter;
-      if (!(*c.margin > 0) || (probability && !(*c.margin < 0.5))) {
+      if (!(*c.margin > 0) || (probability && !(*c.margin < 0.5)) || (rate && !(*c.margin < 1))) {
         t.Fail("margin", FormatDouble(*c.margin) + " is out of range",
                probability ? "a number in (0, 0.5): the largest |P(X > Y) - 1/2| that counts as "
                              "no meaningful difference"
+               : rate      ? "a number in (0, 1): the largest |rate - threshold| or |rate "
+                             "difference| that counts as no meaningful difference"
                            : "a number > 0");
       }
     }

@@ -15,9 +15,9 @@
 
 namespace qpole {
 
-enum class ClaimKind { kBest, kWorst, kBetter, kRatio, kAbove };
+enum class ClaimKind { kBest, kWorst, kBetter, kRatio, kAbove, kRate };
 
-// "best", "worst", "better", "ratio", "above" (as in claims.toml).
+// "best", "worst", "better", "ratio", "above", "rate" (as in claims.toml).
 std::string ClaimKindName(ClaimKind kind);
 
 // One claim of the seed report (see configs/claims.toml for the fields).
@@ -32,18 +32,26 @@ struct Claim {
   std::string metric;
   bool higher_is_better = true;
   ClaimKind kind = ClaimKind::kBest;
-  SettingValues point;  // best/worst/above: the point; better/ratio: the first
-  SettingValues other;  // better/ratio: the second point
+  SettingValues point;  // best/worst/above/rate: the point; better/ratio: the first
+  // better/ratio: the second point; rate: the point whose rate `point`'s
+  // must exceed (two-sample; empty: one-sample, against `threshold`).
+  SettingValues other;
   // best/worst: the points `point` is compared with (it is one of them or
   // added); empty = every point of the study. Those the study lacks are left
   // out of the comparison, and the verdict's reason names them.
   std::vector<SettingValues> among;
   double ratio = 2.0, ratio_low = 2.0, ratio_high = 2.0;  // ratio
-  double threshold = 0.0;                                 // above
+  // above: the mean's threshold; rate (one-sample): the fraction of runs,
+  // in (0, 1), that the rate must exceed.
+  double threshold = 0.0;
+  // rate: the metric value that counts as reaching: a run reaches when its
+  // metric is >= at (<= at where lower is better; a diverged run never does).
+  double at = 0.0;
   // The equivalence margin (`margin` in claims.toml): best/worst/better the
   // largest |P(X > Y) - 1/2| that counts as no difference; ratio the largest
   // |ratio - 1| (as [1 / (1 + m), 1 + m]); above the largest |mean -
-  // threshold|, in the metric's units. nullopt: the kind's default.
+  // threshold|, in the metric's units; rate the largest |rate - threshold|
+  // or |rate difference|, in (0, 1). nullopt: the kind's default.
   std::optional<double> margin;
   std::string note;
   // Where LoadClaims read it, for messages: its table ("claim[2]") and the
@@ -60,7 +68,9 @@ struct Claim {
 // points, or a ratio range that does not hold ratio_low <= ratio <=
 // ratio_high with ratio_low > 0, a ratio claim that gives `ratio` without a
 // range (a single value can never hold), or a margin that is not positive
-// (best/worst/better: in (0, 0.5)).
+// (best/worst/better: in (0, 0.5); rate: in (0, 1)); and for rate, a
+// missing `at` (refused on other kinds), both or neither of `threshold`
+// and `other`, or a threshold outside (0, 1).
 struct ClaimsFileOptions {
   // Whether each claim must name its `study`: yes for `qpole report`,
   // reproduce and --decide, which match claims to studies by it; no for

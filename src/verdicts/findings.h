@@ -52,6 +52,19 @@
 //          point; otherwise inconclusive. With k > 1 points the k tests of
 //          each kind are one family under Holm's step-down at alpha. A point
 //          whose runs all have one value gets no interval (inconclusive).
+//   rate   counts, not means: a run reaches when its metric is >= `at` (<=
+//          where lower is better; a diverged run never reaches). One-sample
+//          (against `threshold`): Clopper and Pearson (1934)'s exact
+//          interval of the fraction reaching; two-sample (against `other`):
+//          Newcombe (1998)'s hybrid score interval (his method 10, from
+//          Wilson 1927 score intervals) of the difference of the two
+//          fractions, against 0. Does not hold when the 1 - alpha interval
+//          lies below the threshold (below 0); else no meaningful
+//          difference when the 1 - 2 alpha interval lies inside threshold +-
+//          m (inside +- m; default m kRateMargin); else holds when the 1 -
+//          alpha interval lies above; otherwise inconclusive. Runs that all
+//          reach (ten at 500) are a count like any other: 10 of 10 has the
+//          exact interval [0.69, 1] at 95 %.
 // Every verdict needs at least kMinRunsForVerdict runs at each point it
 // compares; with fewer the verdict is inconclusive whatever the intervals
 // say.
@@ -59,8 +72,9 @@
 // counts as +inf, which the probability of improvement handles by rank; they
 // may not be used with ratio or above. A run whose metric is not finite (it
 // diverged: summary.json holds null) counts as the worst outcome in a
-// rank-based comparison (best, worst, better) and makes a mean-based one
-// (ratio, above) not measured; the measured lines count such runs.
+// rank-based comparison (best, worst, better) and as a run that does not
+// reach in a rate, and makes a mean-based one (ratio, above) not measured;
+// the measured lines count such runs.
 #ifndef QPOLE_VERDICTS_FINDINGS_H_
 #define QPOLE_VERDICTS_FINDINGS_H_
 
@@ -120,6 +134,9 @@ struct Comparison {
 inline constexpr double kProbabilityMargin = 0.06;    // |P(X > Y) - 1/2|
 inline constexpr double kRatioMargin = 0.1;           // ratio in [1/1.1, 1.1]
 inline constexpr double kStandardizedMargin = 0.2;    // |mean - threshold| / sd
+// |rate - threshold| or |rate difference|: ten percentage points, about
+// Cohen's small effect h = 0.2 near a rate of 1/2 (docs/statistics.md).
+inline constexpr double kRateMargin = 0.1;
 
 // How one verdict is judged.
 struct JudgeOptions {
@@ -150,6 +167,10 @@ struct Finding {
   std::vector<Comparison> comparisons;
   std::vector<std::string> comparison_lines;
   Estimate ratio;     // kind ratio
+  // Kind rate: the rate (one-sample) or the difference of the two rates
+  // (two-sample) with the interval the verdict judged, at rate_confidence.
+  Estimate rate;
+  double rate_confidence = 0.95;
   std::string reason;  // one sentence: why this verdict
   double alpha = kFamilyAlpha;  // the level the verdict was judged at
   std::string margin;           // the equivalence margin, as DescribeMargin states it
@@ -186,6 +207,13 @@ Finding JudgeRatio(const PointSample& point, const PointSample& other, double ra
 // REQUIRES: finite values.
 Finding JudgeAbove(const std::vector<PointSample>& samples, double threshold,
                    const JudgeOptions& options);
+// rate, one-sample: the fraction of `point`'s runs reaching `at` against
+// `threshold`. REQUIRES: 0 < threshold < 1.
+Finding JudgeRateThreshold(const PointSample& point, double at, double threshold,
+                           bool higher_is_better, const JudgeOptions& options);
+// rate, two-sample: `point`'s fraction reaching `at` against `other`'s.
+Finding JudgeRateDifference(const PointSample& point, const PointSample& other, double at,
+                            bool higher_is_better, const JudgeOptions& options);
 
 // Judges `claim` on `study` (nullptr: the study was not run, kNotMeasured),
 // each point's values read from its runs' summary.json (PointMetricValues).

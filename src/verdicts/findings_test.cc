@@ -865,7 +865,7 @@ TEST(ShippedClaimsTest, DocsExamplesFitTheShippedStudies) {
     EXPECT_NO_THROW(CheckClaimsFitStudy({c}, PlannedStudyData(study)))
         << ErrorOf([&] { CheckClaimsFitStudy({c}, PlannedStudyData(study)); });
   }
-  EXPECT_EQ(kinds.size(), 5u);
+  EXPECT_EQ(kinds.size(), 6u);
 }
 
 // Before any run, a metric is recorded when it is standard (eval_mean with
@@ -893,6 +893,204 @@ TEST(CheckClaimsFitStudyTest, PlannedStudyKnowsItsMetrics) {
               std::string::npos)
         << msg;
   }
+}
+
+// n runs at 500 (solved) and the rest failing at 20 (a CartPole-shaped
+// count: `solved` of `n` reach 475).
+PointSample Solved(const std::string& label, size_t solved, size_t n) {
+  PointSample s{label, {}};
+  for (size_t i = 0; i < n; ++i) s.values.push_back(i < solved ? 500.0 : 20.0);
+  return s;
+}
+
+// One-sample rate: Clopper-Pearson against the threshold. Ten runs at 500
+// (every run tied) are a count like any other: 10 of 10 holds against 1/2
+// ([0.69, 1] at 95 %), where a bootstrap of their mean had no interval.
+TEST(JudgeRateTest, ThresholdVerdictsFromTheExactInterval) {
+  const JudgeOptions o = Boot();
+  Finding f = JudgeRateThreshold(Solved("p", 10, 10), 475, 0.5, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  EXPECT_NEAR(f.rate.lower, 0.691502892181, 1e-11);
+  EXPECT_EQ(f.rate.upper, 1.0);
+  EXPECT_EQ(f.rate_confidence, 0.95);
+  ASSERT_EQ(f.measured.size(), 1u);
+  EXPECT_NE(f.measured[0].find("p: 10 of 10 (100%) reach >= 475, 95.0% interval ["),
+            std::string::npos)
+      << f.measured[0];
+  EXPECT_EQ(f.seeds, 10u);
+  EXPECT_NE(f.margin.find("+- 0.1"), std::string::npos) << f.margin;
+  // 0 of 10: the interval [0, 0.31] lies below 1/2.
+  f = JudgeRateThreshold(Solved("p", 0, 10), 475, 0.5, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kDoesNotHold) << f.reason;
+  // 10 of 10 against 0.9: [0.69, 1] contains 0.9; an estimate of the seeds
+  // a decision needs.
+  f = JudgeRateThreshold(Solved("p", 10, 10), 475, 0.9, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive) << f.reason;
+  ASSERT_TRUE(f.seeds_needed.has_value());
+  EXPECT_GT(*f.seeds_needed, 10.0);
+  // 500 of 1000 against 1/2: the 90 % interval about [0.47, 0.53] lies
+  // inside 0.5 +- 0.1; with a margin of 0.01 it does not.
+  f = JudgeRateThreshold(Solved("p", 500, 1000), 475, 0.5, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kNoDifference) << f.reason;
+  JudgeOptions narrow = o;
+  narrow.margin = 0.01;
+  f = JudgeRateThreshold(Solved("p", 500, 1000), 475, 0.5, true, narrow);
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive) << f.reason;
+  // 18 of 20 (90 %): the counts are shown, and `at` is inclusive.
+  f = JudgeRateThreshold(Solved("p", 18, 20), 500, 0.5, true, o);
+  EXPECT_NE(f.measured[0].find("18 of 20 (90%)"), std::string::npos) << f.measured[0];
+  EXPECT_NEAR(f.rate.lower, 0.683017285981, 1e-11);
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  // Lower is better: a run reaches when its value is <= at; a run that never
+  // got there (+inf) does not.
+  PointSample episodes{"e", {50, 60, 70, 80, 90, 100, 110, kInf, kInf, kInf}};
+  f = JudgeRateThreshold(episodes, 100, 0.5, false, o);
+  EXPECT_NE(f.measured[0].find("6 of 10 (60%) reach <= 100"), std::string::npos)
+      << f.measured[0];
+  // Fewer than kMinRunsForVerdict runs: inconclusive whatever the counts.
+  f = JudgeRateThreshold(Solved("p", 4, 4), 475, 0.01, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive);
+  EXPECT_NE(f.reason.find("only 4 run(s)"), std::string::npos) << f.reason;
+}
+
+// Two-sample rate: Newcombe's hybrid score interval of the difference.
+// Ten runs at 500 against ten at 500 show no difference either way.
+TEST(JudgeRateTest, DifferenceVerdictsFromNewcombesInterval) {
+  const JudgeOptions o = Boot();
+  Finding f = JudgeRateDifference(Solved("a", 10, 10), Solved("b", 10, 10), 475, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive) << f.reason;
+  EXPECT_NEAR(f.rate.lower, -0.2775328, 1e-7);
+  EXPECT_NEAR(f.rate.upper, 0.2775328, 1e-7);
+  ASSERT_EQ(f.measured.size(), 3u);
+  EXPECT_NE(f.measured[0].find("a: 10 of 10 (100%)"), std::string::npos) << f.measured[0];
+  EXPECT_NE(f.measured[2].find("difference of rates 0.00, 95.0% interval"), std::string::npos)
+      << f.measured[2];
+  f = JudgeRateDifference(Solved("a", 20, 20), Solved("b", 4, 20), 475, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  f = JudgeRateDifference(Solved("a", 4, 20), Solved("b", 20, 20), 475, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kDoesNotHold) << f.reason;
+  // 900 of 1000 against 900 of 1000: the 90 % interval about +- 0.022 lies
+  // inside +- 0.1.
+  f = JudgeRateDifference(Solved("a", 900, 1000), Solved("b", 900, 1000), 475, true, o);
+  EXPECT_EQ(f.verdict, Verdict::kNoDifference) << f.reason;
+  // Newcombe's example (a), 56/70 against 48/80, at 95 %.
+  f = JudgeRateDifference(Solved("a", 56, 70), Solved("b", 48, 80), 475, true, o);
+  EXPECT_NEAR(f.rate.lower, 0.0524, 5e-5);
+  EXPECT_NEAR(f.rate.upper, 0.3339, 5e-5);
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+}
+
+// A rate claim on a study: its point's runs read as any claim's, a diverged
+// run counted as one that does not reach, and the look-by-look rule applies
+// as to every kind.
+TEST(JudgeClaimTest, RateClaims) {
+  const StudyData d = HandMadeStudy();
+  // alpha = 0.5 scores 300..307: all 8 reach 300; 8 of 8 against 1/2 holds.
+  Claim one = MakeClaim(ClaimKind::kRate, "final_avg_return", 0.5);
+  one.at = 300;
+  one.threshold = 0.5;
+  Finding f = JudgeClaim(one, 0, &d, kLabels);
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  EXPECT_NE(f.measured[0].find("α = 0.5: 8 of 8 (100%)"), std::string::npos) << f.measured[0];
+  // at 304 only 4 of 8 reach.
+  one.at = 304;
+  f = JudgeClaim(one, 0, &d, kLabels);
+  EXPECT_EQ(f.verdict, Verdict::kInconclusive) << f.reason;
+  EXPECT_NE(f.measured[0].find("4 of 8 (50%)"), std::string::npos) << f.measured[0];
+  // Two-sample: alpha = 0.1 (100..107, all reach 100) against alpha = 1
+  // (20..27, none).
+  Claim two = MakeClaim(ClaimKind::kRate, "final_avg_return", 0.1);
+  two.at = 100;
+  two.other = ParseConfigValues("tabular.alpha = 1");
+  f = JudgeClaim(two, 0, &d, kLabels);
+  EXPECT_EQ(f.verdict, Verdict::kHolds) << f.reason;
+  EXPECT_GT(f.rate.lower, 0.0);
+  // A diverged run is counted, as not reaching.
+  StudyData diverged = HandMadeStudy();
+  diverged.points[1].run_summaries[0]["final_avg_return"] = nullptr;
+  one.at = 300;
+  f = JudgeClaim(one, 0, &diverged, kLabels);
+  EXPECT_NE(f.verdict, Verdict::kNotMeasured) << f.reason;
+  EXPECT_NE(f.measured[0].find("7 of 8"), std::string::npos) << f.measured[0];
+  EXPECT_NE(f.measured[0].find("1 diverged (counted as not reaching)"), std::string::npos)
+      << f.measured[0];
+  // Look by look: every run at 500 against 0.9 is undecided at 10 and 20
+  // seeds (at those looks' levels), and holds once the exact interval's
+  // lower end (level / 2)^(1 / n) passes 0.9: at 80 seeds.
+  const LookPlan plan = DoublingLookPlan(10, 320);
+  const PointSample all = Solved("p", 320, 320);
+  const Finding seq = JudgeSequential(plan, plan.seeds.size(), [&](size_t k) {
+    JudgeOptions o = Boot();
+    o.alpha = plan.levels[k];
+    PointSample s{"p", {all.values.begin(), all.values.begin() + plan.seeds[k]}};
+    return JudgeRateThreshold(s, 475, 0.9, true, o);
+  });
+  EXPECT_EQ(seq.verdict, Verdict::kHolds) << seq.reason;
+  EXPECT_EQ(seq.seeds, 80u);
+  EXPECT_EQ(seq.look, 4u);
+  EXPECT_GT(seq.rate.lower, 0.9);
+}
+
+// `at`, `threshold`, `other` and `margin` of a rate claim are checked as
+// they are read.
+TEST(LoadClaimsTest, RateClaimsAreChecked) {
+  const std::string head = "[[claim]]\nid = \"a\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"eval_mean\"\n";
+  auto error_of = [](const std::string& body) {
+    const fs::path f = WriteTemp("claims_rate.toml", body);
+    return ErrorOf([&] { LoadClaims(f); });
+  };
+  const std::string file = (fs::path(testing::TempDir()) / "claims_rate.toml").string();
+  std::string msg = error_of(head + "kind = \"rate\"\npoint = { x = 1 }\nthreshold = 0.5\n");
+  EXPECT_NE(msg.find(file + ":6: key 'claim[1].kind': a rate claim without 'at'; allowed: "
+                     "'at', the metric value that counts as reaching"),
+            std::string::npos)
+      << msg;
+  msg = error_of(head + "kind = \"better\"\npoint = { x = 1 }\nother = { x = 2 }\nat = 475\n");
+  EXPECT_NE(msg.find(file + ":9: key 'claim[1].at': given for kind \"better\"; allowed: only "
+                     "with kind \"rate\""),
+            std::string::npos)
+      << msg;
+  msg = error_of(head + "kind = \"rate\"\npoint = { x = 1 }\nat = 475\n");
+  EXPECT_NE(msg.find("key 'claim[1].kind': a rate claim with neither 'threshold' nor 'other'; "
+                     "allowed: exactly one of 'threshold'"),
+            std::string::npos)
+      << msg;
+  msg = error_of(head + "kind = \"rate\"\npoint = { x = 1 }\nother = { x = 2 }\nat = 475\n"
+                        "threshold = 0.5\n");
+  EXPECT_NE(msg.find(file + ":10: key 'claim[1].threshold': given with 'other'; allowed: "
+                     "exactly one of"),
+            std::string::npos)
+      << msg;
+  msg = error_of(head + "kind = \"rate\"\npoint = { x = 1 }\nat = 475\nthreshold = 50\n");
+  EXPECT_NE(msg.find(file + ":9: key 'claim[1].threshold': 50.0 is out of range; allowed: a "
+                     "fraction of runs in (0, 1)"),
+            std::string::npos)
+      << msg;
+  msg = error_of(head + "kind = \"rate\"\npoint = { x = 1 }\nat = 475\nthreshold = 0.5\n"
+                        "margin = 1.5\n");
+  EXPECT_NE(msg.find("key 'claim[1].margin': 1.5 is out of range; allowed: a number in (0, 1)"),
+            std::string::npos)
+      << msg;
+  msg = error_of(head + "kind = \"rate\"\nat = 475\nthreshold = 0.5\n");
+  EXPECT_NE(msg.find("key 'claim[1].point': missing (kind \"rate\" needs it)"),
+            std::string::npos)
+      << msg;
+  const fs::path ok = WriteTemp(
+      "claims_rate_ok.toml",
+      head + "kind = \"rate\"\npoint = { x = 1 }\nat = 475\nthreshold = 0.5\n" + head.substr(0, 0) +
+          "[[claim]]\nid = \"b\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"episodes_to_195\"\n"
+          "kind = \"rate\"\npoint = { x = 1 }\nother = { x = 2 }\nat = 100\nmargin = 0.2\n");
+  const std::vector<Claim> claims = LoadClaims(ok);
+  ASSERT_EQ(claims.size(), 2u);
+  EXPECT_EQ(claims[0].kind, ClaimKind::kRate);
+  EXPECT_EQ(claims[0].at, 475.0);
+  EXPECT_EQ(claims[0].threshold, 0.5);
+  EXPECT_TRUE(claims[0].other.empty());
+  EXPECT_EQ(claims[1].at, 100.0);
+  EXPECT_FALSE(claims[1].higher_is_better);  // episodes: lower is better
+  EXPECT_FALSE(claims[1].other.empty());
+  EXPECT_EQ(claims[1].margin, 0.2);
+  EXPECT_EQ(ClaimKindName(ClaimKind::kRate), "rate");
 }
 
 }  // namespace

@@ -65,8 +65,10 @@ struct ClaimPoints {
   // worst outcome of a rank-based comparison; nullopt when it has no finished
   // run with the metric, or diverged runs in a mean-based claim.
   std::optional<PointSample> Sample(size_t p) {
+    // A rate counts a diverged run as one that does not reach, as the rank-
+    // based kinds count it as the worst.
     const bool rank_based = claim.kind == ClaimKind::kBest || claim.kind == ClaimKind::kWorst ||
-                            claim.kind == ClaimKind::kBetter;
+                            claim.kind == ClaimKind::kBetter || claim.kind == ClaimKind::kRate;
     const PointData& point = study.points[p];
     const PointMetric pm = PointMetricSample(point, claim.metric, seed_limit);
     PointSample s{labels[p], pm.values};
@@ -213,6 +215,24 @@ std::optional<Finding> JudgeAboveClaim(ClaimPoints& points, const JudgeOptions& 
   return JudgeAbove(samples, claim.threshold, options);
 }
 
+// rate: JudgeRateThreshold at `point`, or JudgeRateDifference of `point`
+// against `other` when the claim names one.
+std::optional<Finding> JudgeRateClaim(ClaimPoints& points, const JudgeOptions& options) {
+  const Claim& claim = points.claim;
+  auto p = points.Find(claim.point);
+  if (!p) return std::nullopt;
+  auto sp = points.Sample(*p);
+  if (!sp) return std::nullopt;
+  if (claim.other.empty()) {
+    return JudgeRateThreshold(*sp, claim.at, claim.threshold, claim.higher_is_better, options);
+  }
+  auto o = points.Find(claim.other);
+  if (!o) return std::nullopt;
+  auto so = points.Sample(*o);
+  if (!so) return std::nullopt;
+  return JudgeRateDifference(*sp, *so, claim.at, claim.higher_is_better, options);
+}
+
 }  // namespace
 
 Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* study,
@@ -235,6 +255,7 @@ Finding JudgeClaim(const Claim& claim, size_t claim_index, const StudyData* stud
     case ClaimKind::kBetter:
     case ClaimKind::kRatio: judged = JudgePairClaim(points, options); break;
     case ClaimKind::kAbove: judged = JudgeAboveClaim(points, options); break;
+    case ClaimKind::kRate: judged = JudgeRateClaim(points, options); break;
   }
   if (judged) return std::move(*judged);
   not_measured.reason = points.missing;

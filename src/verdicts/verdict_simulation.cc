@@ -167,6 +167,10 @@ Finding JudgeCase(const SimulationCase& sim, const std::vector<PointSample>& sam
     case ClaimKind::kRatio:
       return JudgeRatio(samples[0], samples[1], sim.ratio_low, sim.ratio_high, o);
     case ClaimKind::kAbove: return JudgeAbove({samples[0]}, sim.threshold, o);
+    case ClaimKind::kRate:
+      return samples.size() == 1
+                 ? JudgeRateThreshold(samples[0], sim.at, sim.threshold, true, o)
+                 : JudgeRateDifference(samples[0], samples[1], sim.at, true, o);
   }
   return {};
 }

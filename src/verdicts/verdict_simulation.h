@@ -50,7 +50,12 @@ struct SimulationCase {
   // Point 0 is the named point (the first of better and ratio); for best and
   // worst every other point is compared with it.
   std::vector<PointShape> points;
-  double threshold = 0.0;                 // above
+  // above: the mean's threshold; rate with one point: the fraction of runs.
+  double threshold = 0.0;
+  // rate: a run reaches when its value is >= at; at 500 a run reaches
+  // exactly when it is solved, so the true rate is PointShape::solved.
+  // One point: against `threshold`; two: point 0's rate against point 1's.
+  double at = 500.0;
   double ratio_low = 0.0, ratio_high = 0.0;  // ratio
   // The verdict that would be wrong here, for the table ("holds", ...).
   std::string wrong;
