@@ -7,18 +7,21 @@
 //   build/bench/verdict_sim [--studies 1000] [--first 10] [--max-seeds 320]
 //                           [--resamples 10000] [--threads 2] [--seed 1]
 //                           [--solved 0.3] [--failures squared|low|exponential]
-//                           [--only TEXT]
+//                           [--only TEXT] [--cases standard|rate]
 //
 // --solved is the reference point's fraction of runs at 500 (the tie mass),
 // --failures the shape of the other runs (verdicts/verdict_simulation.h);
 // --first N --max-seeds N judges once at N seeds, at 0.05 (a fixed-seed
 // report). --only runs the cases whose name contains TEXT ("best",
 // "A = 0.64"); each case's studies have the same seeds whatever else runs.
+// --cases rate runs the rate claims' cases instead (RateSimulationCases:
+// their true rates are their own, so --solved does not apply to them).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
 #include "verdicts/verdict_simulation.h"
 
@@ -26,18 +29,27 @@ int main(int argc, char** argv) {
   qpole::SimulationOptions o;
   o.threads = 2;
   std::string only;
+  std::string cases = "standard";
   double solved = 0.3;
   qpole::FailureShape failures = qpole::FailureShape::kSquared;
   if (argc % 2 == 0) {
     std::fprintf(stderr, "verdict_sim: '%s' needs a value; usage: verdict_sim [--studies N] "
                  "[--first N] [--max-seeds N] [--resamples N] [--threads N] [--seed N] "
-                 "[--solved Q] [--failures SHAPE] [--only TEXT]\n", argv[argc - 1]);
+                 "[--solved Q] [--failures SHAPE] [--only TEXT] [--cases standard|rate]\n", argv[argc - 1]);
     return 2;
   }
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string flag = argv[i];
     if (flag == "--only") {
       only = argv[i + 1];
+      continue;
+    }
+    if (flag == "--cases") {
+      cases = argv[i + 1];
+      if (cases != "standard" && cases != "rate") {
+        std::fprintf(stderr, "verdict_sim: --cases %s: allowed: standard, rate\n", argv[i + 1]);
+        return 2;
+      }
       continue;
     }
     if (flag == "--solved") {
@@ -80,7 +92,7 @@ int main(int argc, char** argv) {
       o.seed = static_cast<uint64_t>(v);
     } else {
       std::fprintf(stderr, "verdict_sim: unknown option '%s'; allowed: --studies, --first, "
-                   "--max-seeds, --resamples, --threads, --seed, --solved, --failures, --only\n", argv[i]);
+                   "--max-seeds, --resamples, --threads, --seed, --solved, --failures, --only, --cases\n", argv[i]);
       return 2;
     }
   }
@@ -96,11 +108,19 @@ int main(int argc, char** argv) {
     std::printf("%zu simulated studies per case; looks at %zu, doubling, up to %zu seeds per "
                 "point", o.studies, o.first_seeds, o.max_seeds);
   }
-  std::printf("; %d bootstrap resamples; reference point: %g of runs at 500, failures %s\n\n",
-              o.resamples, solved, qpole::FailureShapeName(failures).c_str());
+  if (cases == "rate") {
+    std::printf("; rate claims (counts, no bootstrap): a run reaches at 500; failures %s\n\n",
+                qpole::FailureShapeName(failures).c_str());
+  } else {
+    std::printf("; %d bootstrap resamples; reference point: %g of runs at 500, failures %s\n\n",
+                o.resamples, solved, qpole::FailureShapeName(failures).c_str());
+  }
   std::printf("| case | wrong verdict | holds | does not hold | no meaningful difference | "
               "inconclusive | mean seeds per point |\n|---|---|---|---|---|---|---|\n");
-  for (const qpole::SimulationCase& c : qpole::StandardSimulationCases(solved, failures)) {
+  const std::vector<qpole::SimulationCase> all =
+      cases == "rate" ? qpole::RateSimulationCases(failures)
+                      : qpole::StandardSimulationCases(solved, failures);
+  for (const qpole::SimulationCase& c : all) {
     if (c.name.find(only) == std::string::npos) continue;
     const auto start = std::chrono::steady_clock::now();
     const qpole::SimulationResult r = qpole::SimulateVerdicts(c, o);

@@ -150,6 +150,38 @@ std::vector<SimulationCase> StandardSimulationCases(double solved, FailureShape 
   return cases;
 }
 
+std::vector<SimulationCase> RateSimulationCases(FailureShape failures) {
+  std::vector<SimulationCase> cases;
+  const auto one = [&](std::string name, double truth, double threshold, std::string wrong) {
+    SimulationCase c;
+    c.name = std::move(name);
+    c.kind = ClaimKind::kRate;
+    c.points = {PointShape{truth, failures}};
+    c.threshold = threshold;
+    c.wrong = std::move(wrong);
+    cases.push_back(c);
+  };
+  const auto two = [&](std::string name, double x, double y, std::string wrong) {
+    SimulationCase c;
+    c.name = std::move(name);
+    c.kind = ClaimKind::kRate;
+    c.points = {PointShape{x, failures}, PointShape{y, failures}};
+    c.wrong = std::move(wrong);
+    cases.push_back(c);
+  };
+  one("rate > 0.5, true rate 0.5 (at the threshold)", 0.5, 0.5, "holds, does not hold");
+  one("rate > 0.9, true rate 0.9 (at the threshold)", 0.9, 0.9, "holds, does not hold");
+  one("rate > 0.8, true rate 0.9 (threshold + margin)", 0.9, 0.8, "no meaningful difference");
+  one("rate > 0.9, true rate 1.0 (every run at 500)", 1.0, 0.9, "");
+  two("rates 0.5 vs 0.5 (no effect)", 0.5, 0.5, "holds, does not hold");
+  two("rates 0.9 vs 0.9 (no effect)", 0.9, 0.9, "holds, does not hold");
+  two("rates 1.0 vs 1.0 (every run at 500)", 1.0, 1.0, "holds, does not hold");
+  two("rates 0.6 vs 0.5 (the margin)", 0.6, 0.5, "no meaningful difference");
+  two("rates 1.0 vs 0.9 (the margin, ties at 500)", 1.0, 0.9, "no meaningful difference");
+  two("rates 1.0 vs 0.6", 1.0, 0.6, "");
+  return cases;
+}
+
 namespace {
 
 // One simulated study: its verdict and the seeds it took.
@@ -218,7 +250,8 @@ Outcome SimulateOne(const SimulationCase& sim, const SimulationOptions& options,
 }  // namespace
 
 SimulationResult SimulateVerdicts(const SimulationCase& sim, const SimulationOptions& options) {
-  QPOLE_CHECK_GE(sim.points.size(), sim.kind == ClaimKind::kAbove ? size_t{1} : size_t{2});
+  const bool one_point = sim.kind == ClaimKind::kAbove || sim.kind == ClaimKind::kRate;
+  QPOLE_CHECK_GE(sim.points.size(), one_point ? size_t{1} : size_t{2});
   for (const PointShape& p : sim.points) QPOLE_CHECK(p.solved >= 0 && p.solved <= 1);
   QPOLE_CHECK_GE(options.studies, size_t{1});
   QPOLE_CHECK(options.first_seeds >= 1 && options.first_seeds <= options.max_seeds);

@@ -2,7 +2,8 @@
 // with a known truth, drawn from distributions shaped like CartPole returns
 // (bounded in [0, 500], skewed, with ties at 500) or skewed without bound,
 // put through the same verdict code as real claims (JudgeBetter, JudgeBest,
-// JudgeWorst, JudgeRatio, JudgeAbove, JudgeSequential) with seeds chosen by
+// JudgeWorst, JudgeRatio, JudgeAbove, JudgeRateThreshold,
+// JudgeRateDifference, JudgeSequential) with seeds chosen by
 // the data (DoublingLookPlan) or at fixed seeds.
 //
 // A point's return is 500 with probability `solved` (a solved run: ties at
@@ -97,8 +98,19 @@ struct SimulationResult {
 // no-difference band.
 std::vector<SimulationCase> StandardSimulationCases(double solved, FailureShape failures);
 
+// The rate claims' hard cases (docs/statistics.md), every run reaching
+// exactly when it scores 500 (at = 500), failures of shape `failures`:
+// one-sample with the true rate at the threshold (0.5 and 0.9; a false
+// "holds" or "does not hold"), at threshold + margin (0.9 against 0.8;
+// a false "no meaningful difference") and at 1.0 against 0.9, every run
+// at 500 (power); two-sample at equal rates (0.5, 0.9, and 1.0 where
+// every run ties at 500), at the margin (1.0 against 0.9, 0.6 against
+// 0.5) and at 1.0 against 0.6 (power). The margin is the default, 0.1.
+std::vector<SimulationCase> RateSimulationCases(FailureShape failures);
+
 // Runs `options.studies` studies of `sim`. Deterministic given the options
-// (not on threads). REQUIRES: sim.points.size() >= 2 (1 for above), solved
+// (not on threads). REQUIRES: sim.points.size() >= 2 (1 for above, 1 or 2
+// for rate), solved
 // fractions in [0, 1], options.studies >= 1, 1 <= first_seeds <= max_seeds.
 SimulationResult SimulateVerdicts(const SimulationCase& sim, const SimulationOptions& options);
 

@@ -2,7 +2,8 @@
 // comes from build/bench/verdict_sim at full size): under no effect the rule
 // seldom says "holds", at the equivalence margin it seldom says "no meaningful
 // difference", at a large effect it mostly holds; the same for "best" over 5
-// points; and the simulation is deterministic whatever the thread count.
+// points; rate claims at their hard cases; and the simulation is
+// deterministic whatever the thread count.
 #include "verdicts/verdict_simulation.h"
 
 #include <gtest/gtest.h>
@@ -96,6 +97,44 @@ TEST(VerdictSimulationTest, AboveAtTheTrueMeanSeldomDecides) {
   const SimulationResult r = SimulateVerdicts(c, o);
   ExpectRateAtMost(r, r.holds, 0.025);
   ExpectRateAtMost(r, r.does_not_hold, 0.025);
+}
+
+// Rate claims at their hard cases (RateSimulationCases, the default margin
+// 0.1): at the threshold, a false "holds" or "does not hold" at most alpha /
+// 2 each, at fixed 10 seeds and with seeds chosen by the data; every run at
+// 500 against 0.9 holds once the seeds allow it (80 seeds), and two points
+// that both always tie at 500 are never told apart; at threshold + margin, "no
+// meaningful difference" at most alpha.
+TEST(VerdictSimulationTest, RateClaimsKeepTheirErrorRates) {
+  SimulationOptions o = Small();
+  o.margin.reset();
+  SimulationOptions fixed = o;
+  fixed.first_seeds = fixed.max_seeds = 10;
+  for (const SimulationCase& c : RateSimulationCases(FailureShape::kSquared)) {
+    SCOPED_TRACE(c.name);
+    for (const SimulationOptions& plan : {o, fixed}) {
+      const SimulationResult r = SimulateVerdicts(c, plan);
+      if (c.wrong == "holds, does not hold") {
+        ExpectRateAtMost(r, r.holds, 0.025);
+        ExpectRateAtMost(r, r.does_not_hold, 0.025);
+      } else if (c.wrong == "no meaningful difference") {
+        ExpectRateAtMost(r, r.no_difference, 0.05);
+      }
+    }
+  }
+  SimulationCase all;
+  all.kind = ClaimKind::kRate;
+  all.points = {{1.0}};
+  all.threshold = 0.9;
+  const SimulationResult r = SimulateVerdicts(all, o);
+  EXPECT_EQ(r.holds, r.studies);
+  EXPECT_EQ(r.mean_seeds, 80.0);
+  all.points = {{1.0}, {1.0}};
+  const SimulationResult ties = SimulateVerdicts(all, o);
+  EXPECT_EQ(ties.holds + ties.does_not_hold, 0u);
+  // ... and are shown equivalent once the seeds allow (80 of 80 against 80
+  // of 80: the look's interval about +- 0.07, inside +- 0.1).
+  EXPECT_EQ(ties.no_difference, ties.studies);
 }
 
 TEST(VerdictSimulationTest, SameResultWhateverTheThreads) {
