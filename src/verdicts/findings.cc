@@ -615,22 +615,23 @@ void DecideRate(const Estimate& test, const Estimate& equivalence, double null_v
                 double margin, double se, const std::string& what, const std::string& against,
                 Finding& f) {
   const double low = null_value - margin, high = null_value + margin;
-  const std::string level = Percent(1.0 - f.alpha) + " interval " + Interval(test);
+  const std::string level = what + " has the " + Percent(1.0 - f.alpha) + " interval " +
+                            Interval(test);
   if (test.upper < null_value) {
     f.verdict = Verdict::kDoesNotHold;
-    f.reason = what + "'s " + level + " lies below " + against;
+    f.reason = level + ", below " + against;
   } else if (equivalence.lower > low && equivalence.upper < high) {
     f.verdict = Verdict::kNoDifference;
-    f.reason = "no meaningful difference: " + what + "'s " + Percent(1.0 - 2.0 * f.alpha) +
-               " interval " + Interval(equivalence) + " lies inside " + against + " +- " +
-               Fmt(margin) + " (" + f.margin + ")";
+    f.reason = "no meaningful difference: " + what + " has the " +
+               Percent(1.0 - 2.0 * f.alpha) + " interval " + Interval(equivalence) +
+               ", inside " + against + " +- " + Fmt(margin) + " (" + f.margin + ")";
   } else if (test.lower > null_value) {
     f.verdict = Verdict::kHolds;
-    f.reason = what + "'s " + level + " lies above " + against;
+    f.reason = level + ", above " + against;
   } else {
     f.verdict = Verdict::kInconclusive;
-    f.reason = what + "'s " + level + " contains " + against +
-               ", and it is not shown to be within the margin (" + f.margin + ")";
+    f.reason = level + ", which contains " + against +
+               " and is not shown to lie within the margin (" + f.margin + ")";
     const double effect = std::fabs(test.point - null_value);
     f.seeds_needed = SeedsEstimate(
         std::min(SeedsFor(f.seeds, se, effect, NormalQuantile(1.0 - f.alpha / 2.0)),
