@@ -35,7 +35,8 @@ int main(int argc, char** argv) {
   if (argc % 2 == 0) {
     std::fprintf(stderr, "verdict_sim: '%s' needs a value; usage: verdict_sim [--studies N] "
                  "[--first N] [--max-seeds N] [--resamples N] [--threads N] [--seed N] "
-                 "[--solved Q] [--failures SHAPE] [--only TEXT] [--cases standard|rate]\n", argv[argc - 1]);
+                 "[--solved Q] [--failures SHAPE] [--only TEXT] [--cases standard|rate]\n",
+                 argv[argc - 1]);
     return 2;
   }
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -92,7 +93,8 @@ int main(int argc, char** argv) {
       o.seed = static_cast<uint64_t>(v);
     } else {
       std::fprintf(stderr, "verdict_sim: unknown option '%s'; allowed: --studies, --first, "
-                   "--max-seeds, --resamples, --threads, --seed, --solved, --failures, --only, --cases\n", argv[i]);
+                   "--max-seeds, --resamples, --threads, --seed, --solved, --failures, --only, "
+                   "--cases\n", argv[i]);
       return 2;
     }
   }

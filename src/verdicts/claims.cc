@@ -79,7 +79,7 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     Claim c;
     c.table = t.path();
     c.where[""] = t.Where();
-    for (const char* key : {"point", "other", "among", "metric", "kind", "threshold"}) {
+    for (const char* key : {"point", "other", "among", "metric", "kind"}) {
       if (t.Has(key)) c.where[key] = t.Where(key);
     }
     c.id = t.RequireString("id");
@@ -92,7 +92,8 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     c.study = options.require_study ? t.RequireString("study")
                                     : t.GetString("study").value_or("");
     c.metric = t.RequireString("metric");
-    const std::string kind = t.RequireString("kind", {"best", "worst", "better", "ratio", "above", "rate"});
+    const std::string kind =
+        t.RequireString("kind", {"best", "worst", "better", "ratio", "above", "rate"});
     c.kind = ParseKind(kind);
     const std::optional<std::string> better = t.GetString("better", {"higher", "lower"});
     c.higher_is_better = better ? *better == "higher" : !IsCensoredMetric(c.metric);
@@ -134,7 +135,8 @@ std::vector<Claim> LoadClaims(const fs::path& file, const ClaimsFileOptions& opt
     }
     if (rate && t.Has("threshold") == !c.other.empty()) {
       t.Fail(t.Has("threshold") ? "threshold" : "kind",
-             t.Has("threshold") ? "given with 'other'" : "a rate claim with neither 'threshold' nor 'other'",
+             t.Has("threshold") ? "given with 'other'"
+                                : "a rate claim with neither 'threshold' nor 'other'",
              "exactly one of 'threshold' (the fraction of runs that the rate at 'point' "
              "exceeds, in (0, 1)) and 'other' (the point whose rate it exceeds)");
     }

@@ -1034,7 +1034,8 @@ TEST(JudgeClaimTest, RateClaims) {
 // `at`, `threshold`, `other` and `margin` of a rate claim are checked as
 // they are read.
 TEST(LoadClaimsTest, RateClaimsAreChecked) {
-  const std::string head = "[[claim]]\nid = \"a\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"eval_mean\"\n";
+  const std::string head =
+      "[[claim]]\nid = \"a\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"eval_mean\"\n";
   auto error_of = [](const std::string& body) {
     const fs::path f = WriteTemp("claims_rate.toml", body);
     return ErrorOf([&] { LoadClaims(f); });
@@ -1077,8 +1078,8 @@ TEST(LoadClaimsTest, RateClaimsAreChecked) {
       << msg;
   const fs::path ok = WriteTemp(
       "claims_rate_ok.toml",
-      head + "kind = \"rate\"\npoint = { x = 1 }\nat = 475\nthreshold = 0.5\n" + head.substr(0, 0) +
-          "[[claim]]\nid = \"b\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"episodes_to_195\"\n"
+      head + "kind = \"rate\"\npoint = { x = 1 }\nat = 475\nthreshold = 0.5\n"
+             "[[claim]]\nid = \"b\"\ntext = \"t\"\nstudy = \"s\"\nmetric = \"episodes_to_195\"\n"
           "kind = \"rate\"\npoint = { x = 1 }\nother = { x = 2 }\nat = 100\nmargin = 0.2\n");
   const std::vector<Claim> claims = LoadClaims(ok);
   ASSERT_EQ(claims.size(), 2u);
