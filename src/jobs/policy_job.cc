@@ -11,13 +11,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The run's env with its evaluation time limit.
-CartPoleConfig EvalEnv(const RunConfig& c) {
-  CartPoleConfig env = c.env;
-  env.max_episode_steps = c.eval.max_episode_steps;
-  return env;
-}
-
 // `seed` when given, else the run's eval seed; refused when negative.
 uint64_t SeedOr(const std::optional<int64_t>& seed, int64_t run_seed, FrontEnd front_end) {
   const int64_t s = seed ? *seed : run_seed;

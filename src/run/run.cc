@@ -368,29 +368,38 @@ nlohmann::ordered_json RunSummary(const RunConfig& c, Trainer& trainer, const Ep
   j["auc"] = AreaUnderCurve(returns);
   j["avg_195"] = Crossing(returns, log.steps, 195.0, window);
   j["avg_475"] = Crossing(returns, log.steps, 475.0, window);
+  auto evaluate = [&](bool kept, const CartPoleConfig& env, int64_t episodes) {
+    return EvaluatePolicy(
+        [&](const Observation& o) {
+          return kept ? trainer.BestGreedyAction(o) : trainer.GreedyAction(o);
+        },
+        env, episodes, static_cast<uint64_t>(c.eval.seed));
+  };
+  auto to_json = [&](const EvalResult& e, const char* network) {
+    return nlohmann::ordered_json{{"network", network}, {"episodes", e.episodes},
+                                  {"seed", c.eval.seed}, {"mean", e.mean},
+                                  {"std", e.std},       {"min", e.min},
+                                  {"max", e.max}};
+  };
+  // The run's result is the network it keeps (PolicyChoice::kKept): the
+  // best-evaluated one where it kept one, else the final one.
+  const bool best = trainer.HasBestPolicy();
+  const char* kept = best ? "best" : "final";
   if (c.eval.episodes > 0) {
-    CartPoleConfig eval_env = c.env;
-    eval_env.max_episode_steps = c.eval.max_episode_steps;
-    auto evaluate = [&](bool kept) {
-      return EvaluatePolicy(
-          [&](const Observation& o) {
-            return kept ? trainer.BestGreedyAction(o) : trainer.GreedyAction(o);
-          },
-          eval_env, c.eval.episodes, static_cast<uint64_t>(c.eval.seed));
-    };
-    auto to_json = [&](const EvalResult& e, const char* network) {
-      return nlohmann::ordered_json{{"network", network}, {"episodes", e.episodes},
-                                    {"seed", c.eval.seed}, {"mean", e.mean},
-                                    {"std", e.std},       {"min", e.min},
-                                    {"max", e.max}};
-    };
-    // The run's result is the network it keeps (PolicyChoice::kKept): the
-    // best-evaluated one where it kept one, else the final one.
-    const bool best = trainer.HasBestPolicy();
-    result.eval = evaluate(best);
-    result.eval_network = best ? "best" : "final";
-    j["eval"] = to_json(*result.eval, best ? "best" : "final");
-    if (best) j["eval_final"] = to_json(evaluate(false), "final");
+    result.eval = evaluate(best, EvalEnv(c), c.eval.episodes);
+    result.eval_network = kept;
+    j["eval"] = to_json(*result.eval, kept);
+    if (best) j["eval_final"] = to_json(evaluate(false, EvalEnv(c), c.eval.episodes), "final");
+  }
+  if (c.eval.shift_episodes > 0) {
+    // The same network and seeds on an env training never saw.
+    const CartPoleConfig shifted = ShiftedEvalEnv(c);
+    nlohmann::ordered_json s = to_json(evaluate(best, shifted, c.eval.shift_episodes), kept);
+    s["length"] = shifted.length;
+    s["masspole"] = shifted.masspole;
+    s["force_mag"] = shifted.force_mag;
+    s["gravity"] = shifted.gravity;
+    j["eval_shift"] = std::move(s);
   }
   for (const auto& [name, value] : trainer.SummaryMetrics()) j[name] = value;
   return j;

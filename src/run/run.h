@@ -16,7 +16,11 @@
 //                       it holds an unfinished run. "eval" is the greedy
 //                       evaluation of the run's result (PolicyChoice::kKept,
 //                       its "network" says "best" or "final"); "eval_final"
-//                       that of the last network when the result is another
+//                       that of the last network when the result is another;
+//                       "eval_shift", with eval.shift_episodes > 0, that of
+//                       the same network on ShiftedEvalEnv (run_config.h),
+//                       with the shifted env's length, masspole, force_mag
+//                       and gravity
 // Every file is written atomically. A config error is found before the
 // directory is created.
 //

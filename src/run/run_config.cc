@@ -1,6 +1,8 @@
 #include "run/run_config.h"
 
 #include <algorithm>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 
@@ -53,7 +55,54 @@ void DescribeEnv(RunConfig& c, Schema& s) {
             "reward 0 per step and -1 on termination instead of +1 per step");
 }
 
+// The shift keys and their values in `e`, in declaration order.
+std::vector<std::pair<const char*, double>> ShiftKeys(const EvalConfig& e) {
+  return {{"eval.shift_length", e.shift_length},
+          {"eval.shift_masspole", e.shift_masspole},
+          {"eval.shift_force_mag", e.shift_force_mag},
+          {"eval.shift_gravity", e.shift_gravity}};
+}
+
+// A shift without its evaluation would be ignored, and an evaluation without
+// a shift would repeat `eval`: both are refused.
+void CheckShift(const EvalConfig& e) {
+  std::string names;
+  for (const auto& [key, value] : ShiftKeys(e)) {
+    names += (names.empty() ? "'" : ", '") + std::string(key) + "'";
+    if (e.shift_episodes == 0 && value != 0) {
+      throw Error("config key '" + std::string(key) + "' = " + FormatDouble(value) +
+                  " is ignored: only the shifted evaluation reads it, and "
+                  "'eval.shift_episodes' = 0 (none); allowed: eval.shift_episodes > 0 "
+                  "with it, or " + key + " = 0");
+    }
+  }
+  if (e.shift_episodes == 0) return;
+  for (const auto& [key, value] : ShiftKeys(e)) {
+    if (value != 0) return;
+  }
+  throw Error("config key 'eval.shift_episodes' = " + std::to_string(e.shift_episodes) +
+              " asks for a shifted evaluation, but " + names +
+              " are all 0 (the training env's values); allowed: at least one of "
+              "them > 0, or eval.shift_episodes = 0");
+}
+
 }  // namespace
+
+CartPoleConfig EvalEnv(const RunConfig& c) {
+  CartPoleConfig env = c.env;
+  env.max_episode_steps = c.eval.max_episode_steps;
+  return env;
+}
+
+CartPoleConfig ShiftedEvalEnv(const RunConfig& c) {
+  CartPoleConfig env = EvalEnv(c);
+  const EvalConfig& e = c.eval;
+  if (e.shift_length != 0) env.length = e.shift_length;
+  if (e.shift_masspole != 0) env.masspole = e.shift_masspole;
+  if (e.shift_force_mag != 0) env.force_mag = e.shift_force_mag;
+  if (e.shift_gravity != 0) env.gravity = e.shift_gravity;
+  return env;
+}
 
 BoundRunConfig::BoundRunConfig() {
   RunConfig& c = config_;
@@ -69,6 +118,17 @@ BoundRunConfig::BoundRunConfig() {
                  "seed of the evaluation environment's first reset");
   schema_.AddInt("eval.max_episode_steps", &c.eval.max_episode_steps,
                  Range::AtLeast(1), "time limit of evaluation episodes");
+  schema_.AddInt("eval.shift_episodes", &c.eval.shift_episodes, Range::AtLeast(0),
+                 "episodes of a second greedy evaluation of the same network on "
+                 "the env shifted by eval.shift_* (0: none)");
+  schema_.AddDouble("eval.shift_length", &c.eval.shift_length, Range::AtLeast(0),
+                    "shifted evaluation: env.length (0: the training env's)");
+  schema_.AddDouble("eval.shift_masspole", &c.eval.shift_masspole, Range::AtLeast(0),
+                    "shifted evaluation: env.masspole (0: the training env's)");
+  schema_.AddDouble("eval.shift_force_mag", &c.eval.shift_force_mag, Range::AtLeast(0),
+                    "shifted evaluation: env.force_mag (0: the training env's)");
+  schema_.AddDouble("eval.shift_gravity", &c.eval.shift_gravity, Range::AtLeast(0),
+                    "shifted evaluation: env.gravity (0: the training env's)");
   schema_.AddInt("output.window", &c.output.window, Range::AtLeast(1),
                  "episodes in the rolling window of the learning-curve figure");
   schema_.AddBool("output.figures", &c.output.figures,
@@ -87,6 +147,7 @@ BoundRunConfig::BoundRunConfig() {
                   ": reset_low must be below reset_high");
     }
   });
+  schema_.AddCheck([&c] { CheckShift(c.eval); });
 }
 
 void BoundRunConfig::CheckKeysUsed() const {
@@ -150,6 +211,9 @@ const std::vector<std::string>& BoundRunConfig::ResumeSafeKeys() {
       "tabular.episodes",      "dqn.episodes",
       "dqn.total_steps",       "eval.episodes",
       "eval.seed",             "eval.max_episode_steps",
+      "eval.shift_episodes",   "eval.shift_length",
+      "eval.shift_masspole",   "eval.shift_force_mag",
+      "eval.shift_gravity",
       "output.window",         "output.figures",
       "output.checkpoint_every", "output.checkpoint_every_steps"};
   return keys;

@@ -23,6 +23,15 @@ struct EvalConfig {
   int64_t seed = 1000003;
   // Time limit of evaluation episodes (CartPole-v1: 500).
   int64_t max_episode_steps = 500;
+  // A second greedy evaluation of the same network on a shifted env, for
+  // generalisation to states training never met (summary.json's eval_shift):
+  // shift_episodes episodes from `seed` (0: none). Each shift_* below, when
+  // not 0, replaces the training env's value in the shifted env; 0 keeps it.
+  int64_t shift_episodes = 0;
+  double shift_length = 0;     // env.length (half the pole's length, m)
+  double shift_masspole = 0;   // env.masspole (kg)
+  double shift_force_mag = 0;  // env.force_mag (N)
+  double shift_gravity = 0;    // env.gravity (m/s^2)
 };
 
 struct OutputConfig {
@@ -56,6 +65,13 @@ std::vector<std::string> SectionsUsedBy(const std::string& algo);
 // SectionsUsedBy(algo). The one rule behind the resolved config's sections
 // and the refusal of keys an algorithm ignores (BoundRunConfig::Finalize).
 bool AlgoUsesKey(const std::string& algo, const std::string& key);
+
+// The env of the final greedy evaluation: the training env with
+// eval.max_episode_steps as its time limit.
+CartPoleConfig EvalEnv(const RunConfig& config);
+// The env of the shifted evaluation (eval.shift_episodes > 0): EvalEnv with
+// each nonzero eval.shift_* in place of its env value.
+CartPoleConfig ShiftedEvalEnv(const RunConfig& config);
 
 // A RunConfig together with the Schema bound to it. Not copyable (the schema
 // points into the config).

@@ -117,5 +117,71 @@ TEST_F(IgnoredKeyTest, SharedSectionsAreAcceptedForEveryAlgorithm) {
   }
 }
 
+// --- the shifted evaluation (eval.shift_*) -----------------------------------
+
+// Off by default; each nonzero shift key replaces its env value in the
+// shifted env and nothing else (the time limit is eval's).
+TEST(ShiftedEvalEnvTest, EachNonzeroShiftReplacesItsEnvValue) {
+  for (const std::string& algo : Algorithms()) {
+    BoundRunConfig bound;
+    bound.Load(kSeed / (algo + ".toml"), {});
+    EXPECT_EQ(bound.config().eval.shift_episodes, 0) << algo;
+  }
+  BoundRunConfig bound;
+  bound.Load(kSeed / "dqn.toml", {"env.length=0.4", "eval.max_episode_steps=300",
+                                  "eval.shift_episodes=5", "eval.shift_length=1.0",
+                                  "eval.shift_gravity=12"});
+  const CartPoleConfig plain = EvalEnv(bound.config());
+  EXPECT_EQ(plain.length, 0.4);
+  EXPECT_EQ(plain.max_episode_steps, 300);
+  const CartPoleConfig shifted = ShiftedEvalEnv(bound.config());
+  EXPECT_EQ(shifted.length, 1.0);
+  EXPECT_EQ(shifted.gravity, 12.0);
+  EXPECT_EQ(shifted.masspole, bound.config().env.masspole);
+  EXPECT_EQ(shifted.force_mag, bound.config().env.force_mag);
+  EXPECT_EQ(shifted.max_episode_steps, 300);
+  // The shift keys may change on --resume: they only add an evaluation.
+  for (const char* key : {"eval.shift_episodes", "eval.shift_length", "eval.shift_masspole",
+                          "eval.shift_force_mag", "eval.shift_gravity"}) {
+    EXPECT_TRUE(bound.schema().IsResumeSafe(key)) << key;
+  }
+}
+
+TEST_F(IgnoredKeyTest, AShiftWithoutItsEvaluationIsRefusedNamingKeyAndValue) {
+  const std::string e = LoadError(kSeed / "dqn.toml", {"eval.shift_length=1.0"});
+  EXPECT_EQ(e, "--set eval.shift_length=1.0: config key 'eval.shift_length' = 1.0 is ignored: "
+               "only the shifted evaluation reads it, and 'eval.shift_episodes' = 0 (none); "
+               "allowed: eval.shift_episodes > 0 with it, or eval.shift_length = 0");
+  // Where the file set the count to 0, its line is named too.
+  const fs::path file = Write("[run]\nalgo = \"tabular\"\n[eval]\nshift_episodes = 0\n"
+                              "shift_force_mag = 5.0\n");
+  EXPECT_EQ(LoadError(file, {}).find(file.string() + ":5, " + file.string() + ":4: config key "
+                                     "'eval.shift_force_mag' = 5.0 is ignored"),
+            0u)
+      << LoadError(file, {});
+  // A shift key at 0 is the training env's value: accepted.
+  EXPECT_EQ(LoadError(kSeed / "dqn.toml", {"eval.shift_masspole=0"}), "");
+}
+
+TEST_F(IgnoredKeyTest, AShiftedEvaluationWithoutAShiftIsRefused) {
+  const std::string e = LoadError(kSeed / "tabular.toml", {"eval.shift_episodes=10"});
+  EXPECT_EQ(e, "--set eval.shift_episodes=10: config key 'eval.shift_episodes' = 10 asks for a "
+               "shifted evaluation, but 'eval.shift_length', 'eval.shift_masspole', "
+               "'eval.shift_force_mag', 'eval.shift_gravity' are all 0 (the training env's "
+               "values); allowed: at least one of them > 0, or eval.shift_episodes = 0");
+  for (const std::string& algo : Algorithms()) {
+    EXPECT_EQ(LoadError(kSeed / (algo + ".toml"), {"eval.shift_episodes=10",
+                                                   "eval.shift_force_mag=5"}),
+              "")
+        << algo;
+  }
+  EXPECT_NE(LoadError(kSeed / "dqn.toml", {"eval.shift_episodes=-1"})
+                .find("key 'eval.shift_episodes': -1 is out of range"),
+            std::string::npos);
+  EXPECT_NE(LoadError(kSeed / "dqn.toml", {"eval.shift_episodes=5", "eval.shift_length=-1.0"})
+                .find("key 'eval.shift_length': -1.0 is out of range"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace qpole

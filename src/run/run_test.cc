@@ -271,6 +271,72 @@ TEST_F(RunTest, SummaryEvaluatesTheKeptNetworkAndSaysWhich) {
   EXPECT_FALSE(j.contains("eval_final"));
 }
 
+// --- item: the shifted evaluation (eval.shift_*) ------------------------------
+
+// Without eval.shift_episodes a summary has no eval_shift; with it, the run
+// writes exactly what it would have written, plus eval_shift: the kept
+// network, evaluated from eval.seed on the training env with the shift.
+TEST_F(RunTest, ShiftedEvaluationAddsEvalShiftAndChangesNothingElse) {
+  const fs::path cfg = Config("dqn", "eval_every = 40\neval_episodes = 2\n");
+  ASSERT_TRUE(Train(cfg, "plain").finished);
+  auto plain = nlohmann::json::parse(ReadFile(dir_ / "plain" / "summary.json"));
+  EXPECT_FALSE(plain.contains("eval_shift"));
+  ASSERT_TRUE(Train(cfg, "shift", 0,
+                    {"eval.shift_episodes=4", "eval.shift_length=1.0",
+                     "eval.shift_force_mag=5"})
+                  .finished);
+  auto shift = nlohmann::json::parse(ReadFile(dir_ / "shift" / "summary.json"));
+  ASSERT_TRUE(shift.contains("eval_shift"));
+  const auto s = shift["eval_shift"];
+  EXPECT_EQ(s["network"], "best");
+  EXPECT_EQ(s["episodes"], 4);
+  EXPECT_EQ(s["seed"], shift["eval"]["seed"]);
+  EXPECT_EQ(s["length"].get<double>(), 1.0);
+  EXPECT_EQ(s["force_mag"].get<double>(), 5.0);
+  EXPECT_EQ(s["masspole"].get<double>(), 0.1);  // the training env's
+  EXPECT_EQ(s["gravity"].get<double>(), 9.8);
+  for (const char* k : {"std", "min", "max"}) EXPECT_TRUE(s[k].is_number()) << k;
+  shift.erase("eval_shift");
+  EXPECT_EQ(shift, plain);
+  for (const char* file : {"episodes.csv", "eval.csv", "checkpoint.bin"}) {
+    EXPECT_EQ(ReadFile(dir_ / "shift" / file), ReadFile(dir_ / "plain" / file)) << file;
+  }
+
+  // Its mean is what the kept network scores on that env, built here by hand.
+  BoundRunConfig bound;
+  LoadRunConfig(dir_ / "shift", bound);
+  std::unique_ptr<Policy> kept = LoadPolicy(bound.config(), dir_ / "shift" / "checkpoint.bin");
+  CartPoleConfig env = bound.config().env;
+  env.length = 1.0;
+  env.force_mag = 5.0;
+  env.max_episode_steps = bound.config().eval.max_episode_steps;
+  const EvalResult again = EvaluatePolicy(
+      [&](const Observation& o) { return kept->Act(o); }, env, 4,
+      static_cast<uint64_t>(bound.config().eval.seed));
+  EXPECT_EQ(s["mean"].get<double>(), again.mean);
+}
+
+// A "shift" to the training env's own values is the same evaluation as
+// eval's, to the bit; a tabular run's is of its (final) Q-table.
+TEST_F(RunTest, AShiftToTheTrainingEnvScoresExactlyWhatEvalScores) {
+  for (const char* algo : {"dqn", "tabular"}) {
+    const std::string extra =
+        std::string(algo) == "dqn" ? "eval_every = 40\neval_episodes = 2\n" : "";
+    ASSERT_TRUE(Train(Config(algo, extra), algo, 0,
+                      {"eval.shift_episodes=3", "eval.shift_length=0.5",
+                       "eval.shift_gravity=9.8"})
+                    .finished);
+    const auto j = nlohmann::json::parse(ReadFile(dir_ / algo / "summary.json"));
+    const auto& e = j["eval"];
+    const auto& s = j["eval_shift"];
+    EXPECT_EQ(s["network"], e["network"]) << algo;
+    EXPECT_EQ(s["network"], std::string(algo) == "dqn" ? "best" : "final") << algo;
+    for (const char* k : {"episodes", "seed", "mean", "std", "min", "max"}) {
+      EXPECT_EQ(s[k], e[k]) << algo << " " << k;
+    }
+  }
+}
+
 // A tabular run's policy is its Q-table, not a network: the words qpole train
 // and qpole eval print for it.
 TEST_F(RunTest, DescribePolicyNamesTheQTableOrTheNetwork) {
