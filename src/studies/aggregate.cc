@@ -110,7 +110,8 @@ Json Interval(const Estimate& e) { return Json::array({JNum(e.lower), JNum(e.upp
 const std::vector<DerivedMetric>& DerivedMetrics() {
   static const std::vector<DerivedMetric> metrics = {
       {"peak_drop", "best_avg_return", "final_avg_return"},
-      {"rise", "final_avg_return", "auc"}};
+      {"rise", "final_avg_return", "auc"},
+      {"shift_drop", "eval_mean", "eval_shift.mean"}};
   return metrics;
 }
 

@@ -64,6 +64,10 @@ bool IsCensoredMetric(const std::string& metric);
 //   rise      = final_avg_return - auc: how far its last average stands above
 //               the mean of its learning curve (> 0: rewards rose over
 //               training)
+//   shift_drop = eval_mean - eval_shift.mean: how much the kept network's
+//               greedy return falls on the shifted env (eval.shift_*) from
+//               the one it was trained on (0: no loss; lower generalises
+//               better); only in runs with eval.shift_episodes > 0
 struct DerivedMetric {
   const char* name;
   const char* minuend;

@@ -66,6 +66,31 @@ TEST(ReadMetricTest, DerivedMetricsAreDifferencesOfTwoFields) {
   EXPECT_EQ(FindDerivedMetric("auc"), nullptr);
 }
 
+// shift_drop is the kept network's return on the training env (eval.mean)
+// minus its return on the shifted env (eval_shift.mean); a run without a
+// shifted evaluation has none, and a diverged shifted mean is diverged.
+TEST(ReadMetricTest, ShiftDropIsTheEvalMeanLessTheShiftedMean) {
+  const std::string summary =
+      R"({"eval": {"mean": 480.5, "std": 3.0},
+          "eval_shift": {"mean": 120.25, "std": 9.0, "length": 1.0}})";
+  const RunMetric drop = ReadMetric(summary, "shift_drop");
+  ASSERT_TRUE(drop.present);
+  EXPECT_EQ(drop.value, 480.5 - 120.25);
+  // A shifted env can also be easier: the drop is then negative.
+  const RunMetric gain =
+      ReadMetric(R"({"eval": {"mean": 100.0}, "eval_shift": {"mean": 150.0}})", "shift_drop");
+  ASSERT_TRUE(gain.present);
+  EXPECT_EQ(gain.value, -50.0);
+  EXPECT_FALSE(ReadMetric(R"({"eval": {"mean": 480.5}})", "shift_drop").present);
+  EXPECT_FALSE(ReadMetric(R"({"eval_shift": {"mean": 480.5}})", "shift_drop").present);
+  const RunMetric diverged =
+      ReadMetric(R"({"eval": {"mean": 2.0}, "eval_shift": {"mean": null}})", "shift_drop");
+  EXPECT_FALSE(diverged.present);
+  EXPECT_TRUE(diverged.diverged);
+  ASSERT_NE(FindDerivedMetric("shift_drop"), nullptr);
+  EXPECT_STREQ(FindDerivedMetric("shift_drop")->subtrahend, "eval_shift.mean");
+}
+
 TEST(SummarizeMetricTest, PlainMetricAgainstHandComputedValues) {
   std::vector<RunMetric> v;
   for (double x : {4.0, 1.0, 3.0, 2.0, 100.0}) v.push_back({true, true, x});
