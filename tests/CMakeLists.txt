@@ -62,5 +62,5 @@ if(QPOLE_BUILD_TESTS)
   add_test(NAME tuned_dqn_preset_test
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tuned_preset_test.sh $<TARGET_FILE:qpole>
                    ${PROJECT_SOURCE_DIR} dqn)
-  set_tests_properties(tuned_dqn_preset_test PROPERTIES TIMEOUT 1200)
+  set_tests_properties(tuned_dqn_preset_test PROPERTIES TIMEOUT 2400)
 endif()

@@ -5,10 +5,11 @@
 # header says, and its best.toml must equal the shipped preset byte for byte.
 # Usage: tuned_preset_test.sh QPOLE_BINARY SOURCE_DIR [NAME...]
 # With no NAME, all six presets. Release-build cost with --jobs 2 on the
-# 2-core machine: tabular 13 s, dqn, ddqn and dueling about 2 min each,
-# c51 5 1/2 and rainbow 9 1/2 (docs/tuning.md). ctest runs tabular
-# and dqn; the sanitizer stages skip both, since the code they run is run
-# under ASan by tune_test and tune_cli_test.
+# idle 2-core machine, 25 December 2026 (docs/tuning.md): tabular 16 s, dqn
+# 4 min 47 s, ddqn 3 min 57 s, dueling 5 min 07 s, c51 6 min 23 s, rainbow
+# longer (docs/tuning.md). ctest runs tabular and dqn; the sanitizer stages
+# skip both, since the code they run is run under ASan by tune_test and
+# tune_cli_test.
 set -u
 source "$(dirname "$0")/lib.sh" "$@"
 shift 2
