@@ -152,8 +152,10 @@ StudyOutcome SweepStudy(const Study& s, const ReproduceOptions& options) {
   outcome.dir = sw.out_dir;
   outcome.points = s.points().size();
   outcome.seeds = s.seeds();
-  if (options.looks.empty() || !s.tune_space().empty()) {
-    // A tuned study keeps its seeds (study.sequential = false is required).
+  if (options.looks.empty() || !s.tune_space().empty() || s.uses_seed_list()) {
+    // A tuned study keeps its seeds (study.sequential = false is required),
+    // and so does one whose seeds are a seed_list (the same seeds as a
+    // tuning's held-out ones, rlzoo_peer): it is judged at those seeds.
     outcome.sweep = RunSweep(s, sw);
   } else {
     QPOLE_CHECK(options.undecided != nullptr);

@@ -112,6 +112,31 @@ TEST_F(ReproduceTest, SeedsAndOnly) {
   EXPECT_NE(msg.find("no study named 'third'"), std::string::npos) << msg;
 }
 
+// With looks (--decide), a study whose seeds are a seed_list (rlzoo_peer:
+// the presets' held-out seeds) keeps its seeds, as a tuned study does,
+// rather than being refused after the studies before it have run; the
+// others go look by look.
+TEST_F(ReproduceTest, ASeedListStudyKeepsItsSeedsUnderLooks) {
+  std::ofstream(dir_ / "studies" / "c_listed.toml")
+      << "[study]\nname = \"listed\"\nbase = \"" << (kRoot / "configs/seed/tabular.toml").string()
+      << "\"\nseed_list = [100, 101, 102]\nkeep_checkpoints = false\n"
+         "[set]\n\"tabular.episodes\" = 40\n\"eval.episodes\" = 2\n";
+  ReproduceOptions o = Options();
+  o.quick = false;
+  o.seeds = 2;
+  o.looks = {2, 4};
+  o.undecided = [](const fs::path&) { return true; };
+  o.only = {"first", "listed"};
+  const ReproduceResult r = RunReproduction(o);
+  ASSERT_EQ(r.studies.size(), 2u);
+  EXPECT_EQ(r.studies[0].name, "first");
+  EXPECT_EQ(r.studies[0].seeds, 4u);  // both looks: always undecided
+  EXPECT_EQ(r.studies[1].name, "listed");
+  EXPECT_EQ(r.studies[1].sweep.trained, 2u);  // its first 2 listed seeds
+  const auto run = nlohmann::json::parse(ReadFile(dir_ / "out/listed/runs/p00-s001/summary.json"));
+  EXPECT_EQ(run["seed"], 101);
+}
+
 TEST_F(ReproduceTest, RefusesBadInputBeforeRunningAnything) {
   // A directory that is not a reproduction's.
   fs::create_directories(dir_ / "out");
