@@ -26,7 +26,13 @@ for name in "${names[@]}"; do
     bad "configs/tuned/$name.toml is not the tuning's best.toml:"
     diff "$work/$name/best.toml" "$preset" | head -20
   fi
-  grep -q "^#   this config: mean " "$preset" && ok || bad "$name: no held-out line"
+  # The held-out result (the mean, under solve_rate after its rate), the
+  # seeds each network solved, and which config the preset holds.
+  grep -qE "^#   this config: (solve_rate [0-9.]+, [0-9]+ of [0-9]+ seeds with .*, )?mean " "$preset" \
+    && ok || bad "$name: no held-out line"
+  grep -q "^#   solved on the held-out seeds (>= 475), final / kept network: this config " "$preset" \
+    && ok || bad "$name: no held-out solve counts"
+  grep -q "^# Preset: " "$preset" && ok || bad "$name: no preset line"
   # Every shipped space has base_trial = true; the summary names it apart
   # from the count of drawn trials.
   grep -q "^tune $name: 64 trials and the base config, best " "$work/out" && ok \
