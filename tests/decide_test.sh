@@ -78,6 +78,17 @@ cp slow/findings.json findings.before
   >"$work/out" 2>&1 && grep -q "0 run(s) trained, 80 already finished" "$work/out" && ok || bad "rerun: $(cat "$work/out")"
 cmp -s findings.before slow/findings.json && ok || bad "rerun changed findings.json"
 
+# A study whose seeds are a seed_list keeps them under --decide: one sweep
+# of the listed seeds, judged at fixed seeds (no decide.json).
+sed -e 's/^name = "fast"/name = "listed"/' -e 's/^seeds = 10/seed_list = [100, 101, 102, 103, 104]/' \
+  studies/fast.toml >listed.toml
+sed -e 's/study = "fast"/study = "listed"/' claims.toml | awk '/^\[\[claim\]\]/{n++} n<2' >listed_claims.toml
+"$qpole" sweep listed.toml --out listed --decide --claims listed_claims.toml -q \
+  >"$work/out" 2>"$work/err" && ok || { bad "sweep --decide on a seed_list study"; cat "$work/err"; }
+grep -qE "1 look\(s\), 5 seed\(s\) per point" "$work/out" && ok || bad "listed: $(cat "$work/out")"
+[[ $(ls listed/runs | wc -l) -eq 10 && ! -e listed/decide.json ]] && ok || bad "listed: $(ls listed/runs | wc -l) runs (want 10), decide.json $(ls listed/decide.json 2>&1)"
+grep -q '"seed": 104' listed/runs/p00-s004/summary.json && ok || bad "listed: the fifth run is not seed 104"
+
 # reproduce --decide: an uninterrupted reference, and one killed with kill -9
 # once the second study's later looks have started, then run again.
 mkdir ref killed

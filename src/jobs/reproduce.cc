@@ -152,12 +152,11 @@ StudyOutcome SweepStudy(const Study& s, const ReproduceOptions& options) {
   outcome.dir = sw.out_dir;
   outcome.points = s.points().size();
   outcome.seeds = s.seeds();
-  if (options.looks.empty() || !s.tune_space().empty() || s.uses_seed_list()) {
-    // A tuned study keeps its seeds (study.sequential = false is required),
-    // and so does one whose seeds are a seed_list (the same seeds as a
-    // tuning's held-out ones, rlzoo_peer): it is judged at those seeds.
+  if (options.looks.empty()) {
     outcome.sweep = RunSweep(s, sw);
   } else {
+    // A study whose seeds are fixed (tuned, or a seed_list as rlzoo_peer's)
+    // is swept once at them: RunSweepLooks.
     QPOLE_CHECK(options.undecided != nullptr);
     const LooksResult looks = RunSweepLooks(s, sw, options.looks, options.undecided);
     outcome.sweep = looks.sweep;

@@ -325,6 +325,12 @@ void Study::ReadSeeds(const TomlTable& study, const StudyOptions& options) {
   if (!has_list && !study.Has("seeds")) study.Fail("seeds", "missing (required)", seeds_allowed);
   int64_t seeds = 0;
   if (has_list) {
+    if (study.GetBool("sequential").value_or(false)) {
+      study.Fail("sequential", "true with 'study.seed_list'",
+                 "false or absent: a seed_list's seeds are run as listed, so --decide cannot "
+                 "add seeds to it (give 'study.seeds' instead for seeds chosen by the data)");
+    }
+    sequential_ = false;
     seed_list_ = RequireDistinctSeeds(study, "seed_list", 1);
     seeds = static_cast<int64_t>(seed_list_.size());
   } else {

@@ -180,6 +180,12 @@ class Study {
   bool keep_checkpoints() const { return keep_checkpoints_; }
   // false: seeds chosen by the data (RunSweepLooks) stop at the first look.
   bool sequential() const { return sequential_; }
+  // Whether the study's seeds are its own, not --decide's: a seed_list (run
+  // verbatim), or a tuned study (its points' values come from tuning, which a
+  // new look would not repeat). RunSweepLooks runs such a study once, at its
+  // seeds; Load refuses a tuned study without 'sequential = false' and a
+  // seed_list with 'sequential = true'.
+  bool seeds_fixed() const { return uses_seed_list() || !tune_space_.empty(); }
   // [study] tune: the space file every point is tuned on, resolved against
   // the study file's directory (empty: none), and as written.
   const std::filesystem::path& tune_space() const { return tune_space_; }

@@ -263,6 +263,10 @@ TEST_F(StudyTest, SeedListIsUsedVerbatimAtEveryPoint) {
   StudyOptions two;
   two.seeds = 2;
   EXPECT_EQ(Study::Load(Write("s.toml", Header("seed_list = [0, 42, 7]\n")), two).seeds(), 2u);
+  // Its seeds are fixed: --decide runs them as listed and adds none.
+  EXPECT_TRUE(s.seeds_fixed());
+  EXPECT_FALSE(s.sequential());
+  EXPECT_FALSE(Study::Load(Write("s.toml", Header())).seeds_fixed());
 }
 
 TEST_F(StudyTest, NoAxesIsOnePoint) {
@@ -336,6 +340,9 @@ TEST_F(StudyTest, BadInputIsAClearError) {
   too_many.seeds = 4;
   e = LoadError(Header("seed_list = [1, 2]\n"), too_many);
   EXPECT_TRUE(has(e, "lists only 2 seeds")) << e;
+  e = LoadError(Header("seed_list = [1, 2]\nsequential = true\n"));
+  EXPECT_TRUE(has(e, At(6) + ": key 'study.sequential': true with 'study.seed_list'; allowed: "
+                     "false or absent")) << e;
   const std::string msg = ErrorOf([&] { Study::Load(dir_ / "none.toml"); });
   EXPECT_FALSE(msg.empty());
   EXPECT_TRUE(has(msg, "does not exist"));

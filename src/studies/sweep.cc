@@ -406,12 +406,14 @@ LooksResult RunSweepLooks(const Study& study, const SweepOptions& options,
                           const std::function<bool(const fs::path&)>& undecided) {
   QPOLE_CHECK(!looks.empty());
   QPOLE_CHECK(!options.index.has_value());
-  if (study.uses_seed_list()) {
-    throw Error("study '" + study.name() + "' (" + study.file().string() +
-                ") takes its seeds from 'study.seed_list', so seeds cannot be chosen by the "
-                "data; give 'study.seeds' instead, or run it without --decide");
-  }
   LooksResult result;
+  if (study.seeds_fixed()) {
+    // Its own seeds, judged as fixed seeds (no decide plan is recorded).
+    result.sweep = RunSweep(study, options);
+    result.seeds = study.seeds();
+    result.looks_run = 1;
+    return result;
+  }
   for (size_t k = 0; k < looks.size(); ++k) {
     QPOLE_CHECK(k == 0 || looks[k] > looks[k - 1]);
     const Study s = study.WithSeeds(looks[k]);

@@ -108,9 +108,9 @@ struct LooksResult {
   size_t looks_run = 0;  // looks swept (from 1)
 };
 // Look k sweeps study.WithSeeds(looks[k]): the study is read once, by the
-// caller. Throws Error as RunSweep does, and for a study whose seeds come
-// from seed_list (its seeds are fixed). REQUIRES: looks non-empty and
-// increasing, options.index unset.
+// caller. A study whose seeds are fixed (Study::seeds_fixed: a seed_list, or
+// tuned) is swept once at its own seeds. Throws Error as RunSweep does.
+// REQUIRES: looks non-empty and increasing, options.index unset.
 LooksResult RunSweepLooks(const Study& study, const SweepOptions& options,
                           const std::vector<size_t>& looks,
                           const std::function<bool(const std::filesystem::path&)>& undecided);
