@@ -93,6 +93,13 @@ std::vector<Study> LoadStudies(const ReproduceOptions& options, const StudyOptio
   std::set<std::string> names;
   for (const fs::path& f : files) {
     Study s = Study::Load(f, so);
+    if (!options.looks.empty() && s.uses_seed_list() && !so.quick && so.seeds > 0) {
+      // Under --decide, --seeds is the first look's size; a seed_list study's
+      // seeds are its own (Study::seeds_fixed), so it runs all of them.
+      StudyOptions all = so;
+      all.seeds = 0;
+      s = Study::Load(f, all);
+    }
     if (!names.insert(s.name()).second) {
       throw Error("two study files in '" + options.studies_dir.string() + "' are named '" +
                   s.name() + "' (the second is '" + f.string() + "')");

@@ -113,9 +113,9 @@ TEST_F(ReproduceTest, SeedsAndOnly) {
 }
 
 // With looks (--decide), a study whose seeds are a seed_list (rlzoo_peer:
-// the presets' held-out seeds) keeps its seeds, as a tuned study does,
-// rather than being refused after the studies before it have run; the
-// others go look by look.
+// the presets' held-out seeds) runs all its seeds, whatever the first look's
+// --seeds, rather than being refused after the studies before it have run;
+// the others go look by look.
 TEST_F(ReproduceTest, ASeedListStudyKeepsItsSeedsUnderLooks) {
   std::ofstream(dir_ / "studies" / "c_listed.toml")
       << "[study]\nname = \"listed\"\nbase = \"" << (kRoot / "configs/seed/tabular.toml").string()
@@ -132,9 +132,11 @@ TEST_F(ReproduceTest, ASeedListStudyKeepsItsSeedsUnderLooks) {
   EXPECT_EQ(r.studies[0].name, "first");
   EXPECT_EQ(r.studies[0].seeds, 4u);  // both looks: always undecided
   EXPECT_EQ(r.studies[1].name, "listed");
-  EXPECT_EQ(r.studies[1].sweep.trained, 2u);  // its first 2 listed seeds
-  const auto run = nlohmann::json::parse(ReadFile(dir_ / "out/listed/runs/p00-s001/summary.json"));
-  EXPECT_EQ(run["seed"], 101);
+  // All 3 listed seeds: --seeds 2 is the first look's size, not its.
+  EXPECT_EQ(r.studies[1].seeds, 3u);
+  EXPECT_EQ(r.studies[1].sweep.trained, 3u);
+  const auto run = nlohmann::json::parse(ReadFile(dir_ / "out/listed/runs/p00-s002/summary.json"));
+  EXPECT_EQ(run["seed"], 102);
 }
 
 TEST_F(ReproduceTest, RefusesBadInputBeforeRunningAnything) {
