@@ -256,7 +256,9 @@ CurveBand ClampBand(CurveBand band, double lo, double hi);
 // Quantile p of the standard normal distribution: Acklam's rational
 // approximation (relative error below 1.2e-9), from + - * /, sqrt and qpole's
 // Log, so the same bits on every CPU. For estimates (seeds a decision would
-// need), not for verdicts. REQUIRES: 0 < p < 1.
+// need) and for the z of the Wilson and Newcombe intervals of rate claims
+// (hypothesis_tests.h: an interval end moves by less than 1e-9); the other
+// verdicts take no normal quantile. REQUIRES: 0 < p < 1.
 double NormalQuantile(double p);
 
 // Lan and DeMets (1983, "Discrete sequential boundaries for clinical
