@@ -16,13 +16,15 @@ const fs::path kConfigs = fs::path(QPOLE_SOURCE_DIR) / "configs";
 TEST(Presets, EveryConfigLoads) {
   int n = 0;
   for (const char* dir : {"seed", "base", "tuned", "peers"}) {
-    for (const auto& entry : fs::directory_iterator(kConfigs / dir)) {
+    // configs/base/round2/ too: the second-round bases of the tunings.
+    for (const auto& entry : fs::recursive_directory_iterator(kConfigs / dir)) {
+      if (!entry.is_regular_file()) continue;
       BoundRunConfig bound;
       EXPECT_NO_THROW(bound.Load(entry.path(), {})) << entry.path();
       ++n;
     }
   }
-  EXPECT_GE(n, 5);
+  EXPECT_GE(n, 19);  // seed 3, base 5 and round2 4, tuned 6, peers 1
 }
 
 TEST(Presets, SeedPresetsHoldTheReportsValues) {

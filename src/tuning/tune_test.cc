@@ -903,13 +903,13 @@ TEST(ShippedSpacesTest, EveryConfigsTuneFileLoads) {
   EXPECT_EQ(n, 8u);  // the six below, tiny and ablation (rainbow_each_tuned)
   // Every preset of configs/tuned/ has a space file of its name, whose base
   // is a fixed starting point in configs/base/ (the seed report's config for
-  // tabular; for DQN, Double DQN and dueling the second-round bases made by
-  // hand from the DQN preset of 25 December, docs/tuning.md), never a file
+  // tabular; for DQN, Double DQN, dueling and C51 the second-round bases made
+  // by hand from the DQN preset of 25 December, docs/tuning.md), never a file
   // of configs/tuned/: a base that is the tuning's own output would change
   // the next tuning's header.
   const std::vector<std::pair<std::string, std::string>> spaces = {
       {"dqn", "../base/round2/dqn.toml"},         {"ddqn", "../base/round2/ddqn.toml"},
-      {"dueling", "../base/round2/dueling.toml"}, {"c51", "../base/c51.toml"},
+      {"dueling", "../base/round2/dueling.toml"}, {"c51", "../base/round2/c51.toml"},
       {"rainbow", "../base/rainbow.toml"}, {"tabular", "../seed/tabular.toml"}};
   const fs::path tune_dir = fs::path(QPOLE_SOURCE_DIR) / "configs" / "tune";
   for (const auto& [name, base] : spaces) {
